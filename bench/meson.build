@@ -1,0 +1,1 @@
+# Benchmarks arrive with the algorithms (issue 3).

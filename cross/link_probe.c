@@ -1,0 +1,48 @@
+/* Cortex-M4 link probe: references the public API so the linker pulls every
+ * object of libidra into an image; scripts/cross-check.sh then verifies that
+ * nothing in that image needs an allocator, stdio or the OS. */
+#include "idra/arena.h"
+#include "idra/rng.h"
+#include "idra/scalar.h"
+#include "idra/status.h"
+#include "idra/vec.h"
+
+static uint8_t arena_buf[1024];
+volatile idra_s sink;
+
+int idra_link_probe(void);
+int idra_link_probe(void) {
+  idra_arena a;
+  if (idra_arena_init(&a, arena_buf, sizeof arena_buf) != IDRA_OK) return 1;
+  idra_s *v = idra_arena_zalloc(&a, 8 * sizeof(idra_s), 0);
+  size_t total = 0;
+  if (!v || idra_arena_size_add(&total, 8, 0) || idra_size_mul(&total, 2, 3)) return 2;
+  idra_arena_reset(&a, idra_arena_mark(&a));
+  idra_rng r;
+  idra_rng_seed(&r, 1, 2);
+  for (int i = 0; i < 8; i++) v[i] = idra_rng_gauss(&r);
+  idra_s m[4];
+  idra_mat_vec(m, v, v, 2, 4);
+  idra_mat_tvec(m, v, v, 2, 4);
+  idra_vec_axpy(v, IDRA_ONE, v, 8);
+  idra_vec_scale(v, v, IDRA_HALF, 8);
+  idra_vec_add(v, v, v, 8);
+  idra_vec_sub(v, v, v, 8);
+  idra_vec_fill(v, IDRA_ONE, 8);
+  sink = idra_vec_dot(v, v, 8) + idra_vec_dist2(v, m, 4) + idra_vec_rms_dist(v, m, 4) +
+         idra_vec_norm(v, 8) + idra_vec_sum(v, 8) + idra_vec_max(v, 8) +
+         (idra_s)(idra_vec_argmax(v, 8) + idra_vec_argmin(v, 8)) + idra_rng_uniform(&r, 0, IDRA_ONE) +
+         (idra_s)idra_rng_below(&r, 5);
+  if (idra_vec_normalize(v, v, 8) != IDRA_OK) return 3;
+  sink = idra_exp(v[0]) + idra_log(v[1]) + idra_tanh(v[2]) + idra_sin(v[3]) + idra_cos(v[4]) +
+         idra_atan2(v[5], v[6]) + idra_sqrt(v[7]) + idra_div(v[0], v[1]) + idra_recip(v[2]);
+  return idra_strerror(IDRA_EINVAL)[0] == 'i' ? 0 : 4;
+}
+
+/* Bare-metal entry: no C runtime, no startup files. */
+void Reset_Handler(void);
+void Reset_Handler(void) {
+  (void)idra_link_probe();
+  for (;;) {
+  }
+}

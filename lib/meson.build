@@ -1,0 +1,55 @@
+# libidra: the portable core, built twice from the same sources.
+#   idra        Q16.16 fixed point (the default the tools link)
+#   idra_float  float reference
+# Each variant gets its own generated idra/config.h so that a consumer's
+# idra_s always matches the archive it links.
+
+idra_sources = files(
+  'src/status.c',
+  'src/arena.c',
+  'src/scalar.c',
+  'src/rng.c',
+  'src/vec.c',
+)
+
+idra_public_headers = files(
+  'include/idra/arena.h',
+  'include/idra/rng.h',
+  'include/idra/scalar.h',
+  'include/idra/status.h',
+  'include/idra/vec.h',
+)
+install_headers(idra_public_headers, subdir : 'idra')
+
+idra_inc = include_directories('include')
+config_h_in = files('config.h.in')
+pkg = import('pkgconfig')
+
+# idra_dep[variant] is what tests and tools use; idra_dep_selected follows -Dscalar.
+idra_dep = {}
+idra_lib = {}
+foreach variant : ['fixed', 'float']
+  variant_conf = configuration_data()
+  variant_conf.set10('IDRA_SCALAR_FIXED', variant == 'fixed')
+  variant_conf.set_quoted('IDRA_SCALAR_NAME', variant)
+  subdir(variant / 'idra')          # sets variant_config_h
+
+  lib_name = variant == 'fixed' ? 'idra' : 'idra_float'
+  lib = static_library(lib_name, idra_sources, variant_config_h,
+    include_directories : [idra_inc, include_directories(variant)],
+    dependencies : m_dep,
+    install : true)
+  idra_lib += {variant : lib}
+  idra_dep += {variant : declare_dependency(link_with : lib,
+    include_directories : [idra_inc, include_directories(variant)],
+    sources : variant_config_h,
+    dependencies : m_dep)}
+
+  pkg.generate(lib,
+    name : variant == 'fixed' ? 'idra' : 'idra-float',
+    description : 'IDRA cognitive architecture core (' + variant + ' scalar build)',
+    subdirs : ['idra-' + variant],
+    libraries_private : variant == 'float' ? ['-lm'] : [])
+endforeach
+
+idra_dep_selected = idra_dep[get_option('scalar')]

@@ -1,0 +1,27 @@
+project('idra', 'c',
+  version : '0.1.0',
+  license : 'MIT',
+  meson_version : '>= 0.63',
+  default_options : ['c_std=c11', 'warning_level=3', 'buildtype=debugoptimized',
+                     'default_library=static'])
+
+cc = meson.get_compiler('c')
+
+# Strict but portable: no -march unless asked for (benchmarks only).
+add_project_arguments(cc.get_supported_arguments(
+  '-Wshadow', '-Wstrict-prototypes', '-Wmissing-prototypes', '-Wcast-align',
+  '-Wpointer-arith', '-Wvla', '-Wdouble-promotion', '-fno-math-errno'), language : 'c')
+if get_option('native')
+  add_project_arguments('-march=native', language : 'c')
+endif
+
+m_dep = cc.find_library('m', required : false)
+
+subdir('lib')
+
+if get_option('tests') != 'none'
+  subdir('test')
+endif
+if get_option('tests') == 'full'
+  subdir('bench')
+endif

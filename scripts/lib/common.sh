@@ -1,0 +1,46 @@
+# Shared by scripts/test.sh and scripts/demo.sh (sourced, not run).
+
+# Debian packages the project needs (../shared/NOTES.md lists why each).
+IDRA_PACKAGES=(
+  meson ninja-build pkg-config gcc g++ python3
+  libode-dev libccd-dev libopencv-dev libglib2.0-dev libosmesa6-dev libinih-dev libcmocka-dev
+  liblcm-dev liblcm-bin liblcm-java
+  gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-aarch64-linux-gnu qemu-user
+  clang python3-matplotlib iproute2 util-linux
+)
+
+# Installs whatever of IDRA_PACKAGES is missing: apt-get as root, sudo otherwise.
+ensure_packages() {
+  local missing=() p
+  for p in "${IDRA_PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+  done
+  # The sanitizer/libFuzzer runtime is versioned with clang.
+  if command -v clang >/dev/null; then
+    local major; major=$(clang -dumpversion | cut -d. -f1)
+    dpkg-query -W -f='${Status}' "libclang-rt-$major-dev" 2>/dev/null | grep -q 'install ok installed' ||
+      missing+=("libclang-rt-$major-dev")
+  fi
+  [ ${#missing[@]} -eq 0 ] && return 0
+  local sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  echo "installing Debian packages: ${missing[*]}"
+  $sudo apt-get update -q >/dev/null
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q "${missing[@]}" >/dev/null
+  # clang may have just arrived: its runtime now.
+  if command -v clang >/dev/null; then
+    local major; major=$(clang -dumpversion | cut -d. -f1)
+    dpkg-query -W -f='${Status}' "libclang-rt-$major-dev" 2>/dev/null | grep -q 'install ok installed' ||
+      DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q "libclang-rt-$major-dev" >/dev/null
+  fi
+}
+
+# meson setup DIR ARGS..., or reconfigure DIR if it exists already.
+meson_configure() {
+  local dir=$1; shift
+  if [ -f "$dir/build.ninja" ]; then
+    meson setup --reconfigure "$dir" "$@" >/dev/null
+  else
+    meson setup "$dir" "$@" >/dev/null
+  fi
+}

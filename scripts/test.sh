@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# The test command of the README. On a fresh Debian 12 / Ubuntu machine it
+# installs what is missing, then runs, stopping at the first failure:
+#   1. the native build: every core suite against both scalar builds;
+#   2. the same suites under AddressSanitizer + UndefinedBehaviorSanitizer;
+#   3. the Cortex-M4F cross build and its no-malloc/no-stdio/no-OS link check;
+#   4. the bit-exactness checksums built for aarch64 and run under qemu-user.
+# Quiet on success apart from a summary; logs are kept in build*/meson-logs.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+. scripts/lib/common.sh
+
+ensure_packages
+werror=()
+[ "${CI:-}" = "true" ] && werror=(-Dwerror=true) && export WERROR=1
+
+passed=0
+failed=0
+# Runs meson test in DIR, adds its counts to the totals, shows the log on failure.
+run_suite() {
+  local dir=$1 label=$2; shift 2
+  local out; out=$(mktemp)
+  if meson test -C "$dir" --num-processes 2 --print-errorlogs "$@" >"$out" 2>&1; then
+    local ok; ok=$(awk '/^Ok:/ {print $2}' "$out")
+    passed=$((passed + ${ok:-0}))
+    echo "  $label: ${ok:-0} tests ok"
+    rm -f "$out"
+  else
+    cat "$out"
+    local ok bad; ok=$(awk '/^Ok:/ {print $2}' "$out"); bad=$(awk '/^Fail:/ {print $2}' "$out")
+    passed=$((passed + ${ok:-0})); failed=$((failed + ${bad:-1}))
+    rm -f "$out"
+    echo "$label: FAILED"
+    echo "test.sh: $passed passed, $failed failed"
+    exit 1
+  fi
+}
+
+echo "native build (fixed and float)"
+meson_configure build "${werror[@]}"
+ninja -C build >/dev/null
+run_suite build "native"
+
+echo "sanitizers (address, undefined)"
+meson_configure build-san "${werror[@]}" -Dbuildtype=debug -Db_sanitize=address,undefined \
+  -Db_lundef=false -Dc_args=-fno-sanitize-recover=all
+ninja -C build-san >/dev/null
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  run_suite build-san "sanitized"
+
+echo "cortex-m4 cross build"
+scripts/cross-check.sh build-arm | sed 's/^/  /'
+passed=$((passed + 1))
+
+echo "aarch64 bit-exactness under qemu-user"
+meson_configure build-aarch64 --cross-file cross/aarch64-linux-gnu.ini -Dtests=bitexact "${werror[@]}"
+ninja -C build-aarch64 >/dev/null
+run_suite build-aarch64 "aarch64"
+
+echo "test.sh: $passed passed, $failed failed"

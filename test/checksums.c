@@ -1,0 +1,100 @@
+#include "checksums.h"
+
+#include "idra/rng.h"
+#include "idra/scalar.h"
+#include "idra/vec.h"
+
+#define FNV_INIT 2166136261u
+
+static uint32_t fnv(uint32_t h, int32_t v) {
+  uint32_t u = (uint32_t)v;
+  for (int i = 0; i < 4; i++) {
+    h ^= (u >> (8 * i)) & 0xffu;
+    h *= 16777619u;
+  }
+  return h;
+}
+
+/* Deterministic operands spread over the whole Q16.16 range. */
+static int32_t operand(idra_rng *r) {
+  uint32_t u = idra_rng_u32(r);
+  int shift = (int)(u & 31u); /* vary the magnitude, not just the bits */
+  int64_t v = ((int64_t)idra_rng_u32(r) - 2147483648LL) / ((int64_t)1 << shift);
+  return v < -INT32_MAX ? -INT32_MAX : (int32_t)v;
+}
+
+typedef idra_s (*unary_fn)(idra_s);
+
+static uint32_t sweep_unary(unary_fn f, int32_t lo, int32_t hi, int32_t step) {
+  uint32_t h = FNV_INIT;
+  for (int64_t x = lo; x <= hi; x += step) h = fnv(h, f((idra_s)x));
+  return h;
+}
+
+int compute_checksums(checksum_entry *out, int max) {
+  int n = 0;
+  idra_rng r;
+#define PUT(label, v)                 \
+  do {                                \
+    if (n < max) {                    \
+      out[n].name = (label);          \
+      out[n].value = (v);             \
+    }                                 \
+    n++;                              \
+  } while (0)
+
+  idra_rng_seed(&r, 12345, 1);
+  uint32_t h_mul = FNV_INIT, h_div = FNV_INIT, h_atan2 = FNV_INIT, h_add = FNV_INIT;
+  for (int i = 0; i < 20000; i++) {
+    idra_s a = operand(&r), b = operand(&r);
+    h_mul = fnv(h_mul, idra_mul(a, b));
+    h_div = fnv(h_div, idra_div(a, b));
+    h_atan2 = fnv(h_atan2, idra_atan2(a, b));
+    h_add = fnv(fnv(h_add, idra_add(a, b)), idra_sub(a, b));
+  }
+  PUT("mul", h_mul);
+  PUT("div", h_div);
+  PUT("atan2", h_atan2);
+  PUT("add_sub", h_add);
+  PUT("sqrt", sweep_unary(idra_sqrt, 0, INT32_MAX - 4999, 4999));
+  PUT("exp", sweep_unary(idra_exp, -13 * 65536, 11 * 65536, 7));
+  PUT("log", sweep_unary(idra_log, 1, INT32_MAX - 3001, 3001));
+  PUT("tanh", sweep_unary(idra_tanh, -8 * 65536, 8 * 65536, 5));
+  PUT("sin", sweep_unary(idra_sin, -INT32_MAX, INT32_MAX - 30011, 30011));
+  PUT("cos", sweep_unary(idra_cos, -40 * 65536, 40 * 65536, 11));
+
+  idra_rng_seed(&r, 42, 7);
+  uint32_t h_u = FNV_INIT, h_g = FNV_INIT, h_b = FNV_INIT;
+  for (int i = 0; i < 10000; i++) {
+    h_u = fnv(h_u, (int32_t)idra_rng_u32(&r));
+    h_g = fnv(h_g, idra_rng_gauss(&r));
+    h_b = fnv(h_b, (int32_t)idra_rng_below(&r, 1000u + (uint32_t)i));
+  }
+  PUT("rng_u32", h_u);
+  PUT("rng_gauss", h_g);
+  PUT("rng_below", h_b);
+
+  /* Kernels over a 37 x 29 matrix (odd sizes exercise every tail). */
+  enum { M = 37, N = 29 };
+  static idra_s A[M * N], x[N], y[M], t[N];
+  idra_rng_seed(&r, 9, 3);
+  for (int i = 0; i < M * N; i++) A[i] = idra_rng_uniform(&r, IDRA_C(-2.0), IDRA_C(2.0));
+  for (int i = 0; i < N; i++) x[i] = idra_rng_gauss(&r);
+  for (int i = 0; i < M; i++) y[i] = idra_rng_gauss(&r);
+  uint32_t h_k = FNV_INIT;
+  idra_s mv[M], tv[N];
+  idra_mat_vec(mv, A, x, M, N);
+  idra_mat_tvec(tv, A, y, M, N);
+  for (int i = 0; i < M; i++) h_k = fnv(h_k, mv[i]);
+  for (int i = 0; i < N; i++) h_k = fnv(h_k, tv[i]);
+  for (int i = 0; i + 1 < M; i++) {
+    h_k = fnv(h_k, idra_vec_dist2(A + i * N, A + (i + 1) * N, N));
+    h_k = fnv(h_k, idra_vec_rms_dist(A + i * N, A + (i + 1) * N, N));
+    h_k = fnv(h_k, idra_vec_norm(A + i * N, N));
+  }
+  (void)idra_vec_normalize(t, x, N);
+  for (int i = 0; i < N; i++) h_k = fnv(h_k, t[i]);
+  PUT("kernels", h_k);
+#undef PUT
+  return n;
+}
