@@ -19,6 +19,10 @@ m_dep = cc.find_library('m', required : false)
 
 subdir('lib')
 
+if get_option('tools')
+  subdir('tools')
+endif
+
 if get_option('tests') != 'none'
   subdir('test')
 endif

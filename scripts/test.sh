@@ -53,7 +53,7 @@ scripts/cross-check.sh build-arm | sed 's/^/  /'
 passed=$((passed + 1))
 
 echo "aarch64 bit-exactness under qemu-user"
-meson_configure build-aarch64 --cross-file cross/aarch64-linux-gnu.ini -Dtests=bitexact "${werror[@]}"
+meson_configure build-aarch64 --cross-file cross/aarch64-linux-gnu.ini -Dtests=bitexact -Dtools=false "${werror[@]}"
 ninja -C build-aarch64 >/dev/null
 run_suite build-aarch64 "aarch64"
 
