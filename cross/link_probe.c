@@ -2,6 +2,8 @@
  * object of libidra into an image; scripts/cross-check.sh then verifies that
  * nothing in that image needs an allocator, stdio or the OS. */
 #include "idra/arena.h"
+#include "idra/primitives.h"
+#include "idra/profile.h"
 #include "idra/rng.h"
 #include "idra/scalar.h"
 #include "idra/status.h"
@@ -36,6 +38,15 @@ int idra_link_probe(void) {
   if (idra_vec_normalize(v, v, 8) != IDRA_OK) return 3;
   sink = idra_exp(v[0]) + idra_log(v[1]) + idra_tanh(v[2]) + idra_sin(v[3]) + idra_cos(v[4]) +
          idra_atan2(v[5], v[6]) + idra_sqrt(v[7]) + idra_div(v[0], v[1]) + idra_recip(v[2]);
+  idra_primitives bank;
+  idra_primitives_params pp = idra_primitives_default_params(20);
+  if (idra_primitives_init(&bank, &pp, &a) != IDRA_OK) return 5;
+  idra_s w[5], prof[20], traj[20];
+  idra_profile_random_weights(&r, w, 5);
+  idra_primitives_synthesize(&bank, w, prof);
+  if (idra_profile_integrate(prof, 20, IDRA_ONE, 0, -IDRA_ONE, IDRA_ONE, traj) != IDRA_OK) return 6;
+  sink = traj[19] + idra_primitives_centre(&pp, 0) + idra_primitive_value(&pp, 1, IDRA_ONE) +
+         (idra_s)idra_primitives_bytes(&pp);
   return idra_strerror(IDRA_EINVAL)[0] == 'i' ? 0 : 4;
 }
 

@@ -10,10 +10,14 @@ idra_sources = files(
   'src/scalar.c',
   'src/rng.c',
   'src/vec.c',
+  'src/primitives.c',
+  'src/profile.c',
 )
 
 idra_public_headers = files(
   'include/idra/arena.h',
+  'include/idra/primitives.h',
+  'include/idra/profile.h',
   'include/idra/rng.h',
   'include/idra/scalar.h',
   'include/idra/status.h',

@@ -1,5 +1,7 @@
 #include "checksums.h"
 
+#include "idra/primitives.h"
+#include "idra/profile.h"
 #include "idra/rng.h"
 #include "idra/scalar.h"
 #include "idra/vec.h"
@@ -95,6 +97,25 @@ int compute_checksums(checksum_entry *out, int max) {
   (void)idra_vec_normalize(t, x, N);
   for (int i = 0; i < N; i++) h_k = fnv(h_k, t[i]);
   PUT("kernels", h_k);
+
+  /* Primitive bank, synthesis and profile integration (exp. 2 settings). */
+  static _Alignas(16) uint8_t buf[8192];
+  idra_arena arena;
+  idra_primitives bank;
+  idra_primitives_params pp = idra_primitives_default_params(100);
+  uint32_t h_p = FNV_INIT;
+  if (idra_arena_init(&arena, buf, sizeof buf) == IDRA_OK && idra_primitives_init(&bank, &pp, &arena) == IDRA_OK) {
+    idra_s w[5], prof[100], traj[100];
+    for (int trial = 0; trial < 50; trial++) {
+      idra_profile_random_weights(&r, w, 5);
+      idra_primitives_synthesize(&bank, w, prof);
+      if (idra_profile_integrate(prof, 100, IDRA_ONE, 0, IDRA_C(-1.3), IDRA_C(0.3), traj) != IDRA_OK) h_p = 0;
+      for (int k = 0; k < 100; k++) h_p = fnv(fnv(h_p, prof[k]), traj[k]);
+    }
+  } else {
+    h_p = 0;
+  }
+  PUT("motor", h_p);
 #undef PUT
   return n;
 }

@@ -12,3 +12,4 @@
   {"rng_gauss", 0x1591bd5au},
   {"rng_below", 0x75f20e01u},
   {"kernels", 0x2ba57ff1u},
+  {"motor", 0xeea583b9u},

@@ -130,6 +130,11 @@ static inline idra_s idra_acc_mean(idra_acc acc, int64_t n) {
   return idra_sat64(m);
 }
 static inline double idra_acc_to_double(idra_acc acc) { return (double)acc / 4294967296.0; }
+/* acc / n for n > 0 as an accumulator, rounded (n <= 0 gives 0). */
+static inline idra_acc idra_acc_div_int(idra_acc acc, int64_t n) {
+  if (n <= 0) return 0;
+  return acc >= 0 ? (acc + n / 2) / n : -((-acc + n / 2) / n);
+}
 
 idra_s idra_div(idra_s a, idra_s b);
 idra_s idra_sqrt(idra_s a);
@@ -183,6 +188,7 @@ static inline idra_acc idra_acc_from(idra_s a) { return (double)a; }
 static inline idra_s idra_acc_to_s(idra_acc acc) { return (float)acc; }
 static inline idra_s idra_acc_mean(idra_acc acc, int64_t n) { return n > 0 ? (float)(acc / (double)n) : 0.0f; }
 static inline double idra_acc_to_double(idra_acc acc) { return acc; }
+static inline idra_acc idra_acc_div_int(idra_acc acc, int64_t n) { return n > 0 ? acc / (double)n : 0.0; }
 
 static inline idra_s idra_div(idra_s a, idra_s b) { return a / b; }
 /* __builtin_ keeps the hardware square root even under -ffreestanding. */
