@@ -52,7 +52,7 @@ foreach variant : ['fixed', 'float']
   pkg.generate(lib,
     name : variant == 'fixed' ? 'idra' : 'idra-float',
     description : 'IDRA cognitive architecture core (' + variant + ' scalar build)',
-    subdirs : ['idra-' + variant],
+    subdirs : ['.', 'idra-' + variant],
     libraries_private : variant == 'float' ? ['-lm'] : [])
 endforeach
 

@@ -2,9 +2,10 @@
 # The test command of the README. On a fresh Debian 12 / Ubuntu machine it
 # installs what is missing, then runs, stopping at the first failure:
 #   1. the native build: every core suite against both scalar builds;
-#   2. the same suites under AddressSanitizer + UndefinedBehaviorSanitizer;
-#   3. the Cortex-M4F cross build and its no-malloc/no-stdio/no-OS link check;
-#   4. the bit-exactness checksums built for aarch64 and run under qemu-user.
+#   2. an install of the library used by a consumer through pkg-config;
+#   3. the same suites under AddressSanitizer + UndefinedBehaviorSanitizer;
+#   4. the Cortex-M4F cross build and its no-malloc/no-stdio/no-OS link check;
+#   5. the bit-exactness checksums built for aarch64 and run under qemu-user.
 # Quiet on success apart from a summary; logs are kept in build*/meson-logs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -40,6 +41,10 @@ echo "native build (fixed and float)"
 meson_configure build "${werror[@]}"
 ninja -C build >/dev/null
 run_suite build "native"
+
+echo "installed library, consumed through pkg-config"
+scripts/install-check.sh build | sed 's/^/  /'
+passed=$((passed + 1))
 
 echo "sanitizers (address, undefined)"
 meson_configure build-san "${werror[@]}" -Dbuildtype=debug -Db_sanitize=address,undefined \
