@@ -2,6 +2,7 @@
  * object of libidra into an image; scripts/cross-check.sh then verifies that
  * nothing in that image needs an allocator, stdio or the OS. */
 #include "idra/arena.h"
+#include "idra/behavior.h"
 #include "idra/primitives.h"
 #include "idra/profile.h"
 #include "idra/rng.h"
@@ -9,7 +10,7 @@
 #include "idra/status.h"
 #include "idra/vec.h"
 
-static uint8_t arena_buf[1024];
+static uint8_t arena_buf[16384];
 volatile idra_s sink;
 
 int idra_link_probe(void);
@@ -47,6 +48,16 @@ int idra_link_probe(void) {
   if (idra_profile_integrate(prof, 20, IDRA_ONE, 0, -IDRA_ONE, IDRA_ONE, traj) != IDRA_OK) return 6;
   sink = traj[19] + idra_primitives_centre(&pp, 0) + idra_primitive_value(&pp, 1, IDRA_ONE) +
          (idra_s)idra_primitives_bytes(&pp);
+  idra_behavior beh;
+  idra_behavior_params bp = idra_behavior_default_params(2, 5, 8, 8);
+  idra_behavior_apply_preset(&bp, idra_motor_preset_get(IDRA_PRESET_BEST));
+  if (idra_behavior_bytes(&bp) == 0 || idra_behavior_init(&beh, &bp, &a) != IDRA_OK) return 7;
+  idra_behavior_choice choice;
+  if (idra_behavior_step(&beh, 3, IDRA_HALF, &r, &choice) != IDRA_OK) return 8;
+  idra_behavior_forget_previous(&beh);
+  idra_s profiles[2 * 20];
+  if (idra_behavior_profiles(&beh, &bank, choice.movement, profiles) != IDRA_OK) return 9;
+  sink = profiles[0] + idra_behavior_cell(&beh, 3, 0, NULL) + idra_behavior_movement(&beh, 0)[0];
   return idra_strerror(IDRA_EINVAL)[0] == 'i' ? 0 : 4;
 }
 

@@ -12,10 +12,12 @@ idra_sources = files(
   'src/vec.c',
   'src/primitives.c',
   'src/profile.c',
+  'src/behavior.c',
 )
 
 idra_public_headers = files(
   'include/idra/arena.h',
+  'include/idra/behavior.h',
   'include/idra/primitives.h',
   'include/idra/profile.h',
   'include/idra/rng.h',

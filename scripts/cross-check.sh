@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build-arm}
 if [ ! -f "$build/build.ninja" ]; then
-  meson setup "$build" --cross-file cross/arm-none-eabi.ini -Dtests=none -Dtools=false -Dbuildtype=minsize \
+  meson setup "$build" --cross-file cross/arm-none-eabi.ini -Dtests=none -Dtools=false -Dbuildtype=minsize -Db_staticpic=false \
     ${WERROR:+-Dwerror=true} >/dev/null
 fi
 ninja -C "$build" >/dev/null

@@ -1,5 +1,6 @@
 #include "checksums.h"
 
+#include "idra/behavior.h"
 #include "idra/primitives.h"
 #include "idra/profile.h"
 #include "idra/rng.h"
@@ -116,6 +117,29 @@ int compute_checksums(checksum_entry *out, int max) {
     h_p = 0;
   }
   PUT("motor", h_p);
+
+  /* A Dynamic Behavior driven by a deterministic reward stream: the choices,
+   * the new movements' weights and the cells all feed the checksum. */
+  static _Alignas(16) uint8_t bbuf[1 << 16];
+  uint32_t h_b2 = FNV_INIT;
+  idra_behavior beh;
+  idra_behavior_params bp = idra_behavior_default_params(4, 5, 25, 64);
+  idra_behavior_apply_preset(&bp, idra_motor_preset_get(IDRA_PRESET_BEST));
+  if (idra_arena_init(&arena, bbuf, sizeof bbuf) == IDRA_OK && idra_behavior_init(&beh, &bp, &arena) == IDRA_OK) {
+    idra_rng_seed(&r, 5, 5);
+    for (int i = 0; i < 2000; i++) {
+      idra_behavior_choice c;
+      uint32_t state = idra_rng_below(&r, 25);
+      idra_s reward = idra_mul(idra_rng_uniform01(&r), idra_rng_uniform01(&r));
+      if (idra_behavior_step(&beh, state, reward, &r, &c) != IDRA_OK) break;
+      h_b2 = fnv(fnv(h_b2, (int32_t)c.movement), (int32_t)c.kind);
+    }
+    for (uint32_t i = 0; i < beh.n_movements * 4 * 5; i++) h_b2 = fnv(h_b2, beh.weights[i]);
+    for (uint32_t i = 0; i < 25 * 64; i++) h_b2 = fnv(fnv(h_b2, beh.cell_value[i]), (int32_t)beh.cell_visits[i]);
+  } else {
+    h_b2 = 0;
+  }
+  PUT("behavior", h_b2);
 #undef PUT
   return n;
 }

@@ -13,3 +13,4 @@
   {"rng_below", 0x75f20e01u},
   {"kernels", 0x2ba57ff1u},
   {"motor", 0xeea583b9u},
+  {"behavior", 0x1f586769u},

@@ -1,0 +1,208 @@
+/* Dynamic Behavior (thesis §3.2.2, Fig. 3.8, Appendix A.3
+ * getBehaviourMovements): a State-Action table that learns which movement to
+ * perform from which motor state.
+ *
+ * Rows are motor states (the index of the nearest motor cluster, computed by
+ * the caller, see idra/motor.h), columns are movements (one list shared by
+ * all rows; a movement is P primitive weights per actuator, drawn as
+ * idra/profile.h defines), and a cell holds the reward observed after
+ * performing that movement from that state, with a visit count; a cell never
+ * visited is "untried".
+ *
+ * One step (idra_behavior_step), as in Appendix A.3:
+ *   1. update the PREVIOUS state's cell for the movement performed then with
+ *      the CURRENT reward (it is this step's sensing that shows the outcome);
+ *   2. choose a movement for the current state by the exploration rule;
+ *   3. remember (state, movement) for the next step's update.
+ * idra_behavior_forget_previous() drops step 1 once, for a restart of the
+ * robot side (no update across a gap).
+ *
+ * Choices the thesis leaves open, decided here:
+ *   - "above the selection threshold" is strict (> threshold).
+ *   - Every rule first exploits a cell above select_threshold when the row
+ *     has one (the thesis's first rule), except the Appendix D order, which
+ *     tries untried movements first.
+ *   - capped: a row explores until it has tried K movements (untried ones,
+ *     else a new one); then it exploits its best cell if that is >=
+ *     capped_threshold, else explores again.
+ *   - epsilon: a row with no tried cell explores; otherwise with probability
+ *     epsilon it explores, else it exploits its best cell.
+ *   - "explore" takes an untried movement of the row (the first in list order
+ *     or a random one, by untried_order) and adds a new random movement only
+ *     when the row has tried them all.
+ *   - When the movement list is full, a new movement replaces the least
+ *     visited one (fewest visits over all rows; ties: the oldest), whose cells
+ *     become untried in every row.
+ * Every reward is stored as given; rewards are expected in [0, 1]. */
+#ifndef IDRA_BEHAVIOR_H
+#define IDRA_BEHAVIOR_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "idra/arena.h"
+#include "idra/primitives.h"
+#include "idra/rng.h"
+#include "idra/scalar.h"
+#include "idra/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#ifndef IDRA_BEHAVIOR_MAX_ACTUATORS
+#define IDRA_BEHAVIOR_MAX_ACTUATORS 16
+#endif
+#ifndef IDRA_BEHAVIOR_MAX_STATES
+#define IDRA_BEHAVIOR_MAX_STATES 1024
+#endif
+#ifndef IDRA_BEHAVIOR_MAX_MOVEMENTS
+#define IDRA_BEHAVIOR_MAX_MOVEMENTS 1024
+#endif
+
+/* What a cell keeps of the rewards observed. */
+typedef enum idra_cell_rule {
+  IDRA_CELL_LATEST = 0, /* the latest reward overwrites the cell (thesis) */
+  IDRA_CELL_MEAN = 1,   /* running mean of every reward seen */
+} idra_cell_rule;
+
+/* How a row chooses when no cell is above the selection threshold. */
+typedef enum idra_explore_rule {
+  IDRA_EXPLORE_THESIS = 0,      /* §3.2.2: best above threshold, else untried, else new */
+  IDRA_EXPLORE_APPENDIX_D = 1,  /* Appendix D: untried, else best above threshold, else new */
+  IDRA_EXPLORE_CAPPED = 2,      /* explore at most K movements per row, then exploit */
+  IDRA_EXPLORE_EPSILON = 3,     /* epsilon-greedy */
+} idra_explore_rule;
+
+/* Which untried movement exploration takes. */
+typedef enum idra_untried_order {
+  IDRA_UNTRIED_FIRST = 0,  /* the first in list order (thesis) */
+  IDRA_UNTRIED_RANDOM = 1, /* uniformly among the row's untried movements */
+} idra_untried_order;
+
+/* Why a movement was chosen. */
+typedef enum idra_pick_kind {
+  IDRA_PICK_BEST = 0,    /* exploited a tried cell */
+  IDRA_PICK_UNTRIED = 1, /* an existing movement this row had not tried */
+  IDRA_PICK_NEW = 2,     /* a new random movement added to the list */
+  IDRA_PICK_KINDS = 3,
+} idra_pick_kind;
+
+/* Parameters of one Dynamic Behavior. */
+typedef struct idra_behavior_params {
+  uint32_t n_actuators;      /* joints driven, 1..IDRA_BEHAVIOR_MAX_ACTUATORS */
+  uint32_t n_primitives;     /* P weights per actuator, 1..IDRA_PRIMITIVES_MAX_COUNT */
+  uint32_t max_states;       /* rows: motor states are 0..max_states-1 */
+  uint32_t max_movements;    /* columns kept at most */
+  idra_cell_rule cell_rule;
+  idra_explore_rule explore;
+  idra_untried_order untried_order;
+  idra_s select_threshold;   /* exploit a cell above this (thesis 0.8) */
+  uint32_t capped_k;         /* capped: movements a row explores before exploiting (K) */
+  idra_s capped_threshold;   /* capped: lowest best cell worth exploiting */
+  idra_s epsilon;            /* epsilon rule: exploration probability in [0, 1] */
+  idra_s stroke;             /* v_max * T of the movements, radians (default 1) */
+} idra_behavior_params;
+
+/* The behavior: the table and the movement list live in the arena. */
+typedef struct idra_behavior {
+  idra_behavior_params params;
+  uint32_t n_movements;    /* columns in use */
+  uint32_t n_states_seen;  /* rows that have been visited at least once */
+  idra_s *weights;         /* max_movements x n_actuators x n_primitives */
+  idra_s *cell_value;      /* max_states x max_movements: reward kept */
+  uint32_t *cell_visits;   /* max_states x max_movements: 0 = untried */
+  uint32_t *move_visits;   /* max_movements: visits over all rows */
+  uint8_t *state_seen;     /* max_states flags */
+  int32_t prev_state;      /* state of the last choice, -1 = none */
+  int32_t prev_movement;   /* movement of the last choice, -1 = none */
+  uint32_t picks[IDRA_PICK_KINDS]; /* choices made, by kind */
+} idra_behavior;
+
+/* The result of one step. */
+typedef struct idra_behavior_choice {
+  uint32_t movement;     /* column chosen */
+  idra_pick_kind kind;   /* why */
+  const idra_s *weights; /* n_actuators x n_primitives weights of that movement (owned by the behavior) */
+} idra_behavior_choice;
+
+/* The thesis's values: threshold 0.8, cells latest, thesis exploration
+ * (first untried), capped K 5 / 0.3 and epsilon 0.1 for the other rules,
+ * stroke 1 rad. */
+idra_behavior_params idra_behavior_default_params(uint32_t n_actuators, uint32_t n_primitives,
+                                                  uint32_t max_states, uint32_t max_movements);
+
+/* Arena bytes idra_behavior_init needs (0 for invalid params). */
+size_t idra_behavior_bytes(const idra_behavior_params *params);
+
+/* Checks params and allocates an empty table. */
+int idra_behavior_init(idra_behavior *b, const idra_behavior_params *params, idra_arena *arena) IDRA_MUST_CHECK;
+
+/* One step: credits the previous choice with reward, then chooses for state.
+ * IDRA_EINVAL when state >= max_states. */
+int idra_behavior_step(idra_behavior *b, uint32_t state, idra_s reward, idra_rng *rng,
+                       idra_behavior_choice *out) IDRA_MUST_CHECK;
+
+/* Forgets the previous choice, so the next step updates no cell. */
+void idra_behavior_forget_previous(idra_behavior *b);
+
+/* Cell of (state, movement): its reward and visit count (0 = untried). */
+idra_s idra_behavior_cell(const idra_behavior *b, uint32_t state, uint32_t movement, uint32_t *visits);
+
+/* Weights of a movement (n_actuators x n_primitives), or NULL if unused. */
+const idra_s *idra_behavior_movement(const idra_behavior *b, uint32_t movement);
+
+/* Activation profiles of a movement: out[a * S + k] for actuator a, sample k,
+ * with S = bank->params.samples; the bank must have n_primitives primitives. */
+int idra_behavior_profiles(const idra_behavior *b, const idra_primitives *bank, uint32_t movement,
+                           idra_s *out) IDRA_MUST_CHECK;
+
+/* ----- Presets of the Motor System (issue: experiment 2) ----- */
+
+/* Which vector the motor clusters see. */
+typedef enum idra_state_source {
+  IDRA_STATE_IA = 0,     /* the network output (last module's categories), thesis */
+  IDRA_STATE_MODULE = 1, /* another module's category vector */
+  IDRA_STATE_JOINTS = 2, /* the behavior's own joint vector */
+} idra_state_source;
+
+/* Which signal rewards a movement, and which drives Hebbian learning. */
+typedef enum idra_signal_source {
+  IDRA_SIGNAL_RELEVANT = 0,     /* thesis */
+  IDRA_SIGNAL_PHYLOGENETIC = 1,
+} idra_signal_source;
+
+/* Named presets: what experiments and tests say they ran. */
+typedef enum idra_motor_preset_id {
+  IDRA_PRESET_THESIS = 0,   /* IA state, 100 clusters, reward relevant, cells latest, thesis rule, h relevant */
+  IDRA_PRESET_FAITHFUL = 1, /* IA state, 25 clusters, reward relevant, latest, epsilon 0.1 random untried, h phylogenetic */
+  IDRA_PRESET_BEST = 2,     /* joints, 25 clusters, reward phylogenetic, mean, capped K 5 / 0.3 random untried, h relevant */
+  IDRA_PRESET_COUNT = 3,
+} idra_motor_preset_id;
+
+/* A preset: the behavior's policy plus the motor-system choices around it. */
+typedef struct idra_motor_preset {
+  const char *name;               /* "thesis", "faithful", "best" */
+  idra_state_source state_source;
+  uint32_t n_clusters;            /* motor clusters = table rows */
+  idra_signal_source reward;
+  idra_signal_source hebbian;
+  idra_cell_rule cell_rule;
+  idra_explore_rule explore;
+  idra_untried_order untried_order;
+  idra_s select_threshold;
+  uint32_t capped_k;
+  idra_s capped_threshold;
+  idra_s epsilon;
+} idra_motor_preset;
+
+/* The preset's values, or NULL for an unknown id. */
+const idra_motor_preset *idra_motor_preset_get(idra_motor_preset_id id);
+
+/* Applies a preset's policy fields to behavior params (sizes untouched). */
+void idra_behavior_apply_preset(idra_behavior_params *params, const idra_motor_preset *preset);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
