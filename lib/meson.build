@@ -10,6 +10,7 @@ idra_sources = files(
   'src/scalar.c',
   'src/rng.c',
   'src/vec.c',
+  'src/ica.c',
 )
 
 idra_public_headers = files(
@@ -18,6 +19,7 @@ idra_public_headers = files(
   'include/idra/scalar.h',
   'include/idra/status.h',
   'include/idra/vec.h',
+  'include/idra/ica.h',
 )
 install_headers(idra_public_headers, subdir : 'idra')
 
