@@ -8,11 +8,15 @@ test('bitexact_fixed', bitexact_exe, suite : 'core')
 
 if get_option('tests') == 'full'
   cmocka_dep = dependency('cmocka')
-  core_suites = ['status', 'arena', 'scalar', 'rng', 'vec']
+  core_suites = ['status', 'arena', 'scalar', 'rng', 'vec', 'ica']
+  # Host helpers some suites share with the tools (signals, Amari index).
+  tools_common_inc = include_directories('../tools/common')
+  suite_sources = {'ica' : files('../tools/common/ica_eval.c')}
   foreach suite_name : core_suites
     foreach variant : ['fixed', 'float']
       exe = executable('test_' + suite_name + '_' + variant,
-        'test_' + suite_name + '.c',
+        'test_' + suite_name + '.c', suite_sources.get(suite_name, []),
+        include_directories : tools_common_inc,
         dependencies : [idra_dep[variant], cmocka_dep, m_dep])
       test(suite_name + '_' + variant, exe, suite : ['core', variant], timeout : 120)
     endforeach
