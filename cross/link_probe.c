@@ -2,12 +2,15 @@
  * object of libidra into an image; scripts/cross-check.sh then verifies that
  * nothing in that image needs an allocator, stdio or the OS. */
 #include "idra/arena.h"
+#include "idra/ica.h"
 #include "idra/rng.h"
 #include "idra/scalar.h"
 #include "idra/status.h"
 #include "idra/vec.h"
 
 static uint8_t arena_buf[1024];
+static uint8_t ica_buf[16384];
+static idra_s ica_data[8 * 2];
 volatile idra_s sink;
 
 int idra_link_probe(void);
@@ -36,6 +39,21 @@ int idra_link_probe(void) {
   if (idra_vec_normalize(v, v, 8) != IDRA_OK) return 3;
   sink = idra_exp(v[0]) + idra_log(v[1]) + idra_tanh(v[2]) + idra_sin(v[3]) + idra_cos(v[4]) +
          idra_atan2(v[5], v[6]) + idra_sqrt(v[7]) + idra_div(v[0], v[1]) + idra_recip(v[2]);
+  /* FastICA: sizing, storage, training and projection. */
+  idra_ica_params ip;
+  idra_ica_params_default(&ip, 2, 8);
+  ip.max_components = 2;
+  idra_ica_model im;
+  idra_arena ia;
+  size_t mb = 0, wb = 0;
+  if (idra_ica_model_bytes(&ip, &mb) || idra_ica_workspace_bytes(&ip, &wb) || mb + wb > sizeof ica_buf) return 5;
+  if (idra_arena_init(&ia, ica_buf, sizeof ica_buf) || idra_ica_model_init(&im, &ip, &ia)) return 6;
+  for (int i = 0; i < 16; i++) ica_data[i] = idra_rng_uniform(&r, -IDRA_ONE, IDRA_ONE);
+  int rc = idra_ica_train(&im, &ip, ica_data, 8, &ia, NULL);
+  if (rc != IDRA_OK && rc != IDRA_ENOCONV) return 7;
+  idra_s w[2];
+  if (idra_ica_project(&im, ica_data, w) || idra_ica_params_check(&ip)) return 8;
+  sink = w[0];
   return idra_strerror(IDRA_EINVAL)[0] == 'i' ? 0 : 4;
 }
 

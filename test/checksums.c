@@ -1,5 +1,6 @@
 #include "checksums.h"
 
+#include "idra/ica.h"
 #include "idra/rng.h"
 #include "idra/scalar.h"
 #include "idra/vec.h"
@@ -28,6 +29,61 @@ typedef idra_s (*unary_fn)(idra_s);
 static uint32_t sweep_unary(unary_fn f, int32_t lo, int32_t hi, int32_t step) {
   uint32_t h = FNV_INIT;
   for (int64_t x = lo; x <= hi; x += step) h = fnv(h, f((idra_s)x));
+  return h;
+}
+
+/* FastICA on data made with Q16.16 operations only (so the input itself is
+ * the same on every platform): the 4 Appendix B sources plus 2 uniform ones,
+ * mixed into 12 values (rank 6), trained symmetric and by deflation. */
+enum { ICA_N = 1000, ICA_DIM = 12, ICA_SRC = 6 };
+static idra_s ica_data[ICA_N * ICA_DIM];
+static uint8_t ica_model_buf[8192], ica_ws_buf[1u << 20];
+
+static uint32_t ica_checksum(idra_ica_method method) {
+  idra_rng r;
+  idra_rng_seed(&r, 2024, 5);
+  idra_s mix[ICA_DIM * ICA_SRC];
+  for (int i = 0; i < ICA_DIM * ICA_SRC; i++) mix[i] = idra_rng_uniform(&r, IDRA_C(-1.0), IDRA_C(1.0));
+  for (int t = 0; t < ICA_N; t++) {
+    idra_s src[ICA_SRC];
+    src[0] = idra_sin(idra_from_int(t) / 2);
+    idra_s f = idra_div_int(idra_from_int(t % 23 - 11), 9);
+    src[1] = idra_mul(idra_mul(idra_mul(f, f), idra_mul(f, f)), f);
+    src[2] = idra_div_int(idra_from_int(t % 27 - 13), 9);
+    idra_s mag = idra_neg(idra_log(idra_sub(IDRA_ONE, idra_rng_uniform01(&r))));
+    src[3] = (idra_rng_u32(&r) & 1u) ? mag : idra_neg(mag);
+    src[4] = idra_rng_uniform(&r, IDRA_C(-1.0), IDRA_C(1.0));
+    src[5] = idra_rng_uniform(&r, IDRA_C(-1.0), IDRA_C(1.0));
+    for (int i = 0; i < ICA_DIM; i++) {
+      idra_s v = 0;
+      for (int j = 0; j < ICA_SRC; j++) v = idra_add(v, idra_mul(mix[i * ICA_SRC + j], src[j]));
+      ica_data[t * ICA_DIM + i] = v;
+    }
+  }
+  idra_ica_params p;
+  idra_ica_params_default(&p, ICA_DIM, ICA_N);
+  p.max_components = 8;
+  p.method = method;
+  idra_arena ma, wa;
+  idra_ica_model m;
+  idra_ica_report rep;
+  if (idra_arena_init(&ma, ica_model_buf, sizeof ica_model_buf) != IDRA_OK ||
+      idra_arena_init(&wa, ica_ws_buf, sizeof ica_ws_buf) != IDRA_OK || idra_ica_model_init(&m, &p, &ma) != IDRA_OK)
+    return 0;
+  int rc = idra_ica_train(&m, &p, ica_data, ICA_N, &wa, &rep);
+  uint32_t h = fnv(FNV_INIT, rc);
+  h = fnv(fnv(fnv(h, (int32_t)rep.components), (int32_t)rep.iterations), (int32_t)rep.subspace_iterations);
+  h = fnv(fnv(h, (int32_t)rep.final_change), (int32_t)rep.eig_ratio_min);
+  for (int j = 0; j < ICA_DIM; j++) h = fnv(h, m.mean[j]);
+  for (uint32_t c = 0; c < m.n_components; c++) {
+    h = fnv(h, m.ic_shift[c]);
+    h = fnv(fnv(h, (int32_t)(uint32_t)m.offset[c]), (int32_t)(uint32_t)((uint64_t)m.offset[c] >> 32));
+    for (int j = 0; j < ICA_DIM; j++) h = fnv(h, m.ic[c * ICA_DIM + j]);
+  }
+  idra_s w[8];
+  for (int t = 0; t < 20; t++)
+    if (idra_ica_project(&m, ica_data + t * ICA_DIM, w) == IDRA_OK)
+      for (uint32_t c = 0; c < m.n_components; c++) h = fnv(h, w[c]);
   return h;
 }
 
@@ -95,6 +151,8 @@ int compute_checksums(checksum_entry *out, int max) {
   (void)idra_vec_normalize(t, x, N);
   for (int i = 0; i < N; i++) h_k = fnv(h_k, t[i]);
   PUT("kernels", h_k);
+  PUT("ica_sym", ica_checksum(IDRA_ICA_SYMMETRIC));
+  PUT("ica_defl", ica_checksum(IDRA_ICA_DEFLATION));
 #undef PUT
   return n;
 }

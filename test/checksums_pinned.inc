@@ -12,3 +12,5 @@
   {"rng_gauss", 0x1591bd5au},
   {"rng_below", 0x75f20e01u},
   {"kernels", 0x2ba57ff1u},
+  {"ica_sym", 0x191622f2u},
+  {"ica_defl", 0xff3731d4u},
