@@ -22,3 +22,23 @@ if get_option('tests') == 'full'
     endforeach
   endforeach
 endif
+
+# idra-ica-demo (Appendix B) for both scalar builds, and its Fig. B.1 plot
+# when Debian's python3 with matplotlib is there.
+if get_option('tools') and get_option('tests') == 'full'
+  foreach variant : ['fixed', 'float']
+    test('ica_demo_help_' + variant, ica_demo_exe[variant], args : ['--help'], suite : ['tools', variant])
+    test('ica_demo_' + variant, ica_demo_exe[variant],
+      args : ['--seed', '1', '--max-amari', variant == 'fixed' ? '0.05' : '0.02'], suite : ['tools', variant])
+    test('ica_demo_deflation_' + variant, ica_demo_exe[variant],
+      args : ['--seed', '2', '--method', 'deflation', '--max-amari', variant == 'fixed' ? '0.05' : '0.02'],
+      suite : ['tools', variant])
+  endforeach
+  plot_python = find_program('/usr/bin/python3', 'python3', required : false)
+  if plot_python.found() and run_command(plot_python, '-c', 'import matplotlib', check : false).returncode() == 0
+    test('plot_fig_b1', plot_python,
+      args : [files('../tools/plot/fig_b1.py'), '--run', ica_demo_exe[get_option('scalar')],
+              '--out', meson.current_build_dir() / 'fig_b1.png'],
+      suite : 'tools', timeout : 120)
+  endif
+endif
