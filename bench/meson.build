@@ -1,1 +1,17 @@
-# Benchmarks arrive with the algorithms (issue 3).
+# Benchmarks (meson test --benchmark), never part of the tests. Configure a
+# separate build with -Dnative=true -Dbuildtype=release to measure.
+
+bench_ica_exe = {}
+foreach variant : ['fixed', 'float']
+  bench_ica_exe += {variant : executable('bench_ica_' + variant, 'bench_ica.c', '../tools/common/ica_eval.c',
+    include_directories : include_directories('../tools/common'),
+    dependencies : [idra_dep[variant], m_dep])}
+endforeach
+
+# FastICA against scikit-learn (makes build/.venv-bench with numpy and scikit-learn on first use).
+bench_python = find_program('python3')
+benchmark('ica_vs_sklearn', bench_python,
+  args : [files('ica_vs_sklearn.py'), '--venv', meson.project_build_root() / '.venv-bench',
+          '--fixed', bench_ica_exe['fixed'], '--float', bench_ica_exe['float'],
+          '--work', meson.current_build_dir()],
+  timeout : 1800, verbose : true)

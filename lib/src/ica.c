@@ -116,6 +116,51 @@ static int32_t rand16(idra_rng *r) { return (int32_t)(idra_rng_u32(r) >> 16) - 3
  * CB. Register-blocked 4 rows x CB columns; the inner loop runs over the CB
  * columns, so it vectorises without reassociating any sum. Fixed build: the
  * sums are exact in int64; each caller bounds them below 2^62. */
+#if !IDRA_SCALAR_FIXED && (defined(__GNUC__) || defined(__clang__))
+/* Float build with GCC/Clang: the same kernel on explicit 16-lane vectors, so
+ * the optimiser cannot re-vectorise it along the reduction (at -O3 GCC 12
+ * did, with shuffles, at half the speed). Lowered to scalar code on targets
+ * without SIMD. */
+typedef float vf16 __attribute__((vector_size(64)));
+
+static void gemm(kacc *C, size_t ldc, const ks *A, size_t lda, const ks *B, size_t ldb, size_t m, size_t L,
+                 size_t pp) {
+  size_t i = 0;
+  for (; i + 4 <= m; i += 4) {
+    const ks *a0 = A + i * lda, *a1 = a0 + lda, *a2 = a1 + lda, *a3 = a2 + lda;
+    for (size_t c0 = 0; c0 < pp; c0 += CB) {
+      vf16 r0 = {0}, r1 = {0}, r2 = {0}, r3 = {0};
+      const ks *b = B + c0;
+      for (size_t l = 0; l < L; l++, b += ldb) {
+        vf16 bv;
+        memcpy(&bv, b, sizeof bv); /* unaligned-safe load; vectors are never passed by value (psABI) */
+        r0 += a0[l] * bv;
+        r1 += a1[l] * bv;
+        r2 += a2[l] * bv;
+        r3 += a3[l] * bv;
+      }
+      kacc *out = C + i * ldc + c0;
+      memcpy(out, &r0, sizeof r0);
+      memcpy(out + ldc, &r1, sizeof r1);
+      memcpy(out + 2 * ldc, &r2, sizeof r2);
+      memcpy(out + 3 * ldc, &r3, sizeof r3);
+    }
+  }
+  for (; i < m; i++) {
+    const ks *a0 = A + i * lda;
+    for (size_t c0 = 0; c0 < pp; c0 += CB) {
+      vf16 r0 = {0};
+      const ks *b = B + c0;
+      for (size_t l = 0; l < L; l++, b += ldb) {
+        vf16 bv;
+        memcpy(&bv, b, sizeof bv);
+        r0 += a0[l] * bv;
+      }
+      memcpy(C + i * ldc + c0, &r0, sizeof r0);
+    }
+  }
+}
+#else
 static void gemm(kacc *C, size_t ldc, const ks *A, size_t lda, const ks *B, size_t ldb, size_t m, size_t L,
                  size_t pp) {
   size_t i = 0;
@@ -156,6 +201,7 @@ static void gemm(kacc *C, size_t ldc, const ks *A, size_t lda, const ks *B, size
     }
   }
 }
+#endif
 
 /* dst (rows x cols, ldd) = src accumulators >> shift, rounded (fixed build). */
 static void narrow(ks *dst, size_t ldd, const kacc *src, size_t lds, size_t rows, size_t cols, int shift) {
