@@ -47,28 +47,25 @@ void ica_eval_laplace_sources(double *src, size_t k, size_t n, uint64_t seed) {
   }
 }
 
-double ica_eval_amari(const double *p, size_t k) {
-  if (k < 2) return 0.0;
+/* sum over the k lines of P (rows: step 1 inside a line, k between lines;
+ * columns: the other way round) of sum |p| / max |p| - 1. */
+static double line_ratios(const double *p, size_t k, size_t inside, size_t between) {
   double total = 0;
   for (size_t i = 0; i < k; i++) {
     double mx = 0, sum = 0;
     for (size_t j = 0; j < k; j++) {
-      double v = fabs(p[i * k + j]);
+      double v = fabs(p[i * between + j * inside]);
       sum += v;
       if (v > mx) mx = v;
     }
     total += mx > 0 ? sum / mx - 1.0 : (double)(k - 1);
   }
-  for (size_t j = 0; j < k; j++) {
-    double mx = 0, sum = 0;
-    for (size_t i = 0; i < k; i++) {
-      double v = fabs(p[i * k + j]);
-      sum += v;
-      if (v > mx) mx = v;
-    }
-    total += mx > 0 ? sum / mx - 1.0 : (double)(k - 1);
-  }
-  return total / (2.0 * (double)k * (double)(k - 1));
+  return total;
+}
+
+double ica_eval_amari(const double *p, size_t k) {
+  if (k < 2) return 0.0;
+  return (line_ratios(p, k, 1, k) + line_ratios(p, k, k, 1)) / (2.0 * (double)k * (double)(k - 1));
 }
 
 double ica_eval_ic(const idra_ica_model *m, uint32_t r, uint32_t j) {
