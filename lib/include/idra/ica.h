@@ -35,8 +35,9 @@
  *
  * Memory: the model's storage comes from an arena (idra_ica_model_bytes); the
  * trainer's scratch from a second arena (idra_ica_workspace_bytes), which is
- * restored to its fill level on return. About 8 n dim + 12 (n + dim) p bytes:
- * 2,000 x 1,024 -> 32 needs ~18 MB. A failed training leaves the model as it
+ * restored to its fill level on return. About 8 n dim + 12 (n + dim) p bytes
+ * (the centred data and its transpose dominate): 2,000 x 1,024 -> 32 takes
+ * 19 MB, 2,000 x 64 -> 32 about 3.4 MB. A failed training leaves the model as it
  * was (no partial model); IDRA_ENOCONV still installs the last estimate.
  *
  * Fixed build (Q16.16 idra_s), internal formats, all integer arithmetic and
@@ -58,8 +59,12 @@
  *   mantissas normalised to |max| in [2^22, 2^23), so a row keeps ~23 bits
  *   whatever the data's scale (pixel data in [0,255] gives IC entries ~1e-4,
  *   far below what a plain Q16.16 value could resolve).
- * Float build: float data and kernels, double for the small dense algebra and
- * every sum of more than a few hundred terms; ic_shift is 0. */
+ * Float build: float data and matrix kernel (sums over up to n terms in
+ * float), double for the small dense algebra, the Ritz Gram matrix, column
+ * norms and means; the same tanh table; ic_shift is 0.
+ * Both builds start from the same integer random draws and give every Ritz
+ * vector a canonical sign, so they follow the same FastICA path (the tests
+ * compare IC A between them). */
 #ifndef IDRA_ICA_H
 #define IDRA_ICA_H
 
@@ -164,7 +169,9 @@ int idra_ica_model_init(idra_ica_model *m, const idra_ica_params *p, idra_arena 
  * 2, NaN/Inf in the float build), IDRA_EMISMATCH (m built for another dim or
  * fewer components), IDRA_ENOMEM (n > max_samples or ws too small), IDRA_ERANGE
  * (data without variance, or a scale the fixed build cannot represent).
- * report may be NULL. */
+ * A whitening subspace that has not met subspace_tol after subspace_max_iter
+ * is only reported (subspace_converged = 0): the data is still exactly white
+ * in the subspace found. report may be NULL. */
 int idra_ica_train(idra_ica_model *m, const idra_ica_params *p, const idra_s *data, uint32_t n_samples,
                    idra_arena *ws, idra_ica_report *report) IDRA_MUST_CHECK;
 
