@@ -5,12 +5,15 @@
 #include "idra/behavior.h"
 #include "idra/primitives.h"
 #include "idra/profile.h"
+#include "idra/ica.h"
 #include "idra/rng.h"
 #include "idra/scalar.h"
 #include "idra/status.h"
 #include "idra/vec.h"
 
 static uint8_t arena_buf[16384];
+static uint8_t ica_buf[16384];
+static idra_s ica_data[8 * 2];
 volatile idra_s sink;
 
 int idra_link_probe(void);
@@ -58,6 +61,22 @@ int idra_link_probe(void) {
   idra_s profiles[2 * 20];
   if (idra_behavior_profiles(&beh, &bank, choice.movement, profiles) != IDRA_OK) return 9;
   sink = profiles[0] + idra_behavior_cell(&beh, 3, 0, NULL) + idra_behavior_movement(&beh, 0)[0];
+
+  /* FastICA: sizing, storage, training and projection. */
+  idra_ica_params ip;
+  idra_ica_params_default(&ip, 2, 8);
+  ip.max_components = 2;
+  idra_ica_model im;
+  idra_arena ia;
+  size_t mb = 0, wb = 0;
+  if (idra_ica_model_bytes(&ip, &mb) || idra_ica_workspace_bytes(&ip, &wb) || mb + wb > sizeof ica_buf) return 10;
+  if (idra_arena_init(&ia, ica_buf, sizeof ica_buf) || idra_ica_model_init(&im, &ip, &ia)) return 11;
+  for (int i = 0; i < 16; i++) ica_data[i] = idra_rng_uniform(&r, -IDRA_ONE, IDRA_ONE);
+  int rc = idra_ica_train(&im, &ip, ica_data, 8, &ia, NULL);
+  if (rc != IDRA_OK && rc != IDRA_ENOCONV) return 12;
+  idra_s proj[2];
+  if (idra_ica_project(&im, ica_data, proj) || idra_ica_params_check(&ip)) return 13;
+  sink = proj[0];
   return idra_strerror(IDRA_EINVAL)[0] == 'i' ? 0 : 4;
 }
 

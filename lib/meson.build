@@ -13,11 +13,13 @@ idra_sources = files(
   'src/primitives.c',
   'src/profile.c',
   'src/behavior.c',
+  'src/ica.c',
 )
 
 idra_public_headers = files(
   'include/idra/arena.h',
   'include/idra/behavior.h',
+  'include/idra/ica.h',
   'include/idra/primitives.h',
   'include/idra/profile.h',
   'include/idra/rng.h',

@@ -14,3 +14,5 @@
   {"kernels", 0x2ba57ff1u},
   {"motor", 0xeea583b9u},
   {"behavior", 0x1f586769u},
+  {"ica_sym", 0x191622f2u},
+  {"ica_defl", 0xff3731d4u},

@@ -1,3 +1,4 @@
 # Host programs. Each lives in its own folder; they link the scalar build
 # chosen by -Dscalar (idra_dep_selected).
 subdir('common')
+subdir('ica-demo')
