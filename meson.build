@@ -19,6 +19,17 @@ m_dep = cc.find_library('m', required : false)
 
 subdir('lib')
 
+# LCM message types (need liblcm): host programs only.
+if get_option('tools')
+  subdir('lcmtypes')
+endif
+# sim/: the pure geometry library (sim_geometry_dep, for the simulator and for
+# test toy worlds) whenever host code or the full tests build; the simulator
+# itself only with -Dtools=true -Dsim=true.
+if get_option('tools') or get_option('tests') == 'full'
+  subdir('sim')
+endif
+
 if get_option('tools')
   subdir('tools')
 endif
@@ -27,5 +38,6 @@ if get_option('tests') != 'none'
   subdir('test')
 endif
 if get_option('tests') == 'full'
+  subdir('test/sim')
   subdir('bench')
 endif
