@@ -119,8 +119,9 @@ sim_model *sim_model_create(const sim_scene *scene) {
     dJointAttach(m->joint[j], m->body[j], parent[j] < 0 ? 0 : m->body[parent[j]]);
     dJointSetHingeAnchor(m->joint[j], origin[0], origin[1], origin[2]);
     dJointSetHingeAxis(m->joint[j], ji->axis == 0, ji->axis == 1, ji->axis == 2);
-    dJointSetHingeParam(m->joint[j], dParamLoStop, ji->lo);
-    dJointSetHingeParam(m->joint[j], dParamHiStop, ji->hi);
+    /* No ODE stops: a hinge resting on its stop jumped by 0.2 rad in one
+     * step whenever the motor pushed it off (ODE's stop/motor fudge
+     * factor). The limits are kept by clamping every servo target. */
     dJointSetHingeParam(m->joint[j], dParamFMax, m->effort);
   }
   place_bodies(m, scene->initial);
@@ -193,6 +194,12 @@ bool sim_model_step(sim_model *m) {
     v = v > m->vmax[j] ? m->vmax[j] : v < -m->vmax[j] ? -m->vmax[j] : v;
     dJointSetHingeParam(m->joint[j], dParamVel, v);
   }
+  double before = 0;
+  if (m->ball) {
+    double c[3];
+    sim_nao_hand_position(&q[SIM_ARM_FIRST], c);
+    before = sim_contact_depth(c, m->ball_radius, q[SIM_HEAD_YAW], q[SIM_HEAD_PITCH]);
+  }
   save_state(m);
   dWorldStep(m->world, m->dt);
   m->time += m->dt;
@@ -200,7 +207,8 @@ bool sim_model_step(sim_model *m) {
     sim_model_angles(m, q);
     double c[3];
     sim_nao_hand_position(&q[SIM_ARM_FIRST], c);
-    if (sim_contact_ball(c, m->ball_radius, q[SIM_HEAD_YAW], q[SIM_HEAD_PITCH])) {
+    double after = sim_contact_depth(c, m->ball_radius, q[SIM_HEAD_YAW], q[SIM_HEAD_PITCH]);
+    if (after > 0 && after >= before) {
       restore_state(m);
       sim_model_hold(m);
       return false;

@@ -4,9 +4,10 @@
  * limits and masses, under gravity. Each hinge is a servo: every step its
  * motor velocity is clamp(ff + kp * (target - angle), +-vmax) with
  * dParamFMax = effort, integrated by dWorldStep (bit-reproducible; see
- * NOTES.md). After each step the ball (fixed in the hand) is checked
- * against the body with libccd (contact.h); on contact the step is undone,
- * the joints stop and hold where they are. */
+ * NOTES.md). Limits are kept by clamping the targets (no ODE stops, see
+ * model.c). After each step the ball (fixed in the hand) is checked against
+ * the body with libccd (contact.h); a step that brings it into contact (or
+ * deeper) is undone, and the joints stop and hold there. */
 #ifndef IDRA_SIM_MODEL_H
 #define IDRA_SIM_MODEL_H
 

@@ -77,7 +77,7 @@ typedef struct sim_joint_info {
 #define SIM_TORSO_BOX_CENTRE_Y 0.0
 #define SIM_TORSO_BOX_CENTRE_Z 0.015
 #define SIM_TORSO_BOX_HALF_X 0.055
-#define SIM_TORSO_BOX_HALF_Y 0.065
+#define SIM_TORSO_BOX_HALF_Y 0.055
 #define SIM_TORSO_BOX_HALF_Z 0.100
 #define SIM_HEAD_SPHERE_Z 0.058 /* centre above the HeadPitch origin, head frame */
 #define SIM_HEAD_SPHERE_RADIUS 0.068
