@@ -39,7 +39,7 @@ struct sim_model {
   double com[SIM_JOINT_COUNT][3]; /* centre of mass in the link frame (m) */
   double dt, kp, effort, time;
   bool ball;
-  double ball_radius;
+  double ball_radius, ball_offset[3];
   body_state saved[SIM_JOINT_COUNT];
 };
 
@@ -83,6 +83,7 @@ sim_model *sim_model_create(const sim_scene *scene) {
   dWorldSetGravity(m->world, 0, 0, -scene->physics.gravity);
   m->dt = scene->physics.dt, m->kp = scene->physics.kp, m->effort = scene->physics.effort;
   m->ball = scene->ball, m->ball_radius = scene->ball_radius;
+  memcpy(m->ball_offset, scene->ball_offset, sizeof m->ball_offset);
   const double zero[SIM_JOINT_COUNT] = {0};
   /* Build at angle 0 (every frame aligned with the torso), so each hinge's
    * zero is the URDF zero; then move the bodies to the initial pose. */
@@ -97,7 +98,7 @@ sim_model *sim_model_create(const sim_scene *scene) {
       /* The ball rides in the hand: add it, then re-centre on the joint COM. */
       dMass bm;
       dMassSetSphereTotal(&bm, scene->ball_mass, scene->ball_radius);
-      const double hand[3] = {SIM_HAND_X, 0, SIM_HAND_Z};
+      const double hand[3] = {SIM_HAND_X + scene->ball_offset[0], scene->ball_offset[1], SIM_HAND_Z + scene->ball_offset[2]};
       double cc[3];
       for (int i = 0; i < 3; i++) cc[i] = (kg * c[i] + scene->ball_mass * hand[i]) / (kg + scene->ball_mass);
       dMassTranslate(&bm, hand[0] - cc[0], hand[1] - cc[1], hand[2] - cc[2]);
@@ -183,7 +184,7 @@ static void restore_state(sim_model *m) {
 void sim_model_ball(const sim_model *m, double c[3]) {
   double q[SIM_JOINT_COUNT];
   sim_model_angles(m, q);
-  sim_nao_hand_position(&q[SIM_ARM_FIRST], c);
+  sim_nao_hand_point(&q[SIM_ARM_FIRST], m->ball_offset, c);
 }
 
 bool sim_model_step(sim_model *m) {
@@ -197,7 +198,7 @@ bool sim_model_step(sim_model *m) {
   double before = 0;
   if (m->ball) {
     double c[3];
-    sim_nao_hand_position(&q[SIM_ARM_FIRST], c);
+    sim_nao_hand_point(&q[SIM_ARM_FIRST], m->ball_offset, c);
     before = sim_contact_depth(c, m->ball_radius, q[SIM_HEAD_YAW], q[SIM_HEAD_PITCH]);
   }
   save_state(m);
@@ -206,7 +207,7 @@ bool sim_model_step(sim_model *m) {
   if (m->ball) {
     sim_model_angles(m, q);
     double c[3];
-    sim_nao_hand_position(&q[SIM_ARM_FIRST], c);
+    sim_nao_hand_point(&q[SIM_ARM_FIRST], m->ball_offset, c);
     double after = sim_contact_depth(c, m->ball_radius, q[SIM_HEAD_YAW], q[SIM_HEAD_PITCH]);
     if (after > 0 && after >= before) {
       restore_state(m);

@@ -103,6 +103,12 @@ void sim_nao_hand_position(const double q_arm[SIM_ARM_JOINTS], double p[3]) {
   memcpy(p, frames[4].p, sizeof frames[4].p);
 }
 
+void sim_nao_hand_point(const double q_arm[SIM_ARM_JOINTS], const double local[3], double p[3]) {
+  sim_pose frames[SIM_ARM_FRAMES];
+  sim_nao_arm_frames(q_arm, frames);
+  sim_pose_apply(&frames[4], local, p);
+}
+
 sim_camera_model sim_camera_nao(int width, int height) {
   sim_camera_model m = {width, height, SIM_CAMERA_HFOV, SIM_CAMERA_VFOV};
   return m;

@@ -114,6 +114,16 @@ void sim_nao_arm_frames(const double q_arm[SIM_ARM_JOINTS], sim_pose frames[SIM_
 /* Hand frame origin in the torso frame (m). */
 void sim_nao_hand_position(const double q_arm[SIM_ARM_JOINTS], double p[3]);
 
+/* A point fixed in the hand frame (local, m) in the torso frame: e.g. the
+ * ball centre, SIM_BALL_OFFSET_X ahead of the hand frame by default. */
+void sim_nao_hand_point(const double q_arm[SIM_ARM_JOINTS], const double local[3], double p[3]);
+
+/* Default ball centre in the hand frame (m): the ball is held at the
+ * fingertips, its centre about one radius (0.04 m) beyond the hand frame.
+ * With the centre at the hand frame itself the ball could never be wholly
+ * in view of CameraTop at the 0.15 m clearance (the arm is too short). */
+#define SIM_BALL_OFFSET_X 0.04
+
 /* Pin-hole camera. */
 typedef struct sim_camera_model {
   int width, height;  /* pixels */

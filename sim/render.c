@@ -214,7 +214,9 @@ const uint8_t *sim_renderer_draw(sim_renderer *r, const sim_scene *sc, int board
     glStencilFunc(GL_ALWAYS, 1, 0xff);
     glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
     glColor3ub(sc->ball_rgb[0], sc->ball_rgb[1], sc->ball_rgb[2]);
-    draw_sphere(r, fr[4].p, sc->ball_radius);
+    double c[3];
+    sim_pose_apply(&fr[4], sc->ball_offset, c);
+    draw_sphere(r, c, sc->ball_radius);
     glDisable(GL_STENCIL_TEST);
   }
   glFinish();

@@ -32,7 +32,7 @@ static const key_spec physics_keys[] = {{"dt", false}, {"kp", false}, {"effort",
 static const key_spec board_keys[] = {{"size", true}, {"centre", false}, {"colour", false}, {"image", false}, {NULL, false}};
 static const key_spec shape_keys[] = {{"kind", true}, {"colour", false}, {"centre", true}, {"size", true},
                                       {"rotation", false}, {NULL, false}};
-static const key_spec ball_keys[] = {{"colour", false}, {"radius", false}, {"mass", false}, {NULL, false}};
+static const key_spec ball_keys[] = {{"colour", false}, {"radius", false}, {"mass", false}, {"offset", false}, {NULL, false}};
 static const key_spec phase_keys[] = {{"from_step", true}, {"board", true}, {NULL, false}};
 
 typedef struct parser {
@@ -337,6 +337,11 @@ static int ball_key(parser *p, int key, const char *name, const char *value) {
   case 0: return parse_colour(value, sc->ball_rgb) ? bad(p, name, "'%s' is not R G B in 0..255", value) : 0;
   case 1: return parse_range(value, 0.005, 0.2, &sc->ball_radius) ? bad(p, name, "'%s' is not a radius in (0.005, 0.2] m", value) : 0;
   case 2: return parse_range(value, 0, 1, &sc->ball_mass) ? bad(p, name, "'%s' is not a mass in (0, 1] kg", value) : 0;
+  case 3:
+    if (parse_doubles(value, sc->ball_offset, 3) || fabs(sc->ball_offset[0]) > 0.2 || fabs(sc->ball_offset[1]) > 0.2 ||
+        fabs(sc->ball_offset[2]) > 0.2)
+      return bad(p, name, "'%s' is not x y z in the hand frame within 0.2 m", value);
+    return 0;
   }
   return 0;
 }
@@ -429,6 +434,7 @@ int sim_scene_load(const char *path, sim_scene *sc, FILE *errors) {
   const double arm_rest[4] = {1.5, -0.1, 0.0, 0.0349};
   for (int i = 0; i < 4; i++) sc->initial[SIM_ARM_FIRST + i] = arm_rest[i];
   sc->ball_rgb[0] = 255, sc->ball_radius = 0.04, sc->ball_mass = 0.02;
+  sc->ball_offset[0] = SIM_BALL_OFFSET_X;
   sc->physics = (sim_physics){0.005, 10.0, 5.0, 0.001, 1.0, 9.81};
 
   p.f = fopen(path, "r");

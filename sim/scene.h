@@ -57,6 +57,7 @@ typedef struct sim_scene {
   uint8_t ball_rgb[3];
   double ball_radius;             /* m */
   double ball_mass;               /* kg, added to the forearm body */
+  double ball_offset[3];          /* ball centre in the hand frame (m) */
   sim_physics physics;
   int n_boards;
   sim_board boards[SIM_SCENE_MAX_BOARDS];

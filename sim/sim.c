@@ -101,7 +101,7 @@ const uint8_t *sim_frame(sim *s, sim_truth *truth) {
     memcpy(truth->camera, cam.p, sizeof truth->camera);
     truth->gaze_valid = sim_gaze_on_wall(&cam, sc->wall_distance, truth->gaze);
     sim_nao_hand_position(&q[SIM_ARM_FIRST], truth->hand);
-    memcpy(truth->ball, truth->hand, sizeof truth->ball);
+    sim_nao_hand_point(&q[SIM_ARM_FIRST], sc->ball_offset, truth->ball);
     if (sc->ball) {
       sim_camera_model cm = sim_camera_nao(sc->camera_width, sc->camera_height);
       truth->ball_in_front = sim_camera_project(&cm, &cam, truth->ball, truth->ball_image, NULL);
