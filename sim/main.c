@@ -193,11 +193,15 @@ static void babble(app *a, idra_rng *rng) {
     return;
   }
   enum { S = 50, P = 5 };
-  static uint8_t mem[4096 + sizeof(idra_s) * P * S];
+  static _Alignas(16) uint8_t mem[16384];
   idra_arena arena;
   idra_primitives bank;
   idra_primitives_params pp = idra_primitives_default_params(S);
-  if (idra_arena_init(&arena, mem, sizeof mem) != IDRA_OK || idra_primitives_init(&bank, &pp, &arena) != IDRA_OK) return;
+  if (idra_primitives_bytes(&pp) > sizeof mem || idra_arena_init(&arena, mem, sizeof mem) != IDRA_OK ||
+      idra_primitives_init(&bank, &pp, &arena) != IDRA_OK) {
+    fprintf(stderr, "idra-sim: cannot set up the babble primitives\n");
+    return;
+  }
   int joints[SIM_ARM_JOINTS];
   float profile[SIM_ARM_JOINTS * S];
   for (int i = 0; i < SIM_ARM_JOINTS; i++) {
@@ -207,7 +211,7 @@ static void babble(app *a, idra_rng *rng) {
     for (int k = 0; k < S; k++) profile[i * S + k] = idra_to_float(out[k]);
     joints[i] = SIM_ARM_FIRST + i;
   }
-  (void)sim_begin_profile(a->sim, SIM_ARM_JOINTS, joints, S, profile, 1.0, 1.0);
+  if (sim_begin_profile(a->sim, SIM_ARM_JOINTS, joints, S, profile, 1.0, 1.0)) fprintf(stderr, "idra-sim: babble movement refused\n");
 }
 
 static int apply_pending(app *a) {
@@ -352,6 +356,19 @@ static int parse_args(int argc, char **argv, options *o) {
   return 0;
 }
 
+/* mkdir -p. */
+static int make_dirs(const char *path) {
+  char buf[1024];
+  if (snprintf(buf, sizeof buf, "%s", path) >= (int)sizeof buf) return -1;
+  for (char *c = buf + 1; *c; c++) {
+    if (*c != '/') continue;
+    *c = 0;
+    if (mkdir(buf, 0777) && errno != EEXIST) return -1;
+    *c = '/';
+  }
+  return mkdir(buf, 0777) && errno != EEXIST ? -1 : 0;
+}
+
 static uint64_t random_session(void) {
   uint64_t v = 0;
   FILE *f = fopen("/dev/urandom", "rb");
@@ -369,7 +386,7 @@ int main(int argc, char **argv) {
     return 2;
   }
   if (sim_scene_load(a.opt.scene, &a.scene, stderr)) return 2;
-  if (a.opt.snapshot && mkdir(a.opt.snapshot, 0777) && errno != EEXIST) {
+  if (a.opt.snapshot && make_dirs(a.opt.snapshot)) {
     fprintf(stderr, "idra-sim: cannot create %s: %s\n", a.opt.snapshot, strerror(errno));
     sim_scene_free(&a.scene);
     return 2;
