@@ -150,7 +150,7 @@ static void open_section(parser *p, char *header) {
       p->kind = SEC_PHASE, p->keys = phase_keys;
     }
   } else {
-    report(p, p->line, header, "unknown section (scene, physics, ball, board NAME, shape BOARD, phase)");
+    report(p, p->line, header + 1, "unknown section (scene, physics, ball, board NAME, shape BOARD, phase)");
   }
 }
 

@@ -5,9 +5,24 @@ foreach suite_name : ['shapes', 'nao_kinematics']
     dependencies : [sim_geometry_dep, sim_cmocka_dep]), suite : 'sim')
 endforeach
 
+if get_option('tools')
+  test('lcm_msgs', executable('test_msgs', 'test_msgs.c', dependencies : [idra_msgs_dep, sim_cmocka_dep]),
+    suite : 'sim')
+endif
+
 if get_option('tools') and get_option('sim')
   test('sim_engine', executable('test_sim', 'test_sim.c',
       dependencies : [sim_core_dep, sim_cmocka_dep],
       c_args : ['-DSCENE_DIR="' + meson.project_source_root() / 'config' / 'scenes' + '"', '-D_GNU_SOURCE']),
     suite : 'sim', timeout : 300)
+endif
+
+if get_option('tools') and get_option('sim')
+  sim_controller = executable('controller', 'controller.c', dependencies : idra_msgs_dep)
+  test('sim_e2e_udpm', find_program('e2e_test.sh'),
+    args : [idra_sim_exe, sim_controller, meson.project_source_root() / 'config' / 'scenes' / 'exp2.ini'],
+    suite : 'sim', timeout : 120, is_parallel : false)
+  test('sim_cli', find_program('cli_test.sh'),
+    args : [idra_sim_exe, meson.project_source_root() / 'config' / 'scenes'],
+    suite : 'sim', timeout : 60)
 endif

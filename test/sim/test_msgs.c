@@ -1,0 +1,172 @@
+/* Checked decoding (lcmtypes/idra_msgs.h) and LCM URL validation
+ * (lcmtypes/lcm_url.h): real messages pass and round-trip; every truncation,
+ * negative or huge length, bad string, wrong fingerprint and trailing byte
+ * is refused with its reason, without crashing or allocating. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "idra_msgs.h"
+#include "lcm_url.h"
+
+static uint8_t buf[1 << 16];
+
+static int encode_motor(int joints, int samples) {
+  static char *names[4] = {"RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll"};
+  static float rows[4][64];
+  static float *prof[4];
+  for (int i = 0; i < 4; i++) {
+    prof[i] = rows[i];
+    for (int k = 0; k < 64; k++) rows[i][k] = (float)(i - k) / 64.0f;
+  }
+  idra_motor_command_t m = {.utime = 1, .seq = 2, .session = 3, .num_joints = joints, .name = names,
+                            .samples = samples, .profile = prof, .duration = 1.0, .stroke = 1.0};
+  return idra_motor_command_t_encode(buf, 0, sizeof buf, &m);
+}
+
+/* Offset of the int32 after the 32-byte header: the first length field. */
+#define FIRST_LEN 32
+
+static void put_i32(uint8_t *p, int32_t v) {
+  uint32_t u = (uint32_t)v;
+  p[0] = (uint8_t)(u >> 24), p[1] = (uint8_t)(u >> 16), p[2] = (uint8_t)(u >> 8), p[3] = (uint8_t)u;
+}
+
+static void test_motor_command(void **state) {
+  (void)state;
+  int n = encode_motor(4, 50);
+  assert_true(n > 0);
+  idra_motor_command_t m;
+  assert_int_equal(idra_msg_decode_motor_command(buf, (size_t)n, NULL, &m), IDRA_MSG_OK);
+  assert_int_equal(m.num_joints, 4);
+  assert_string_equal(m.name[3], "RElbowRoll");
+  assert_true(m.profile[2][5] == (float)(2 - 5) / 64.0f);
+  static uint8_t again[1 << 16];
+  assert_int_equal(idra_motor_command_t_encode(again, 0, sizeof again, &m), n);
+  assert_memory_equal(again, buf, (size_t)n);
+  idra_motor_command_t_decode_cleanup(&m);
+  /* Every truncation is refused. */
+  for (int len = 0; len < n; len++) assert_int_equal(idra_msg_check_motor_command(buf, (size_t)len, NULL), IDRA_MSG_ETRUNCATED);
+  assert_int_equal(idra_msg_check_motor_command(buf, (size_t)n + 1, NULL), IDRA_MSG_ETRAILING);
+  assert_int_equal(idra_msg_check_motor_command(NULL, 10, NULL), IDRA_MSG_ETRUNCATED);
+  /* Negative and huge joint counts. */
+  put_i32(buf + FIRST_LEN, -1);
+  assert_int_equal(idra_msg_decode_motor_command(buf, (size_t)n, NULL, &m), IDRA_MSG_ELENGTH);
+  put_i32(buf + FIRST_LEN, 0x7fffffff);
+  assert_int_equal(idra_msg_decode_motor_command(buf, (size_t)n, NULL, &m), IDRA_MSG_ELENGTH);
+  /* Limits: 4 joints against a maximum of 3; 50 samples against 49. */
+  n = encode_motor(4, 50);
+  idra_msg_limits lim = idra_msg_default_limits();
+  lim.max_joints = 3;
+  assert_int_equal(idra_msg_check_motor_command(buf, (size_t)n, &lim), IDRA_MSG_ELENGTH);
+  lim = idra_msg_default_limits();
+  lim.max_samples = 49;
+  assert_int_equal(idra_msg_check_motor_command(buf, (size_t)n, &lim), IDRA_MSG_ELENGTH);
+  /* A string length of -5, one beyond the buffer, an interior NUL, no NUL. */
+  put_i32(buf + FIRST_LEN + 4, -5);
+  assert_int_equal(idra_msg_check_motor_command(buf, (size_t)n, NULL), IDRA_MSG_ELENGTH);
+  put_i32(buf + FIRST_LEN + 4, n);
+  assert_int_equal(idra_msg_check_motor_command(buf, (size_t)n, NULL), IDRA_MSG_ETRUNCATED);
+  n = encode_motor(4, 50);
+  buf[FIRST_LEN + 8 + 3] = 0; /* "RSh\0ulderPitch" */
+  assert_int_equal(idra_msg_check_motor_command(buf, (size_t)n, NULL), IDRA_MSG_ESTRING);
+  n = encode_motor(4, 50);
+  buf[FIRST_LEN + 8 + 14] = 'x'; /* the terminating NUL overwritten */
+  assert_int_equal(idra_msg_check_motor_command(buf, (size_t)n, NULL), IDRA_MSG_ESTRING);
+  /* Another type's buffer. */
+  n = encode_motor(4, 50);
+  assert_int_equal(idra_msg_check_joint_command(buf, (size_t)n, NULL), IDRA_MSG_EFINGERPRINT);
+  buf[0] ^= 1;
+  assert_int_equal(idra_msg_check_motor_command(buf, (size_t)n, NULL), IDRA_MSG_EFINGERPRINT);
+}
+
+static void test_other_types(void **state) {
+  (void)state;
+  static uint8_t px[12 * 10 * 3];
+  idra_image_t im = {.width = 12, .height = 10, .channels = 3, .pixel_format = IDRA_IMAGE_T_FORMAT_RGB8,
+                     .row_stride = 36, .size = 360, .data = px};
+  int n = idra_image_t_encode(buf, 0, sizeof buf, &im);
+  assert_int_equal(idra_msg_check_image(buf, (size_t)n, NULL), IDRA_MSG_OK);
+  im.size = 359, im.data = px;
+  n = idra_image_t_encode(buf, 0, sizeof buf, &im);
+  assert_int_equal(idra_msg_check_image(buf, (size_t)n, NULL), IDRA_MSG_EVALUE);
+  im.size = 360, im.channels = 1;
+  n = idra_image_t_encode(buf, 0, sizeof buf, &im);
+  assert_int_equal(idra_msg_check_image(buf, (size_t)n, NULL), IDRA_MSG_EVALUE);
+
+  char *names[2] = {"HeadYaw", "HeadPitch"};
+  double t[2] = {0.1, 0.2}, v[2] = {0, 1};
+  idra_joint_command_t jc = {.num_joints = 2, .name = names, .target = t, .max_speed = v};
+  n = idra_joint_command_t_encode(buf, 0, sizeof buf, &jc);
+  idra_joint_command_t jd;
+  assert_int_equal(idra_msg_decode_joint_command(buf, (size_t)n, NULL, &jd), IDRA_MSG_OK);
+  assert_true(jd.target[1] == 0.2);
+  idra_joint_command_t_decode_cleanup(&jd);
+  idra_joint_state_t js = {.num_joints = 2, .name = names, .position = t, .velocity = v};
+  n = idra_joint_state_t_encode(buf, 0, sizeof buf, &js);
+  assert_int_equal(idra_msg_check_joint_state(buf, (size_t)n, NULL), IDRA_MSG_OK);
+
+  idra_scene_command_t sc = {.board = "B"};
+  n = idra_scene_command_t_encode(buf, 0, sizeof buf, &sc);
+  idra_scene_command_t sd;
+  assert_int_equal(idra_msg_decode_scene_command(buf, (size_t)n, NULL, &sd), IDRA_MSG_OK);
+  assert_string_equal(sd.board, "B");
+  idra_scene_command_t_decode_cleanup(&sd);
+
+  idra_sim_truth_t tr = {.board = "A"};
+  n = idra_sim_truth_t_encode(buf, 0, sizeof buf, &tr);
+  assert_int_equal(idra_msg_check_sim_truth(buf, (size_t)n, NULL), IDRA_MSG_OK);
+  assert_int_equal(idra_msg_check_sim_truth(buf, (size_t)n - 1, NULL), IDRA_MSG_ETRUNCATED);
+
+  float act[3] = {0.1f, 0.5f, 1.0f};
+  idra_im_status_t ims[2] = {{.name = "im1", .num_categories = 3, .activation = act}, {.name = "im2"}};
+  idra_status_t st = {.mode = IDRA_STATUS_T_MODE_RUN, .num_modules = 2, .modules = ims, .behavior_pick = -1};
+  n = idra_status_t_encode(buf, 0, sizeof buf, &st);
+  idra_status_t sd2;
+  assert_int_equal(idra_msg_decode_status(buf, (size_t)n, NULL, &sd2), IDRA_MSG_OK);
+  assert_int_equal(sd2.modules[0].num_categories, 3);
+  idra_status_t_decode_cleanup(&sd2);
+  idra_msg_limits lim = idra_msg_default_limits();
+  lim.max_categories = 2;
+  assert_int_equal(idra_msg_check_status(buf, (size_t)n, &lim), IDRA_MSG_ELENGTH);
+
+  idra_msg_counters c = {0};
+  idra_msg_count(&c, IDRA_MSG_OK);
+  idra_msg_count(&c, IDRA_MSG_ELENGTH);
+  idra_msg_count(&c, IDRA_MSG_ELENGTH);
+  assert_true(c.accepted == 1 && c.dropped == 2 && c.by_reason[-IDRA_MSG_ELENGTH] == 2);
+  assert_string_equal(idra_msg_error_name(IDRA_MSG_ESTRING), "bad string");
+}
+
+static void test_urls(void **state) {
+  (void)state;
+  char err[200];
+  const char *good[] = {IDRA_LCM_DEFAULT_URL, "udpm://", "udpm://239.255.76.67", "udpm://239.255.76.67:7667",
+                        "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=2097152", "memq://",
+                        "file:///tmp/x.log?mode=r&speed=0", "file://log.lcm"};
+  for (size_t i = 0; i < sizeof good / sizeof *good; i++)
+    if (idra_lcm_url_check(good[i], false, err, sizeof err)) fail_msg("%s refused: %s", good[i], err);
+  const char *bad[] = {"", "239.255.76.67:7667", "tcpq://localhost", "udpm://239.255.76.67:7667?tll=0",
+                       "udpm://239.255.76.67:7667?ttl=0&ttl=0", "udpm://239.255.76.67:7667?ttl=x",
+                       "udpm://239.255.76.67:7667?ttl=256", "udpm://10.0.0.1:7667", "udpm://239.255.76.67:0",
+                       "udpm://239.255.76.67:7667x", "udpm://239.255.76.67:7667?", "udpm://239.255.76.67?transmit_only=1",
+                       "memq://x", "memq://?ttl=0", "file://", "file://x?mode=q", "file://x?speed=-1", "udpm://1.2.3"};
+  for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
+    err[0] = 0;
+    if (!idra_lcm_url_check(bad[i], true, err, sizeof err)) fail_msg("%s accepted", bad[i]);
+    assert_true(err[0] != 0);
+  }
+  assert_int_equal(idra_lcm_url_check("udpm://239.255.76.67:7667?ttl=1", false, err, sizeof err), -1);
+  assert_non_null(strstr(err, "--allow-network"));
+  assert_int_equal(idra_lcm_url_check("udpm://239.255.76.67:7667?ttl=1", true, err, sizeof err), 0);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_motor_command), cmocka_unit_test(test_other_types),
+                                     cmocka_unit_test(test_urls)};
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
