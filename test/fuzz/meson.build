@@ -1,0 +1,15 @@
+# libFuzzer targets of the checked LCM decoders (-Dfuzz=true, clang only).
+# scripts/test.sh builds them in their own directory and runs each for a
+# fixed time from the seed corpus make_seeds writes.
+if cc.get_id() != 'clang'
+  error('-Dfuzz=true needs clang (CC=clang meson setup ...)')
+endif
+fuzz_args = ['-fsanitize=fuzzer,address,undefined', '-fno-sanitize-recover=all']
+fuzz_targets = []
+foreach t : ['motor_command', 'joint_command', 'scene_command', 'image', 'joint_state', 'sim_truth', 'status']
+  fuzz_targets += executable('fuzz_' + t, 'fuzz_msg.c',
+    c_args : fuzz_args + ['-DFUZZ_TYPE=' + t],
+    link_args : fuzz_args,
+    dependencies : idra_msgs_dep)
+endforeach
+executable('make_seeds', 'make_seeds.c', dependencies : idra_msgs_dep)
