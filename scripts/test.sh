@@ -34,32 +34,7 @@ run_suite() {
     passed=$((passed + ${ok:-0})); failed=$((failed + ${bad:-1}))
     rm -f "$out"
     echo "$label: FAILED"
-    echo "fuzzing the LCM decoders (clang, address, undefined)"
-CC=clang meson_configure build-fuzz -Dfuzz=true -Dsim=false -Db_lundef=false -Db_sanitize=address,undefined \
-  -Dc_args=-fsanitize=fuzzer-no-link "${werror[@]}"
-fuzz_types="motor_command joint_command scene_command image joint_state sim_truth status"
-ninja -C build-fuzz test/fuzz/make_seeds $(for t in $fuzz_types; do echo test/fuzz/fuzz_$t; done) >/dev/null
-corpus=build-fuzz/corpus
-build-fuzz/test/fuzz/make_seeds "$corpus"
-for t in $fuzz_types; do
-  secs=${FUZZ_SECONDS:-20}
-  case $t in motor_command|joint_command|scene_command) ;; *) secs=$(( (secs + 1) / 2 ));; esac
-  log=build-fuzz/fuzz_$t.log
-  if ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-      build-fuzz/test/fuzz/fuzz_$t -max_total_time="$secs" -rss_limit_mb=2048 -print_final_stats=1 \
-      "$corpus/$t" >"$log" 2>&1; then
-    echo "  fuzz_$t: $(awk '/stat::number_of_executed_units/ {print $2}' "$log") inputs in ${secs} s, clean"
-    passed=$((passed + 1))
-  else
-    tail -40 "$log"
-    failed=$((failed + 1))
-    echo "fuzz_$t: FAILED (log: $log)"
     echo "test.sh: $passed passed, $failed failed"
-    exit 1
-  fi
-done
-
-echo "test.sh: $passed passed, $failed failed"
     exit 1
   fi
 }

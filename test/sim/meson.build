@@ -1,5 +1,7 @@
 # Tests of sim/: the pure geometry always; the simulator's own suites when it is built.
 sim_cmocka_dep = dependency('cmocka')
+# Under LeakSanitizer (scripts/test.sh) Mesa's own per-context leftovers are suppressed.
+sim_test_env = ['LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'lsan.supp']
 foreach suite_name : ['shapes', 'nao_kinematics']
   test(suite_name, executable('test_' + suite_name, 'test_' + suite_name + '.c',
     dependencies : [sim_geometry_dep, sim_cmocka_dep]), suite : 'sim')
@@ -14,15 +16,15 @@ if get_option('tools') and get_option('sim')
   test('sim_engine', executable('test_sim', 'test_sim.c',
       dependencies : [sim_core_dep, sim_cmocka_dep],
       c_args : ['-DSCENE_DIR="' + meson.project_source_root() / 'config' / 'scenes' + '"', '-D_GNU_SOURCE']),
-    suite : 'sim', timeout : 300)
+    suite : 'sim', timeout : 300, env : sim_test_env)
 endif
 
 if get_option('tools') and get_option('sim')
   sim_controller = executable('controller', 'controller.c', dependencies : idra_msgs_dep)
   test('sim_e2e_udpm', find_program('e2e_test.sh'),
     args : [idra_sim_exe, sim_controller, meson.project_source_root() / 'config' / 'scenes' / 'exp2.ini'],
-    suite : 'sim', timeout : 120, is_parallel : false)
+    suite : 'sim', timeout : 120, is_parallel : false, env : sim_test_env)
   test('sim_cli', find_program('cli_test.sh'),
     args : [idra_sim_exe, meson.project_source_root() / 'config' / 'scenes'],
-    suite : 'sim', timeout : 60)
+    suite : 'sim', timeout : 60, env : sim_test_env)
 endif
