@@ -15,3 +15,9 @@ benchmark('ica_vs_sklearn', bench_python,
           '--fixed', bench_ica_exe['fixed'], '--float', bench_ica_exe['float'],
           '--work', meson.current_build_dir()],
   timeout : 1800, verbose : true)
+
+if get_option('tools') and get_option('sim')
+  bench_sim = executable('bench_sim', 'bench_sim.c', dependencies : sim_core_dep)
+  benchmark('sim_lockstep', bench_sim, args : [meson.project_source_root() / 'config' / 'scenes' / 'exp2.ini'],
+    timeout : 300)
+endif
