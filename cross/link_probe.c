@@ -2,6 +2,8 @@
  * object of libidra into an image; scripts/cross-check.sh then verifies that
  * nothing in that image needs an allocator, stdio or the OS. */
 #include "idra/arena.h"
+#include "idra/kmeans.h"
+#include "idra/ontogenetic.h"
 #include "idra/primitives.h"
 #include "idra/profile.h"
 #include "idra/rng.h"
@@ -10,6 +12,7 @@
 #include "idra/vec.h"
 
 static uint8_t arena_buf[1024];
+static uint8_t km_buf[2048];
 volatile idra_s sink;
 
 int idra_link_probe(void);
@@ -47,6 +50,35 @@ int idra_link_probe(void) {
   if (idra_profile_integrate(prof, 20, IDRA_ONE, 0, -IDRA_ONE, IDRA_ONE, traj) != IDRA_OK) return 6;
   sink = traj[19] + idra_primitives_centre(&pp, 0) + idra_primitive_value(&pp, 1, IDRA_ONE) +
          (idra_s)idra_primitives_bytes(&pp);
+  /* k-means (online, queries, batch) and the Ontogenetic Module. */
+  idra_arena ka;
+  idra_kmeans km;
+  idra_kmeans_params kp = idra_kmeans_default_params(4, 8);
+  if (idra_arena_init(&ka, km_buf, sizeof km_buf) != IDRA_OK || idra_kmeans_init(&km, &kp, &ka) != IDRA_OK) return 7;
+  uint32_t at;
+  idra_kmeans_outcome what;
+  if (idra_kmeans_update(&km, v, &at, &what) != IDRA_OK || idra_kmeans_nearest(&km, v, &at, m) != IDRA_OK) return 8;
+  idra_s y[8];
+  idra_kmeans_activations(&km, v, y);
+  sink = y[0] + (idra_s)idra_kmeans_distances(&km, v, y) + idra_kmeans_activation(&kp, IDRA_ONE) +
+         (idra_s)idra_kmeans_bytes(&kp);
+  if (idra_kmeans_restore(&km, km.count, km.sums, km.counts) != IDRA_OK) return 9;
+  idra_arena ws;
+  if (idra_arena_init(&ws, km_buf + ka.used, sizeof km_buf - ka.used) != IDRA_OK) return 10;
+  uint32_t chosen[2];
+  idra_kmeans_batch_params bp = {2, 10, NULL};
+  if (idra_kmeans_plusplus(v, 2, 4, 2, &r, &ws, chosen) != IDRA_OK ||
+      idra_kmeans_batch(&km, v, 2, &bp, &r, &ws, chosen, NULL) < IDRA_ENOCONV)
+    return 11;
+  sink = (idra_s)idra_kmeans_batch_bytes(&kp, 2, 2);
+  idra_kmeans_clear(&km);
+  idra_ontogenetic o;
+  idra_ontogenetic_params op = idra_ontogenetic_default_params(8);
+  if (idra_ontogenetic_init(&o, &op, &ka) != IDRA_OK || idra_ontogenetic_grow(&o, 2) != IDRA_OK) return 12;
+  idra_ontogenetic_learn(&o, y, IDRA_ONE);
+  sink = idra_ontogenetic_signal(&o, y) + (idra_s)idra_ontogenetic_is_fixed(&o, 0) +
+         (idra_s)idra_ontogenetic_bytes(&op);
+  if (idra_ontogenetic_restore(&o, o.count, o.weights) != IDRA_OK) return 13;
   return idra_strerror(IDRA_EINVAL)[0] == 'i' ? 0 : 4;
 }
 

@@ -12,10 +12,14 @@ idra_sources = files(
   'src/vec.c',
   'src/primitives.c',
   'src/profile.c',
+  'src/kmeans.c',
+  'src/ontogenetic.c',
 )
 
 idra_public_headers = files(
   'include/idra/arena.h',
+  'include/idra/kmeans.h',
+  'include/idra/ontogenetic.h',
   'include/idra/primitives.h',
   'include/idra/profile.h',
   'include/idra/rng.h',

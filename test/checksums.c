@@ -1,5 +1,7 @@
 #include "checksums.h"
 
+#include "idra/kmeans.h"
+#include "idra/ontogenetic.h"
 #include "idra/primitives.h"
 #include "idra/profile.h"
 #include "idra/rng.h"
@@ -30,6 +32,72 @@ typedef idra_s (*unary_fn)(idra_s);
 static uint32_t sweep_unary(unary_fn f, int32_t lo, int32_t hi, int32_t step) {
   uint32_t h = FNV_INIT;
   for (int64_t x = lo; x <= hi; x += step) h = fnv(h, f((idra_s)x));
+  return h;
+}
+
+/* Online k-means (every outcome), activations, batch k-means. */
+static uint32_t kmeans_checksum(void) {
+  static _Alignas(16) uint8_t buf[1 << 16], work[1 << 14];
+  enum { DIM = 8, N = 600 };
+  static idra_s pts[N * DIM];
+  idra_arena a, ws;
+  idra_kmeans km;
+  idra_kmeans_params p = idra_kmeans_default_params(DIM, 16);
+  p.metric = IDRA_KMEANS_RMS;
+  p.max_points = 40;
+  p.min_centroid_distance = IDRA_C(0.2);
+  if (idra_arena_init(&a, buf, sizeof buf) || idra_kmeans_init(&km, &p, &a) ||
+      idra_arena_init(&ws, work, sizeof work))
+    return 0;
+  idra_rng r;
+  idra_rng_seed(&r, 31, 4);
+  idra_s centres[12 * DIM];
+  for (int i = 0; i < 12 * DIM; i++) centres[i] = idra_rng_uniform(&r, IDRA_C(-1.0), IDRA_C(1.0));
+  uint32_t h = FNV_INIT;
+  for (int t = 0; t < N; t++) {
+    idra_s *x = pts + t * DIM;
+    const idra_s *c = centres + idra_rng_below(&r, 12) * DIM;
+    for (int j = 0; j < DIM; j++) x[j] = idra_add(c[j], idra_mul(IDRA_C(0.2), idra_rng_gauss(&r)));
+    uint32_t at;
+    idra_kmeans_outcome what;
+    if (idra_kmeans_update(&km, x, &at, &what) != IDRA_OK) return 0;
+    h = fnv(fnv(h, (int32_t)at), (int32_t)what);
+  }
+  idra_s y[16];
+  for (int t = 0; t < 20; t++) {
+    idra_kmeans_activations(&km, pts + t * DIM, y);
+    for (int i = 0; i < 16; i++) h = fnv(h, y[i]);
+  }
+  for (uint32_t i = 0; i < km.count * DIM; i++) h = fnv(fnv(h, km.centroids[i]), (int32_t)km.sums[i]);
+  for (uint32_t i = 0; i < km.count; i++) h = fnv(h, (int32_t)km.counts[i]);
+  idra_kmeans_batch_params bp = {10, 50, NULL};
+  idra_kmeans_batch_report rep;
+  static uint32_t labels[N];
+  int st = idra_kmeans_batch(&km, pts, N, &bp, &r, &ws, labels, &rep);
+  if (st != IDRA_OK && st != IDRA_ENOCONV) return 0;
+  for (int i = 0; i < N; i++) h = fnv(h, (int32_t)labels[i]);
+  for (uint32_t i = 0; i < 10 * DIM; i++) h = fnv(h, km.centroids[i]);
+  return fnv(fnv(h, (int32_t)rep.iterations), (int32_t)(rep.inertia >> 16));
+}
+
+/* Hebbian learning (eq. 3.4) and the ontogenetic signal (eq. 3.3). */
+static uint32_t ontogenetic_checksum(void) {
+  static _Alignas(16) uint8_t buf[256];
+  idra_arena a;
+  idra_ontogenetic o;
+  idra_ontogenetic_params p = idra_ontogenetic_default_params(8);
+  if (idra_arena_init(&a, buf, sizeof buf) || idra_ontogenetic_init(&o, &p, &a)) return 0;
+  idra_rng r;
+  idra_rng_seed(&r, 77, 2);
+  uint32_t h = FNV_INIT;
+  for (int t = 0; t < 300; t++) {
+    if (t % 40 == 0 && idra_ontogenetic_grow(&o, o.count < 8 ? o.count + 1 : 8) != IDRA_OK) return 0;
+    idra_s y[8];
+    for (int i = 0; i < 8; i++) y[i] = idra_rng_uniform01(&r);
+    idra_ontogenetic_learn(&o, y, idra_rng_uniform01(&r));
+    h = fnv(h, idra_ontogenetic_signal(&o, y));
+  }
+  for (int i = 0; i < 8; i++) h = fnv(h, o.weights[i]);
   return h;
 }
 
@@ -116,6 +184,8 @@ int compute_checksums(checksum_entry *out, int max) {
     h_p = 0;
   }
   PUT("motor", h_p);
+  PUT("kmeans", kmeans_checksum());
+  PUT("ontogenetic", ontogenetic_checksum());
 #undef PUT
   return n;
 }
