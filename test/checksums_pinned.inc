@@ -13,5 +13,5 @@
   {"rng_below", 0x75f20e01u},
   {"kernels", 0x2ba57ff1u},
   {"motor", 0xeea583b9u},
-  {"kmeans", 0xa705628au},
+  {"kmeans", 0x7d60c20cu},
   {"ontogenetic", 0x6098b1a2u},

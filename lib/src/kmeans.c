@@ -41,16 +41,23 @@ static int all_finite(const idra_s *x, size_t n) {
 }
 #endif
 
-/* Squared Euclidean distance of two in-range vectors. */
-static km_d2 d2_fast(const idra_s *a, const idra_s *b, uint32_t n) {
 #if IDRA_SCALAR_FIXED
-  /* |a - b| < 2^27: int32 difference, unsigned 32x32->64 square (SSE2 pmuludq). */
+static inline uint64_t square_diff(idra_s a, idra_s b) {
+  int64_t d = (int64_t)a - b;
+  return (uint64_t)(d * d);
+}
+#endif
+
+/* Squared Euclidean distance of two in-range vectors. */
+static inline km_d2 d2_fast(const idra_s *a, const idra_s *b, uint32_t n) {
+#if IDRA_SCALAR_FIXED
+  /* |a - b| < 2^27, so (a - b)^2 < 2^54. The main loop runs a multiple of 8
+   * times so that GCC's cheap vectoriser (-O2) takes it when the target has
+   * a widening multiply (e.g. -march=native). */
   uint64_t s = 0;
-  for (uint32_t j = 0; j < n; j++) {
-    int32_t d = a[j] - b[j];
-    uint32_t u = d < 0 ? 0u - (uint32_t)d : (uint32_t)d;
-    s += (uint64_t)u * u;
-  }
+  const uint32_t m = n & ~7u;
+  for (uint32_t j = 0; j < m; j++) s += square_diff(a[j], b[j]);
+  for (uint32_t j = m; j < n; j++) s += square_diff(a[j], b[j]);
   return s;
 #else
   return idra_vec_dist2_acc(a, b, n); /* float lanes, summed in double */
@@ -193,7 +200,22 @@ static uint32_t nearest_of(const idra_s *centroids, uint32_t n, uint32_t dim, co
   uint32_t best = 0;
   km_d2 bd = KM_D2_MAX;
   for (uint32_t i = 0; i < n; i++) {
-    km_d2 d = d2_of(x, centroids + (size_t)i * dim, dim, fast);
+    const idra_s *c = centroids + (size_t)i * dim;
+    km_d2 d;
+    if (fast) {
+      /* Partial distance search: sums only grow, so a centroid is left as
+       * soon as its partial sum exceeds the best so far. */
+      d = 0;
+      uint32_t j = 0;
+      for (; j + 16 <= dim; j += 16) {
+        d += d2_fast(x + j, c + j, 16);
+        if (d > bd) break;
+      }
+      if (d > bd) continue;
+      d += d2_fast(x + j, c + j, dim - j);
+    } else {
+      d = d2_clamped(x, c, dim);
+    }
     if (d < bd || (d == bd && i == prefer)) {
       bd = d;
       best = i;
@@ -297,16 +319,37 @@ uint32_t idra_kmeans_distances(const idra_kmeans *km, const idra_s *x, idra_s *d
   return km->count;
 }
 
+/* exp(-m2 / (2 width^2)) from a squared distance m2 in metric units: no
+ * square root, one rounding of the exponent. */
+static idra_s gauss_of(km_d2 m2, idra_s width) {
+#if IDRA_SCALAR_FIXED
+  uint64_t w2 = square(width);
+  if (m2 / 24 >= w2) return 0; /* exponent >= 12: below half an LSB */
+  /* exponent in Q16.16 = m2 * 2^15 / w2; shift both so m2 * 2^15 (< 24 w2 2^15) fits. */
+  int s = 0;
+  while ((w2 >> s) >= ((uint64_t)1 << 44)) s++;
+  uint64_t num = (m2 >> s) << 15, den = w2 >> s;
+  return idra_exp(-(idra_s)((num + den / 2) / den));
+#else
+  return expf((float)(-m2 / (2.0 * (double)width * (double)width)));
+#endif
+}
+
+static idra_s activation_of(const idra_kmeans_params *p, km_d2 m2) {
+  if (p->activation == IDRA_KMEANS_GAUSSIAN) return gauss_of(m2, p->width);
+  return idra_max(idra_sub(IDRA_ONE, idra_div(root(m2), p->width)), 0);
+}
+
 idra_s idra_kmeans_activation(const idra_kmeans_params *params, idra_s distance) {
-  idra_s z = idra_div(idra_max(distance, 0), params->width);
-  if (params->activation == IDRA_KMEANS_LINEAR) return idra_max(idra_sub(IDRA_ONE, z), 0);
-  return idra_exp(idra_neg(idra_mul(idra_sq(z), IDRA_HALF)));
+  return activation_of(params, square(distance));
 }
 
 void idra_kmeans_activations(const idra_kmeans *km, const idra_s *x, idra_s *y) {
-  uint32_t n = idra_kmeans_distances(km, x, y);
-  for (uint32_t i = 0; i < n; i++) y[i] = idra_kmeans_activation(&km->params, y[i]);
-  for (uint32_t i = n; i < km->params.max_clusters; i++) y[i] = 0;
+  const uint32_t dim = km->params.dim;
+  int fast = in_range(x, dim);
+  for (uint32_t i = 0; i < km->count; i++)
+    y[i] = activation_of(&km->params, metric2(&km->params, d2_of(x, km->centroids + (size_t)i * dim, dim, fast)));
+  for (uint32_t i = km->count; i < km->params.max_clusters; i++) y[i] = 0;
 }
 
 int idra_kmeans_restore(idra_kmeans *km, uint32_t count, const idra_kmeans_sum *sums, const uint32_t *counts) {

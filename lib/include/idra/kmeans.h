@@ -53,7 +53,13 @@
  *       the prototypes found a linear or a wider (> 0.6) activation made the
  *       signal rise everywhere.
  *   IDRA_KMEANS_LINEAR    y = max(0, 1 - d / width) (for comparison).
- *   Unused entries (index >= count) are 0.
+ *   Unused entries (index >= count) are 0. The Gaussian is computed from the
+ *   squared distance (no square root: one rounding of the exponent).
+ *
+ * Cost: an update or a nearest query is one pass over the centroids, where a
+ * partial-distance search leaves a centroid as soon as its running sum passes
+ * the best so far (exact: same result as the full search); activations and
+ * distances compute every distance in full.
  *
  * Range: every input element is clamped to +-IDRA_KMEANS_RANGE (1024 in
  * input units) before use, in both builds. Within that range all integer
