@@ -1,2 +1,3 @@
 # Host programs. Each lives in its own folder; they link the scalar build
 # chosen by -Dscalar (idra_dep_selected).
+subdir('kmeans-sim')

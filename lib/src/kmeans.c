@@ -81,8 +81,25 @@ static km_d2 d2_clamped(const idra_s *a, const idra_s *b, uint32_t n) {
   return s;
 }
 
+/* Elements summed between two checks of the partial-distance search. */
+#define KM_BLOCK 16u
+
+/* Squared distance of x to c, or any partial sum above bound once it is
+ * clear the result would exceed bound (sums only grow). Always the same
+ * summation order, so every caller sees the same value for the same pair. */
+static inline km_d2 d2_bounded(const idra_s *x, const idra_s *c, uint32_t n, int fast, km_d2 bound) {
+  if (!fast) return d2_clamped(x, c, n);
+  km_d2 d = 0;
+  uint32_t j = 0;
+  for (; j + KM_BLOCK <= n; j += KM_BLOCK) {
+    d += d2_fast(x + j, c + j, KM_BLOCK);
+    if (d > bound) return d;
+  }
+  return d + d2_fast(x + j, c + j, n - j);
+}
+
 static inline km_d2 d2_of(const idra_s *a, const idra_s *b, uint32_t n, int fast) {
-  return fast ? d2_fast(a, b, n) : d2_clamped(a, b, n);
+  return d2_bounded(a, b, n, fast, KM_D2_MAX);
 }
 
 /* A squared distance in the units of the metric (RMS divides by dim, rounded). */
@@ -200,22 +217,9 @@ static uint32_t nearest_of(const idra_s *centroids, uint32_t n, uint32_t dim, co
   uint32_t best = 0;
   km_d2 bd = KM_D2_MAX;
   for (uint32_t i = 0; i < n; i++) {
-    const idra_s *c = centroids + (size_t)i * dim;
-    km_d2 d;
-    if (fast) {
-      /* Partial distance search: sums only grow, so a centroid is left as
-       * soon as its partial sum exceeds the best so far. */
-      d = 0;
-      uint32_t j = 0;
-      for (; j + 16 <= dim; j += 16) {
-        d += d2_fast(x + j, c + j, 16);
-        if (d > bd) break;
-      }
-      if (d > bd) continue;
-      d += d2_fast(x + j, c + j, dim - j);
-    } else {
-      d = d2_clamped(x, c, dim);
-    }
+    /* Partial distance search: a centroid is left as soon as its running
+     * sum exceeds the best so far (the result is that of a full search). */
+    km_d2 d = d2_bounded(x, centroids + (size_t)i * dim, dim, fast, bd);
     if (d < bd || (d == bd && i == prefer)) {
       bd = d;
       best = i;
@@ -237,7 +241,7 @@ static void centroid_with(const idra_kmeans *km, uint32_t i, const idra_s *x, id
 static int too_close(const idra_kmeans *km, const idra_s *c, uint32_t skip, km_d2 min2) {
   uint32_t dim = km->params.dim;
   for (uint32_t i = 0; i < km->count; i++)
-    if (i != skip && metric2(&km->params, d2_fast(c, km->centroids + (size_t)i * dim, dim)) < min2) return 1;
+    if (i != skip && metric2(&km->params, d2_of(c, km->centroids + (size_t)i * dim, dim, 1)) < min2) return 1;
   return 0;
 }
 
