@@ -7,7 +7,9 @@
  * points it has seen. The thesis's C# library kept every point and re-ran
  * the assignment of all of them after each change (UpdateClusters); here a
  * point is absorbed into its cluster's running mean and forgotten, so memory
- * is max_clusters x dim whatever the length of the stream, and a cluster's
+ * is max_clusters x dim whatever the length of the stream (per element a sum
+ * and a centroid: 12 bytes in both builds, so 48 KiB for experiment 1's
+ * 128 x 32; see idra_kmeans_bytes), and a cluster's
  * index never changes once it exists (the Ontogenetic weights and the motor
  * State-Action rows are indexed by it).
  *
@@ -73,7 +75,8 @@
  * iterations from a k-means++ initialisation drawn from a caller idra_rng
  * (same seed, same clusters), until an assignment pass changes nothing or
  * max_iter passes. An empty cluster is re-seeded with the point farthest from
- * its centroid among clusters that keep at least one point. The thesis split
+ * its centroid among clusters of two or more points (ties: lowest index), so
+ * every cluster keeps at least one point. The thesis split
  * the points into k equal groups instead; k-means++ is the deterministic,
  * well-behaved modern equivalent. Scratch memory comes from a workspace
  * arena sized by idra_kmeans_batch_bytes() and is released on return.
