@@ -81,8 +81,14 @@ static km_d2 d2_clamped(const idra_s *a, const idra_s *b, uint32_t n) {
   return s;
 }
 
-/* Elements summed between two checks of the partial-distance search. */
+/* Elements summed between two checks of the partial-distance search. It
+ * pays off in the integer build (about 1.5x at -O2); the float build's
+ * vectorised kernel is faster in one piece, so it checks only at the end. */
+#if IDRA_SCALAR_FIXED
 #define KM_BLOCK 16u
+#else
+#define KM_BLOCK IDRA_KMEANS_MAX_DIM
+#endif
 
 /* Squared distance of x to c, or any partial sum above bound once it is
  * clear the result would exceed bound (sums only grow). Always the same
