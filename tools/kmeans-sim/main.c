@@ -4,7 +4,13 @@
  * threshold / max clusters / max points of idra/kmeans.h) or in batch
  * (k clusters). It prints what happened to each point and the clusters, and
  * with --out DIR writes points.csv and centroids.csv for
- * tools/plot/kmeans_sim.py, which draws Fig. C.2. */
+ * tools/plot/kmeans_sim.py, which draws Fig. C.2. Every CSV field is a
+ * number (the plot helpers read floats):
+ *   points.csv     x0..x{dim-1}, assigned (cluster at arrival / batch label),
+ *                  outcome (idra_kmeans_outcome: 0 joined, 1 founded, 2 full,
+ *                  3 at capacity, 4 too close; -1 in batch mode), cluster
+ *                  (nearest centroid at the end: the colour of Fig. C.2)
+ *   centroids.csv  id, count, x0..x{dim-1} */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <limits.h>
@@ -164,12 +170,6 @@ static void print_outcome(idra_kmeans_outcome o, uint32_t at) {
   case IDRA_KMEANS_AT_CAPACITY: printf("assigned to cluster %u (no room for a new cluster)\n", at); return;
   case IDRA_KMEANS_TOO_CLOSE: printf("assigned to cluster %u (a centroid would come too close)\n", at); return;
   }
-}
-
-/* Short names for the CSV. */
-static const char *outcome_tag(idra_kmeans_outcome o) {
-  static const char *tags[] = {"joined", "founded", "full", "at_capacity", "too_close"};
-  return (unsigned)o < 5 ? tags[o] : "?";
 }
 
 static FILE *open_out(const char *dir, const char *name) {
@@ -346,7 +346,7 @@ int main(int argc, char **argv) {
       uint32_t nearest = 0;
       if (idra_kmeans_nearest(&km, x, &nearest, NULL) != IDRA_OK) fail("no clusters");
       for (uint32_t j = 0; j < pts.dim; j++) fprintf(f, "%.9g,", idra_to_double(x[j]));
-      fprintf(f, "%u,%s,%u\n", assigned[i], batch ? "batch" : outcome_tag(outcome[i]), batch ? assigned[i] : nearest);
+      fprintf(f, "%u,%d,%u\n", assigned[i], batch ? -1 : (int)outcome[i], batch ? assigned[i] : nearest);
     }
     close_out(f, out_dir, "points.csv");
     f = open_out(out_dir, "centroids.csv");

@@ -1,39 +1,39 @@
-"""Shared helpers of the figure scripts in tools/plot/: read the CSV files the
-C tools write and save figures as PNG without a display (Agg backend)."""
+"""Shared helpers of the figure scripts in tools/plot/: the C tools write CSV,
+these read it and save PNGs with matplotlib's headless Agg backend (Debian's
+python3-matplotlib; no display needed)."""
 import csv
+import os
 
 import matplotlib
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
+matplotlib.use("Agg")  # headless: before pyplot is imported
+import matplotlib.pyplot as plt  # noqa: E402
 
 
 def read_csv(path):
-    """Returns {column name: list of values} from a CSV file with a header
-    row; values that parse as numbers become floats, others stay strings."""
+    """Columns of a CSV with a header row, as {name: [float, ...]} in file order."""
     with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    if not rows:
-        raise ValueError(f"{path}: empty file")
-    header, body = rows[0], rows[1:]
-    columns = {name: [] for name in header}
-    for lineno, row in enumerate(body, start=2):
-        if len(row) != len(header):
-            raise ValueError(f"{path}:{lineno}: {len(row)} fields, header has {len(header)}")
-        for name, text in zip(header, row):
-            try:
-                columns[name].append(float(text))
-            except ValueError:
-                columns[name].append(text)
-    return columns
+        rows = csv.reader(f)
+        header = next(rows)
+        cols = {name: [] for name in header}
+        for row in rows:
+            if not row:
+                continue
+            if len(row) != len(header):
+                raise ValueError(f"{path}: row of {len(row)} fields, header has {len(header)}")
+            for name, value in zip(header, row):
+                cols[name].append(float(value))
+    return cols
 
 
-def figure(width=6.4, height=4.8):
-    """A new figure and its axes."""
-    return plt.subplots(figsize=(width, height))
+def new_figure(width, height):
+    return plt.figure(figsize=(width, height))
 
 
-def save(fig, path, dpi=120):
-    """Writes fig to path as PNG and closes it."""
-    fig.savefig(path, dpi=dpi, bbox_inches="tight")
+def save(fig, path):
+    """Writes the figure as PNG, creating the folder, and closes it."""
+    folder = os.path.dirname(os.path.abspath(path))
+    os.makedirs(folder, exist_ok=True)
+    fig.savefig(path, bbox_inches="tight")
     plt.close(fig)
+    print(f"wrote {path}")

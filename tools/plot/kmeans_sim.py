@@ -31,7 +31,8 @@ def main():
     px, py = pts["x0"], pts[y_name] if y_name else [0.0] * len(pts["x0"])
     cx, cy = cen["x0"], cen[y_name] if y_name else [0.0] * len(cen["x0"])
 
-    fig, ax = idra_plot.figure()
+    fig = idra_plot.new_figure(6.4, 4.8)
+    ax = fig.add_subplot()
     cmap = idra_plot.plt.get_cmap("tab20")
     labels = [int(c) for c in pts["cluster"]]
     ax.scatter(px, py, c=[cmap(c % 20) for c in labels], s=18, edgecolors="none")
@@ -44,7 +45,6 @@ def main():
     ax.set_aspect("equal", adjustable="datalim")
     out = args.png or os.path.join(args.dir, "kmeans.png")
     idra_plot.save(fig, out)
-    print(f"wrote {out}")
     return 0
 
 
