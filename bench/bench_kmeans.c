@@ -134,7 +134,7 @@ static int bench_online(void) {
          best_ours <= 1e-6 ? "met" : "NOT met");
   printf("  stream: %u points, %u founded, %u joined; assignments differing from the naive loop: %u\n", ON,
          founded, joined, mismatches);
-  printf("  with min_centroid_distance 0.3 (one more pass per join): %.0f ns/point\n", best_guarded * 1e9);
+  printf("  with min_centroid_distance 0.3 (each join checked against every centroid): %.0f ns/point\n", best_guarded * 1e9);
 
   /* Activations of all 128 categories for one input. */
   idra_arena a;

@@ -242,12 +242,24 @@ static void centroid_with(const idra_kmeans *km, uint32_t i, const idra_s *x, id
   for (uint32_t j = 0; j < dim; j++) out[j] = mean_of(s[j] + sum_of(clamp_in(x[j])), n);
 }
 
+/* A squared Euclidean distance beyond which metric2() is surely >= m2. */
+static km_d2 d2_bound_for(const idra_kmeans_params *p, km_d2 m2) {
+  if (p->metric == IDRA_KMEANS_EUCLIDEAN) return m2;
+#if IDRA_SCALAR_FIXED
+  return m2 < UINT64_MAX / p->dim - 1 ? (m2 + 1) * p->dim : KM_D2_MAX;
+#else
+  return m2 * p->dim;
+#endif
+}
+
 /* 1 if a centroid at c (in range) would lie closer than min2 (squared,
  * metric units) to any cluster other than skip. */
 static int too_close(const idra_kmeans *km, const idra_s *c, uint32_t skip, km_d2 min2) {
-  uint32_t dim = km->params.dim;
+  const uint32_t dim = km->params.dim;
+  const km_d2 bound = d2_bound_for(&km->params, min2);
   for (uint32_t i = 0; i < km->count; i++)
-    if (i != skip && metric2(&km->params, d2_of(c, km->centroids + (size_t)i * dim, dim, 1)) < min2) return 1;
+    if (i != skip && metric2(&km->params, d2_bounded(c, km->centroids + (size_t)i * dim, dim, 1, bound)) < min2)
+      return 1;
   return 0;
 }
 
