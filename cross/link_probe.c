@@ -3,6 +3,8 @@
  * nothing in that image needs an allocator, stdio or the OS. */
 #include "idra/arena.h"
 #include "idra/behavior.h"
+#include "idra/kmeans.h"
+#include "idra/ontogenetic.h"
 #include "idra/primitives.h"
 #include "idra/profile.h"
 #include "idra/ica.h"
@@ -14,6 +16,7 @@
 static uint8_t arena_buf[16384];
 static uint8_t ica_buf[16384];
 static idra_s ica_data[8 * 2];
+static uint8_t km_buf[2048];
 volatile idra_s sink;
 
 int idra_link_probe(void);
@@ -77,6 +80,35 @@ int idra_link_probe(void) {
   idra_s proj[2];
   if (idra_ica_project(&im, ica_data, proj) || idra_ica_params_check(&ip)) return 13;
   sink = proj[0];
+  /* k-means (online, queries, batch) and the Ontogenetic Module. */
+  idra_arena ka;
+  idra_kmeans km;
+  idra_kmeans_params kp = idra_kmeans_default_params(4, 8);
+  if (idra_arena_init(&ka, km_buf, sizeof km_buf) != IDRA_OK || idra_kmeans_init(&km, &kp, &ka) != IDRA_OK) return 20;
+  uint32_t at;
+  idra_kmeans_outcome what;
+  if (idra_kmeans_update(&km, v, &at, &what) != IDRA_OK || idra_kmeans_nearest(&km, v, &at, m) != IDRA_OK) return 21;
+  idra_s y[8];
+  idra_kmeans_activations(&km, v, y);
+  sink = y[0] + (idra_s)idra_kmeans_distances(&km, v, y) + idra_kmeans_activation(&kp, IDRA_ONE) +
+         (idra_s)idra_kmeans_bytes(&kp);
+  if (idra_kmeans_restore(&km, km.count, km.sums, km.counts) != IDRA_OK) return 22;
+  idra_arena ws;
+  if (idra_arena_init(&ws, km_buf + ka.used, sizeof km_buf - ka.used) != IDRA_OK) return 23;
+  uint32_t chosen[2];
+  idra_kmeans_batch_params bp = {2, 10, NULL};
+  if (idra_kmeans_plusplus(v, 2, 4, 2, &r, &ws, chosen) != IDRA_OK ||
+      idra_kmeans_batch(&km, v, 2, &bp, &r, &ws, chosen, NULL) < IDRA_ENOCONV)
+    return 24;
+  sink = (idra_s)idra_kmeans_batch_bytes(&kp, 2, 2);
+  idra_kmeans_clear(&km);
+  idra_ontogenetic o;
+  idra_ontogenetic_params op = idra_ontogenetic_default_params(8);
+  if (idra_ontogenetic_init(&o, &op, &ka) != IDRA_OK || idra_ontogenetic_grow(&o, 2) != IDRA_OK) return 25;
+  idra_ontogenetic_learn(&o, y, IDRA_ONE);
+  sink = idra_ontogenetic_signal(&o, y) + (idra_s)idra_ontogenetic_is_fixed(&o, 0) +
+         (idra_s)idra_ontogenetic_bytes(&op);
+  if (idra_ontogenetic_restore(&o, o.count, o.weights) != IDRA_OK) return 26;
   return idra_strerror(IDRA_EINVAL)[0] == 'i' ? 0 : 4;
 }
 

@@ -14,12 +14,16 @@ idra_sources = files(
   'src/profile.c',
   'src/behavior.c',
   'src/ica.c',
+  'src/kmeans.c',
+  'src/ontogenetic.c',
 )
 
 idra_public_headers = files(
   'include/idra/arena.h',
   'include/idra/behavior.h',
   'include/idra/ica.h',
+  'include/idra/kmeans.h',
+  'include/idra/ontogenetic.h',
   'include/idra/primitives.h',
   'include/idra/profile.h',
   'include/idra/rng.h',

@@ -16,3 +16,5 @@
   {"behavior", 0x1f586769u},
   {"ica_sym", 0x191622f2u},
   {"ica_defl", 0xff3731d4u},
+  {"kmeans", 0x7d60c20cu},
+  {"ontogenetic", 0x6098b1a2u},

@@ -8,10 +8,11 @@ test('bitexact_fixed', bitexact_exe, suite : 'core')
 
 if get_option('tests') == 'full'
   cmocka_dep = dependency('cmocka')
-  core_suites = ['status', 'arena', 'scalar', 'rng', 'vec', 'primitives', 'profile', 'behavior', 'ica']
   # Host helpers some suites share with the tools (signals, Amari index).
   tools_common_inc = include_directories('../tools/common')
   suite_sources = {'ica' : files('../tools/common/ica_eval.c')}
+  core_suites = ['status', 'arena', 'scalar', 'rng', 'vec', 'primitives', 'profile', 'behavior',
+                 'ica', 'kmeans', 'ontogenetic']
   foreach suite_name : core_suites
     foreach variant : ['fixed', 'float']
       exe = executable('test_' + suite_name + '_' + variant,
@@ -33,9 +34,16 @@ if get_option('tests') == 'full' and get_option('tools')
   endforeach
 endif
 
-# idra-ica-demo (Appendix B) for both scalar builds, and its Fig. B.1 plot
-# when Debian's python3 with matplotlib is there.
+# Command-line tools, run as a user would (tools/ is built only with -Dtools=true).
 if get_option('tools') and get_option('tests') == 'full'
+  # Figures need Debian's python3-matplotlib (a PATH python, e.g. pyenv's, may lack it).
+  pymod = import('python')
+  plot_python = pymod.find_installation('/usr/bin/python3', modules : ['matplotlib'], required : false)
+  if not plot_python.found()
+    plot_python = pymod.find_installation('python3', modules : ['matplotlib'], required : false)
+  endif
+
+  # idra-ica-demo (Appendix B) for both scalar builds, and its Fig. B.1 plot.
   foreach variant : ['fixed', 'float']
     test('ica_demo_help_' + variant, ica_demo_exe[variant], args : ['--help'], suite : ['tools', variant])
     test('ica_demo_' + variant, ica_demo_exe[variant],
@@ -44,11 +52,21 @@ if get_option('tools') and get_option('tests') == 'full'
       args : ['--seed', '2', '--method', 'deflation', '--max-amari', variant == 'fixed' ? '0.05' : '0.02'],
       suite : ['tools', variant])
   endforeach
-  plot_python = find_program('/usr/bin/python3', 'python3', required : false)
-  if plot_python.found() and run_command(plot_python, '-c', 'import matplotlib', check : false).returncode() == 0
+  if plot_python.found()
     test('plot_fig_b1', plot_python,
       args : [files('../tools/plot/fig_b1.py'), '--run', ica_demo_exe[get_option('scalar')],
               '--out', meson.current_build_dir() / 'fig_b1.png'],
       suite : 'tools', timeout : 120)
+  endif
+
+  # idra-kmeans-sim (Appendix C.2) and its Fig. C.2 plot.
+  sh = find_program('sh')
+  tool_script = files('tool_kmeans_sim.sh')
+  foreach mode : ['help', 'online', 'batch', 'bad-args']
+    test('kmeans_sim_' + mode.underscorify(), sh, args : [tool_script, mode, kmeans_sim_exe], suite : 'tools')
+  endforeach
+  if plot_python.found()
+    test('kmeans_sim_plot', sh, args : [tool_script, 'plot', kmeans_sim_exe, plot_python.full_path(),
+      files('../tools/plot/kmeans_sim.py')], suite : 'tools', timeout : 120)
   endif
 endif

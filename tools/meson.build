@@ -2,3 +2,4 @@
 # chosen by -Dscalar (idra_dep_selected).
 subdir('common')
 subdir('ica-demo')
+subdir('kmeans-sim')
