@@ -96,9 +96,9 @@ int idra_link_probe(void) {
   idra_arena ws;
   if (idra_arena_init(&ws, km_buf + ka.used, sizeof km_buf - ka.used) != IDRA_OK) return 23;
   uint32_t chosen[2];
-  idra_kmeans_batch_params bp = {2, 10, NULL};
+  idra_kmeans_batch_params kbp = {2, 10, NULL};
   if (idra_kmeans_plusplus(v, 2, 4, 2, &r, &ws, chosen) != IDRA_OK ||
-      idra_kmeans_batch(&km, v, 2, &bp, &r, &ws, chosen, NULL) < IDRA_ENOCONV)
+      idra_kmeans_batch(&km, v, 2, &kbp, &r, &ws, chosen, NULL) < IDRA_ENOCONV)
     return 24;
   sink = (idra_s)idra_kmeans_batch_bytes(&kp, 2, 2);
   idra_kmeans_clear(&km);

@@ -24,7 +24,11 @@ forbidden_in_image() {
   if ! arm-none-eabi-gcc "${cpu[@]}" -Os -std=c11 -ffreestanding -Ilib/include -I"$incdir" \
     -nostdlib -nostartfiles -Wl,--gc-sections -Wl,-e,Reset_Handler -Wl,--no-warn-rwx-segments \
     "$probe" "$archive" -lm -lc -lgcc -o "$image" >"$log" 2>&1; then
-    echo "link-failed: $(grep -o "undefined reference to \`[^']*'" "$log" | sort -u | tr '\n' ' ')"
+    local undefined_refs
+    undefined_refs=$(grep -o "undefined reference to \`[^']*'" "$log" | sort -u | tr '\n' ' ')
+    # A probe that does not even compile is a failure of its own: show why.
+    [ -n "$undefined_refs" ] || undefined_refs="(no undefined symbol) $(head -5 "$log" | tr '\n' ' ')"
+    echo "link-failed: $undefined_refs"
     rm -f "$log"
     return
   fi
