@@ -12,6 +12,7 @@ idra_sources = files(
   'src/vec.c',
   'src/primitives.c',
   'src/profile.c',
+  'src/filters.c',
 )
 
 idra_public_headers = files(
@@ -22,6 +23,7 @@ idra_public_headers = files(
   'include/idra/scalar.h',
   'include/idra/status.h',
   'include/idra/vec.h',
+  'include/idra/filters.h',
 )
 install_headers(idra_public_headers, subdir : 'idra')
 

@@ -1,0 +1,683 @@
+#include "idra/filters.h"
+
+#include <string.h>
+
+/* Per-pixel values are Q16 integers (1.0 = 65536). Luma: BT.601 weights
+ * scaled by 2^30 / 255 so that (k . rgb) / 2^14 is Y / 255 in Q16 (white
+ * gives exactly 65536; the largest sum, 255 * 4210752, fits 32 bits). */
+#define LUMA_KR 1259015
+#define LUMA_KG 2471712
+#define LUMA_KSUM 4210752
+#define LUMA_KB (LUMA_KSUM - LUMA_KR - LUMA_KG)
+
+#define BILINEAR_ONE 4096 /* Q12 */
+#define BILINEAR_BITS 12
+#define BLUR_ONE 4096 /* Q12 */
+#define DFT_ONE 16384 /* Q14 */
+#define BLUR_PHASES 256
+
+static inline int32_t luma_rgb(const uint8_t *p) {
+  return (int32_t)(((uint32_t)p[0] * LUMA_KR + (uint32_t)p[1] * LUMA_KG + (uint32_t)p[2] * LUMA_KB + 8192u) >> 14);
+}
+static inline int32_t luma_gray(const uint8_t *p) { return (int32_t)(((uint32_t)p[0] * LUMA_KSUM + 8192u) >> 14); }
+
+/* Luma is linear, so the bilinear taps are summed per channel first and
+ * converted once per cell. The three channels travel packed in one 64-bit
+ * word, 21 bits apart: a sum of weight x byte stays below 255 * 2^12 < 2^20
+ * per field, so no field carries into the next (unsigned arithmetic, fully
+ * defined). That is 4 multiplies per cell instead of 16. */
+#define PACK_SHIFT 21
+#define PACK_MASK ((UINT64_C(1) << PACK_SHIFT) - 1)
+static inline uint64_t pack_rgb(const uint8_t *p) {
+  return (uint64_t)p[0] | (uint64_t)p[1] << PACK_SHIFT | (uint64_t)p[2] << (2 * PACK_SHIFT);
+}
+/* Luma in Q16 of packed channel sums carrying `scale` bits of weight. */
+static inline int32_t luma_packed(uint64_t acc, int scale) {
+  uint64_t y = (acc & PACK_MASK) * LUMA_KR + ((acc >> PACK_SHIFT) & PACK_MASK) * LUMA_KG +
+               (acc >> (2 * PACK_SHIFT)) * LUMA_KB;
+  return (int32_t)((y + (UINT64_C(1) << (13 + scale))) >> (14 + scale));
+}
+
+/* HSV S = (max - min) / max in Q16, with recip[v] = round(2^24 / v): the
+ * product is at most max * recip[max] <= 2^24 + 2^7, and a fully saturated
+ * pixel gives exactly 65536. */
+static inline int32_t saturation_rgb(const uint8_t *p, const uint32_t *recip) {
+  uint32_t r = p[0], g = p[1], b = p[2];
+  uint32_t mx = r > g ? r : g, mn = r < g ? r : g;
+  if (b > mx) mx = b;
+  if (b < mn) mn = b;
+  return (int32_t)(((mx - mn) * recip[mx] + 128u) >> 8);
+}
+
+/* v / 2^s rounded to nearest, ties away from zero, for either sign. */
+static inline int64_t rshift_round(int64_t v, int s) {
+  uint64_t u = v >= 0 ? (uint64_t)v : -(uint64_t)v;
+  u = (u + ((uint64_t)1 << (s - 1))) >> s;
+  return v >= 0 ? (int64_t)u : -(int64_t)u;
+}
+
+/* A Q16 integer as idra_s: the identity in the fixed build, one multiply in
+ * the float build (idra_from_q's generic ldexpf was a third of the cost of
+ * a log-polar pass there). */
+static inline idra_s from_q16(int32_t q) {
+#if IDRA_SCALAR_FIXED
+  return q;
+#else
+  return (float)q * (1.0f / 65536.0f);
+#endif
+}
+
+static int channels_of(idra_pixel_format f) { return f == IDRA_PIXEL_RGB8 ? 3 : f == IDRA_PIXEL_GRAY8 ? 1 : 0; }
+
+idra_image idra_image_packed(const uint8_t *data, uint16_t width, uint16_t height, idra_pixel_format format) {
+  idra_image img = {data, width, height, (size_t)width * (size_t)(channels_of(format) ? channels_of(format) : 1),
+                    format};
+  return img;
+}
+
+/* A frame the map can read: known format, room for its rows, right size. */
+static int check_image(const idra_image *img, uint16_t width, uint16_t height) {
+  if (!img || !img->data) return IDRA_EINVAL;
+  int ch = channels_of(img->format);
+  if (!ch || img->width == 0 || img->height == 0 || img->stride < (size_t)img->width * (size_t)ch) return IDRA_EINVAL;
+  if (img->width != width || img->height != height) return IDRA_EMISMATCH;
+  return IDRA_OK;
+}
+
+/* ---- log-polar geometry ------------------------------------------------ */
+
+static int geometry_valid(const idra_logpolar_params *p) {
+  if (!p) return 0;
+  if (p->width < 2 || p->height < 2 || p->width > IDRA_IMAGE_MAX_SIDE || p->height > IDRA_IMAGE_MAX_SIDE) return 0;
+  if (p->rings < 1 || p->wedges < 1 || (uint32_t)p->rings * p->wedges > IDRA_LOGPOLAR_MAX_CELLS) return 0;
+  if (!(p->r_inner > 0) || !(p->r_outer >= p->r_inner) || p->r_outer > idra_from_int(IDRA_IMAGE_MAX_SIDE)) return 0;
+  if (p->rings == 1 && p->r_outer != p->r_inner) return 0;
+  return 1;
+}
+
+static int logpolar_params_valid(const idra_logpolar_params *p) {
+  if (!geometry_valid(p)) return 0;
+  if (p->contrast != IDRA_CONTRAST_NONE && p->contrast != IDRA_CONTRAST_MINMAX) return 0;
+  if (p->contrast == IDRA_CONTRAST_MINMAX && !(p->contrast_floor > 0 && p->contrast_floor <= IDRA_ONE)) return 0;
+  return 1;
+}
+
+idra_logpolar_params idra_logpolar_default_params(uint16_t width, uint16_t height) {
+  idra_logpolar_params p = {width, height, IDRA_LOGPOLAR_DEFAULT_RINGS, IDRA_LOGPOLAR_DEFAULT_WEDGES,
+                            IDRA_ONE, idra_div_int(idra_from_int(height), 2), IDRA_CONTRAST_NONE, IDRA_C(0.1)};
+  return p;
+}
+
+idra_s idra_logpolar_ring_radius(const idra_logpolar_params *p, uint16_t ring) {
+  if (p->rings <= 1 || ring == 0) return p->r_inner;
+  if (ring >= p->rings - 1) return p->r_outer;
+  /* exp(log r_in + (log r_out - log r_in) i / (R-1)): logs of each radius
+   * separately, so a large ratio cannot saturate. */
+  idra_s lin = idra_log(p->r_inner), lout = idra_log(p->r_outer);
+  idra_s t = idra_div_int(idra_from_int(ring), (int32_t)(p->rings - 1));
+  return idra_exp(idra_add(lin, idra_mul(idra_sub(lout, lin), t)));
+}
+
+/* The sample point of cell (ring, wedge), px (see the header's convention). */
+static void cell_point(const idra_logpolar_params *p, uint16_t ring, uint16_t wedge, idra_s *x, idra_s *y) {
+  idra_s r = idra_logpolar_ring_radius(p, ring);
+  idra_s theta = idra_mul(IDRA_TWO_PI, idra_div_int(idra_from_int(wedge), (int32_t)p->wedges));
+  idra_s cx = idra_div_int(idra_from_int(p->width - 1), 2), cy = idra_div_int(idra_from_int(p->height - 1), 2);
+  *x = idra_add(cx, idra_mul(r, idra_cos(theta)));
+  *y = idra_add(cy, idra_mul(r, idra_sin(theta)));
+}
+
+/* floor(v) for v >= -2^14 as an integer, with frac = v - floor(v) in [0, 1]. */
+static int32_t split_floor(idra_s v, idra_s *frac) {
+  /* round(v - 1/2) is floor(v), or floor(v) - 1 when v is an integer <= 0
+   * (ties go away from zero): the fraction then comes out as exactly 1. */
+  int32_t i = idra_to_int(idra_sub(v, IDRA_HALF));
+  *frac = idra_sub(v, idra_from_int(i));
+  return i;
+}
+
+/* Bilinear tap of point (x, y) with the frame edge replicated: clamping the
+ * point into [0, W-1] x [0, H-1] is exactly that for bilinear weights. */
+static void bilinear_tap(idra_s x, idra_s y, uint16_t width, uint16_t height, idra_logpolar_tap *t) {
+  x = idra_clamp(x, 0, idra_from_int(width - 1));
+  y = idra_clamp(y, 0, idra_from_int(height - 1));
+  idra_s fx_s, fy_s;
+  int32_t x0 = split_floor(x, &fx_s), y0 = split_floor(y, &fy_s);
+  /* x = 0 can come back as floor -1 with fraction 1; x = W-1 has no right
+   * neighbour: both move to the inner cell with the weight on the edge tap. */
+  if (x0 < 0 || x0 > width - 2) {
+    x0 = x0 < 0 ? 0 : width - 2;
+    fx_s = idra_sub(x, idra_from_int(x0));
+  }
+  if (y0 < 0 || y0 > height - 2) {
+    y0 = y0 < 0 ? 0 : height - 2;
+    fy_s = idra_sub(y, idra_from_int(y0));
+  }
+  int32_t fx = idra_to_int(idra_mul_int(fx_s, BILINEAR_ONE)), fy = idra_to_int(idra_mul_int(fy_s, BILINEAR_ONE));
+  if (fx < 0) fx = 0;
+  if (fx > BILINEAR_ONE) fx = BILINEAR_ONE;
+  if (fy < 0) fy = 0;
+  if (fy > BILINEAR_ONE) fy = BILINEAR_ONE;
+  /* Weights that sum to exactly 2^12 and are never negative. */
+  int32_t w11 = (fx * fy + BILINEAR_ONE / 2) >> BILINEAR_BITS;
+  t->x0 = (uint16_t)x0;
+  t->y0 = (uint16_t)y0;
+  t->w[0] = (uint16_t)(BILINEAR_ONE - fx - fy + w11);
+  t->w[1] = (uint16_t)(fx - w11);
+  t->w[2] = (uint16_t)(fy - w11);
+  t->w[3] = (uint16_t)w11;
+}
+
+size_t idra_logpolar_bytes(const idra_logpolar_params *params) {
+  if (!logpolar_params_valid(params)) return 0;
+  size_t total = 0, cells = (size_t)params->rings * params->wedges;
+  if (idra_arena_size_add(&total, cells * sizeof(idra_logpolar_tap), 4) != IDRA_OK ||
+      idra_arena_size_add(&total, 256 * sizeof(uint32_t), 4) != IDRA_OK)
+    return 0;
+  return total;
+}
+
+int idra_logpolar_init(idra_logpolar *lp, const idra_logpolar_params *params, idra_arena *arena) {
+  if (!lp || !arena || !logpolar_params_valid(params)) return IDRA_EINVAL;
+  idra_arena_mark_t mark = idra_arena_mark(arena);
+  size_t cells = (size_t)params->rings * params->wedges;
+  idra_logpolar_tap *taps = idra_arena_alloc(arena, cells * sizeof *taps, 4);
+  uint32_t *recip = idra_arena_alloc(arena, 256 * sizeof *recip, 4);
+  if (!taps || !recip) {
+    idra_arena_reset(arena, mark);
+    return IDRA_ENOMEM;
+  }
+  for (uint16_t i = 0; i < params->rings; i++)
+    for (uint16_t j = 0; j < params->wedges; j++) {
+      idra_s x, y;
+      cell_point(params, i, j, &x, &y);
+      bilinear_tap(x, y, params->width, params->height, &taps[(size_t)i * params->wedges + j]);
+    }
+  recip[0] = 0;
+  for (uint32_t v = 1; v < 256; v++) recip[v] = ((1u << 24) + v / 2) / v;
+  lp->params = *params;
+  lp->taps = taps;
+  lp->sat_recip = recip;
+  return IDRA_OK;
+}
+
+size_t idra_logpolar_len(const idra_logpolar *lp) { return lp ? (size_t)lp->params.rings * lp->params.wedges : 0; }
+
+static void contrast_minmax(idra_s *out, size_t n, idra_s floor) {
+  idra_s mn = out[0], mx = out[0];
+  for (size_t c = 1; c < n; c++) {
+    mn = idra_min(mn, out[c]);
+    mx = idra_max(mx, out[c]);
+  }
+  idra_s scale = idra_div(IDRA_ONE, idra_max(idra_sub(mx, mn), floor));
+  for (size_t c = 0; c < n; c++) out[c] = idra_clamp(idra_mul(idra_sub(out[c], mn), scale), 0, IDRA_ONE);
+}
+
+/* The first tap of cell c and the row stride, for the passes below. */
+#define TAP_PIXEL(t, step) (img->data + (size_t)(t)->y0 * st + (size_t)(t)->x0 * (step))
+
+static void gray_pass_rgb(const idra_logpolar *lp, const idra_image *img, idra_s *out) {
+  const size_t cells = idra_logpolar_len(lp), st = img->stride;
+  for (size_t c = 0; c < cells; c++) {
+    const idra_logpolar_tap *t = &lp->taps[c];
+    const uint8_t *p = TAP_PIXEL(t, 3);
+    uint64_t acc = t->w[0] * pack_rgb(p) + t->w[1] * pack_rgb(p + 3) + t->w[2] * pack_rgb(p + st) +
+                   t->w[3] * pack_rgb(p + st + 3);
+    out[c] = from_q16(luma_packed(acc, BILINEAR_BITS));
+  }
+}
+
+static void gray_pass_gray(const idra_logpolar *lp, const idra_image *img, idra_s *out) {
+  const size_t cells = idra_logpolar_len(lp), st = img->stride;
+  for (size_t c = 0; c < cells; c++) {
+    const idra_logpolar_tap *t = &lp->taps[c];
+    const uint8_t *p = TAP_PIXEL(t, 1);
+    uint64_t acc = (uint64_t)(t->w[0] * p[0] + t->w[1] * p[1] + t->w[2] * p[st] + t->w[3] * p[st + 1]);
+    out[c] = from_q16((int32_t)((acc * LUMA_KSUM + (UINT64_C(1) << 25)) >> 26));
+  }
+}
+
+/* Saturation is not linear: per tap, then interpolated (as OpenCV's
+ * cvtColor followed by warpPolar). Sums below 2^12 * 2^16. */
+static inline int32_t sat_cell(const idra_logpolar_tap *t, const uint8_t *p, size_t st, const uint32_t *recip) {
+  int32_t acc = t->w[0] * saturation_rgb(p, recip) + t->w[1] * saturation_rgb(p + 3, recip) +
+                t->w[2] * saturation_rgb(p + st, recip) + t->w[3] * saturation_rgb(p + st + 3, recip);
+  return (acc + BILINEAR_ONE / 2) >> BILINEAR_BITS;
+}
+
+int idra_logpolar_gray(const idra_logpolar *lp, const idra_image *img, idra_s *out) {
+  if (!lp || !out || !lp->taps) return IDRA_EINVAL;
+  int rc = check_image(img, lp->params.width, lp->params.height);
+  if (rc != IDRA_OK) return rc;
+  const size_t cells = idra_logpolar_len(lp);
+  if (img->format == IDRA_PIXEL_RGB8)
+    gray_pass_rgb(lp, img, out);
+  else
+    gray_pass_gray(lp, img, out);
+  if (lp->params.contrast == IDRA_CONTRAST_MINMAX) contrast_minmax(out, cells, lp->params.contrast_floor);
+  return IDRA_OK;
+}
+
+int idra_logpolar_saturation(const idra_logpolar *lp, const idra_image *img, idra_s *out) {
+  if (!lp || !out || !lp->taps) return IDRA_EINVAL;
+  int rc = check_image(img, lp->params.width, lp->params.height);
+  if (rc != IDRA_OK) return rc;
+  const size_t cells = idra_logpolar_len(lp), st = img->stride;
+  if (img->format == IDRA_PIXEL_GRAY8) { /* no colour, no saturation */
+    for (size_t c = 0; c < cells; c++) out[c] = 0;
+    return IDRA_OK;
+  }
+  const uint32_t *recip = lp->sat_recip;
+  for (size_t c = 0; c < cells; c++) {
+    const idra_logpolar_tap *t = &lp->taps[c];
+    out[c] = from_q16(sat_cell(t, TAP_PIXEL(t, 3), st, recip));
+  }
+  return IDRA_OK;
+}
+
+int idra_logpolar_gray_saturation(const idra_logpolar *lp, const idra_image *img, idra_s *gray, idra_s *sat) {
+  if (!lp || !gray || !sat || !lp->taps) return IDRA_EINVAL;
+  int rc = check_image(img, lp->params.width, lp->params.height);
+  if (rc != IDRA_OK) return rc;
+  if (img->format == IDRA_PIXEL_GRAY8) {
+    rc = idra_logpolar_gray(lp, img, gray);
+    return rc == IDRA_OK ? idra_logpolar_saturation(lp, img, sat) : rc;
+  }
+  const size_t cells = idra_logpolar_len(lp), st = img->stride;
+  const uint32_t *recip = lp->sat_recip;
+  for (size_t c = 0; c < cells; c++) {
+    const idra_logpolar_tap *t = &lp->taps[c];
+    const uint8_t *p = TAP_PIXEL(t, 3);
+    uint64_t acc = t->w[0] * pack_rgb(p) + t->w[1] * pack_rgb(p + 3) + t->w[2] * pack_rgb(p + st) +
+                   t->w[3] * pack_rgb(p + st + 3);
+    gray[c] = from_q16(luma_packed(acc, BILINEAR_BITS));
+    sat[c] = from_q16(sat_cell(t, p, st, recip));
+  }
+  if (lp->params.contrast == IDRA_CONTRAST_MINMAX) contrast_minmax(gray, cells, lp->params.contrast_floor);
+  return IDRA_OK;
+}
+
+/* ---- angular spectrum --------------------------------------------------- */
+
+/* Anti-alias filter of the 2x decimation: the binomial [1 5 10 10 5 1] / 32,
+ * centred between its middle taps, variance 5/4 px^2 per axis. */
+#define DECIM_TAPS 6
+#define DECIM_SHIFT 5
+#define DECIM_VAR IDRA_C(1.25)
+#define DECIM_SLOTS 8 /* ring of filtered rows, a power of two >= DECIM_TAPS */
+
+static int spectrum_params_valid(const idra_lpspectrum_params *p) {
+  if (!p || !geometry_valid(&p->geometry)) return 0;
+  if (!(p->sigma >= IDRA_C(1.5) && p->sigma <= IDRA_C(6.0))) return 0;
+  uint32_t max_h = p->geometry.wedges / 2u + 1u;
+  if (max_h > IDRA_SPECTRUM_MAX_HARMONICS) max_h = IDRA_SPECTRUM_MAX_HARMONICS;
+  if (p->harmonics < 1 || p->harmonics > max_h) return 0;
+  return p->gain > 0;
+}
+
+/* Half-resolution sigma: the decimation filter has variance DECIM_VAR px^2
+ * per axis, the Gaussian on the half-res grid supplies the rest. */
+static idra_s half_sigma(idra_s sigma) { return idra_div_int(idra_sqrt(idra_sub(idra_sq(sigma), DECIM_VAR)), 2); }
+
+/* Window half-width h: the K = 2h + 1 taps centred on the nearest half-res
+ * pixel reach at least h - 1/2 >= BLUR_REACH sigma_h on either side. The
+ * window is symmetric about the sample, so truncation cannot shift it. */
+#ifndef BLUR_REACH
+#define BLUR_REACH IDRA_C(2.3)
+#endif
+static int32_t window_half(idra_s sigma_h) {
+  idra_s span = idra_add(idra_mul(BLUR_REACH, sigma_h), IDRA_HALF);
+  int32_t h = idra_to_int(span);
+  if (idra_from_int(h) < span) h++;
+  return h;
+}
+
+/* Nearest half-res pixel of full-res coordinate v and the phase of v from
+ * it in 1/256 half-res px, in [-128, 128). (1/32 px phases left a
+ * wedge-periodic position error of up to 1/32 px, a few 1e-3 on a shape's
+ * blurred edge, which the log compression made visible.) Half-res pixel u averages full-res
+ * pixels 2u and 2u+1 and sits at 2u + 1/2. */
+static int32_t nearest_half(idra_s v, int32_t *phase) {
+  idra_s f;
+  idra_s hv = idra_div_int(idra_sub(v, IDRA_HALF), 2);
+  int32_t i = split_floor(idra_add(hv, IDRA_HALF), &f); /* floor(hv + 1/2) */
+  int32_t ph = idra_to_int(idra_mul_int(idra_sub(f, IDRA_HALF), BLUR_PHASES));
+  if (ph >= BLUR_PHASES / 2) {
+    ph -= BLUR_PHASES;
+    i++;
+  }
+  if (ph < -BLUR_PHASES / 2) {
+    ph += BLUR_PHASES;
+    i--;
+  }
+  *phase = ph;
+  return i;
+}
+
+/* The K x K window of one sample point: origin (u0, v0) on the half-res
+ * grid and phase indices 0..255 (phase + 128). */
+static void blur_window(idra_s x, idra_s y, int32_t h, int32_t *u0, int32_t *v0, uint8_t *px, uint8_t *py) {
+  int32_t ph;
+  *u0 = nearest_half(x, &ph) - h;
+  *px = (uint8_t)(ph + BLUR_PHASES / 2);
+  *v0 = nearest_half(y, &ph) - h;
+  *py = (uint8_t)(ph + BLUR_PHASES / 2);
+}
+
+typedef struct spectrum_layout {
+  int32_t h, u_min, v_min, u_max, v_max;
+} spectrum_layout;
+
+/* Bounding box of every window on the half-res grid. */
+static void spectrum_layout_of(const idra_lpspectrum_params *p, spectrum_layout *l) {
+  l->h = window_half(half_sigma(p->sigma));
+  l->u_min = l->v_min = INT32_MAX;
+  l->u_max = l->v_max = INT32_MIN;
+  for (uint16_t i = 0; i < p->geometry.rings; i++)
+    for (uint16_t j = 0; j < p->geometry.wedges; j++) {
+      idra_s x, y;
+      int32_t u0, v0;
+      uint8_t px, py;
+      cell_point(&p->geometry, i, j, &x, &y);
+      blur_window(x, y, l->h, &u0, &v0, &px, &py);
+      if (u0 < l->u_min) l->u_min = u0;
+      if (v0 < l->v_min) l->v_min = v0;
+      if (u0 + 2 * l->h > l->u_max) l->u_max = u0 + 2 * l->h;
+      if (v0 + 2 * l->h > l->v_max) l->v_max = v0 + 2 * l->h;
+    }
+}
+
+static int spectrum_sizes(const idra_lpspectrum_params *p, const spectrum_layout *l, size_t *total) {
+  size_t cells = (size_t)p->geometry.rings * p->geometry.wedges;
+  size_t taps = (size_t)(2 * l->h + 1), su = (size_t)(l->u_max - l->u_min + 1), sv = (size_t)(l->v_max - l->v_min + 1);
+  size_t scratch;
+  if (taps > IDRA_SPECTRUM_MAX_TAPS) return IDRA_EINVAL;
+  if (idra_size_mul(&scratch, su, sv) != IDRA_OK || idra_size_mul(&scratch, scratch, sizeof(int32_t)) != IDRA_OK)
+    return IDRA_ERANGE;
+  *total = 0;
+  if (idra_arena_size_add(total, cells * sizeof(uint32_t), 4) != IDRA_OK ||
+      idra_arena_size_add(total, cells * 2, 1) != IDRA_OK ||
+      idra_arena_size_add(total, BLUR_PHASES * taps * sizeof(uint16_t), 2) != IDRA_OK ||
+      idra_arena_size_add(total, 2 * (size_t)p->harmonics * p->geometry.wedges * sizeof(int16_t), 2) != IDRA_OK ||
+      idra_arena_size_add(total, scratch, 4) != IDRA_OK ||
+      idra_arena_size_add(total, (size_t)p->geometry.wedges * sizeof(int32_t), 4) != IDRA_OK ||
+      idra_arena_size_add(total, (2 * su + DECIM_TAPS - 2) * sizeof(uint64_t), 8) != IDRA_OK ||
+      idra_arena_size_add(total, DECIM_SLOTS * su * sizeof(uint64_t), 8) != IDRA_OK)
+    return IDRA_ERANGE;
+  return IDRA_OK;
+}
+
+idra_lpspectrum_params idra_lpspectrum_default_params(uint16_t width, uint16_t height) {
+  idra_lpspectrum_params p = {idra_logpolar_default_params(width, height), IDRA_SPECTRUM_DEFAULT_SIGMA,
+                              IDRA_SPECTRUM_DEFAULT_HARMONICS, IDRA_SPECTRUM_DEFAULT_GAIN};
+  return p;
+}
+
+size_t idra_lpspectrum_bytes(const idra_lpspectrum_params *params) {
+  if (!spectrum_params_valid(params)) return 0;
+  spectrum_layout l;
+  spectrum_layout_of(params, &l);
+  size_t total;
+  return spectrum_sizes(params, &l, &total) == IDRA_OK ? total : 0;
+}
+
+/* Gaussian window weights for one phase index (sample at phase/256 - 1/2
+ * half-res px from the window's centre tap), Q12, summing to exactly 4096
+ * (the rounding residue goes to the largest tap). */
+static void blur_weights(idra_s sigma_h, int32_t h, uint32_t phase, uint16_t *w) {
+  int32_t taps = 2 * h + 1;
+  idra_s g[IDRA_SPECTRUM_MAX_TAPS], sum = 0;
+  idra_s f = idra_div_int(idra_from_int((int32_t)phase - BLUR_PHASES / 2), BLUR_PHASES);
+  for (int32_t a = 0; a < taps; a++) {
+    idra_s z = idra_div(idra_sub(idra_from_int(a - h), f), sigma_h);
+    g[a] = idra_exp(idra_neg(idra_mul(idra_sq(z), IDRA_HALF)));
+    sum = idra_add(sum, g[a]);
+  }
+  int32_t total = 0, big = 0;
+  for (int32_t a = 0; a < taps; a++) {
+    int32_t v = idra_to_int(idra_mul_int(idra_div(g[a], sum), BLUR_ONE));
+    w[a] = (uint16_t)(v < 0 ? 0 : v);
+    total += w[a];
+    if (w[a] > w[big]) big = a;
+  }
+  w[big] = (uint16_t)(w[big] + (BLUR_ONE - total));
+}
+
+int idra_lpspectrum_init(idra_lpspectrum *sp, const idra_lpspectrum_params *params, idra_arena *arena) {
+  if (!sp || !arena || !spectrum_params_valid(params)) return IDRA_EINVAL;
+  spectrum_layout l;
+  spectrum_layout_of(params, &l);
+  size_t total;
+  int rc = spectrum_sizes(params, &l, &total);
+  if (rc != IDRA_OK) return rc;
+  const idra_logpolar_params *g = &params->geometry;
+  size_t cells = (size_t)g->rings * g->wedges, taps = (size_t)(2 * l.h + 1);
+  size_t su = (size_t)(l.u_max - l.u_min + 1), sv = (size_t)(l.v_max - l.v_min + 1);
+  idra_arena_mark_t mark = idra_arena_mark(arena);
+  uint32_t *origin = idra_arena_alloc(arena, cells * sizeof(uint32_t), 4);
+  uint8_t *phase = idra_arena_alloc(arena, cells * 2, 1);
+  uint16_t *weights = idra_arena_alloc(arena, BLUR_PHASES * taps * sizeof(uint16_t), 2);
+  int16_t *dft = idra_arena_alloc(arena, 2 * (size_t)params->harmonics * g->wedges * sizeof(int16_t), 2);
+  int32_t *scratch = idra_arena_alloc(arena, su * sv * sizeof(int32_t), 4);
+  int32_t *ring = idra_arena_alloc(arena, (size_t)g->wedges * sizeof(int32_t), 4);
+  uint64_t *luma_row = idra_arena_alloc(arena, (2 * su + DECIM_TAPS - 2) * sizeof(uint64_t), 8);
+  uint64_t *binom_rows = idra_arena_alloc(arena, DECIM_SLOTS * su * sizeof(uint64_t), 8);
+  if (!origin || !phase || !weights || !dft || !scratch || !ring || !luma_row || !binom_rows) {
+    idra_arena_reset(arena, mark);
+    return IDRA_ENOMEM;
+  }
+  for (uint16_t i = 0; i < g->rings; i++)
+    for (uint16_t j = 0; j < g->wedges; j++) {
+      size_t c = (size_t)i * g->wedges + j;
+      idra_s x, y;
+      int32_t u0, v0;
+      cell_point(g, i, j, &x, &y);
+      blur_window(x, y, l.h, &u0, &v0, &phase[2 * c], &phase[2 * c + 1]);
+      origin[c] = (uint32_t)((size_t)(v0 - l.v_min) * su + (size_t)(u0 - l.u_min));
+    }
+  idra_s sigma_h = half_sigma(params->sigma);
+  for (uint32_t ph = 0; ph < BLUR_PHASES; ph++) blur_weights(sigma_h, l.h, ph, weights + ph * taps);
+  /* cos and sin of 2 pi k j / N, from the exact residue k j mod N. */
+  size_t hn = (size_t)params->harmonics * g->wedges;
+  for (uint32_t k = 0; k < params->harmonics; k++)
+    for (uint32_t j = 0; j < g->wedges; j++) {
+      uint32_t m = (k * j) % g->wedges;
+      idra_s theta = idra_mul(IDRA_TWO_PI, idra_div_int(idra_from_int((int32_t)m), (int32_t)g->wedges));
+      dft[k * g->wedges + j] = (int16_t)idra_to_int(idra_mul_int(idra_cos(theta), DFT_ONE));
+      dft[hn + k * g->wedges + j] = (int16_t)idra_to_int(idra_mul_int(idra_sin(theta), DFT_ONE));
+    }
+  sp->params = *params;
+  sp->taps = (uint16_t)taps;
+  sp->u_min = l.u_min;
+  sp->v_min = l.v_min;
+  sp->su = (uint16_t)su;
+  sp->sv = (uint16_t)sv;
+  sp->origin = origin;
+  sp->phase = phase;
+  sp->weights = weights;
+  sp->dft = dft;
+  sp->scratch = scratch;
+  sp->ring = ring;
+  sp->luma_row = luma_row;
+  sp->binom_rows = binom_rows;
+  return IDRA_OK;
+}
+
+size_t idra_lpspectrum_len(const idra_lpspectrum *sp) {
+  return sp ? (size_t)sp->params.geometry.rings * sp->params.harmonics : 0;
+}
+
+static inline int32_t clamp_i32(int32_t v, int32_t lo, int32_t hi) { return v < lo ? lo : v > hi ? hi : v; }
+
+/* Full-res row y (clamped into the frame) at the columns the decimation
+ * needs (clamped), filtered horizontally at stride 2 into dst[0..su):
+ * dst[u] is centred on x = 2u + 1/2. The filter is linear, so it runs on
+ * packed RGB (a gray pixel is packed into all three fields) and luma is
+ * taken once per half-res pixel; fields stay below 255 * 2^10 < 2^21. */
+static void decimate_row(const idra_lpspectrum *sp, const idra_image *img, int32_t y, uint64_t *dst) {
+  const int32_t w1 = sp->params.geometry.width - 1, h1 = sp->params.geometry.height - 1;
+  const int rgb = img->format == IDRA_PIXEL_RGB8, ch = rgb ? 3 : 1;
+  const uint8_t *row = img->data + (size_t)clamp_i32(y, 0, h1) * img->stride;
+  uint64_t *l = sp->luma_row;
+  const int32_t x_first = 2 * sp->u_min - (DECIM_TAPS / 2 - 1), n = 2 * (int32_t)sp->su + DECIM_TAPS - 2;
+  const uint64_t gray_fields = 1 | UINT64_C(1) << PACK_SHIFT | UINT64_C(1) << (2 * PACK_SHIFT);
+  /* Columns left of, inside and right of the frame: only the edges clamp. */
+  int32_t t_in = clamp_i32(-x_first, 0, n), t_out = clamp_i32(w1 + 1 - x_first, t_in, n);
+  for (int32_t t = 0; t < n; t++) {
+    if (t == t_in && rgb) { /* the interior in one straight run */
+      const uint8_t *p = row + (size_t)(x_first + t) * 3;
+      for (; t < t_out; t++, p += 3) l[t] = pack_rgb(p);
+      if (t == n) break;
+    }
+    const uint8_t *p = row + (size_t)clamp_i32(x_first + t, 0, w1) * (size_t)ch;
+    l[t] = rgb ? pack_rgb(p) : p[0] * gray_fields;
+  }
+  for (int32_t u = 0; u < sp->su; u++) {
+    const uint64_t *q = l + 2 * u;
+    dst[u] = q[0] + q[5] + 5 * (q[1] + q[4]) + 10 * (q[2] + q[3]);
+  }
+}
+
+/* The half-res luma image over the windows' bounding box (the edge
+ * replicated outside the frame), by the separable binomial at stride 2.
+ * A plain 2x2 average (or a 4-tap binomial) aliases a shape's edges into a
+ * grid-locked error of a few 1e-3, which the log compression of the
+ * spectrum turned into false harmonics 4 and 8 on a circle. Q16 luma. */
+static void build_half_res(idra_lpspectrum *sp, const idra_image *img) {
+  const size_t su = sp->su;
+  uint64_t *rows = sp->binom_rows; /* slot = (y - y_first) & (DECIM_SLOTS - 1) */
+  const int32_t y_first = 2 * sp->v_min - (DECIM_TAPS / 2 - 1);
+  const int32_t h1 = sp->params.geometry.height - 1;
+  int32_t last_y = INT32_MIN; /* frame row of the slot filled last */
+  uint64_t *last = NULL;
+  /* Rows above or below the frame repeat its edge row: copied, not refiltered. */
+#define FILL_ROW(rel)                                                          \
+  do {                                                                         \
+    uint64_t *dst_ = rows + (size_t)((rel) & (DECIM_SLOTS - 1)) * su;          \
+    int32_t y_ = clamp_i32(y_first + (rel), 0, h1);                            \
+    if (y_ == last_y)                                                          \
+      memcpy(dst_, last, su * sizeof *dst_);                                   \
+    else                                                                       \
+      decimate_row(sp, img, y_, dst_);                                         \
+    last_y = y_;                                                               \
+    last = dst_;                                                               \
+  } while (0)
+  for (int32_t t = 0; t < DECIM_TAPS - 2; t++) FILL_ROW(t);
+  int32_t *s = sp->scratch;
+  for (int32_t v = 0; v < sp->sv; v++) {
+    int32_t base = 2 * v; /* rows base .. base + 5, relative to y_first */
+    for (int32_t t = DECIM_TAPS - 2; t < DECIM_TAPS; t++) FILL_ROW(base + t);
+    const uint64_t *r[DECIM_TAPS];
+    for (int32_t t = 0; t < DECIM_TAPS; t++) r[t] = rows + (size_t)((base + t) & (DECIM_SLOTS - 1)) * su;
+    for (size_t u = 0; u < su; u++) {
+      uint64_t acc = r[0][u] + r[5][u] + 5 * (r[1][u] + r[4][u]) + 10 * (r[2][u] + r[3][u]);
+      *s++ = luma_packed(acc, 2 * DECIM_SHIFT);
+    }
+  }
+#undef FILL_ROW
+}
+
+/* Blurred samples of one ring into sp->ring (Q16). Row sums are below
+ * 4096 * 65536 = 2^28 and rounded back to Q16 before the vertical pass. */
+static void blur_ring(idra_lpspectrum *sp, uint16_t ring) {
+  const size_t taps = sp->taps, su = sp->su, n = sp->params.geometry.wedges;
+  for (size_t j = 0; j < n; j++) {
+    size_t c = (size_t)ring * n + j;
+    const int32_t *s = sp->scratch + sp->origin[c];
+    const uint16_t *wx = sp->weights + (size_t)sp->phase[2 * c] * taps;
+    const uint16_t *wy = sp->weights + (size_t)sp->phase[2 * c + 1] * taps;
+    int32_t acc = 0;
+    if (taps == 9) { /* the default window, written out: -O2 does not unroll */
+#define ROW9(r)                                                                                                   \
+  ((wx[0] * (r)[0] + wx[1] * (r)[1] + wx[2] * (r)[2] + wx[3] * (r)[3] + wx[4] * (r)[4] + wx[5] * (r)[5] +          \
+    wx[6] * (r)[6] + wx[7] * (r)[7] + wx[8] * (r)[8] + BLUR_ONE / 2) >>                                           \
+   12)
+      for (size_t b = 0; b < 9; b++, s += su) acc += (int32_t)wy[b] * ROW9(s);
+#undef ROW9
+    } else {
+      for (size_t b = 0; b < taps; b++, s += su) {
+        int32_t row = 0;
+        for (size_t a = 0; a < taps; a++) row += (int32_t)wx[a] * s[a];
+        acc += (int32_t)wy[b] * ((row + BLUR_ONE / 2) >> 12);
+      }
+    }
+    sp->ring[j] = (acc + BLUR_ONE / 2) >> 12;
+  }
+}
+
+int idra_logpolar_blurred(idra_lpspectrum *sp, const idra_image *img, idra_s *out) {
+  if (!sp || !out || !sp->scratch) return IDRA_EINVAL;
+  int rc = check_image(img, sp->params.geometry.width, sp->params.geometry.height);
+  if (rc != IDRA_OK) return rc;
+  build_half_res(sp, img);
+  const uint16_t n = sp->params.geometry.wedges;
+  for (uint16_t i = 0; i < sp->params.geometry.rings; i++) {
+    blur_ring(sp, i);
+    for (uint16_t j = 0; j < n; j++) out[(size_t)i * n + j] = from_q16(sp->ring[j]);
+  }
+  return IDRA_OK;
+}
+
+int idra_logpolar_spectrum(idra_lpspectrum *sp, const idra_image *img, idra_s *out) {
+  if (!sp || !out || !sp->scratch) return IDRA_EINVAL;
+  int rc = check_image(img, sp->params.geometry.width, sp->params.geometry.height);
+  if (rc != IDRA_OK) return rc;
+  build_half_res(sp, img);
+  const size_t n = sp->params.geometry.wedges, nh = sp->params.harmonics, hn = nh * n;
+  for (uint16_t i = 0; i < sp->params.geometry.rings; i++) {
+    blur_ring(sp, i);
+    for (size_t k = 0; k < nh; k++) {
+      const int16_t *cs = sp->dft + k * n, *sn = sp->dft + hn + k * n;
+      int64_t re = 0, im = 0;
+      for (size_t j = 0; j < n; j++) {
+        re += (int64_t)sp->ring[j] * cs[j];
+        im += (int64_t)sp->ring[j] * sn[j];
+      }
+      /* Q30 -> Q16; |F| <= N, so both fit int32 for N <= 16384. */
+      idra_s re_s = from_q16((int32_t)rshift_round(re, 14));
+      idra_s im_s = from_q16((int32_t)rshift_round(im, 14));
+      idra_s mag = idra_acc_sqrt(idra_acc_mac(idra_acc_mac(idra_acc_zero(), re_s, re_s), im_s, im_s));
+      out[(size_t)i * nh + k] = idra_log(idra_add(IDRA_ONE, idra_mul(sp->params.gain, mag)));
+    }
+  }
+  return IDRA_OK;
+}
+
+/* ---- cartesian_rgb and joint_vector ------------------------------------- */
+
+int idra_cartesian_rgb(const idra_image *img, uint8_t *out, size_t out_size) {
+  if (!img || !out) return IDRA_EINVAL;
+  int rc = check_image(img, img->width, img->height);
+  if (rc != IDRA_OK) return rc;
+  size_t row = (size_t)img->width * 3;
+  if (out_size / row < img->height) return IDRA_ENOMEM;
+  for (uint16_t y = 0; y < img->height; y++) {
+    const uint8_t *src = img->data + (size_t)y * img->stride;
+    uint8_t *dst = out + (size_t)y * row;
+    if (img->format == IDRA_PIXEL_RGB8) {
+      memcpy(dst, src, row);
+    } else {
+      for (uint16_t x = 0; x < img->width; x++) dst[3 * x] = dst[3 * x + 1] = dst[3 * x + 2] = src[x];
+    }
+  }
+  return IDRA_OK;
+}
+
+int idra_jointvec_init(idra_jointvec *jv, uint32_t count, const idra_s *lo, const idra_s *hi) {
+  if (!jv || !lo || !hi || count < 1 || count > IDRA_JOINTS_MAX) return IDRA_EINVAL;
+  for (uint32_t i = 0; i < count; i++)
+    if (!(lo[i] < hi[i])) return IDRA_EINVAL;
+  jv->count = count;
+  for (uint32_t i = 0; i < count; i++) {
+    jv->lo[i] = lo[i];
+    jv->scale[i] = idra_div(IDRA_ONE, idra_sub(hi[i], lo[i]));
+  }
+  return IDRA_OK;
+}
+
+int idra_joint_vector(const idra_jointvec *jv, const idra_s *angles, idra_s *out) {
+  if (!jv || !angles || !out || jv->count < 1 || jv->count > IDRA_JOINTS_MAX) return IDRA_EINVAL;
+  for (uint32_t i = 0; i < jv->count; i++)
+    out[i] = idra_clamp(idra_mul(idra_sub(angles[i], jv->lo[i]), jv->scale[i]), 0, IDRA_ONE);
+  return IDRA_OK;
+}
