@@ -13,6 +13,8 @@ idra_sources = files(
   'src/primitives.c',
   'src/profile.c',
   'src/filters.c',
+  'src/phylogenetic.c',
+  'src/gaze.c',
 )
 
 idra_public_headers = files(
@@ -24,6 +26,8 @@ idra_public_headers = files(
   'include/idra/status.h',
   'include/idra/vec.h',
   'include/idra/filters.h',
+  'include/idra/phylogenetic.h',
+  'include/idra/gaze.h',
 )
 install_headers(idra_public_headers, subdir : 'idra')
 

@@ -8,7 +8,7 @@ test('bitexact_fixed', bitexact_exe, suite : 'core')
 
 if get_option('tests') == 'full'
   cmocka_dep = dependency('cmocka')
-  core_suites = ['status', 'arena', 'scalar', 'rng', 'vec', 'primitives', 'profile']
+  core_suites = ['status', 'arena', 'scalar', 'rng', 'vec', 'primitives', 'profile', 'gaze', 'phylogenetic']
   foreach suite_name : core_suites
     foreach variant : ['fixed', 'float']
       exe = executable('test_' + suite_name + '_' + variant,
