@@ -2,6 +2,9 @@
  * object of libidra into an image; scripts/cross-check.sh then verifies that
  * nothing in that image needs an allocator, stdio or the OS. */
 #include "idra/arena.h"
+#include "idra/filters.h"
+#include "idra/gaze.h"
+#include "idra/phylogenetic.h"
 #include "idra/primitives.h"
 #include "idra/profile.h"
 #include "idra/rng.h"
@@ -11,6 +14,49 @@
 
 static uint8_t arena_buf[1024];
 volatile idra_s sink;
+
+/* Filters, instinct and gaze on a small frame (a 32 x 24 map fits the probe's arena). */
+static uint8_t frame[32 * 24 * 3];
+static _Alignas(16) uint8_t filter_buf[16 * 1024];
+static int idra_filters_probe(void) {
+  idra_arena a;
+  if (idra_arena_init(&a, filter_buf, sizeof filter_buf) != IDRA_OK) return 1;
+  idra_logpolar lp;
+  idra_logpolar_params lpp = idra_logpolar_default_params(32, 24);
+  lpp.rings = lpp.wedges = 8;
+  idra_lpspectrum sp;
+  idra_lpspectrum_params spp = idra_lpspectrum_default_params(32, 24);
+  spp.geometry = lpp;
+  spp.harmonics = 4;
+  if (idra_logpolar_bytes(&lpp) == 0 || idra_lpspectrum_bytes(&spp) == 0) return 2;
+  if (idra_logpolar_init(&lp, &lpp, &a) != IDRA_OK || idra_lpspectrum_init(&sp, &spp, &a) != IDRA_OK) return 3;
+  idra_image img = idra_image_packed(frame, 32, 24, IDRA_PIXEL_RGB8);
+  static idra_s gray[64], sat[64], spec[32], blur[64];
+  if (idra_logpolar_gray(&lp, &img, gray) || idra_logpolar_saturation(&lp, &img, sat) ||
+      idra_logpolar_gray_saturation(&lp, &img, gray, sat) || idra_logpolar_spectrum(&sp, &img, spec) ||
+      idra_logpolar_blurred(&sp, &img, blur) || idra_cartesian_rgb(&img, filter_buf, sizeof filter_buf))
+    return 4;
+  idra_jointvec jv;
+  idra_s lo[2] = {-IDRA_ONE, 0}, hi[2] = {IDRA_ONE, IDRA_ONE}, q[2] = {0, IDRA_HALF}, jout[2];
+  if (idra_jointvec_init(&jv, 2, lo, hi) || idra_joint_vector(&jv, q, jout)) return 5;
+  idra_phylogenetic ph;
+  idra_phylogenetic_params php = idra_phylogenetic_default_params();
+  idra_filter_view views[IDRA_FILTER_KIND_COUNT] = {{0, 0}};
+  views[IDRA_FILTER_LOGPOLAR_SATURATION].data = sat;
+  views[IDRA_FILTER_LOGPOLAR_SATURATION].len = idra_logpolar_len(&lp);
+  idra_s signal, yaw, pitch, v;
+  idra_instinct_params ip = idra_instinct_saturation_fraction();
+  if (idra_phylogenetic_init(&ph, &php) || idra_phylogenetic_step(&ph, views, &signal) ||
+      idra_instinct_eval(&ip, sat, 64, &v))
+    return 6;
+  idra_gaze gz;
+  idra_gaze_params gp = idra_gaze_default_params();
+  if (idra_gaze_init(&gz, &gp, 1) || idra_gaze_step(&gz, signal, &yaw, &pitch)) return 7;
+  idra_gaze_set(&gz, yaw, pitch);
+  sink = spec[0] + blur[0] + jout[1] + v + idra_gaze_delta(&gp, signal) + idra_logpolar_ring_radius(&lpp, 3) +
+         (idra_s)idra_lpspectrum_len(&sp);
+  return 0;
+}
 
 int idra_link_probe(void);
 int idra_link_probe(void) {
@@ -47,6 +93,7 @@ int idra_link_probe(void) {
   if (idra_profile_integrate(prof, 20, IDRA_ONE, 0, -IDRA_ONE, IDRA_ONE, traj) != IDRA_OK) return 6;
   sink = traj[19] + idra_primitives_centre(&pp, 0) + idra_primitive_value(&pp, 1, IDRA_ONE) +
          (idra_s)idra_primitives_bytes(&pp);
+  if (idra_filters_probe() != 0) return 7;
   return idra_strerror(IDRA_EINVAL)[0] == 'i' ? 0 : 4;
 }
 

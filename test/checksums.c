@@ -1,5 +1,8 @@
 #include "checksums.h"
 
+#include "idra/filters.h"
+#include "idra/gaze.h"
+#include "idra/phylogenetic.h"
 #include "idra/primitives.h"
 #include "idra/profile.h"
 #include "idra/rng.h"
@@ -116,6 +119,61 @@ int compute_checksums(checksum_entry *out, int max) {
     h_p = 0;
   }
   PUT("motor", h_p);
+
+  /* Filters on a 160 x 120 frame: smooth gradients, a dark disc, a red
+   * square and pixel noise; then the instinct and 500 gaze steps driven by
+   * its signal. */
+  enum { FW = 160, FH = 120 };
+  static uint8_t frame[FW * FH * 3];
+  static _Alignas(16) uint8_t fbuf[80 * 1024];
+  static idra_s gray[1024], sat[1024], spec[288], blur[1024];
+  idra_rng_seed(&r, 2024, 5);
+  for (int row = 0; row < FH; row++)
+    for (int col = 0; col < FW; col++) {
+      uint8_t *px = frame + 3 * (row * FW + col);
+      int dx = col - 70, dy = row - 62, disc = dx * dx + dy * dy < 30 * 30;
+      int square = col > 95 && col < 130 && row > 20 && row < 55;
+      px[0] = (uint8_t)(square ? 210 : disc ? 20 : 100 + col);
+      px[1] = (uint8_t)(square ? 30 : disc ? 25 : 60 + row);
+      px[2] = (uint8_t)((disc ? 30 : 128) + (int)idra_rng_below(&r, 16));
+    }
+  uint32_t h_lp = FNV_INIT, h_sp = FNV_INIT, h_ph = FNV_INIT;
+  idra_logpolar lp;
+  idra_lpspectrum sp;
+  idra_logpolar_params lpp = idra_logpolar_default_params(FW, FH);
+  idra_lpspectrum_params spp = idra_lpspectrum_default_params(FW, FH);
+  idra_image img = idra_image_packed(frame, FW, FH, IDRA_PIXEL_RGB8);
+  if (idra_arena_init(&arena, fbuf, sizeof fbuf) == IDRA_OK && idra_logpolar_init(&lp, &lpp, &arena) == IDRA_OK &&
+      idra_lpspectrum_init(&sp, &spp, &arena) == IDRA_OK && idra_logpolar_gray_saturation(&lp, &img, gray, sat) == IDRA_OK &&
+      idra_logpolar_spectrum(&sp, &img, spec) == IDRA_OK && idra_logpolar_blurred(&sp, &img, blur) == IDRA_OK) {
+    for (int i = 0; i < 1024; i++) h_lp = fnv(fnv(h_lp, gray[i]), sat[i]);
+    lp.params.contrast = IDRA_CONTRAST_MINMAX;
+    if (idra_logpolar_gray(&lp, &img, gray) != IDRA_OK) h_lp = 0;
+    for (int i = 0; i < 1024; i++) h_lp = fnv(h_lp, gray[i]);
+    for (int i = 0; i < 288; i++) h_sp = fnv(h_sp, spec[i]);
+    for (int i = 0; i < 1024; i++) h_sp = fnv(h_sp, blur[i]);
+    idra_phylogenetic_params php = idra_phylogenetic_default_params();
+    idra_phylogenetic ph;
+    idra_gaze_params gp = idra_gaze_default_params();
+    idra_gaze gz;
+    idra_filter_view views[IDRA_FILTER_KIND_COUNT] = {{0, 0}};
+    views[IDRA_FILTER_LOGPOLAR_SATURATION].data = sat;
+    views[IDRA_FILTER_LOGPOLAR_SATURATION].len = 1024;
+    idra_s signal = 0, yaw, pitch;
+    if (idra_phylogenetic_init(&ph, &php) != IDRA_OK || idra_phylogenetic_step(&ph, views, &signal) != IDRA_OK ||
+        idra_gaze_init(&gz, &gp, 17) != IDRA_OK)
+      h_ph = 0;
+    h_ph = fnv(h_ph, signal);
+    for (int step = 0; step < 500; step++) {
+      if (idra_gaze_step(&gz, (step / 50) % 2 ? signal : 0, &yaw, &pitch) != IDRA_OK) h_ph = 0;
+      h_ph = fnv(fnv(h_ph, yaw), pitch);
+    }
+  } else {
+    h_lp = h_sp = h_ph = 0;
+  }
+  PUT("logpolar", h_lp);
+  PUT("spectrum", h_sp);
+  PUT("phylo_gaze", h_ph);
 #undef PUT
   return n;
 }

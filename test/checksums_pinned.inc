@@ -13,3 +13,6 @@
   {"rng_below", 0x75f20e01u},
   {"kernels", 0x2ba57ff1u},
   {"motor", 0xeea583b9u},
+  {"logpolar", 0xcc9b9c10u},
+  {"spectrum", 0xe0454ddcu},
+  {"phylo_gaze", 0xba5b105du},
