@@ -19,18 +19,18 @@ if get_option('tests') == 'full'
   endforeach
 
   # Suites checked against OpenCV: OpenCV 4 has no C API, so cv_ref.cpp wraps
-  # it behind a C interface. C++ and OpenCV are test-only, never core.
+  # it behind a C interface. C++ and OpenCV are test-only, never core. Test
+  # frames are drawn with the shapes of sim/shapes (sim_geometry_dep).
   add_languages('cpp', native : false, required : true)
   opencv_dep = dependency('opencv4', include_type : 'system')
-  test_raster = static_library('test_raster', 'raster.c', dependencies : m_dep)
   cv_ref = static_library('cv_ref', 'cv_ref.cpp', dependencies : opencv_dep)
   opencv_suites = ['filters']
   foreach suite_name : opencv_suites
     foreach variant : ['fixed', 'float']
       exe = executable('test_' + suite_name + '_' + variant,
         'test_' + suite_name + '.c',
-        link_with : [test_raster, cv_ref],
-        dependencies : [idra_dep[variant], cmocka_dep, m_dep, opencv_dep])
+        link_with : cv_ref,
+        dependencies : [idra_dep[variant], cmocka_dep, m_dep, opencv_dep, sim_geometry_dep])
       test(suite_name + '_' + variant, exe, suite : ['core', variant], timeout : 120)
     endforeach
   endforeach

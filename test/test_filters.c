@@ -16,13 +16,29 @@
 #include "cv_ref.h"
 #include "idra/filters.h"
 #include "idra/rng.h"
-#include "raster.h"
+#include "shapes.h"
 
 enum { W = 160, H = 120 };
 
 static _Alignas(16) uint8_t arena_buf[1 << 20];
 static uint8_t frame[W * H * 3];
 static const uint8_t WHITE[3] = {255, 255, 255}, BLACK[3] = {0, 0, 0};
+
+static void fill(uint8_t *rgb, int w, int h, const uint8_t colour[3]) {
+  sim_image img = {rgb, w, h};
+  sim_image_fill(&img, colour);
+}
+
+/* Paints a sim/shapes outline centred on image point (cx, cy) (pixel centres
+ * at integers, y down): size px as sim_shape defines it, rotation in degrees,
+ * ss x ss supersamples per pixel. Board point (x, -y) is image point (x, y). */
+static void draw(uint8_t *rgb, int w, int h, sim_shape_kind kind, double cx, double cy, double size, double rot_deg,
+                 const uint8_t colour[3], int ss) {
+  sim_image img = {rgb, w, h};
+  sim_raster_view view = {-0.5, 0.5, 1.0, ss};
+  sim_shape shape = {kind, cx, -cy, size, rot_deg, {colour[0], colour[1], colour[2]}};
+  sim_raster_shape(&img, &view, &shape);
+}
 
 static void arena_fresh(idra_arena *a) { assert_int_equal(idra_arena_init(a, arena_buf, sizeof arena_buf), IDRA_OK); }
 
@@ -52,15 +68,13 @@ static void shapes_frame(uint8_t *rgb, int w, int h, uint64_t seed) {
   static const uint8_t colours[5][3] = {{0, 0, 0}, {230, 20, 20}, {20, 200, 40}, {30, 40, 220}, {240, 200, 0}};
   idra_rng r;
   idra_rng_seed(&r, seed, 2);
-  raster_fill(rgb, w, h, WHITE);
-  raster_pt v[128];
+  static const sim_shape_kind kinds[3] = {SIM_SHAPE_STAR, SIM_SHAPE_SQUARE, SIM_SHAPE_CIRCLE};
+  fill(rgb, w, h, WHITE);
   for (int s = 0; s < 7; s++) {
     double cx = w * D(idra_rng_uniform01(&r)), cy = h * D(idra_rng_uniform01(&r));
-    double rad = 8 + 25 * D(idra_rng_uniform01(&r)), rot = 2 * M_PI * D(idra_rng_uniform01(&r));
-    int kind = (int)idra_rng_below(&r, 3);
-    int n = kind == 0 ? raster_star(v, 5, 0.45, cx, cy, rad, rot)
-                      : kind == 1 ? raster_star(v, 4, 1, cx, cy, rad, rot) : raster_star(v, 64, 1, cx, cy, rad, 0);
-    raster_polygon(rgb, w, h, v, n, colours[idra_rng_below(&r, 5)], 4);
+    double size = 16 + 50 * D(idra_rng_uniform01(&r)), rot = 360 * D(idra_rng_uniform01(&r));
+    sim_shape_kind kind = kinds[idra_rng_below(&r, 3)];
+    draw(rgb, w, h, kind, cx, cy, size, rot, colours[idra_rng_below(&r, 5)], 4);
   }
 }
 
@@ -147,7 +161,7 @@ static void uniform_frames_are_exact(void **state) {
   const uint8_t colours[4][3] = {{255, 255, 255}, {0, 0, 0}, {128, 128, 128}, {255, 0, 0}};
   const double gray[4] = {1, 0, 128 / 255.0, 0.299}, sat[4] = {0, 0, 0, 1};
   for (int k = 0; k < 4; k++) {
-    raster_fill(frame, W, H, colours[k]);
+    fill(frame, W, H, colours[k]);
     idra_image img = idra_image_packed(frame, W, H, IDRA_PIXEL_RGB8);
     assert_int_equal(idra_logpolar_gray(&lp, &img, out), IDRA_OK);
     for (int c = 0; c < 1024; c++) assert_close(D(out[c]), gray[k], FIXED_LSB);
@@ -155,7 +169,7 @@ static void uniform_frames_are_exact(void **state) {
     for (int c = 0; c < 1024; c++) assert_close(D(out[c]), sat[k], FIXED_LSB);
   }
   /* White and black are exact, not merely close. */
-  raster_fill(frame, W, H, WHITE);
+  fill(frame, W, H, WHITE);
   idra_image img = idra_image_packed(frame, W, H, IDRA_PIXEL_RGB8);
   assert_int_equal(idra_logpolar_gray(&lp, &img, out), IDRA_OK);
   for (int c = 0; c < 1024; c++) assert_true(out[c] == IDRA_ONE);
@@ -263,11 +277,9 @@ static void contrast_normalisation_removes_colour(void **state) {
   /* The same star in black, red, green and blue on white: one vector. */
   const uint8_t colours[4][3] = {{0, 0, 0}, {255, 0, 0}, {0, 255, 0}, {0, 0, 255}};
   static idra_s out[4][1024];
-  raster_pt v[10];
-  int n = raster_star(v, 5, 0.45, 83.3, 57.1, 35, 0.3);
   for (int k = 0; k < 4; k++) {
-    raster_fill(frame, W, H, WHITE);
-    raster_polygon(frame, W, H, v, n, colours[k], 4);
+    fill(frame, W, H, WHITE);
+    draw(frame, W, H, SIM_SHAPE_STAR, 83.3, 57.1, 70, 17, colours[k], 4);
     idra_image img = idra_image_packed(frame, W, H, IDRA_PIXEL_RGB8);
     assert_int_equal(idra_logpolar_gray(&lp, &img, out[k]), IDRA_OK);
     idra_s mn = IDRA_ONE, mx = 0;
@@ -289,11 +301,11 @@ static void contrast_normalisation_removes_colour(void **state) {
   assert_int_equal(idra_logpolar_gray(&plain, &img, out[1]), IDRA_OK);
   assert_close(D(out[1][0]), 0.114, 2e-3); /* blue star at the fovea */
   /* A blank view gives zeros, not amplified noise. */
-  raster_fill(frame, W, H, WHITE);
+  fill(frame, W, H, WHITE);
   frame[3 * (60 * W + 80)] = 250; /* one slightly different pixel at the centre */
   assert_int_equal(idra_logpolar_gray(&lp, &img, out[0]), IDRA_OK);
   for (int c = 0; c < 1024; c++) assert_true(D(out[0][c]) <= 5 / 255.0 / 0.1 + 1e-3);
-  raster_fill(frame, W, H, WHITE);
+  fill(frame, W, H, WHITE);
   assert_int_equal(idra_logpolar_gray(&lp, &img, out[0]), IDRA_OK);
   for (int c = 0; c < 1024; c++) assert_true(out[0][c] == 0);
 }
@@ -380,11 +392,9 @@ static void spectrum_is_the_dft_of_the_blurred_rings(void **state) {
   assert_true(worst < PER_BUILD(0.01, 0.01));
 }
 
-static void draw_centred(int points, double inner, double r, double rot) {
-  raster_pt v[256];
-  raster_fill(frame, W, H, WHITE);
-  int n = raster_star(v, points, inner, (W - 1) / 2.0, (H - 1) / 2.0, r, rot);
-  raster_polygon(frame, W, H, v, n, BLACK, 8);
+static void draw_centred(sim_shape_kind kind, double size, double rot_deg) {
+  fill(frame, W, H, WHITE);
+  draw(frame, W, H, kind, (W - 1) / 2.0, (H - 1) / 2.0, size, rot_deg, BLACK, 8);
 }
 
 static double spec_dist(const idra_s *a, const idra_s *b, size_t n) {
@@ -399,19 +409,19 @@ static void spectrum_is_rotation_invariant(void **state) {
   idra_lpspectrum sp;
   spectrum_setup(&sp, &a);
   static idra_s base[288], rot[288], square[288];
-  draw_centred(5, 0.45, 38, 0.1);
+  draw_centred(SIM_SHAPE_STAR, 76, 6);
   spectrum_of(&sp, frame, base);
   double worst = 0;
   for (int k = 1; k <= 8; k++) {
-    draw_centred(5, 0.45, 38, 0.1 + k * 2 * M_PI / 32);
+    draw_centred(SIM_SHAPE_STAR, 76, 6 + k * 360.0 / 32);
     spectrum_of(&sp, frame, rot);
     worst = fmax(worst, spec_dist(base, rot, 288));
   }
   /* A rotation that is not a multiple of the wedge: still close. */
-  draw_centred(5, 0.45, 38, 0.1 + 0.37);
+  draw_centred(SIM_SHAPE_STAR, 76, 6 + 21.2);
   spectrum_of(&sp, frame, rot);
   double off_grid = spec_dist(base, rot, 288);
-  draw_centred(4, 1, 38, 0.1);
+  draw_centred(SIM_SHAPE_SQUARE, 54, 6);
   spectrum_of(&sp, frame, square);
   double other_shape = spec_dist(base, square, 288);
   print_message("  star rotated by k*360/32 deg: max |diff| %.4f; by 21.2 deg: %.4f; star vs square: %.4f\n", worst,
@@ -439,14 +449,18 @@ static void spectrum_signatures_of_shapes(void **state) {
   idra_lpspectrum sp;
   spectrum_setup(&sp, &a);
   static idra_s spec[288];
+  /* Outlines of about 40 px radius; the rings between the inscribed and the
+   * circumscribed radius cross the outline. */
   const struct {
-    int points;
-    double inner, r_lo, r_hi;
+    sim_shape_kind kind;
+    double size, r_lo, r_hi;
     int want;
     const char *name;
-  } shapes[] = {{5, 0.45, 18, 38, 5, "star"}, {4, 1, 28, 38, 4, "square"}, {3, 1, 20, 38, 3, "triangle"}};
+  } shapes[] = {{SIM_SHAPE_STAR, 80, 17, 38, 5, "star"},
+                {SIM_SHAPE_SQUARE, 56, 28, 38, 4, "square"},
+                {SIM_SHAPE_TRIANGLE, 80, 20, 38, 3, "triangle"}};
   for (size_t s = 0; s < 3; s++) {
-    draw_centred(shapes[s].points, shapes[s].inner, 40, 0.2);
+    draw_centred(shapes[s].kind, shapes[s].size, 11);
     spectrum_of(&sp, frame, spec);
     double e[9];
     harmonic_energy(spec, &sp.params, shapes[s].r_lo, shapes[s].r_hi, e);
@@ -462,7 +476,7 @@ static void spectrum_signatures_of_shapes(void **state) {
    * exact double-precision Gaussian at the exact points gives 0.09 on the
    * same rasterised circle (harmonics 4 and 8 of the square grid, at the rim
    * rings), this filter 0.12, against a star's harmonic 5 of 4 per ring. */
-  draw_centred(256, 1, 30, 0);
+  draw_centred(SIM_SHAPE_CIRCLE, 60, 0);
   spectrum_of(&sp, frame, spec);
   double worst = 0;
   for (int i = 0; i < 32; i++)
@@ -565,7 +579,7 @@ static void errors_are_reported(void **state) {
   assert_int_equal(idra_logpolar_init(&lp, &good, &a), IDRA_OK);
 
   static idra_s out[1024];
-  raster_fill(frame, W, H, WHITE);
+  fill(frame, W, H, WHITE);
   idra_image img = idra_image_packed(frame, W, H, IDRA_PIXEL_RGB8);
   idra_image small = idra_image_packed(frame, 80, 60, IDRA_PIXEL_RGB8);
   idra_image short_stride = img, bad_format = img, no_data = img;
