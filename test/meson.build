@@ -35,3 +35,17 @@ if get_option('tests') == 'full'
     endforeach
   endforeach
 endif
+
+# The experiment-1 toy world (test-only, shapes from sim/shapes) and the
+# suites that render through it.
+if get_option('tests') == 'full'
+  toyworld_exp1 = static_library('toyworld_exp1', 'toyworld_exp1.c', dependencies : sim_geometry_dep)
+  foreach suite_name : ['toyworld_exp1']
+    foreach variant : ['fixed', 'float']
+      exe = executable('test_' + suite_name + '_' + variant, 'test_' + suite_name + '.c',
+        link_with : toyworld_exp1,
+        dependencies : [idra_dep[variant], cmocka_dep, m_dep, sim_geometry_dep])
+      test(suite_name + '_' + variant, exe, suite : ['core', variant], timeout : 300)
+    endforeach
+  endforeach
+endif

@@ -42,6 +42,13 @@ static void draw(uint8_t *rgb, int w, int h, sim_shape_kind kind, double cx, dou
 
 static void arena_fresh(idra_arena *a) { assert_int_equal(idra_arena_init(a, arena_buf, sizeof arena_buf), IDRA_OK); }
 
+/* The default 32 x 32 map of a 160 x 120 frame in a fresh arena. */
+static void default_map(idra_arena *a, idra_logpolar *lp) {
+  arena_fresh(a);
+  idra_logpolar_params p = idra_logpolar_default_params(W, H);
+  assert_int_equal(idra_logpolar_init(lp, &p, a), IDRA_OK);
+}
+
 /* Smooth colour field: per channel three plane waves of 20..60 px wavelength. */
 static void smooth_frame(uint8_t *rgb, int w, int h, uint64_t seed) {
   idra_rng r;
@@ -153,10 +160,8 @@ static void default_geometry(void **state) {
 static void uniform_frames_are_exact(void **state) {
   (void)state;
   idra_arena a;
-  arena_fresh(&a);
-  idra_logpolar_params p = idra_logpolar_default_params(W, H);
   idra_logpolar lp;
-  assert_int_equal(idra_logpolar_init(&lp, &p, &a), IDRA_OK);
+  default_map(&a, &lp);
   static idra_s out[1024];
   const uint8_t colours[4][3] = {{255, 255, 255}, {0, 0, 0}, {128, 128, 128}, {255, 0, 0}};
   const double gray[4] = {1, 0, 128 / 255.0, 0.299}, sat[4] = {0, 0, 0, 1};
@@ -178,10 +183,8 @@ static void uniform_frames_are_exact(void **state) {
 static void gray_and_saturation_match_opencv(void **state) {
   (void)state;
   idra_arena a;
-  arena_fresh(&a);
-  idra_logpolar_params p = idra_logpolar_default_params(W, H);
   idra_logpolar lp;
-  assert_int_equal(idra_logpolar_init(&lp, &p, &a), IDRA_OK);
+  default_map(&a, &lp);
   static uint8_t gray[W * H];
   err_stats worst[2][3] = {{{0, 0}}};
   for (uint64_t seed = 0; seed < 4; seed++) {
@@ -243,10 +246,8 @@ static void other_sizes_match_opencv(void **state) {
 static void stride_and_repeated_calls(void **state) {
   (void)state;
   idra_arena a;
-  arena_fresh(&a);
-  idra_logpolar_params p = idra_logpolar_default_params(W, H);
   idra_logpolar lp;
-  assert_int_equal(idra_logpolar_init(&lp, &p, &a), IDRA_OK);
+  default_map(&a, &lp);
   shapes_frame(frame, W, H, 3);
   /* The same frame inside rows of 500 bytes. */
   static uint8_t wide[500 * H];

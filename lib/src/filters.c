@@ -216,14 +216,18 @@ static void contrast_minmax(idra_s *out, size_t n, idra_s floor) {
 /* The first tap of cell c and the row stride, for the passes below. */
 #define TAP_PIXEL(t, step) (img->data + (size_t)(t)->y0 * st + (size_t)(t)->x0 * (step))
 
+/* Interpolated luma of one cell of an RGB frame, Q16. */
+static inline int32_t gray_cell(const idra_logpolar_tap *t, const uint8_t *p, size_t st) {
+  uint64_t acc = t->w[0] * pack_rgb(p) + t->w[1] * pack_rgb(p + 3) + t->w[2] * pack_rgb(p + st) +
+                 t->w[3] * pack_rgb(p + st + 3);
+  return luma_packed(acc, BILINEAR_BITS);
+}
+
 static void gray_pass_rgb(const idra_logpolar *lp, const idra_image *img, idra_s *out) {
   const size_t cells = idra_logpolar_len(lp), st = img->stride;
   for (size_t c = 0; c < cells; c++) {
     const idra_logpolar_tap *t = &lp->taps[c];
-    const uint8_t *p = TAP_PIXEL(t, 3);
-    uint64_t acc = t->w[0] * pack_rgb(p) + t->w[1] * pack_rgb(p + 3) + t->w[2] * pack_rgb(p + st) +
-                   t->w[3] * pack_rgb(p + st + 3);
-    out[c] = from_q16(luma_packed(acc, BILINEAR_BITS));
+    out[c] = from_q16(gray_cell(t, TAP_PIXEL(t, 3), st));
   }
 }
 
@@ -288,9 +292,7 @@ int idra_logpolar_gray_saturation(const idra_logpolar *lp, const idra_image *img
   for (size_t c = 0; c < cells; c++) {
     const idra_logpolar_tap *t = &lp->taps[c];
     const uint8_t *p = TAP_PIXEL(t, 3);
-    uint64_t acc = t->w[0] * pack_rgb(p) + t->w[1] * pack_rgb(p + 3) + t->w[2] * pack_rgb(p + st) +
-                   t->w[3] * pack_rgb(p + st + 3);
-    gray[c] = from_q16(luma_packed(acc, BILINEAR_BITS));
+    gray[c] = from_q16(gray_cell(t, p, st));
     sat[c] = from_q16(sat_cell(t, p, st, recip));
   }
   if (lp->params.contrast == IDRA_CONTRAST_MINMAX) contrast_minmax(gray, cells, lp->params.contrast_floor);
