@@ -31,8 +31,9 @@
  * values in Q16 (1.0 = 65536), table weights in Q12, 32- and 64-bit sums;
  * only the final value is converted to idra_s. The tables themselves are
  * computed with the idra_s helpers, so the fixed build is bit-identical on
- * every platform and the float build differs from it by table rounding only
- * (< 1e-4). */
+ * every platform and the float build differs from it only where a table
+ * entry rounds differently (both stay within the OpenCV tolerances of the
+ * tests). Per-call times: bench/bench_filters.c. */
 #ifndef IDRA_FILTERS_H
 #define IDRA_FILTERS_H
 
