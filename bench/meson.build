@@ -29,3 +29,9 @@ foreach variant : ['fixed', 'float']
     dependencies : [idra_dep[variant], m_dep])
   benchmark('kmeans_' + variant, bench_kmeans_exe, timeout : 300)
 endforeach
+
+# Filters, instinct and gaze step: per-call times in both scalar builds.
+foreach variant : ['fixed', 'float']
+  benchmark('filters_' + variant, executable('bench_filters_' + variant, 'bench_filters.c',
+    dependencies : idra_dep[variant]), timeout : 300)
+endforeach

@@ -16,6 +16,9 @@ idra_sources = files(
   'src/ica.c',
   'src/kmeans.c',
   'src/ontogenetic.c',
+  'src/filters.c',
+  'src/phylogenetic.c',
+  'src/gaze.c',
 )
 
 idra_public_headers = files(
@@ -30,6 +33,9 @@ idra_public_headers = files(
   'include/idra/scalar.h',
   'include/idra/status.h',
   'include/idra/vec.h',
+  'include/idra/filters.h',
+  'include/idra/phylogenetic.h',
+  'include/idra/gaze.h',
 )
 install_headers(idra_public_headers, subdir : 'idra')
 

@@ -18,3 +18,6 @@
   {"ica_defl", 0xff3731d4u},
   {"kmeans", 0x7d60c20cu},
   {"ontogenetic", 0x6098b1a2u},
+  {"logpolar", 0xcc9b9c10u},
+  {"spectrum", 0xe0454ddcu},
+  {"phylo_gaze", 0xba5b105du},
