@@ -57,7 +57,8 @@ endif
 
 # Host-side suites (tools/common and friends): built once, not per scalar.
 if get_option('tests') == 'full' and get_option('tools')
-  host_suites = {'ini_doc' : host_common_dep, 'atomic_file' : host_common_dep}
+  host_suites = {'ini_doc' : host_common_dep, 'atomic_file' : host_common_dep,
+                 'exp1_metrics' : host_common_dep}
   foreach suite_name, suite_dep : host_suites
     exe = executable('test_' + suite_name, 'test_' + suite_name + '.c',
       dependencies : [suite_dep, cmocka_dep])
