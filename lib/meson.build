@@ -36,6 +36,8 @@ idra_public_headers = files(
   'include/idra/filters.h',
   'include/idra/phylogenetic.h',
   'include/idra/gaze.h',
+  'include/idra/im.h',
+  'include/idra/net.h',
 )
 install_headers(idra_public_headers, subdir : 'idra')
 
