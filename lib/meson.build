@@ -19,6 +19,8 @@ idra_sources = files(
   'src/filters.c',
   'src/phylogenetic.c',
   'src/gaze.c',
+  'src/im.c',
+  'src/net.c',
 )
 
 idra_public_headers = files(

@@ -154,6 +154,7 @@ typedef struct idra_net {
   uint32_t output;                          /* output module index */
   idra_im_storage storage;
   uint32_t filter_len[IDRA_FILTER_KIND_COUNT];
+  uint32_t filter_used;            /* bit k set when some module reads filter kind k */
   idra_s *input;                   /* scratch: the largest concatenated input */
   idra_s *prev_out[IDRA_NET_MAX_MODULES];  /* previous step's category vector (feedback sources), else NULL */
   idra_s prev_relevant[IDRA_NET_MAX_MODULES]; /* previous step's relevant signal of every module */
