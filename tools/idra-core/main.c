@@ -1,0 +1,550 @@
+/* idra-core: the IDRA daemon (thesis Chapter 4: Bind, Train, Run, Save).
+ * See --help, README.md ("Configuration reference") and lcmtypes/README.md
+ * for the channels and the step protocol. */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <getopt.h>
+#include <lcm/lcm.h>
+#include <signal.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "atomic_file.h"
+#include "config.h"
+#include "engine.h"
+#include "idra_msgs.h"
+#include "lcm_url.h"
+#include "report_net.h"
+
+static const char usage[] =
+    "usage: idra-core --robot R.ini --net N.ini [options]\n"
+    "  --robot FILE        robot configuration (config/robots/*.ini)\n"
+    "  --net FILE          network configuration (config/nets/*.ini)\n"
+    "  --set S.K=V         override a configuration value (repeatable; named sections as kind:name,\n"
+    "                      e.g. module:im1.gate=0.5), checked like the file\n"
+    "  --check             bind robot and net, print the network and its memory, exit 0 (or 2)\n"
+    "  --dot               print the network as Graphviz DOT and exit\n"
+    "  --state DIR         saved state folder (DIR/state.bin, DIR/state.bin.prev); loaded when present\n"
+    "  --mode M            auto (default: train what is missing, save, run), train-net, run\n"
+    "  --lcm-url URL       default: the robot file's lcm_url (" IDRA_LCM_DEFAULT_URL ")\n"
+    "  --allow-network     accept ttl > 0 (never used by tests)\n"
+    "  --steps N           exit (saving) after N agent steps in this session (default: until SIGINT/SIGTERM)\n"
+    "  --seed S            the net's seed (same as --set net.seed=S)\n"
+    "  --replay LOG        read sensor messages from an LCM log as fast as possible (no network)\n"
+    "  --out OUT.lcmlog    with --replay: write commands and status there (time stamps from the sensors)\n"
+    "  --quiet             no progress output\n"
+    "  --help              this text\n"
+    "Signals: SIGUSR1 saves now; SIGINT/SIGTERM save and exit.\n"
+    "Exit status: 0 done, 1 runtime failure, 2 bad arguments or configuration (nothing started).\n";
+
+typedef struct options {
+  const char *robot, *net, *state, *lcm_url, *replay, *out;
+  const char *sets[64];
+  int n_sets;
+  char seed_set[64];
+  int check, dot, allow_network, quiet;
+  int mode; /* 0 auto, else engine_mode */
+  long long steps;
+} options;
+
+static volatile sig_atomic_t stop_flag, save_flag;
+static void on_stop(int sig) {
+  (void)sig;
+  stop_flag = 1;
+}
+static void on_usr1(int sig) {
+  (void)sig;
+  save_flag = 1;
+}
+
+/* The step being assembled: one message per sensor with the same seq and session. */
+typedef struct pending {
+  int active;
+  int64_t seq, session, utime;
+  int have_image, have_joints;
+  idra_image_t image;
+  double joints[CFG_MAX_JOINTS];
+  struct timespec started;
+} pending;
+
+typedef struct app {
+  options opt;
+  cfg_all cfg;
+  engine eng;
+  lcm_t *lcm;
+  lcm_eventlog_t *outlog;
+  char chan_camera[96], chan_joints[96], chan_status[96], chan_joint_cmd[96], chan_motor_cmd[96];
+  int need_image, need_joints, joint_sensor, camera_sensor;
+  idra_msg_limits limits;
+  idra_msg_counters counters;
+  int64_t stale, incomplete;
+  pending cur;
+  int64_t last_session, last_seq; /* the step answered last */
+  int answered;
+  uint8_t *cached_cmd;            /* encoded command of that step */
+  int cached_len;
+  const char *cached_chan;
+  long long steps_done;
+  int mode;                       /* engine mode now */
+  char state_path[600];
+  int last_pct;
+  int fatal;
+} app;
+
+static double elapsed_ms(const struct timespec *t0) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)(t.tv_sec - t0->tv_sec) * 1e3 + (double)(t.tv_nsec - t0->tv_nsec) / 1e6;
+}
+
+static void pending_clear(pending *p) {
+  if (p->have_image) idra_image_t_decode_cleanup(&p->image);
+  memset(p, 0, sizeof *p);
+}
+
+static int save_state(app *a, const char *when) {
+  if (!a->opt.state) return 0;
+  void *data;
+  size_t size;
+  engine_save(&a->eng, &data, &size);
+  char why[256];
+  int rc = atomic_file_write(a->state_path, data, size, why);
+  free(data);
+  if (rc) {
+    fprintf(stderr, "idra-core: cannot save %s: %s\n", a->state_path, why);
+    return -1;
+  }
+  if (!a->opt.quiet) fprintf(stderr, "idra-core: state saved to %s (%zu bytes, %s)\n", a->state_path, size, when);
+  return 0;
+}
+
+static void publish(app *a, const char *chan, const void *buf, int len, int64_t utime) {
+  if (a->outlog) {
+    lcm_eventlog_event_t ev = {0};
+    ev.timestamp = utime;
+    ev.channellen = (int32_t)strlen(chan);
+    ev.channel = (char *)chan;
+    ev.datalen = len;
+    ev.data = (void *)buf;
+    lcm_eventlog_write_event(a->outlog, &ev);
+  } else {
+    lcm_publish(a->lcm, chan, buf, (unsigned)len);
+  }
+}
+
+static void show_progress(app *a) {
+  if (a->opt.quiet) return;
+  double p = engine_progress(&a->eng);
+  int pct = (int)(p * 100);
+  if (isatty(2)) {
+    char bar[41];
+    int n = (int)(p * 40);
+    for (int i = 0; i < 40; i++) bar[i] = i < n ? '#' : '.';
+    bar[40] = '\0';
+    fprintf(stderr, "\rtraining [%s] %3d%%", bar, pct);
+    if (pct >= 100) fputc('\n', stderr);
+  } else if (pct / 10 != a->last_pct / 10) {
+    fprintf(stderr, "idra-core: training %d%%\n", pct);
+  }
+  a->last_pct = pct;
+}
+
+static void publish_status(app *a, int64_t utime, int64_t seq, int64_t session) {
+  const engine *e = &a->eng;
+  idra_status_t st;
+  memset(&st, 0, sizeof st);
+  st.utime = utime, st.seq = seq, st.session = session;
+  st.mode = (int8_t)(a->mode == ENGINE_TRAIN_NET ? IDRA_STATUS_T_MODE_TRAIN_NET
+                                                 : a->mode == ENGINE_TRAIN_MOTOR ? IDRA_STATUS_T_MODE_TRAIN_MOTOR
+                                                                                 : IDRA_STATUS_T_MODE_RUN);
+  st.training_progress = (float)engine_progress(e);
+  st.num_modules = (int32_t)e->net.n_modules;
+  idra_im_status_t mods[IDRA_NET_MAX_MODULES];
+  float *acts[IDRA_NET_MAX_MODULES] = {0};
+  for (uint32_t i = 0; i < e->net.n_modules; i++) {
+    idra_net_telemetry t;
+    memset(&mods[i], 0, sizeof mods[i]);
+    if (idra_net_telemetry_get(&e->net, i, &t) != IDRA_OK) continue;
+    mods[i].name = (char *)a->cfg.net.modules[i].name;
+    mods[i].phylogenetic = (float)idra_to_double(t.phylogenetic);
+    mods[i].ontogenetic = (float)idra_to_double(t.ontogenetic);
+    mods[i].relevant = (float)idra_to_double(t.relevant);
+    mods[i].num_categories = (int32_t)t.categories;
+    acts[i] = malloc(sizeof(float) * (t.categories + 1));
+    for (uint32_t k = 0; k < t.categories; k++) acts[i][k] = (float)idra_to_double(t.activations[k]);
+    mods[i].activation = acts[i];
+  }
+  st.modules = mods;
+  st.behavior_pick = -1;
+  st.dropped_messages = (int64_t)a->counters.dropped;
+  st.stale_messages = a->stale + a->incomplete;
+  int len = idra_status_t_encoded_size(&st);
+  uint8_t *buf = malloc((size_t)len);
+  idra_status_t_encode(buf, 0, len, &st);
+  publish(a, a->chan_status, buf, len, utime);
+  free(buf);
+  for (uint32_t i = 0; i < e->net.n_modules; i++) free(acts[i]);
+}
+
+/* Runs one agent step on the assembled sensor set and answers it. */
+static void run_step(app *a) {
+  pending *p = &a->cur;
+  if (a->answered && p->session == a->last_session && p->seq == a->last_seq) {
+    /* The robot repeated a step (it did not get our command): the same answer, no second learning step. */
+    if (a->cached_cmd) publish(a, a->cached_chan, a->cached_cmd, a->cached_len, p->utime);
+    pending_clear(p);
+    return;
+  }
+  if (a->answered && p->session != a->last_session && !a->opt.quiet)
+    fprintf(stderr, "idra-core: new robot session %lld at seq %lld (no learning across the gap)\n",
+            (long long)p->session, (long long)p->seq);
+  idra_image img, *imgp = NULL;
+  if (a->need_image) {
+    img.data = p->image.data;
+    img.width = (uint16_t)p->image.width;
+    img.height = (uint16_t)p->image.height;
+    img.stride = (size_t)p->image.row_stride;
+    img.format = p->image.pixel_format == IDRA_IMAGE_T_FORMAT_GRAY8 ? IDRA_PIXEL_GRAY8 : IDRA_PIXEL_RGB8;
+    imgp = &img;
+  }
+  engine_output out;
+  char why[256];
+  if (engine_step(&a->eng, imgp, a->need_joints ? p->joints : NULL, &out, why, sizeof why)) {
+    fprintf(stderr, "idra-core: step %lld dropped: %s\n", (long long)p->seq, why);
+    a->counters.dropped++;
+    pending_clear(p);
+    return;
+  }
+  free(a->cached_cmd);
+  a->cached_cmd = NULL;
+  if (out.has_gaze) {
+    const cfg_robot *r = &a->cfg.robot;
+    const cfg_robot_behavior *rb = &r->behaviors[a->cfg.net.behaviors[a->eng.gaze_behavior].robot_behavior];
+    idra_joint_command_t jc;
+    memset(&jc, 0, sizeof jc);
+    char *names[2];
+    double target[2] = {out.yaw, out.pitch}, speed[2] = {rb->max_speed, rb->max_speed};
+    for (int i = 0; i < 2; i++) names[i] = (char *)r->actuators[rb->actuators[i]].name;
+    jc.utime = p->utime, jc.seq = p->seq, jc.session = p->session;
+    jc.num_joints = 2, jc.name = names, jc.target = target, jc.max_speed = speed;
+    a->cached_len = idra_joint_command_t_encoded_size(&jc);
+    a->cached_cmd = malloc((size_t)a->cached_len);
+    idra_joint_command_t_encode(a->cached_cmd, 0, a->cached_len, &jc);
+    a->cached_chan = a->chan_joint_cmd;
+    publish(a, a->cached_chan, a->cached_cmd, a->cached_len, p->utime);
+  }
+  a->answered = 1, a->last_session = p->session, a->last_seq = p->seq;
+  a->steps_done++;
+  if (a->mode == ENGINE_TRAIN_NET) {
+    show_progress(a);
+    idra_net_progress np;
+    idra_net_progress_get(&a->eng.net, &np);
+    if (np.ready) {
+      if (!a->opt.quiet) fprintf(stderr, "%sidra-core: training %u module(s)...\n", isatty(2) ? "\n" : "", np.ready);
+      uint32_t trained;
+      if (engine_train(&a->eng, &trained, why, sizeof why)) {
+        fprintf(stderr, "idra-core: %s\n", why);
+        a->fatal = 1;
+      }
+    }
+    if (engine_net_trained(&a->eng)) {
+      show_progress(a);
+      save_state(a, "after training");
+      if (a->opt.mode == ENGINE_TRAIN_NET) stop_flag = 1;
+      a->mode = ENGINE_RUN;
+      a->eng.mode = ENGINE_RUN;
+    }
+  }
+  publish_status(a, p->utime, p->seq, p->session);
+  if (a->cfg.net.save_every && a->steps_done % a->cfg.net.save_every == 0) save_state(a, "periodic");
+  if (a->opt.steps > 0 && a->steps_done >= a->opt.steps) stop_flag = 1;
+  pending_clear(p);
+}
+
+/* A message of step (seq, session): starts a new set or completes the current one. */
+static void sensor_arrived(app *a, int64_t seq, int64_t session, int64_t utime) {
+  pending *p = &a->cur;
+  if (p->active && (p->seq != seq || p->session != session)) {
+    a->incomplete++;
+    pending_clear(p);
+  }
+  if (!p->active) {
+    p->active = 1, p->seq = seq, p->session = session, p->utime = utime;
+    clock_gettime(CLOCK_MONOTONIC, &p->started);
+  }
+}
+
+static void maybe_complete(app *a) {
+  pending *p = &a->cur;
+  if (p->active && (!a->need_image || p->have_image) && (!a->need_joints || p->have_joints)) run_step(a);
+}
+
+static void on_camera(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
+  (void)channel;
+  app *a = user;
+  idra_image_t m;
+  int rc = idra_msg_decode_image(rbuf->data, rbuf->data_size, &a->limits, &m);
+  idra_msg_count(&a->counters, rc);
+  if (rc != IDRA_MSG_OK) return;
+  const cfg_sensor *s = &a->cfg.robot.sensors[a->camera_sensor];
+  if (m.width != s->width || m.height != s->height || (m.channels != 3 && m.channels != 1)) {
+    a->counters.dropped++;
+    idra_image_t_decode_cleanup(&m);
+    return;
+  }
+  if (a->answered && m.session == a->last_session && m.seq < a->last_seq) {
+    a->stale++;
+    idra_image_t_decode_cleanup(&m);
+    return;
+  }
+  sensor_arrived(a, m.seq, m.session, m.utime);
+  if (a->cur.have_image) idra_image_t_decode_cleanup(&a->cur.image);
+  a->cur.image = m;
+  a->cur.have_image = 1;
+  a->cur.utime = m.utime;
+  maybe_complete(a);
+}
+
+static void on_joints(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
+  (void)channel;
+  app *a = user;
+  idra_joint_state_t m;
+  int rc = idra_msg_decode_joint_state(rbuf->data, rbuf->data_size, &a->limits, &m);
+  idra_msg_count(&a->counters, rc);
+  if (rc != IDRA_MSG_OK) return;
+  const cfg_sensor *s = &a->cfg.robot.sensors[a->joint_sensor];
+  double q[CFG_MAX_JOINTS];
+  int ok = 1;
+  for (int j = 0; j < s->n_joints && ok; j++) {
+    int found = 0;
+    for (int k = 0; k < m.num_joints; k++)
+      if (!strcmp(m.name[k], s->joints[j]) && m.position[k] == m.position[k] && m.position[k] > -100 &&
+          m.position[k] < 100)
+        q[j] = m.position[k], found = 1;
+    ok = found;
+  }
+  int64_t seq = m.seq, session = m.session, utime = m.utime;
+  idra_joint_state_t_decode_cleanup(&m);
+  if (!ok) {
+    a->counters.dropped++;
+    return;
+  }
+  if (a->answered && session == a->last_session && seq < a->last_seq) {
+    a->stale++;
+    return;
+  }
+  sensor_arrived(a, seq, session, utime);
+  memcpy(a->cur.joints, q, sizeof q);
+  a->cur.have_joints = 1;
+  maybe_complete(a);
+}
+
+static int parse_args(int argc, char **argv, options *o) {
+  static const struct option longopts[] = {
+      {"robot", required_argument, 0, 'r'},  {"net", required_argument, 0, 'n'},
+      {"set", required_argument, 0, 'S'},    {"check", no_argument, 0, 'c'},
+      {"dot", no_argument, 0, 'd'},          {"state", required_argument, 0, 's'},
+      {"mode", required_argument, 0, 'm'},   {"lcm-url", required_argument, 0, 'u'},
+      {"allow-network", no_argument, 0, 'A'}, {"steps", required_argument, 0, 'N'},
+      {"seed", required_argument, 0, 'e'},   {"replay", required_argument, 0, 'R'},
+      {"out", required_argument, 0, 'o'},    {"quiet", no_argument, 0, 'q'},
+      {"help", no_argument, 0, 'h'},         {0, 0, 0, 0}};
+  int c;
+  while ((c = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
+    char *end;
+    switch (c) {
+    case 'r': o->robot = optarg; break;
+    case 'n': o->net = optarg; break;
+    case 'S':
+      if (o->n_sets == 63) return fprintf(stderr, "idra-core: too many --set\n"), -1;
+      o->sets[o->n_sets++] = optarg;
+      break;
+    case 'c': o->check = 1; break;
+    case 'd': o->dot = 1; break;
+    case 's': o->state = optarg; break;
+    case 'm':
+      if (!strcmp(optarg, "auto")) o->mode = 0;
+      else if (!strcmp(optarg, "train-net")) o->mode = ENGINE_TRAIN_NET;
+      else if (!strcmp(optarg, "train-motor")) o->mode = ENGINE_TRAIN_MOTOR;
+      else if (!strcmp(optarg, "run")) o->mode = ENGINE_RUN;
+      else return fprintf(stderr, "idra-core: --mode '%s': auto, train-net, train-motor or run\n", optarg), -1;
+      break;
+    case 'u': o->lcm_url = optarg; break;
+    case 'A': o->allow_network = 1; break;
+    case 'N':
+      errno = 0;
+      o->steps = strtoll(optarg, &end, 10);
+      if (!*optarg || *end || errno || o->steps < 1) return fprintf(stderr, "idra-core: --steps '%s' is not a positive integer\n", optarg), -1;
+      break;
+    case 'e': {
+      errno = 0;
+      long v = strtol(optarg, &end, 10);
+      if (!*optarg || *end || errno || v < 0) return fprintf(stderr, "idra-core: --seed '%s' is not a number >= 0\n", optarg), -1;
+      snprintf(o->seed_set, sizeof o->seed_set, "net.seed=%ld", v);
+      if (o->n_sets == 63) return -1;
+      o->sets[o->n_sets++] = o->seed_set;
+      break;
+    }
+    case 'R': o->replay = optarg; break;
+    case 'o': o->out = optarg; break;
+    case 'q': o->quiet = 1; break;
+    case 'h': fputs(usage, stdout); exit(0);
+    default: return -1;
+    }
+  }
+  if (optind < argc) return fprintf(stderr, "idra-core: unexpected argument '%s'\n", argv[optind]), -1;
+  if (!o->robot || !o->net) return fprintf(stderr, "idra-core: --robot and --net are required\n"), -1;
+  if (o->out && !o->replay) return fprintf(stderr, "idra-core: --out needs --replay\n"), -1;
+  if (o->replay && !o->out) return fprintf(stderr, "idra-core: --replay needs --out\n"), -1;
+  if (o->mode == ENGINE_TRAIN_MOTOR) return fprintf(stderr, "idra-core: --mode train-motor needs the Motor System (not merged yet)\n"), -1;
+  return 0;
+}
+
+int main(int argc, char **argv) {
+  static app a;
+  if (parse_args(argc, argv, &a.opt)) {
+    fputs(usage, stderr);
+    return 2;
+  }
+  ini_errors errs = {0};
+  if (cfg_load(&a.cfg, a.opt.robot, a.opt.net, a.opt.sets, a.opt.n_sets, &errs)) {
+    ini_errors_print(&errs, stderr);
+    fprintf(stderr, "idra-core: %zu problem(s) in the configuration; nothing started\n", errs.count);
+    return 2;
+  }
+  ini_errors_free(&errs);
+  engine_sizes sz;
+  char why[512];
+  if (engine_sizes_get(&a.cfg, &sz, why, sizeof why)) {
+    fprintf(stderr, "%s: %s\n", a.cfg.net.file, why);
+    return 2;
+  }
+  if (a.opt.check || a.opt.dot) {
+    int rc = a.opt.dot ? report_net_dot(&a.cfg, stdout) : report_net_check(&a.cfg, &sz, stdout, stderr);
+    cfg_free(&a.cfg);
+    return rc;
+  }
+  const char *url = a.opt.lcm_url ? a.opt.lcm_url : a.cfg.robot.lcm_url;
+  char url_buf[1200];
+  if (a.opt.replay) {
+    snprintf(url_buf, sizeof url_buf, "file://%s?mode=r&speed=0", a.opt.replay);
+    url = url_buf;
+    if (access(a.opt.replay, R_OK)) return fprintf(stderr, "idra-core: cannot read %s\n", a.opt.replay), 2;
+  }
+  if (idra_lcm_url_check(url, a.opt.allow_network, why, sizeof why))
+    return fprintf(stderr, "idra-core: --lcm-url %s: %s\n", url, why), 2;
+
+  int start_mode = a.opt.mode ? a.opt.mode : ENGINE_RUN;
+  /* Saved state decides what auto does: train the net unless it is trained. */
+  void *saved = NULL;
+  size_t saved_size = 0;
+  if (a.opt.state) {
+    if (mkdir(a.opt.state, 0777) && errno != EEXIST)
+      return fprintf(stderr, "idra-core: cannot create %s: %s\n", a.opt.state, strerror(errno)), 1;
+    snprintf(a.state_path, sizeof a.state_path, "%s/state.bin", a.opt.state);
+    if (access(a.state_path, F_OK) == 0 && atomic_file_read(a.state_path, 1u << 30, &saved, &saved_size, why))
+      return fprintf(stderr, "idra-core: %s: %s\n", a.state_path, why), 1;
+  }
+  if (!a.opt.mode) start_mode = saved ? ENGINE_RUN : ENGINE_TRAIN_NET;
+  if (start_mode == ENGINE_TRAIN_NET && saved && a.opt.mode == ENGINE_TRAIN_NET) {
+    free(saved);
+    saved = NULL; /* retraining from scratch on request */
+  }
+  if (engine_init(&a.eng, &a.cfg, (engine_mode)start_mode, why, sizeof why))
+    return fprintf(stderr, "idra-core: %s\n", why), 2;
+  if (saved) {
+    if (engine_load(&a.eng, saved, saved_size, why, sizeof why)) {
+      fprintf(stderr, "idra-core: refusing %s: %s\n", a.state_path, why);
+      return 1;
+    }
+    free(saved);
+    if (!a.opt.quiet) fprintf(stderr, "idra-core: loaded %s (%llu steps learned)\n", a.state_path, (unsigned long long)a.eng.steps);
+    if (start_mode == ENGINE_RUN && !engine_net_trained(&a.eng)) {
+      fprintf(stderr, "idra-core: %s holds an untrained network; run --mode train-net first\n", a.state_path);
+      return 1;
+    }
+  } else if (start_mode == ENGINE_RUN) {
+    fprintf(stderr, "idra-core: --mode run needs a trained state (--state DIR with DIR/state.bin)\n");
+    return 2;
+  }
+  a.mode = start_mode;
+
+  a.lcm = lcm_create(url);
+  if (!a.lcm) return fprintf(stderr, "idra-core: lcm_create(%s) failed\n", url), 1;
+  if (a.opt.out) {
+    a.outlog = lcm_eventlog_create(a.opt.out, "w");
+    if (!a.outlog) return fprintf(stderr, "idra-core: cannot write %s\n", a.opt.out), 1;
+  }
+  a.limits = idra_msg_default_limits();
+  a.camera_sensor = a.joint_sensor = -1;
+  const cfg_robot *r = &a.cfg.robot;
+  for (int k = 0; k < IDRA_FILTER_KIND_COUNT; k++) {
+    int fi = a.eng.filter_of_kind[k];
+    if (fi < 0) continue;
+    int s = r->filters[fi].sensor;
+    if (r->sensors[s].type == CFG_SENSOR_CAMERA) a.need_image = 1, a.camera_sensor = s;
+    else a.need_joints = 1, a.joint_sensor = s;
+  }
+  for (int s = 0; s < r->n_sensors; s++) {
+    const cfg_sensor *x = &r->sensors[s];
+    if (x->type == CFG_SENSOR_CAMERA && s == a.camera_sensor)
+      snprintf(a.chan_camera, sizeof a.chan_camera, "%s%s", r->prefix, x->channel);
+    if (x->type == CFG_SENSOR_JOINT_STATE && (s == a.joint_sensor || a.joint_sensor < 0))
+      snprintf(a.chan_joints, sizeof a.chan_joints, "%s%s", r->prefix, x->channel), a.joint_sensor = s;
+  }
+  /* The gaze needs the head joints only as the robot reports them; it runs on the camera's steps. */
+  snprintf(a.chan_status, sizeof a.chan_status, "%sSTATUS", r->prefix);
+  for (int b = 0; b < r->n_behaviors; b++)
+    snprintf(r->behaviors[b].kind == CFG_BEHAVIOR_GAZE ? a.chan_joint_cmd : a.chan_motor_cmd, 96, "%s%s", r->prefix,
+             r->behaviors[b].channel);
+  if (a.need_image) lcm_subscribe(a.lcm, a.chan_camera, on_camera, &a);
+  if (a.need_joints) lcm_subscribe(a.lcm, a.chan_joints, on_joints, &a);
+
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_stop;
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  sa.sa_handler = on_usr1;
+  sigaction(SIGUSR1, &sa, NULL);
+  signal(SIGPIPE, SIG_IGN);
+  if (!a.opt.quiet)
+    fprintf(stderr, "idra-core: %s on %s, mode %s, listening on %s\n", a.cfg.net.name, a.cfg.robot.name,
+            a.mode == ENGINE_TRAIN_NET ? "train-net" : "run", url);
+  a.last_pct = -10;
+  while (!stop_flag && !a.fatal) {
+    int rc = lcm_handle_timeout(a.lcm, 100);
+    if (rc < 0) {
+      if (a.opt.replay) break; /* end of the log */
+      if (errno == EINTR) continue;
+      fprintf(stderr, "idra-core: lcm_handle failed\n");
+      a.fatal = 1;
+      break;
+    }
+    if (a.cur.active && !a.opt.replay && elapsed_ms(&a.cur.started) > r->sensor_timeout_ms) {
+      a.incomplete++;
+      pending_clear(&a.cur);
+    }
+    if (save_flag) {
+      save_flag = 0;
+      save_state(&a, "SIGUSR1");
+    }
+  }
+  if (engine_net_trained(&a.eng)) save_state(&a, stop_flag ? "on exit" : "at the end");
+  if (!a.opt.quiet)
+    fprintf(stderr, "idra-core: %lld steps, %llu messages accepted, %llu dropped (malformed), %lld stale, %lld incomplete sets\n",
+            a.steps_done, (unsigned long long)a.counters.accepted, (unsigned long long)a.counters.dropped, (long long)a.stale,
+            (long long)a.incomplete);
+  pending_clear(&a.cur);
+  free(a.cached_cmd);
+  if (a.outlog) lcm_eventlog_destroy(a.outlog);
+  lcm_destroy(a.lcm);
+  engine_free(&a.eng);
+  cfg_free(&a.cfg);
+  return a.fatal ? 1 : 0;
+}
