@@ -1,0 +1,126 @@
+#!/usr/bin/env bash
+# Runs one of the thesis's experiments end to end on the simulated NAO:
+#   scripts/experiment.sh exp1|exp1_spectrum|exp2 [--short] [--out DIR] [--seed S] [--build DIR]
+#                         [--set S.K=V ...]
+# For each seed (0-4, or the one given) it starts idra-sim (lockstep),
+# idra-core and lcm-logger over LCM in a private network namespace
+# (unshare -rn: nothing can leave the machine; ttl=0 otherwise), runs the
+# thesis protocol, stops everything cleanly (after the last step is in the
+# log), then idra-report computes the metrics and tools/plot draws the
+# figures into DIR.
+#
+# exp1 (§5.1): train-net session (ICA on views of the black board A at
+# uniformly random gazes), then the three phases of the scene
+# (A, B, A; 1,000 steps each, 400 with --short and 500 ICA samples).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+
+exp=${1:-}
+shift || true
+short=0 out="" seeds="0 1 2 3 4" build=build extra=()
+while [ $# -gt 0 ]; do
+  case $1 in
+    --short) short=1 ;;
+    --out) out=$2; shift ;;
+    --seed) seeds=$2; shift ;;
+    --build) build=$2; shift ;;
+    --set) extra+=(--set "$2"); shift ;;
+    *) echo "experiment.sh: unknown option $1" >&2; exit 2 ;;
+  esac
+  shift
+done
+case $exp in
+  exp1|exp1_spectrum) net=config/nets/$exp.ini ;;
+  exp2) echo "experiment.sh: exp2 needs the Motor System (idra/agent.h), not merged into idra-core yet" >&2; exit 2 ;;
+  *) echo "usage: scripts/experiment.sh exp1|exp1_spectrum|exp2 [--short] [--out DIR] [--seed S]" >&2; exit 2 ;;
+esac
+robot=config/robots/nao_sim.ini
+out=${out:-$build/experiments/$exp$([ $short = 1 ] && echo -short)}
+mkdir -p "$out"
+out=$(cd "$out" && pwd)
+core=$root/$build/tools/idra-core/idra-core
+sim=$root/$build/sim/idra-sim
+report=$root/$build/tools/idra-report/idra-report
+for p in "$core" "$sim" "$report"; do
+  [ -x "$p" ] || { echo "experiment.sh: $p is not built (ninja -C $build)" >&2; exit 2; }
+done
+command -v lcm-logger >/dev/null || { echo "experiment.sh: lcm-logger missing (liblcm-bin)" >&2; exit 2; }
+
+phase_len=1000 sets=()
+if [ $short = 1 ]; then
+  phase_len=400
+  sets+=(--set module:im1.ica_samples=500)
+fi
+sets+=("${extra[@]}")
+steps=$((3 * phase_len))
+# The scenes of this run: the training scene shows board A only; the run
+# scene has the phase schedule, rescaled to phase_len.
+awk 'BEGIN{p=0} /^\[phase\]/{p++} p<=1{print}' config/scenes/exp1.ini > "$out/scene_train.ini"
+awk -v L=$phase_len '/^from_step *=/ { split($0, a, "="); n = a[2] + 0; if (n > 0) { print "from_step = " (n / 1000) * L; next } } {print}' \
+  config/scenes/exp1.ini > "$out/scene_run.ini"
+"$core" --check --robot $robot --net $net "${sets[@]}" > "$out/check.txt"
+
+url='udpm://239.255.76.67:7667?ttl=0'
+# One seed inside the namespace: $1 seed, $2 seed dir.
+cat > "$out/run_seed.sh" <<EOF
+set -eu
+seed=\$1 dir=\$2 logcam=\$3
+if [ "\${IDRA_NETNS:-}" = 1 ]; then ip link set lo up; ip route add 224.0.0.0/4 dev lo; fi
+cd "$root"
+rm -rf "\$dir/state" "\$dir/run.lcmlog"
+# 1. training session
+"$sim" --scene "$out/scene_train.ini" --lockstep --session \$((1000 + seed)) --lcm-url '$url' > "\$dir/sim_train.log" 2>&1 &
+simpid=\$!
+"$core" --robot $robot --net $net ${sets[*]} --seed \$seed --state "\$dir/state" --mode train-net --lcm-url '$url' \
+  > "\$dir/core_train.log" 2>&1 || { kill \$simpid; cat "\$dir/core_train.log" >&2; exit 1; }
+kill \$simpid; wait \$simpid 2>/dev/null || true
+# 2. the three phases, logged
+chan='.*'
+[ "\$logcam" = 1 ] || chan='IDRA_(JOINT_STATE|SIM_TRUTH|STATUS|JOINT_COMMAND|MOTOR_COMMAND)'
+lcm-logger --lcm-url='$url' -q -c "\$chan" -f "\$dir/run.lcmlog" > "\$dir/logger.log" 2>&1 &
+logpid=\$!
+sleep 0.5
+"$core" --robot $robot --net $net ${sets[*]} --seed \$seed --state "\$dir/state" --mode run --steps $steps \
+  --lcm-url '$url' --quiet > "\$dir/core_run.log" 2>&1 &
+corepid=\$!
+sleep 0.2
+"$sim" --scene "$out/scene_run.ini" --lockstep --session \$((2000 + seed)) --steps $((steps + 1)) --lcm-url '$url' \
+  > "\$dir/sim_run.log" 2>&1 &
+simpid=\$!
+wait \$corepid || { kill \$simpid \$logpid 2>/dev/null; cat "\$dir/core_run.log" >&2; exit 1; }
+kill \$simpid 2>/dev/null; wait \$simpid 2>/dev/null || true
+# 3. stop the logger only once the last step's status is in the log (it can lose queued messages at SIGINT)
+for i in \$(seq 1 100); do
+  last=\$("$report" count "\$dir/run.lcmlog" IDRA_STATUS 2>/dev/null | awk '{print \$2}')
+  [ "\${last:--1}" -ge $((steps - 1)) ] && break
+  sleep 0.1
+done
+sleep 0.3
+kill -INT \$logpid; wait \$logpid 2>/dev/null || true
+EOF
+
+if unshare -rn true 2>/dev/null; then ns=(env IDRA_NETNS=1 unshare -rn); else ns=(); echo "experiment.sh: no network namespace; using ttl=0 on the host"; fi
+pairs=()
+first=1
+t0=$(date +%s)
+for s in $seeds; do
+  dir=$out/seed$s
+  mkdir -p "$dir"
+  ts=$(date +%s)
+  "${ns[@]}" bash "$out/run_seed.sh" "$s" "$dir" "$first"
+  echo "seed $s: $((steps)) steps in $(( $(date +%s) - ts )) s"
+  pairs+=("$s=$dir/run.lcmlog")
+  first=0
+done
+commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
+"$report" exp1 --robot $robot --net $net "${sets[@]}" --scene "$out/scene_run.ini" --out "$out" --commit "$commit" \
+  "${pairs[@]}" | tee "$out/metrics.txt"
+py=/usr/bin/python3
+[ -x $py ] || py=python3
+if $py -c 'import matplotlib' 2>/dev/null; then
+  $py tools/plot/exp1.py --scene "$out/scene_run.ini" --out "$out" $(for s in $seeds; do echo "$out/seed${s}_steps.csv"; done)
+else
+  echo "experiment.sh: matplotlib missing, no figures"
+fi
+echo "experiment $exp: $(( $(date +%s) - t0 )) s; metrics $out/metrics.json, figures $out/*.png"

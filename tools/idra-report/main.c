@@ -1,0 +1,390 @@
+/* idra-report: reads experiment logs (LCM event logs written by lcm-logger)
+ * and computes the metrics of the thesis's experiments (DESIGN.md §6),
+ * writing CSV for the figures (tools/plot/) and metrics JSON with
+ * provenance. Debian has no Python LCM bindings, so the log is read here,
+ * in C, with lcm_eventlog_*.
+ *
+ *   idra-report count LOG CHANNEL
+ *       prints how many events LOG holds on CHANNEL and the last seq (for
+ *       scripts waiting until the last step is logged).
+ *   idra-report exp1 --robot R --net N [--set S.K=V ...] --scene SCENE
+ *                    --out DIR [--commit C] [--variant V] SEED=LOG ...
+ *       per seed: DIR/seedS_steps.csv, the metrics; then DIR/metrics.json
+ *       with per-seed values, median, min and max.
+ *
+ * A log with a gap in the status seq (a lost message), or a step without
+ * its joint state or ground truth, is refused: metrics over an incomplete
+ * log would be silently wrong. */
+#define _POSIX_C_SOURCE 200809L
+#include <lcm/eventlog.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "config.h"
+#include "exp1_metrics.h"
+#include "idra/gaze.h"
+#include "idra/rng.h"
+#include "idra_msgs.h"
+#include "nao_kinematics.h"
+#include "scene.h"
+
+#define MAX_SEEDS 32
+#define BASELINE_STEPS 100000
+
+static const char usage[] =
+    "usage: idra-report count LOG CHANNEL\n"
+    "       idra-report exp1 --robot R --net N [--set S.K=V ...] --scene SCENE --out DIR\n"
+    "                        [--commit C] [--prefix P] SEED=LOG ...\n";
+
+/* One step as the logs tell it. */
+typedef struct step_rec {
+  int64_t seq;
+  int have_js, have_truth, have_status;
+  double yaw, pitch;
+  char board[SIM_SCENE_NAME_MAX];
+  int phase;
+  double gaze[2];
+  int gaze_valid;
+  double phylo, onto, relevant;
+  uint32_t categories;
+} step_rec;
+
+typedef struct steps {
+  step_rec *v;
+  int64_t first, n; /* v[i] is seq first + i */
+  int64_t cap;
+} steps;
+
+static step_rec *at(steps *s, int64_t seq) {
+  if (s->n == 0) s->first = seq;
+  if (seq < s->first) return NULL;
+  int64_t i = seq - s->first;
+  if (i > 10000000) return NULL;
+  if (i >= s->cap) {
+    int64_t cap = (i + 1) * 2;
+    s->v = realloc(s->v, (size_t)cap * sizeof *s->v);
+    if (!s->v) abort();
+    memset(s->v + s->cap, 0, (size_t)(cap - s->cap) * sizeof *s->v);
+    s->cap = cap;
+  }
+  if (i >= s->n) s->n = i + 1;
+  s->v[i].seq = seq;
+  return &s->v[i];
+}
+
+static int cmd_count(const char *path, const char *channel) {
+  lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
+  if (!log) return fprintf(stderr, "idra-report: cannot read %s\n", path), 1;
+  long n = 0;
+  long long last = -1;
+  lcm_eventlog_event_t *ev;
+  while ((ev = lcm_eventlog_read_next_event(log))) {
+    if (!strcmp(ev->channel, channel)) {
+      n++;
+      if (ev->datalen >= 16) {
+        /* every idra message starts with the fingerprint, then utime, then seq (big-endian) */
+        const uint8_t *d = (const uint8_t *)ev->data + 16;
+        long long seq = 0;
+        for (int i = 0; i < 8; i++) seq = (seq << 8) | d[i];
+        if (seq > last) last = seq;
+      }
+    }
+    lcm_eventlog_free_event(ev);
+  }
+  lcm_eventlog_destroy(log);
+  printf("%ld %lld\n", n, last);
+  return 0;
+}
+
+/* Reads one log into per-step records. Returns 0, or -1 with a reason on stderr. */
+static int read_log(const char *path, const char *prefix, steps *out) {
+  lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
+  if (!log) return fprintf(stderr, "idra-report: cannot read %s\n", path), -1;
+  char c_js[96], c_truth[96], c_status[96];
+  snprintf(c_js, sizeof c_js, "%sJOINT_STATE", prefix);
+  snprintf(c_truth, sizeof c_truth, "%sSIM_TRUTH", prefix);
+  snprintf(c_status, sizeof c_status, "%sSTATUS", prefix);
+  idra_msg_limits lim = idra_msg_default_limits();
+  lcm_eventlog_event_t *ev;
+  long bad = 0;
+  while ((ev = lcm_eventlog_read_next_event(log))) {
+    if (!strcmp(ev->channel, c_js)) {
+      idra_joint_state_t m;
+      if (idra_msg_decode_joint_state(ev->data, (size_t)ev->datalen, &lim, &m) == IDRA_MSG_OK) {
+        step_rec *r = at(out, m.seq);
+        if (r) {
+          for (int k = 0; k < m.num_joints; k++) {
+            if (!strcmp(m.name[k], "HeadYaw")) r->yaw = m.position[k];
+            if (!strcmp(m.name[k], "HeadPitch")) r->pitch = m.position[k];
+          }
+          r->have_js = 1;
+        }
+        idra_joint_state_t_decode_cleanup(&m);
+      } else {
+        bad++;
+      }
+    } else if (!strcmp(ev->channel, c_truth)) {
+      idra_sim_truth_t m;
+      if (idra_msg_decode_sim_truth(ev->data, (size_t)ev->datalen, &lim, &m) == IDRA_MSG_OK) {
+        step_rec *r = at(out, m.seq);
+        if (r) {
+          snprintf(r->board, sizeof r->board, "%s", m.board);
+          r->phase = m.phase;
+          r->gaze_valid = m.gaze_valid;
+          r->gaze[0] = m.gaze[0], r->gaze[1] = m.gaze[1];
+          r->have_truth = 1;
+        }
+        idra_sim_truth_t_decode_cleanup(&m);
+      } else {
+        bad++;
+      }
+    } else if (!strcmp(ev->channel, c_status)) {
+      idra_status_t m;
+      if (idra_msg_decode_status(ev->data, (size_t)ev->datalen, &lim, &m) == IDRA_MSG_OK) {
+        step_rec *r = at(out, m.seq);
+        if (r && m.num_modules > 0) {
+          r->phylo = m.modules[0].phylogenetic;
+          r->onto = m.modules[0].ontogenetic;
+          r->relevant = m.modules[0].relevant;
+          r->categories = (uint32_t)m.modules[0].num_categories;
+          r->have_status = 1;
+        }
+        idra_status_t_decode_cleanup(&m);
+      } else {
+        bad++;
+      }
+    }
+    lcm_eventlog_free_event(ev);
+  }
+  lcm_eventlog_destroy(log);
+  if (bad) fprintf(stderr, "idra-report: %s: %ld malformed messages ignored\n", path, bad);
+  /* The steps the core answered: from the first status to the last, no gap. */
+  int64_t lo = -1, hi = -1;
+  for (int64_t i = 0; i < out->n; i++)
+    if (out->v[i].have_status) {
+      if (lo < 0) lo = i;
+      hi = i;
+    }
+  if (lo < 0) return fprintf(stderr, "idra-report: %s: no status message\n", path), -1;
+  for (int64_t i = lo; i <= hi; i++) {
+    const step_rec *r = &out->v[i];
+    if (!r->have_status || !r->have_js || !r->have_truth) {
+      fprintf(stderr, "idra-report: %s: gap at seq %lld (%s%s%s missing): refusing an incomplete log\n", path,
+              (long long)r->seq, r->have_status ? "" : "status ", r->have_js ? "" : "joint state ",
+              r->have_truth ? "" : "ground truth");
+      return -1;
+    }
+  }
+  memmove(out->v, out->v + lo, (size_t)(hi - lo + 1) * sizeof *out->v);
+  out->first += lo;
+  out->n = hi - lo + 1;
+  return 0;
+}
+
+/* What is at the fovea (DESIGN §6): a shape centre within 1/6 of the view
+ * width of the image centre, by projecting the shape centres of the board
+ * through the camera at these head angles (geometry only). */
+static exp1_fovea fovea_of(const sim_scene *sc, int board, double yaw, double pitch, int *shape) {
+  *shape = -1;
+  if (board < 0) return EXP1_FOVEA_NONE;
+  sim_camera_model cam = sim_camera_nao(sc->camera_width, sc->camera_height);
+  sim_pose pose;
+  sim_nao_camera_pose(yaw, pitch, &pose);
+  const sim_board *b = &sc->boards[board];
+  double r = sc->camera_width / 6.0, cu = (sc->camera_width - 1) / 2.0, cv = (sc->camera_height - 1) / 2.0;
+  for (int k = 0; k < b->n_shapes; k++) {
+    double p[3], uv[2];
+    sim_wall_to_torso(sc->wall_distance, b->cx + b->shapes[k].cx, b->cy + b->shapes[k].cy, p);
+    if (!sim_camera_project(&cam, &pose, p, uv, NULL)) continue;
+    if (hypot(uv[0] - cu, uv[1] - cv) < r) {
+      *shape = k;
+      return b->shapes[k].kind == SIM_SHAPE_STAR ? EXP1_FOVEA_STAR : EXP1_FOVEA_OTHER;
+    }
+  }
+  return EXP1_FOVEA_NONE;
+}
+
+/* R2's denominator: the share of steps with the star at the fovea over a
+ * walk of BASELINE_STEPS with relevant = 0, on the board of phase 3, from
+ * the gaze behaviour and the view geometry alone (no rendering). */
+static double baseline_share(const sim_scene *sc, int board, const cfg_robot_behavior *rb, uint64_t seed) {
+  idra_gaze g;
+  idra_gaze_params p = idra_gaze_default_params();
+  p.c1 = idra_from_double(rb->c1), p.c2 = idra_from_double(rb->c2), p.c3 = idra_from_double(rb->c3);
+  p.yaw_min = idra_from_double(rb->yaw_min), p.yaw_max = idra_from_double(rb->yaw_max);
+  p.pitch_min = idra_from_double(rb->pitch_min), p.pitch_max = idra_from_double(rb->pitch_max);
+  if (idra_gaze_init(&g, &p, seed) != IDRA_OK) return 0;
+  long hits = 0;
+  for (long t = 0; t < BASELINE_STEPS; t++) {
+    idra_s yaw, pitch;
+    if (idra_gaze_step(&g, 0, &yaw, &pitch) != IDRA_OK) return 0;
+    int shape;
+    hits += fovea_of(sc, board, idra_to_double(yaw), idra_to_double(pitch), &shape) == EXP1_FOVEA_STAR;
+  }
+  return (double)hits / BASELINE_STEPS;
+}
+
+typedef struct seed_result {
+  long seed;
+  uint64_t hash;
+  exp1_metrics m;
+  long steps;
+} seed_result;
+
+static void stats(const double *v, int n, double *med, double *lo, double *hi) {
+  *med = exp1_median(v, (size_t)n);
+  *lo = *hi = n ? v[0] : 0;
+  for (int i = 1; i < n; i++) *lo = fmin(*lo, v[i]), *hi = fmax(*hi, v[i]);
+}
+
+static void json_stat(FILE *f, const char *name, const seed_result *res, int n, double (*get)(const seed_result *),
+                      int last) {
+  double v[MAX_SEEDS], med, lo, hi;
+  for (int i = 0; i < n; i++) v[i] = get(&res[i]);
+  stats(v, n, &med, &lo, &hi);
+  fprintf(f, "    \"%s\": {\"median\": %.6g, \"min\": %.6g, \"max\": %.6g}%s\n", name, med, lo, hi, last ? "" : ",");
+}
+static double g_r1(const seed_result *r) { return r->m.r1; }
+static double g_r2(const seed_result *r) { return r->m.r2; }
+static double g_r3(const seed_result *r) { return r->m.r3; }
+static double g_c1(const seed_result *r) { return r->m.categories_created[0]; }
+static double g_c2(const seed_result *r) { return r->m.categories_created[1]; }
+static double g_c3(const seed_result *r) { return r->m.categories_created[2]; }
+
+static int cmd_exp1(int argc, char **argv) {
+  const char *robot = NULL, *net = NULL, *scene_path = NULL, *outdir = NULL, *commit = "unknown", *prefix = "IDRA_";
+  const char *sets[64];
+  int n_sets = 0;
+  const char *logs[MAX_SEEDS];
+  long seeds[MAX_SEEDS];
+  int n_logs = 0;
+  for (int i = 0; i < argc; i++) {
+    const char *a = argv[i];
+    const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+    if (!strcmp(a, "--robot") && v) robot = v, i++;
+    else if (!strcmp(a, "--net") && v) net = v, i++;
+    else if (!strcmp(a, "--scene") && v) scene_path = v, i++;
+    else if (!strcmp(a, "--out") && v) outdir = v, i++;
+    else if (!strcmp(a, "--commit") && v) commit = v, i++;
+    else if (!strcmp(a, "--prefix") && v) prefix = v, i++;
+    else if (!strcmp(a, "--set") && v && n_sets < 62) sets[n_sets++] = v, i++;
+    else if (strchr(a, '=') && a[0] != '-' && n_logs < MAX_SEEDS) {
+      char *end;
+      seeds[n_logs] = strtol(a, &end, 10);
+      if (*end != '=') return fprintf(stderr, "idra-report: '%s': expected SEED=LOG\n", a), 2;
+      logs[n_logs++] = end + 1;
+    } else {
+      return fprintf(stderr, "idra-report: exp1: unexpected '%s'\n%s", a, usage), 2;
+    }
+  }
+  if (!robot || !net || !scene_path || !outdir || !n_logs) return fputs(usage, stderr), 2;
+  static sim_scene sc;
+  if (sim_scene_load(scene_path, &sc, stderr)) return 2;
+  int board_a = sim_scene_board(&sc, "A");
+  seed_result res[MAX_SEEDS];
+  int n_res = 0;
+  for (int li = 0; li < n_logs; li++) {
+    char seed_set[64];
+    snprintf(seed_set, sizeof seed_set, "net.seed=%ld", seeds[li]);
+    sets[n_sets] = seed_set;
+    cfg_all cfg;
+    ini_errors errs = {0};
+    if (cfg_load(&cfg, robot, net, sets, n_sets + 1, &errs)) {
+      ini_errors_print(&errs, stderr);
+      return 2;
+    }
+    ini_errors_free(&errs);
+    const cfg_robot_behavior *gaze = NULL;
+    for (int b = 0; b < cfg.net.n_behaviors; b++)
+      if (cfg.robot.behaviors[cfg.net.behaviors[b].robot_behavior].kind == CFG_BEHAVIOR_GAZE)
+        gaze = &cfg.robot.behaviors[cfg.net.behaviors[b].robot_behavior];
+    if (!gaze) return fprintf(stderr, "idra-report: %s has no gaze behavior: not an experiment-1 net\n", net), 2;
+    steps st = {0};
+    if (read_log(logs[li], prefix, &st)) return 1;
+    exp1_step *rec = calloc((size_t)st.n, sizeof *rec);
+    char csv[1024];
+    snprintf(csv, sizeof csv, "%s/seed%ld_steps.csv", outdir, seeds[li]);
+    FILE *f = fopen(csv, "w");
+    if (!f || !rec) return fprintf(stderr, "idra-report: cannot write %s\n", csv), 1;
+    fprintf(f, "seq,phase,board,yaw,pitch,gaze_x,gaze_y,fovea,shape,phylogenetic,ontogenetic,relevant,categories\n");
+    for (int64_t i = 0; i < st.n; i++) {
+      const step_rec *r = &st.v[i];
+      int board = sim_scene_board(&sc, r->board), shape;
+      exp1_fovea fv = fovea_of(&sc, board, r->yaw, r->pitch, &shape);
+      rec[i].phase = r->phase + 1;
+      rec[i].fovea = fv;
+      rec[i].phylogenetic = r->phylo;
+      rec[i].ontogenetic = r->onto;
+      rec[i].categories = r->categories;
+      fprintf(f, "%lld,%d,%d,%.6f,%.6f,%.5f,%.5f,%d,%d,%.5f,%.5f,%.5f,%u\n", (long long)r->seq, r->phase + 1, board,
+              r->yaw, r->pitch, r->gaze_valid ? r->gaze[0] : (double)NAN, r->gaze_valid ? r->gaze[1] : (double)NAN, (int)fv, shape,
+              r->phylo, r->onto, r->relevant, r->categories);
+    }
+    fclose(f);
+    double base = baseline_share(&sc, board_a, gaze, (uint64_t)seeds[li] * 7919u + 1000003u);
+    seed_result *sr = &res[n_res++];
+    sr->seed = seeds[li], sr->hash = cfg.hash, sr->steps = (long)st.n;
+    exp1_metrics_compute(rec, (size_t)st.n, base, &sr->m);
+    const exp1_metrics *m = &sr->m;
+    printf("seed %ld: %ld steps; categories per phase %u %u %u; mean phylogenetic %.3f %.3f %.3f; "
+           "R1 %.2f  R2 %.2f (star share %.4f / baseline %.4f)  R3 %.2f\n",
+           sr->seed, sr->steps, m->categories_created[0], m->categories_created[1], m->categories_created[2],
+           m->mean_phylogenetic[0], m->mean_phylogenetic[1], m->mean_phylogenetic[2], m->r1, m->r2, m->star_share,
+           m->baseline_share, m->r3);
+    free(rec);
+    free(st.v);
+    cfg_free(&cfg);
+  }
+  char path[1024];
+  snprintf(path, sizeof path, "%s/metrics.json", outdir);
+  FILE *j = fopen(path, "w");
+  if (!j) return fprintf(stderr, "idra-report: cannot write %s\n", path), 1;
+  fprintf(j, "{\n  \"experiment\": \"exp1\",\n  \"provenance\": {\"commit\": \"%s\", \"variant\": \"%s\", \"robot\": \"%s\", "
+             "\"net\": \"%s\", \"scene\": \"%s\", \"sets\": [",
+          commit, IDRA_SCALAR_FIXED ? "fixed" : "float", robot, net, scene_path);
+  for (int i = 0; i < n_sets; i++) fprintf(j, "%s\"%s\"", i ? ", " : "", sets[i]);
+  fprintf(j, "], \"baseline_steps\": %d},\n  \"seeds\": [\n", BASELINE_STEPS);
+  for (int i = 0; i < n_res; i++) {
+    const exp1_metrics *m = &res[i].m;
+    fprintf(j,
+            "    {\"seed\": %ld, \"config_hash\": \"%016llx\", \"steps\": %ld, \"categories_created\": [%u, %u, %u], "
+            "\"mean_phylogenetic\": [%.5f, %.5f, %.5f], \"mean_ontogenetic\": [%.5f, %.5f, %.5f], "
+            "\"phase3_fovea\": {\"star\": %u, \"other\": %u, \"none\": %u}, "
+            "\"phase3_ontogenetic\": {\"star\": %.5f, \"other\": %.5f, \"none\": %.5f}, "
+            "\"star_share\": %.5f, \"baseline_share\": %.5f, \"r1\": %.4f, \"r2\": %.4f, \"r3\": %.4f}%s\n",
+            res[i].seed, (unsigned long long)res[i].hash, res[i].steps, m->categories_created[0],
+            m->categories_created[1], m->categories_created[2], m->mean_phylogenetic[0], m->mean_phylogenetic[1],
+            m->mean_phylogenetic[2], m->mean_ontogenetic[0], m->mean_ontogenetic[1], m->mean_ontogenetic[2],
+            m->p3_star, m->p3_other, m->p3_none, m->p3_onto_star, m->p3_onto_other, m->p3_onto_none, m->star_share,
+            m->baseline_share, m->r1, m->r2, m->r3, i + 1 < n_res ? "," : "");
+  }
+  fprintf(j, "  ],\n  \"summary\": {\n");
+  json_stat(j, "categories_phase1", res, n_res, g_c1, 0);
+  json_stat(j, "categories_phase2", res, n_res, g_c2, 0);
+  json_stat(j, "categories_phase3", res, n_res, g_c3, 0);
+  json_stat(j, "r1", res, n_res, g_r1, 0);
+  json_stat(j, "r2", res, n_res, g_r2, 0);
+  json_stat(j, "r3", res, n_res, g_r3, 1);
+  fprintf(j, "  }\n}\n");
+  fclose(j);
+  double v[MAX_SEEDS], med[3], lo[3], hi[3];
+  double (*gets[3])(const seed_result *) = {g_r1, g_r2, g_r3};
+  for (int k = 0; k < 3; k++) {
+    for (int i = 0; i < n_res; i++) v[i] = gets[k](&res[i]);
+    stats(v, n_res, &med[k], &lo[k], &hi[k]);
+  }
+  printf("median over %d seed(s): R1 %.2f [%.2f, %.2f]  R2 %.2f [%.2f, %.2f]  R3 %.2f [%.2f, %.2f]\n", n_res, med[0],
+         lo[0], hi[0], med[1], lo[1], hi[1], med[2], lo[2], hi[2]);
+  printf("wrote %s\n", path);
+  sim_scene_free(&sc);
+  return 0;
+}
+
+int main(int argc, char **argv) {
+  if (argc >= 4 && !strcmp(argv[1], "count")) return cmd_count(argv[2], argv[3]);
+  if (argc >= 2 && !strcmp(argv[1], "exp1")) return cmd_exp1(argc - 2, argv + 2);
+  fputs(usage, stderr);
+  return 2;
+}
