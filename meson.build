@@ -39,6 +39,9 @@ if get_option('tests') != 'none'
 endif
 if get_option('tests') == 'full'
   subdir('test/sim')
+  if get_option('tools')
+    subdir('test/core')
+  endif
   if get_option('fuzz') and get_option('tools')
     subdir('test/fuzz')
   endif

@@ -36,7 +36,7 @@ case $exp in
   *) echo "usage: scripts/experiment.sh exp1|exp1_spectrum|exp2 [--short] [--out DIR] [--seed S]" >&2; exit 2 ;;
 esac
 robot=config/robots/nao_sim.ini
-out=${out:-$build/experiments/$exp$([ $short = 1 ] && echo -short)}
+out=${out:-$build/experiments/$exp$([ $short = 1 ] && echo -short || true)}
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
 core=$root/$build/tools/idra-core/idra-core

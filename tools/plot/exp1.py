@@ -49,11 +49,11 @@ def draw_board(ax, board):
     w, h = board["size"]
     cx, cy = board["centre"]
     ax.add_patch(idra_plot.plt.Rectangle((cx - w / 2, cy - h / 2), w, h, fill=False, color="0.5"))
-    markers = {"star": "*", "circle": "o", "square": "s", "triangle": "^", "cross": "P", "hexagon": "h"}
     for s in board["shapes"]:
         x, y = s["centre"]
-        ax.scatter([cx + x], [cy + y], marker=markers.get(s["kind"], "o"), s=900, color=s["colour"], alpha=0.35,
-                   edgecolors="k", zorder=1)
+        size = s["size"] if isinstance(s["size"], float) else s["size"][0]
+        ax.add_patch(idra_plot.plt.Circle((cx + x, cy + y), size / 2, color=s["colour"], alpha=0.35, zorder=1))
+        ax.text(cx + x, cy + y - size / 2 - 0.12, s["kind"], ha="center", va="top", fontsize=7, color="0.3")
 
 
 def main():

@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# idra-core configuration: every shipped robot/net pair binds (--check exit
+# 0, --dot is a digraph); a table of bad files, each refused with exit 2
+# and its expected `file:line: [section] key: what is wrong` line; all
+# problems of a file are reported, not just the first.
+set -u
+core=$1 src=$2
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fail=0
+robot=$src/config/robots/nao_sim.ini
+for n in exp1 exp1_spectrum exp2; do
+  if ! "$core" --check --robot "$robot" --net "$src/config/nets/$n.ini" > "$tmp/out" 2>&1; then
+    echo "FAIL: $n does not bind:"; cat "$tmp/out"; fail=1
+  elif ! grep -q '^bind: ok' "$tmp/out"; then echo "FAIL: $n: no 'bind: ok'"; fail=1; fi
+  "$core" --dot --robot "$robot" --net "$src/config/nets/$n.ini" | head -1 | grep -q '^digraph' || { echo "FAIL: $n --dot"; fail=1; }
+done
+
+# case NAME, net text (appended to a valid exp1 net unless it starts with [net]), expected message (grep -F)
+check() {
+  local name=$1 text=$2 want=$3 set=${4:-}
+  printf '%s\n' "$text" > "$tmp/$name.ini"
+  local args=(--check --robot "$robot" --net "$tmp/$name.ini")
+  [ -n "$set" ] && args+=(--set "$set")
+  "$core" "${args[@]}" > "$tmp/out" 2>&1
+  local rc=$?
+  if [ $rc -ne 2 ]; then echo "FAIL: $name: exit $rc, expected 2"; cat "$tmp/out"; fail=1; return; fi
+  if ! grep -qF -- "$want" "$tmp/out"; then echo "FAIL: $name: expected '$want', got:"; cat "$tmp/out"; fail=1; return; fi
+  echo "ok: $name: $(grep -F -- "$want" "$tmp/out" | head -1)"
+}
+base='[net]
+name = t
+[phylogenetic]
+instincts = saturation
+[module im1]
+inputs = gray
+[behavior gaze]
+signal = im1'
+check unknown_section "$base
+[modul im2]
+inputs = gray" "/unknown_section.ini:9: [modul im2] unknown section"
+check unknown_key "$base
+colour = red" "unknown_key.ini:9: [behavior gaze] colour: unknown key"
+check bad_type "${base/inputs = gray/inputs = gray
+gate = high}" "bad_type.ini:7: [module im1] gate: 'high' is not a number"
+check bad_range "${base/inputs = gray/inputs = gray
+gate = 1.5}" "bad_range.ini:7: [module im1] gate: 1.5 is out of range [0, 1]"
+check not_a_number "${base/inputs = gray/inputs = gray
+max_categories = many}" "not_a_number.ini:7: [module im1] max_categories: 'many' is not an integer"
+check bad_enum "${base/inputs = gray/inputs = gray
+normalise = l3}" "bad_enum.ini:7: [module im1] normalise: 'l3' is not one of: none, l2"
+check dangling_filter "${base/inputs = gray/inputs = grey}" "dangling_filter.ini:6: [module im1] inputs: 'grey' is neither a filter"
+check dangling_module "${base/signal = im1/signal = im7}" "dangling_module.ini:8: [behavior gaze] signal: no [module im7] in the net"
+check dangling_instinct "${base/instincts = saturation/instincts = curiosity}" "dangling_instinct.ini:4: [phylogenetic] instincts: no [instinct curiosity] in the robot"
+check duplicate_section "$base
+[module im1]
+inputs = gray" "duplicate_section.ini:9: [module im1] duplicate section (first at"
+check duplicate_key "${base/inputs = gray/inputs = gray
+inputs = saturation}" "duplicate_key.ini:7: [module im1] inputs: duplicate key (first at line 6)"
+check unknown_behavior "$base
+[behavior wave]" "unknown_behavior.ini:9: [behavior wave] the robot"
+check backward_link "$base
+[module im0]
+layer = 2
+inputs = gray
+[module im2]
+layer = 1
+inputs = im0" "[module im2] inputs: 'im0' is in layer 2, not below layer 1"
+check cycle "$base
+[module a]
+layer = 2
+inputs = im1 b
+[module b]
+layer = 2
+inputs = a" "is in a cycle of forward links"
+check feedback_filter "${base/inputs = gray/inputs = gray
+feedback = saturation}" "'saturation' is a filter: only modules make feedback links"
+check set_range "$base" "<command line>: [module im1] gate: 2 is out of range [0, 1]" "module:im1.gate=2"
+check set_no_section "$base" "--set module:im9.gate=0.5: no section [module im9]" "module:im9.gate=0.5"
+check arena "${base/name = t/name = t
+arena_mb = 1}" "[net] arena_mb: the agent needs"
+check no_net "[module im1]
+inputs = gray" "no [net] section"
+# Every problem is reported: three independent errors, three lines.
+printf '%s\n' "${base/inputs = gray/inputs = gray
+gate = 7
+width = -1
+bogus = 1}" > "$tmp/many.ini"
+"$core" --check --robot "$robot" --net "$tmp/many.ini" > "$tmp/out" 2>&1
+n=$(grep -c 'many.ini:' "$tmp/out")
+[ "$n" -eq 3 ] && echo "ok: all three problems reported" || { echo "FAIL: expected 3 problems, got $n:"; cat "$tmp/out"; fail=1; }
+# A bad robot file is reported with its own file and line.
+sed 's/^vmax = 8.27$/vmax = fast/' "$robot" > "$tmp/robot.ini"
+"$core" --check --robot "$tmp/robot.ini" --net "$src/config/nets/exp1.ini" > "$tmp/out" 2>&1
+grep -qE "robot.ini:[0-9]+: \[actuator HeadYaw\] vmax: 'fast' is not a number" "$tmp/out" && echo "ok: robot file diagnostics" ||
+  { echo "FAIL: robot diagnostics:"; cat "$tmp/out"; fail=1; }
+exit $fail

@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# idra-core as a daemon, with idra-sim, in a private network namespace:
+# training saves; a corrupt state is refused with the reason; hostile LCM
+# traffic while running is dropped and counted; the simulator disappearing
+# and coming back (a new session) is survived; SIGUSR1 saves; SIGTERM saves
+# and exits 0; a restart continues from the saved state; kill -9 during
+# saves leaves a loadable state; two replays of a log from the same state
+# give byte-identical output logs.
+# usage: daemon_test.sh BUILD SRC
+set -u
+if [ "${IDRA_NETNS:-}" != 1 ]; then
+  exec env IDRA_NETNS=1 unshare -rn bash "$0" "$@"
+fi
+ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "no multicast route in the namespace"; exit 1; }
+build=$(cd "$1" && pwd) src=$(cd "$2" && pwd)
+core=$build/tools/idra-core/idra-core sim=$build/sim/idra-sim junk=$build/test/core/lcm_junk
+report=$build/tools/idra-report/idra-report
+tmp=$(mktemp -d); trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
+cd "$src"
+robot=config/robots/nao_sim.ini net=config/nets/exp1.ini
+sets=(--set module:im1.ica_samples=150)
+url='udpm://239.255.76.67:7667?ttl=0'
+fail=0
+ok() { echo "ok: $*"; }
+bad() { echo "FAIL: $*"; fail=1; }
+awk 'BEGIN{p=0} /^\[phase\]/{p++} p<=1{print}' config/scenes/exp1.ini > "$tmp/train.ini"
+statuses() { "$report" count "$1" IDRA_STATUS | awk '{print $1}'; }
+
+# 1. training
+"$sim" --scene "$tmp/train.ini" --session 1 > "$tmp/sim0.log" 2>&1 & simpid=$!
+"$core" --robot $robot --net $net "${sets[@]}" --state "$tmp/st" --mode train-net > "$tmp/train.log" 2>&1
+rc=$?; kill $simpid; wait $simpid 2>/dev/null
+[ $rc -eq 0 ] && [ -s "$tmp/st/state.bin" ] && grep -q 'after training' "$tmp/train.log" && ok "train-net saves $(stat -c %s "$tmp/st/state.bin") bytes" ||
+  { bad "training (rc $rc)"; cat "$tmp/train.log"; exit 1; }
+
+# 2. corrupt and mismatched states are refused with the reason
+mkdir -p "$tmp/bad" && cp "$tmp/st/state.bin" "$tmp/bad/state.bin"
+printf '\x55' | dd of="$tmp/bad/state.bin" bs=1 seek=200 conv=notrunc 2>/dev/null
+"$core" --robot $robot --net $net "${sets[@]}" --state "$tmp/bad" --mode run --steps 1 > "$tmp/o" 2>&1
+[ $? -ne 0 ] && grep -q 'CRC-32' "$tmp/o" && ok "corrupt state refused: $(tail -1 "$tmp/o")" || { bad "corrupt state"; cat "$tmp/o"; }
+"$core" --robot $robot --net $net "${sets[@]}" --set module:im1.gate=0.7 --state "$tmp/st" --mode run --steps 1 > "$tmp/o" 2>&1
+[ $? -ne 0 ] && grep -q 'another configuration' "$tmp/o" && ok "mismatched state refused" || { bad "mismatched state"; cat "$tmp/o"; }
+
+# 3. a run with hostile traffic, a simulator restart, SIGUSR1 and SIGTERM, logged
+lcm-logger --lcm-url="$url" -q -f "$tmp/live.lcmlog" > /dev/null 2>&1 & logpid=$!
+"$core" --robot $robot --net $net "${sets[@]}" --state "$tmp/st" --mode run --lcm-url "$url" > "$tmp/run.log" 2>&1 & corepid=$!
+"$sim" --scene config/scenes/exp1.ini --session 2 --timeout-ms 200 > "$tmp/sim1.log" 2>&1 & simpid=$!
+sleep 2
+"$junk" "$url" IDRA_ 300 7
+sleep 1
+kill -0 $corepid 2>/dev/null && ok "alive after 900 hostile messages" || bad "idra-core died under hostile traffic"
+kill $simpid; wait $simpid 2>/dev/null
+n1=$(statuses "$tmp/live.lcmlog")
+sleep 2.5   # the simulator is gone
+kill -0 $corepid 2>/dev/null && ok "alive while the simulator is gone" || bad "died without the simulator"
+"$sim" --scene config/scenes/exp1.ini --session 3 --timeout-ms 200 > "$tmp/sim2.log" 2>&1 & simpid=$!
+sleep 2
+n2=$(statuses "$tmp/live.lcmlog")
+[ "$n2" -gt "$n1" ] && ok "resumed after the simulator came back ($n1 -> $n2 steps)" || bad "no steps after the restart ($n1 -> $n2)"
+grep -q 'new robot session 3' "$tmp/run.log" && ok "new session detected (no learning across the gap)" || bad "no new session line"
+kill -USR1 $corepid; sleep 0.5
+grep -q 'SIGUSR1' "$tmp/run.log" && ok "SIGUSR1 saves" || bad "SIGUSR1 did not save"
+kill -TERM $corepid; wait $corepid; rc=$?
+kill $simpid; wait $simpid 2>/dev/null
+sleep 0.5; kill -INT $logpid; wait $logpid 2>/dev/null
+[ $rc -eq 0 ] && grep -q 'on exit' "$tmp/run.log" && ok "SIGTERM saves and exits 0" || { bad "SIGTERM (rc $rc)"; cat "$tmp/run.log"; }
+dropped=$(grep -o '[0-9]* dropped (malformed)' "$tmp/run.log" | awk '{print $1}')
+[ "${dropped:-0}" -ge 100 ] && ok "$dropped malformed messages dropped and counted (UDP loses some of the burst)" || { bad "dropped count ${dropped:-none}"; tail -2 "$tmp/run.log"; }
+learned=$(grep -o 'loaded .* (\([0-9]*\) steps' "$tmp/run.log" | grep -o '[0-9]* steps' | awk '{print $1}')
+
+# 4. restart continues from the saved state
+cp -r "$tmp/st" "$tmp/st_replay"
+"$sim" --scene config/scenes/exp1.ini --session 4 > /dev/null 2>&1 & simpid=$!
+"$core" --robot $robot --net $net "${sets[@]}" --state "$tmp/st" --mode run --steps 20 > "$tmp/run2.log" 2>&1
+kill $simpid; wait $simpid 2>/dev/null
+l1=$(grep -o '([0-9]* steps learned)' "$tmp/run.log" | grep -o '[0-9]*')
+l2=$(grep -o '([0-9]* steps learned)' "$tmp/run2.log" | grep -o '[0-9]*')
+[ -n "$l2" ] && [ "$l2" -gt "${l1:-0}" ] && ok "restart continues: $l1 -> $l2 steps learned" || { bad "restart ($l1 -> $l2)"; cat "$tmp/run2.log"; }
+
+# 5. kill -9 during saves: the state stays loadable
+"$sim" --scene config/scenes/exp1.ini --session 5 > /dev/null 2>&1 & simpid=$!
+"$core" --robot $robot --net $net "${sets[@]}" --state "$tmp/st" --mode run --quiet > /dev/null 2>&1 & corepid=$!
+sleep 1
+for i in $(seq 1 40); do kill -USR1 $corepid 2>/dev/null; sleep 0.0$((RANDOM % 5)); done
+kill -9 $corepid; wait $corepid 2>/dev/null
+kill $simpid; wait $simpid 2>/dev/null
+"$core" --robot $robot --net $net "${sets[@]}" --state "$tmp/st" --mode run --replay "$tmp/live.lcmlog" --out "$tmp/x.lcmlog" > "$tmp/o" 2>&1
+grep -q 'loaded' "$tmp/o" && ok "loadable after kill -9 during saves" || { bad "state after kill -9"; cat "$tmp/o"; }
+
+# 6. replay determinism: the same log from the same state, twice
+for k in 1 2; do
+  rm -rf "$tmp/r$k" && cp -r "$tmp/st_replay" "$tmp/r$k"
+  "$core" --robot $robot --net $net "${sets[@]}" --state "$tmp/r$k" --mode run --replay "$tmp/live.lcmlog" \
+    --out "$tmp/out$k.lcmlog" --quiet > "$tmp/rep$k.log" 2>&1 || { bad "replay $k"; cat "$tmp/rep$k.log"; }
+done
+n=$(statuses "$tmp/out1.lcmlog")
+if [ "$n" -gt 10 ] && cmp -s "$tmp/out1.lcmlog" "$tmp/out2.lcmlog"; then ok "two replays byte-identical ($n steps)"; else bad "replays differ or are empty ($n)"; fi
+exit $fail

@@ -1,0 +1,9 @@
+# idra-core and the experiments, end to end (scripts; udpm tests in their own network namespace).
+lcm_junk = executable('lcm_junk', 'lcm_junk.c', dependencies : idra_msgs_dep)
+test('idra_core_config', find_program('config_test.sh'), args : [idra_core_exe, meson.project_source_root()],
+  timeout : 60)
+if get_option('sim')
+  test('idra_core_daemon', find_program('daemon_test.sh'),
+    args : [meson.project_build_root(), meson.project_source_root()],
+    depends : [idra_core_exe, idra_sim_exe, idra_report_exe, lcm_junk], timeout : 300, is_parallel : false)
+endif
