@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
-# The main job of the README. Experiment 1 (new goals on the simulated NAO)
-# replaces this once the daemon and simulator exist; until then it builds the
-# core and shows what it already does: the measured accuracy of every
-# fixed-point function against libm, and the Cortex-M4 footprint.
+# The main job of the README: experiment 1 of the thesis (new goals, §5.1)
+# end to end on the simulated NAO, on a fresh machine. Installs what is
+# missing (Debian packages), builds, then runs scripts/experiment.sh exp1:
+# for seeds 0-4, idra-sim + idra-core + lcm-logger over LCM in a private
+# network namespace, ICA training on board A, then phases A / B / A of
+# 1,000 steps; idra-report computes R1, R2, R3 and tools/plot draws the
+# figures. About two minutes on 2 cores. Extra options go to
+# experiment.sh (e.g. --seed 0, --short, --set module:im1.gate=0.7).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . scripts/lib/common.sh
@@ -10,13 +14,12 @@ cd "$(dirname "$0")/.."
 ensure_packages
 meson_configure build
 ninja -C build >/dev/null
-echo "IDRA demo: experiment 1 is not built yet; showing the fixed-point core."
+out=build/demo/exp1
+scripts/experiment.sh exp1 --out "$out" "$@"
 echo
-echo "Fixed-point (Q16.16) accuracy against double-precision libm (1 LSB = 2^-16):"
-./build/test/test_scalar_fixed 2>&1 | grep -E 'worst' | sed 's/^ */  /'
-echo
-echo "Bit-exact checksums of the fixed-point core:"
-./build/test/bitexact | sed 's/^/  /'
-echo
-echo "Cortex-M4F footprint:"
-scripts/cross-check.sh build-arm | sed 's/^/  /'
+echo "IDRA demo, experiment 1 (targets: median R1 >= 3, R2 >= 2, R3 >= 1.5):"
+tail -n 1 "$out/metrics.txt" | grep median || true
+echo "  metrics:  $out/metrics.json (per seed, median, min, max; commit, build variant, config hash)"
+echo "  figures:  $(ls "$out"/*_gaze.png | head -1) (gaze points on each board, per phase)"
+echo "            $(ls "$out"/*_signals.png | head -1) (phylogenetic red, ontogenetic blue)"
+echo "  logs:     $out/seed*/run.lcmlog (seed 0 with camera frames: replay it with idra-core --replay)"

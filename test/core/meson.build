@@ -7,3 +7,8 @@ if get_option('sim')
     args : [meson.project_build_root(), meson.project_source_root()],
     depends : [idra_core_exe, idra_sim_exe, idra_report_exe, lcm_junk], timeout : 300, is_parallel : false)
 endif
+if get_option('sim')
+  test('experiment1_short', find_program('exp1_short_test.sh'),
+    args : [meson.project_build_root(), meson.project_source_root()],
+    depends : [idra_core_exe, idra_sim_exe, idra_report_exe], timeout : 300, is_parallel : false)
+endif

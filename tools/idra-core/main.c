@@ -415,6 +415,8 @@ int main(int argc, char **argv) {
   if (cfg_load(&a.cfg, a.opt.robot, a.opt.net, a.opt.sets, a.opt.n_sets, &errs)) {
     ini_errors_print(&errs, stderr);
     fprintf(stderr, "idra-core: %zu problem(s) in the configuration; nothing started\n", errs.count);
+    ini_errors_free(&errs);
+    cfg_free(&a.cfg);
     return 2;
   }
   ini_errors_free(&errs);
@@ -422,6 +424,7 @@ int main(int argc, char **argv) {
   char why[512];
   if (engine_sizes_get(&a.cfg, &sz, why, sizeof why)) {
     fprintf(stderr, "%s: %s\n", a.cfg.net.file, why);
+    cfg_free(&a.cfg);
     return 2;
   }
   if (a.opt.check || a.opt.dot) {
@@ -460,6 +463,9 @@ int main(int argc, char **argv) {
   if (saved) {
     if (engine_load(&a.eng, saved, saved_size, why, sizeof why)) {
       fprintf(stderr, "idra-core: refusing %s: %s\n", a.state_path, why);
+      free(saved);
+      engine_free(&a.eng);
+      cfg_free(&a.cfg);
       return 1;
     }
     free(saved);
