@@ -103,19 +103,27 @@ EOF
 if unshare -rn true 2>/dev/null; then ns=(env IDRA_NETNS=1 unshare -rn); else ns=(); echo "experiment.sh: no network namespace; using ttl=0 on the host"; fi
 pairs=()
 first=1
+status=0
 t0=$(date +%s)
 for s in $seeds; do
   dir=$out/seed$s
   mkdir -p "$dir"
   ts=$(date +%s)
   "${ns[@]}" bash "$out/run_seed.sh" "$s" "$dir" "$first"
+  # lcm-logger can lose a message when the machine is loaded: a log with
+  # fewer statuses than steps is run again once (idra-report refuses gaps).
+  n=$("$report" count "$dir/run.lcmlog" IDRA_STATUS | awk '{print $1}')
+  if [ "$n" -lt $steps ]; then
+    echo "seed $s: the log holds $n of $steps steps (messages lost), running it again"
+    "${ns[@]}" bash "$out/run_seed.sh" "$s" "$dir" "$first"
+  fi
   echo "seed $s: $((steps)) steps in $(( $(date +%s) - ts )) s"
   pairs+=("$s=$dir/run.lcmlog")
   first=0
 done
 commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
 "$report" exp1 --robot $robot --net $net "${sets[@]}" --scene "$out/scene_run.ini" --out "$out" --commit "$commit" \
-  "${pairs[@]}" | tee "$out/metrics.txt"
+  "${pairs[@]}" | tee "$out/metrics.txt" || status=1
 py=/usr/bin/python3
 [ -x $py ] || py=python3
 if $py -c 'import matplotlib' 2>/dev/null; then
@@ -124,3 +132,4 @@ else
   echo "experiment.sh: matplotlib missing, no figures"
 fi
 echo "experiment $exp: $(( $(date +%s) - t0 )) s; metrics $out/metrics.json, figures $out/*.png"
+exit $status

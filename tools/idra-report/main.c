@@ -284,7 +284,7 @@ static int cmd_exp1(int argc, char **argv) {
   if (sim_scene_load(scene_path, &sc, stderr)) return 2;
   int board_a = sim_scene_board(&sc, "A");
   seed_result res[MAX_SEEDS];
-  int n_res = 0;
+  int n_res = 0, refused = 0;
   for (int li = 0; li < n_logs; li++) {
     char seed_set[64];
     snprintf(seed_set, sizeof seed_set, "net.seed=%ld", seeds[li]);
@@ -302,7 +302,13 @@ static int cmd_exp1(int argc, char **argv) {
         gaze = &cfg.robot.behaviors[cfg.net.behaviors[b].robot_behavior];
     if (!gaze) return fprintf(stderr, "idra-report: %s has no gaze behavior: not an experiment-1 net\n", net), 2;
     steps st = {0};
-    if (read_log(logs[li], prefix, &st)) return 1;
+    if (read_log(logs[li], prefix, &st)) {
+      fprintf(stderr, "idra-report: seed %ld left out\n", seeds[li]);
+      refused++;
+      free(st.v);
+      cfg_free(&cfg);
+      continue;
+    }
     exp1_step *rec = calloc((size_t)st.n, sizeof *rec);
     char csv[1024];
     snprintf(csv, sizeof csv, "%s/seed%ld_steps.csv", outdir, seeds[li]);
@@ -379,7 +385,8 @@ static int cmd_exp1(int argc, char **argv) {
          lo[0], hi[0], med[1], lo[1], hi[1], med[2], lo[2], hi[2]);
   printf("wrote %s\n", path);
   sim_scene_free(&sc);
-  return 0;
+  if (refused) printf("%d log(s) refused (see above): the summary covers %d seed(s)\n", refused, n_res);
+  return refused ? 1 : 0;
 }
 
 int main(int argc, char **argv) {
