@@ -10,12 +10,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <cmocka.h>
 
 #include "contact.h"
 #include "idra/profile.h"
 #include "idra_msgs.h"
+#include "image_io.h"
 #include "nao_kinematics.h"
 #include "sim.h"
 #include "sim_lcm.h"
@@ -252,6 +254,43 @@ static void test_every_shape_renders(void **state) {
   sim_scene_free(&sc);
 }
 
+/* An image board: a PNG with four coloured quadrants is stretched over the
+ * board; looking at each quadrant's middle shows its colour, with the image's
+ * row 0 at the top of the board. */
+static void test_image_board(void **state) {
+  (void)state;
+  enum { IW = 64, IH = 48 };
+  static uint8_t img[IW * IH * 3];
+  const uint8_t quad[4][3] = {{250, 10, 10}, {10, 250, 10}, {10, 10, 250}, {250, 250, 10}}; /* TL TR BL BR */
+  for (int y = 0; y < IH; y++)
+    for (int x = 0; x < IW; x++) memcpy(img + 3 * (y * IW + x), quad[(y >= IH / 2) * 2 + (x >= IW / 2)], 3);
+  char png[] = "/tmp/idra_sim_image_XXXXXX.png", ini[] = "/tmp/idra_sim_image_XXXXXX.ini";
+  int pfd = mkstemps(png, 4), ifd = mkstemps(ini, 4);
+  assert_true(pfd >= 0 && ifd >= 0);
+  close(pfd);
+  assert_int_equal(sim_image_write(png, img, IW, IH), 0);
+  FILE *f = fdopen(ifd, "w");
+  fprintf(f, "[scene]\nbackground = 90 90 90\nwall_distance = 1.0\nhead = 0 0\n");
+  fprintf(f, "[board pic]\nsize = 1.2 0.9\ncentre = 0 0.17\ncolour = 255 255 255\nimage = %s\n", png);
+  fclose(f);
+  sim_scene sc;
+  assert_int_equal(sim_scene_load(ini, &sc, stderr), 0);
+  remove(ini);
+  remove(png);
+  assert_non_null(sc.boards[0].image);
+  assert_int_equal(sc.boards[0].image_width, IW);
+  sim *s = make(&sc, true);
+  const double qx[4] = {-0.3, 0.3, -0.3, 0.3}, qy[4] = {0.2225, 0.2225, -0.2225, -0.2225};
+  for (int q = 0; q < 4; q++) {
+    look_at(s, &sc, qx[q], 0.17 + qy[q]);
+    const uint8_t *rgb = sim_frame(s, NULL);
+    const uint8_t *c = pixel(rgb, sc.camera_width, 80, 60);
+    if (!near_colour(c, quad[q], 12)) fail_msg("quadrant %d: (%d %d %d)", q, c[0], c[1], c[2]);
+  }
+  sim_destroy(s);
+  sim_scene_free(&sc);
+}
+
 /* A right-arm pose that puts the whole ball in view, clear of the body. */
 static bool find_ball_pose(const sim_scene *sc, double arm[4]) {
   sim_camera_model cm = sim_camera_nao(sc->camera_width, sc->camera_height);
@@ -416,6 +455,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_servo_and_limits),  cmocka_unit_test(test_profile_matches_core),
       cmocka_unit_test(test_camera_boards),     cmocka_unit_test(test_every_shape_renders),
+      cmocka_unit_test(test_image_board),
       cmocka_unit_test(test_ball_truth),        cmocka_unit_test(test_contact_stops),
       cmocka_unit_test(test_contact_agrees_with_geometry), cmocka_unit_test(test_phases),
       cmocka_unit_test(test_determinism),
