@@ -53,6 +53,15 @@ if get_option('tests') == 'full'
       test(suite_name + '_' + variant, exe, suite : ['core', variant], timeout : 300)
     endforeach
   endforeach
+  # Experiment 1 end to end on the toy world; metrics from tools/common/exp1_metrics.
+  if get_option('tools')
+    foreach variant : ['fixed', 'float']
+      exe = executable('test_experiment1_synthetic_' + variant, 'test_experiment1_synthetic.c',
+        link_with : toyworld_exp1,
+        dependencies : [idra_dep[variant], cmocka_dep, m_dep, sim_geometry_dep, host_common_dep])
+      test('experiment1_synthetic_' + variant, exe, suite : ['core', variant], timeout : 600)
+    endforeach
+  endif
 endif
 
 # Host-side suites (tools/common and friends): built once, not per scalar.
