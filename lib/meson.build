@@ -21,6 +21,8 @@ idra_sources = files(
   'src/gaze.c',
   'src/im.c',
   'src/net.c',
+  'src/crc32.c',
+  'src/persist.c',
 )
 
 idra_public_headers = files(
@@ -40,6 +42,8 @@ idra_public_headers = files(
   'include/idra/gaze.h',
   'include/idra/im.h',
   'include/idra/net.h',
+  'include/idra/crc32.h',
+  'include/idra/persist.h',
 )
 install_headers(idra_public_headers, subdir : 'idra')
 

@@ -392,10 +392,19 @@ int idra_kmeans_restore(idra_kmeans *km, uint32_t count, const idra_kmeans_sum *
 #endif
     }
   }
-  idra_kmeans_clear(km);
-  if (count == 0) return IDRA_OK;
-  memcpy(km->sums, sums, (size_t)count * dim * sizeof(idra_kmeans_sum));
-  memcpy(km->counts, counts, count * sizeof(uint32_t));
+  if (sums == km->sums && counts == km->counts) {
+    /* in place (a loader decoded into km's own arrays): clear the rest only */
+    size_t cap = km->params.max_clusters;
+    memset(km->sums + (size_t)count * dim, 0, (cap - count) * dim * sizeof(idra_kmeans_sum));
+    memset(km->counts + count, 0, (cap - count) * sizeof(uint32_t));
+    memset(km->centroids, 0, cap * dim * sizeof(idra_s));
+    km->count = 0;
+  } else {
+    idra_kmeans_clear(km);
+    if (count == 0) return IDRA_OK;
+    memcpy(km->sums, sums, (size_t)count * dim * sizeof(idra_kmeans_sum));
+    memcpy(km->counts, counts, count * sizeof(uint32_t));
+  }
   for (size_t e = 0; e < (size_t)count * dim; e++)
     km->centroids[e] = idra_clamp(mean_of(sums[e], counts[e / dim]), -IDRA_KMEANS_RANGE, IDRA_KMEANS_RANGE);
   km->count = count;
