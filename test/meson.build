@@ -12,7 +12,7 @@ if get_option('tests') == 'full'
   tools_common_inc = include_directories('../tools/common')
   suite_sources = {'ica' : files('../tools/common/ica_eval.c')}
   core_suites = ['status', 'arena', 'scalar', 'rng', 'vec', 'primitives', 'profile', 'behavior',
-                 'ica', 'kmeans', 'ontogenetic', 'gaze', 'phylogenetic']
+                 'ica', 'kmeans', 'ontogenetic', 'gaze', 'phylogenetic', 'im', 'net', 'persist']
   foreach suite_name : core_suites
     foreach variant : ['fixed', 'float']
       exe = executable('test_' + suite_name + '_' + variant,
