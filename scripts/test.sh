@@ -90,4 +90,22 @@ for t in $fuzz_types; do
   fi
 done
 
+echo "fuzzing the saved-state loader (CRC compiled out, address, undefined)"
+ninja -C build-fuzz test/fuzz/fuzz_persist test/fuzz/make_persist_seeds >/dev/null
+build-fuzz/test/fuzz/make_persist_seeds "$corpus/persist"
+log=build-fuzz/fuzz_persist.log
+secs=${FUZZ_PERSIST_SECONDS:-30}
+if ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    build-fuzz/test/fuzz/fuzz_persist -max_total_time="$secs" -rss_limit_mb=2048 -print_final_stats=1 \
+    "$corpus/persist" >"$log" 2>&1; then
+  echo "  fuzz_persist: $(awk '/stat::number_of_executed_units/ {print $2}' "$log") inputs in ${secs} s, clean"
+  passed=$((passed + 1))
+else
+  tail -40 "$log"
+  failed=$((failed + 1))
+  echo "fuzz_persist: FAILED (log: $log)"
+  echo "test.sh: $passed passed, $failed failed"
+  exit 1
+fi
+
 echo "test.sh: $passed passed, $failed failed"

@@ -16,10 +16,6 @@
 #define DFT_ONE 16384 /* Q14 */
 #define BLUR_PHASES 256
 
-static inline int32_t luma_rgb(const uint8_t *p) {
-  return (int32_t)(((uint32_t)p[0] * LUMA_KR + (uint32_t)p[1] * LUMA_KG + (uint32_t)p[2] * LUMA_KB + 8192u) >> 14);
-}
-static inline int32_t luma_gray(const uint8_t *p) { return (int32_t)(((uint32_t)p[0] * LUMA_KSUM + 8192u) >> 14); }
 
 /* Luma is linear, so the bilinear taps are summed per channel first and
  * converted once per cell. The three channels travel packed in one 64-bit

@@ -93,7 +93,6 @@ static inline wr wr_sqrt(wr a) { return a <= 0 ? 0 : (wr)isqrt_round((uint64_t)a
 static inline wr wr_abs(wr a) { return a < 0 ? -a : a; }
 /* Q30 unit value to kernel scalar (Q30 in int32). */
 static inline ks wr_to_ks(wr a) { return sat32(a); }
-static inline wr ks_to_wr(ks a) { return a; }
 /* An integer in [-32768, 32767] as a Q30 value a/32768 (the random starts). */
 static inline wr wr_from_unit16(int32_t v) { return lshift(v, 15); }
 static inline ks ks_from_unit16(int32_t v) { return v; }
@@ -103,7 +102,6 @@ static inline wr wr_div(wr a, wr b) { return a / b; }
 static inline wr wr_sqrt(wr a) { return a <= 0 ? 0.0 : IDRA_SQRT(a); }
 static inline wr wr_abs(wr a) { return a < 0 ? -a : a; }
 static inline ks wr_to_ks(wr a) { return (float)a; }
-static inline wr ks_to_wr(ks a) { return (double)a; }
 static inline wr wr_from_unit16(int32_t v) { return (double)v / 32768.0; }
 static inline ks ks_from_unit16(int32_t v) { return (float)v / 32768.0f; }
 #endif
@@ -803,7 +801,7 @@ static void gram(wr *H, const ks *Y, size_t ld, size_t n, size_t p, int sn) {
       for (size_t b = a; b < p; b++) h[b] += floor_shift(ya * y[b], sn);
 #else
       (void)sn;
-      const double ya = y[a];
+      const double ya = (double)y[a];
       for (size_t b = a; b < p; b++) h[b] += ya * (double)y[b];
 #endif
     }

@@ -13,3 +13,11 @@ foreach t : ['motor_command', 'joint_command', 'scene_command', 'image', 'joint_
     dependencies : idra_msgs_dep)
 endforeach
 executable('make_seeds', 'make_seeds.c', dependencies : idra_msgs_dep)
+
+# The saved-state loader: persist.c compiled into the target with the CRC
+# check left out, so random blobs reach the bounds and value checks.
+fuzz_persist = executable('fuzz_persist', 'fuzz_persist.c', '../../lib/src/persist.c',
+  c_args : fuzz_args + ['-DIDRA_PERSIST_NO_CRC'],
+  link_args : fuzz_args,
+  dependencies : idra_dep_selected)
+executable('make_persist_seeds', 'make_persist_seeds.c', dependencies : idra_dep_selected)
