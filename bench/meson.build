@@ -35,3 +35,15 @@ foreach variant : ['fixed', 'float']
   benchmark('filters_' + variant, executable('bench_filters_' + variant, 'bench_filters.c',
     dependencies : idra_dep[variant]), timeout : 300)
 endforeach
+
+# The Intentional Architecture: filters + idra_net_step of the experiment-1
+# and -2 networks, arena sizes, and projection + activations against numpy.
+bench_net_exe = {}
+foreach variant : ['fixed', 'float']
+  bench_net_exe += {variant : executable('bench_net_' + variant, 'bench_net.c', dependencies : idra_dep[variant])}
+  benchmark('net_' + variant, bench_net_exe[variant], timeout : 600)
+endforeach
+benchmark('net_vs_numpy', find_program('python3'),
+  args : [files('net_vs_numpy.py'), '--venv', meson.project_build_root() / '.venv-bench',
+          '--fixed', bench_net_exe['fixed'], '--float', bench_net_exe['float']],
+  timeout : 1800, verbose : true)
