@@ -7,6 +7,10 @@
 #include "idra/ontogenetic.h"
 #include "idra/filters.h"
 #include "idra/gaze.h"
+#include "idra/crc32.h"
+#include "idra/im.h"
+#include "idra/net.h"
+#include "idra/persist.h"
 #include "idra/phylogenetic.h"
 #include "idra/primitives.h"
 #include "idra/profile.h"
@@ -62,6 +66,79 @@ static int idra_filters_probe(void) {
   idra_gaze_set(&gz, yaw, pitch);
   sink = spec[0] + blur[0] + jout[1] + v + idra_gaze_delta(&gp, signal) + idra_logpolar_ring_radius(&lpp, 3) +
          (idra_s)idra_lpspectrum_len(&sp);
+  return 0;
+}
+
+/* Intentional Module, network and saved state on a tiny two-layer net. */
+static _Alignas(16) uint8_t net_buf[24 * 1024];
+static uint8_t blob_buf[4096];
+static idra_net probe_net;
+static int idra_net_probe(void) {
+  idra_im_params p = idra_im_default_params(4);
+  p.train_samples = 4;
+  p.ica.max_components = 2;
+  p.kmeans.max_clusters = 4;
+  idra_net_module_desc m[2] = {{0}};
+  m[0].name = "IM.1", m[0].layer = 1, m[0].n_inputs = 1, m[0].params = p;
+  m[0].inputs[0] = (idra_net_input){IDRA_NET_FROM_FILTER, IDRA_FILTER_JOINT_VECTOR, 4, 0};
+  m[1] = m[0];
+  m[1].name = "IM.2", m[1].layer = 2;
+  m[1].inputs[0] = (idra_net_input){IDRA_NET_FROM_MODULE, 0, 4, 0};
+  idra_net_desc d = {2, m, {0}, IDRA_NET_NONE};
+  d.filter_len[IDRA_FILTER_JOINT_VECTOR] = 4;
+  size_t nb = 0, wb = 0;
+  idra_net_error err;
+  if (idra_net_validate(&d, &err) || idra_net_bytes(&d, IDRA_IM_STORAGE_TRAINING, &nb) ||
+      idra_net_train_workspace_bytes(&d, &wb) || idra_net_find_module(&d, "IM.2") != 1)
+    return 1;
+  idra_arena a, ws;
+  if (idra_arena_init(&a, net_buf, sizeof net_buf / 2) || idra_arena_init(&ws, net_buf + sizeof net_buf / 2, sizeof net_buf / 2) ||
+      idra_net_init(&probe_net, &d, IDRA_IM_STORAGE_TRAINING, &a, &err))
+    return 2;
+  static idra_s x[4];
+  idra_filter_view v[IDRA_FILTER_KIND_COUNT] = {{0}};
+  v[IDRA_FILTER_JOINT_VECTOR] = (idra_filter_view){x, 4};
+  uint32_t trained = 0;
+  for (int t = 0; t < 12; t++) {
+    for (int j = 0; j < 4; j++) x[j] = idra_from_int((t * (j + 1)) % 5);
+    if (idra_net_step(&probe_net, v, IDRA_HALF) || idra_net_train(&probe_net, &ws, &trained)) return 3;
+  }
+  const idra_s *state;
+  uint32_t len;
+  idra_s rel;
+  idra_net_output(&probe_net, &state, &len, &rel);
+  idra_net_telemetry tm;
+  idra_net_progress pr;
+  idra_net_progress_get(&probe_net, &pr);
+  if (idra_net_telemetry_get(&probe_net, 0, &tm)) return 4;
+  size_t blen = 0;
+  if (idra_net_save_blob(&probe_net, blob_buf, sizeof blob_buf, &blen) == IDRA_OK &&
+      idra_net_load_blob(&probe_net, blob_buf, blen) != IDRA_OK)
+    return 5;
+  idra_persist_reader rd;
+  idra_persist_chunk c;
+  if (idra_persist_reader_init(&rd, blob_buf, blen) == IDRA_OK && idra_persist_find(&rd, IDRA_PERSIST_NET, 0, &c) == IDRA_OK) {
+    sink = (idra_s)idra_persist_get_u32(&c);
+    idra_persist_get_s(&c, x, 1);
+    idra_acc acc;
+    idra_persist_get_acc(&c, &acc, 1);
+    sink = (idra_s)(idra_persist_get_u64(&c) + idra_persist_remaining(&c));
+    if (idra_persist_chunk_at(&rd, 0, &c)) return 6;
+  }
+  idra_persist_writer w;
+  if (idra_persist_writer_init(&w, blob_buf, sizeof blob_buf)) return 7;
+  idra_persist_chunk_begin(&w, 1, 0);
+  idra_persist_put_bytes(&w, "x", 1);
+  idra_persist_chunk_end(&w);
+  if (idra_net_save(&probe_net, &w) || idra_persist_writer_finish(&w, &blen)) return 8;
+  idra_im im;
+  if (idra_im_init(&im, &p, IDRA_IM_STORAGE_RUN, &a) == IDRA_OK && idra_im_collect(&im, x) != IDRA_ESTATE) return 9;
+  if (idra_im_step(&im, x, IDRA_HALF) || idra_im_params_check(&p) || idra_im_bytes(&p, IDRA_IM_STORAGE_RUN, &nb) ||
+      idra_im_train_workspace_bytes(&p, &nb) || idra_im_activate(&im) != IDRA_ESTATE ||
+      idra_im_train(&im, &ws, NULL) != IDRA_ESTATE)
+    return 10;
+  sink = state[0] + rel + tm.relevant + (idra_s)(len + pr.trained + idra_net_trained(&probe_net) + idra_im_categories(&im) +
+         idra_im_output_len(&p) + idra_crc32(0, blob_buf, 4) + idra_net_save_bytes(&probe_net) + idra_net_blob_bytes(&probe_net));
   return 0;
 }
 
@@ -156,6 +233,7 @@ int idra_link_probe(void) {
          (idra_s)idra_ontogenetic_bytes(&op);
   if (idra_ontogenetic_restore(&o, o.count, o.weights) != IDRA_OK) return 26;
   if (idra_filters_probe() != 0) return 30;
+  if (idra_net_probe() != 0) return 31;
   return idra_strerror(IDRA_EINVAL)[0] == 'i' ? 0 : 4;
 }
 
