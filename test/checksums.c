@@ -5,6 +5,8 @@
 #include "idra/ontogenetic.h"
 #include "idra/filters.h"
 #include "idra/gaze.h"
+#include "idra/net.h"
+#include "idra/persist.h"
 #include "idra/phylogenetic.h"
 #include "idra/primitives.h"
 #include "idra/profile.h"
@@ -12,6 +14,7 @@
 #include "idra/rng.h"
 #include "idra/scalar.h"
 #include "idra/vec.h"
+#include <string.h>
 
 #define FNV_INIT 2166136261u
 
@@ -158,6 +161,59 @@ static uint32_t ontogenetic_checksum(void) {
     h = fnv(h, idra_ontogenetic_signal(&o, y));
   }
   for (int i = 0; i < 8; i++) h = fnv(h, o.weights[i]);
+  return h;
+}
+
+/* A two-layer network trained and run on seeded integer data: every IM step
+ * (projection, activations, gated k-means, Hebbian learning) and the saved
+ * blob of its learned state. */
+static _Alignas(16) uint8_t net_arena_buf[1u << 20], net_blob[16384];
+static uint32_t net_checksum(void) {
+  enum { ND = 16, NC = 6 };
+  idra_im_params p = idra_im_default_params(ND);
+  p.train_samples = 100;
+  p.ica.max_components = 4;
+  p.ica.max_iter = 50;
+  p.kmeans.max_clusters = NC;
+  idra_net_module_desc m[2];
+  memset(m, 0, sizeof m);
+  m[0].name = "IM.1", m[0].layer = 1, m[0].n_inputs = 1, m[0].params = p;
+  m[0].inputs[0] = (idra_net_input){IDRA_NET_FROM_FILTER, IDRA_FILTER_LOGPOLAR_GRAY, ND, 0};
+  m[1] = m[0];
+  m[1].name = "IM.2", m[1].layer = 2;
+  m[1].inputs[0] = (idra_net_input){IDRA_NET_FROM_MODULE, 0, NC, 0};
+  m[1].params = p;
+  m[1].params.input_dim = NC;
+  idra_net_desc d = {2, m, {0}, IDRA_NET_NONE};
+  d.filter_len[IDRA_FILTER_LOGPOLAR_GRAY] = ND;
+  static idra_net net;
+  idra_arena a, ws;
+  if (idra_arena_init(&a, net_arena_buf, sizeof net_arena_buf / 2) ||
+      idra_arena_init(&ws, net_arena_buf + sizeof net_arena_buf / 2, sizeof net_arena_buf / 2) ||
+      idra_net_init(&net, &d, IDRA_IM_STORAGE_TRAINING, &a, NULL))
+    return 0;
+  idra_rng r;
+  idra_rng_seed(&r, 99, 7);
+  static idra_s protos[3][ND], x[ND];
+  for (int q = 0; q < 3; q++)
+    for (int j = 0; j < ND; j++) protos[q][j] = idra_rng_uniform01(&r);
+  idra_filter_view v[IDRA_FILTER_KIND_COUNT] = {{0, 0}};
+  v[IDRA_FILTER_LOGPOLAR_GRAY].data = x;
+  v[IDRA_FILTER_LOGPOLAR_GRAY].len = ND;
+  uint32_t h = FNV_INIT;
+  for (int t = 0; t < 600; t++) {
+    int q = (int)idra_rng_below(&r, 3);
+    for (int j = 0; j < ND; j++) x[j] = idra_add(protos[q][j], idra_mul(IDRA_C(0.05), idra_rng_gauss(&r)));
+    uint32_t trained;
+    if (idra_net_step(&net, v, q == 0 ? IDRA_C(0.9) : IDRA_C(0.1)) || idra_net_train(&net, &ws, &trained)) return 0;
+    for (uint32_t i = 0; i < 2; i++) {
+      h = fnv(fnv(h, net.modules[i].relevant), net.modules[i].ontogenetic_signal);
+      for (uint32_t c = 0; c < NC; c++) h = fnv(h, net.modules[i].activations[c]);
+    }
+  }
+  size_t len;
+  if (!idra_net_trained(&net) || idra_net_save_blob(&net, net_blob, sizeof net_blob, &len)) return 0;
+  for (size_t i = 0; i < len; i++) h = fnv(h, net_blob[i]);
   return h;
 }
 
@@ -325,6 +381,7 @@ int compute_checksums(checksum_entry *out, int max) {
   PUT("logpolar", h_lp);
   PUT("spectrum", h_sp);
   PUT("phylo_gaze", h_ph);
+  PUT("net_persist", net_checksum());
 #undef PUT
   return n;
 }

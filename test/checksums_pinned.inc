@@ -21,3 +21,4 @@
   {"logpolar", 0xcc9b9c10u},
   {"spectrum", 0xe0454ddcu},
   {"phylo_gaze", 0xba5b105du},
+  {"net_persist", 0x6d446413u},
