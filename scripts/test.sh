@@ -53,6 +53,9 @@ echo "sanitizers (address, undefined)"
 meson_configure build-san "${werror[@]}" -Dbuildtype=debug -Db_sanitize=address,undefined \
   -Db_lundef=false -Dc_args=-fno-sanitize-recover=all
 ninja -C build-san >/dev/null
+# The synthetic experiment 1 and the 10,000-flip persistence check are 10-20x
+# slower here: one seed and 1,000 flips (the native run does all of them).
+IDRA_EXP1_SEEDS=1 IDRA_PERSIST_FLIPS=1000 \
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   run_suite build-san "sanitized"
 
