@@ -53,6 +53,9 @@ echo "sanitizers (address, undefined)"
 meson_configure build-san "${werror[@]}" -Dbuildtype=debug -Db_sanitize=address,undefined \
   -Db_lundef=false -Dc_args=-fno-sanitize-recover=all
 ninja -C build-san >/dev/null
+# The synthetic experiment 1 and the 10,000-flip persistence check are 10-20x
+# slower here: one seed and 1,000 flips (the native run does all of them).
+IDRA_EXP1_SEEDS=1 IDRA_PERSIST_FLIPS=1000 \
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   run_suite build-san "sanitized"
 
@@ -89,5 +92,23 @@ for t in $fuzz_types; do
     exit 1
   fi
 done
+
+echo "fuzzing the saved-state loader (CRC compiled out, address, undefined)"
+ninja -C build-fuzz test/fuzz/fuzz_persist test/fuzz/make_persist_seeds >/dev/null
+build-fuzz/test/fuzz/make_persist_seeds "$corpus/persist"
+log=build-fuzz/fuzz_persist.log
+secs=${FUZZ_PERSIST_SECONDS:-30}
+if ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    build-fuzz/test/fuzz/fuzz_persist -max_total_time="$secs" -rss_limit_mb=2048 -print_final_stats=1 \
+    "$corpus/persist" >"$log" 2>&1; then
+  echo "  fuzz_persist: $(awk '/stat::number_of_executed_units/ {print $2}' "$log") inputs in ${secs} s, clean"
+  passed=$((passed + 1))
+else
+  tail -40 "$log"
+  failed=$((failed + 1))
+  echo "fuzz_persist: FAILED (log: $log)"
+  echo "test.sh: $passed passed, $failed failed"
+  exit 1
+fi
 
 echo "test.sh: $passed passed, $failed failed"
