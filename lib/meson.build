@@ -19,6 +19,7 @@ idra_sources = files(
   'src/filters.c',
   'src/phylogenetic.c',
   'src/gaze.c',
+  'src/motor.c',
 )
 
 idra_public_headers = files(
@@ -36,6 +37,7 @@ idra_public_headers = files(
   'include/idra/filters.h',
   'include/idra/phylogenetic.h',
   'include/idra/gaze.h',
+  'include/idra/motor.h',
 )
 install_headers(idra_public_headers, subdir : 'idra')
 

@@ -392,12 +392,21 @@ int idra_kmeans_restore(idra_kmeans *km, uint32_t count, const idra_kmeans_sum *
 #endif
     }
   }
-  idra_kmeans_clear(km);
+  /* sums and counts may be the clusterer's own arrays (a loader that reads
+   * a saved state straight into them): move first, clear the rest after. */
+  const size_t used = (size_t)count * dim, rows = (size_t)km->params.max_clusters * dim;
+  if (count > 0) {
+    memmove(km->sums, sums, used * sizeof(idra_kmeans_sum));
+    memmove(km->counts, counts, count * sizeof(uint32_t));
+  }
+  memset(km->sums + used, 0, (rows - used) * sizeof(idra_kmeans_sum));
+  memset(km->counts + count, 0, (km->params.max_clusters - count) * sizeof(uint32_t));
+  memset(km->centroids, 0, rows * sizeof(idra_s));
+  km->count = 0;
   if (count == 0) return IDRA_OK;
-  memcpy(km->sums, sums, (size_t)count * dim * sizeof(idra_kmeans_sum));
-  memcpy(km->counts, counts, count * sizeof(uint32_t));
-  for (size_t e = 0; e < (size_t)count * dim; e++)
-    km->centroids[e] = idra_clamp(mean_of(sums[e], counts[e / dim]), -IDRA_KMEANS_RANGE, IDRA_KMEANS_RANGE);
+  for (size_t e = 0; e < used; e++)
+    km->centroids[e] =
+        idra_clamp(mean_of(km->sums[e], km->counts[e / dim]), -IDRA_KMEANS_RANGE, IDRA_KMEANS_RANGE);
   km->count = count;
   return IDRA_OK;
 }

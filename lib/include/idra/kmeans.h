@@ -206,7 +206,8 @@ idra_s idra_kmeans_activation(const idra_kmeans_params *params, idra_s distance)
 /* Loads a saved state: count clusters with their sums (count x dim) and
  * counts. IDRA_ECORRUPT (clusterer unchanged) if count exceeds max_clusters,
  * a count is 0 or a mean lies outside +-IDRA_KMEANS_RANGE; IDRA_EINVAL for
- * NULL pointers. Centroids are recomputed. */
+ * NULL pointers. Centroids are recomputed. sums and counts may be km's own
+ * arrays (a loader may read a saved state straight into them). */
 int idra_kmeans_restore(idra_kmeans *km, uint32_t count, const idra_kmeans_sum *sums, const uint32_t *counts)
     IDRA_MUST_CHECK;
 
