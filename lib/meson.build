@@ -19,6 +19,8 @@ idra_sources = files(
   'src/filters.c',
   'src/phylogenetic.c',
   'src/gaze.c',
+  'src/im.c',
+  'src/net.c',
   'src/motor.c',
 )
 
@@ -37,6 +39,8 @@ idra_public_headers = files(
   'include/idra/filters.h',
   'include/idra/phylogenetic.h',
   'include/idra/gaze.h',
+  'include/idra/im.h',
+  'include/idra/net.h',
   'include/idra/motor.h',
 )
 install_headers(idra_public_headers, subdir : 'idra')
