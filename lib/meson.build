@@ -22,6 +22,7 @@ idra_sources = files(
   'src/im.c',
   'src/net.c',
   'src/motor.c',
+  'src/agent.c',
 )
 
 idra_public_headers = files(
@@ -42,6 +43,7 @@ idra_public_headers = files(
   'include/idra/im.h',
   'include/idra/net.h',
   'include/idra/motor.h',
+  'include/idra/agent.h',
 )
 install_headers(idra_public_headers, subdir : 'idra')
 

@@ -102,3 +102,16 @@ if get_option('tools') and get_option('tests') == 'full'
       files('../tools/plot/kmeans_sim.py')], suite : 'tools', timeout : 120)
   endif
 endif
+
+# Experiment 2 without the simulator: the toy arm world and the exp-2 agent
+# description are compiled per scalar build (they call libidra).
+if get_option('tests') == 'full'
+  exp2_sources = files('toyworld_exp2.c', 'exp2_agent.c')
+  foreach suite_name : ['experiment2_synthetic', 'agent']
+    foreach variant : ['fixed', 'float']
+      exe = executable('test_' + suite_name + '_' + variant, 'test_' + suite_name + '.c', exp2_sources,
+        dependencies : [idra_dep[variant], cmocka_dep, m_dep, sim_geometry_dep])
+      test(suite_name + '_' + variant, exe, suite : ['core', variant], timeout : 600)
+    endforeach
+  endforeach
+endif

@@ -1,0 +1,154 @@
+/* The agent (thesis Appendix A.1 loop(), DESIGN.md §2): one call per sensor
+ * step runs
+ *     filters -> phylogenetic module -> network of IMs -> motor system
+ * and returns the actuator commands.
+ *
+ * The agent is built from a plain C description (idra_agent_desc): which
+ * filters to compute and their geometry, the instincts, the network
+ * description (idra/net.h), the motor system (idra/motor.h: behaviors with
+ * their actuators and joint limits), and the Hebbian source for every
+ * module. A daemon fills it from INI files; firmware can write it as a
+ * static table. Names are resolved by the host; the step touches no string.
+ *
+ * Modes (Appendix A.1, DESIGN.md §2), advanced by the agent itself:
+ *   TRAIN_NET    the network trains layer by layer (idra/net.h: each module
+ *                collects train_samples inputs once its sources are trained;
+ *                idra_agent_step trains every READY module right after the
+ *                step that filled it, in the training workspace); the motor
+ *                system performs random movements (A.3 "Training mode,
+ *                generating random weights"). When every module is trained:
+ *   TRAIN_MOTOR  the trained network runs; every dynamic behavior collects
+ *                its state vectors (thesis 2,000) while moving randomly;
+ *                then batch k-means builds the motor clusters, and:
+ *   RUN          everything learns online as in chapter 3.
+ * A net with no untrained module (e.g. loaded) starts in TRAIN_MOTOR; an
+ * agent whose motor clusters exist too is in RUN. idra_agent_progress tells
+ * a host where training is, for a progress bar.
+ *
+ * State sources of the dynamic behaviors (idra_motor_behavior_params
+ * .state_source): IA = the network output (idra_net_output), MODULE = the
+ * category vector of module state_module, JOINTS = the joint_vector filter's
+ * values of the behavior's actuators (actuators[] index the joint vector).
+ * Rewards: the network's relevant signal or the phylogenetic signal.
+ *
+ * Hebbian source (§3.1.3 "h could be the relevant signal itself"): the
+ * agent sets idra_im_params.hebbian of every module from desc.hebbian
+ * (presets: idra_motor_preset.hebbian), overriding the net description.
+ *
+ * Memory: the agent's storage comes from one arena (idra_agent_bytes); the
+ * training scratch (ICA, motor batch k-means) from a second, workspace arena
+ * (idra_agent_workspace_bytes) that the caller may free once the agent is in
+ * RUN. In RUN storage (IDRA_IM_STORAGE_RUN) the net holds no sample storage:
+ * that is the size of an agent loaded from saved state. */
+#ifndef IDRA_AGENT_H
+#define IDRA_AGENT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "idra/arena.h"
+#include "idra/filters.h"
+#include "idra/motor.h"
+#include "idra/net.h"
+#include "idra/phylogenetic.h"
+#include "idra/scalar.h"
+#include "idra/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Where the agent is (see the file comment). */
+typedef enum idra_agent_mode {
+  IDRA_AGENT_TRAIN_NET = 0,
+  IDRA_AGENT_TRAIN_MOTOR = 1,
+  IDRA_AGENT_RUN = 2,
+} idra_agent_mode;
+
+/* Everything an agent is built from (a plain struct; nothing referenced
+ * after init except what idra_net_desc says). */
+typedef struct idra_agent_desc {
+  uint32_t filters;                     /* bit k set: compute filter kind k each step (CARTESIAN_RGB is never computed) */
+  idra_logpolar_params logpolar;        /* geometry of LOGPOLAR_GRAY / LOGPOLAR_SATURATION (one map for both) */
+  idra_lpspectrum_params spectrum;      /* LOGPOLAR_SPECTRUM */
+  uint32_t n_joints;                    /* JOINT_VECTOR: joints the sensor step delivers, 1..IDRA_JOINTS_MAX */
+  idra_s joint_lo[IDRA_JOINTS_MAX];     /* their limits, rad (joint_vector scales by them) */
+  idra_s joint_hi[IDRA_JOINTS_MAX];
+  idra_phylogenetic_params phylogenetic; /* the instincts */
+  idra_net_desc net;                    /* the network; modules[] is copied at init */
+  idra_signal_source hebbian;           /* Hebbian signal of every module */
+  idra_motor_params motor;              /* behaviors, primitives, motor training */
+} idra_agent_desc;
+
+/* One sensor step. */
+typedef struct idra_agent_input {
+  const idra_image *image; /* camera frame (needed when a camera filter is on), not owned */
+  const idra_s *joints;    /* n_joints joint angles, rad (needed when JOINT_VECTOR is on) */
+} idra_agent_input;
+
+/* Where training is, for a progress bar. */
+typedef struct idra_agent_progress {
+  idra_agent_mode mode;
+  uint32_t module;        /* TRAIN_NET: the module collecting or training (IDRA_NET_NONE otherwise) */
+  uint32_t collected;     /* TRAIN_NET: its samples; TRAIN_MOTOR: state vectors collected */
+  uint32_t required;      /* the number needed */
+  uint32_t modules_trained, n_modules;
+  uint32_t ica_iterations; /* FastICA iterations of the last module trained */
+  int last_train_status;  /* status of the last training call (IDRA_ENOCONV is usable) */
+} idra_agent_progress;
+
+/* An agent. Caller-owned; storage in the arenas given to init. */
+typedef struct idra_agent {
+  idra_agent_mode mode;
+  uint32_t filters;
+  idra_logpolar logpolar;
+  idra_lpspectrum spectrum;
+  idra_jointvec joints;
+  idra_phylogenetic phylogenetic;
+  idra_net_module_desc modules[IDRA_NET_MAX_MODULES]; /* the description's modules, Hebbian source applied */
+  idra_net net;
+  idra_motor motor;
+  idra_arena *workspace;                 /* training scratch (not owned; may be NULL in RUN) */
+  idra_s *gray, *sat, *spec, *jvec;      /* this step's filter outputs (arena) */
+  idra_s *state[IDRA_MOTOR_MAX_BEHAVIORS]; /* JOINTS state vectors (arena), else NULL */
+  idra_filter_view views[IDRA_FILTER_KIND_COUNT]; /* this step's filter views */
+  idra_s phylo;                          /* this step's phylogenetic signal */
+  idra_s relevant;                       /* this step's network relevant signal */
+  uint32_t ica_iterations;
+  int last_train_status;
+  uint64_t steps;
+} idra_agent;
+
+/* Arena bytes idra_agent_init takes for desc with the given net storage
+ * (TRAINING for an agent that trains, RUN for one loaded from saved state). */
+int idra_agent_bytes(const idra_agent_desc *desc, idra_im_storage storage, size_t *bytes) IDRA_MUST_CHECK;
+
+/* Workspace bytes the training needs (the largest of the net's ICA scratch
+ * and the motor batch k-means). */
+int idra_agent_workspace_bytes(const idra_agent_desc *desc, size_t *bytes) IDRA_MUST_CHECK;
+
+/* Checks desc and builds the agent in arena (err, may be NULL, says where a
+ * bad net description is wrong); workspace is kept for training (NULL: the
+ * agent cannot train, IDRA_ESTATE when it would need to). Mode TRAIN_NET.
+ * IDRA_EINVAL for a bad description, IDRA_ENOMEM for a short arena (arena
+ * left as it was). */
+int idra_agent_init(idra_agent *ag, const idra_agent_desc *desc, idra_im_storage storage, idra_arena *arena,
+                    idra_arena *workspace, idra_net_error *err) IDRA_MUST_CHECK;
+
+/* One loop() iteration: filters, phylogenetic, net, motor; then any
+ * training that became due. *out receives every behavior's command
+ * (pointers owned by the agent, valid until the next step). IDRA_EINVAL for
+ * a missing input, filters' and net's errors as they return them,
+ * IDRA_ESTATE when training is due but there is no workspace. */
+int idra_agent_step(idra_agent *ag, const idra_agent_input *in, idra_motor_output *out) IDRA_MUST_CHECK;
+
+/* Training progress. */
+void idra_agent_progress_get(const idra_agent *ag, idra_agent_progress *p);
+
+/* This step's phylogenetic and network relevant signals (either may be NULL). */
+void idra_agent_signals(const idra_agent *ag, idra_s *phylogenetic, idra_s *relevant);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

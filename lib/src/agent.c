@@ -1,0 +1,309 @@
+#include "idra/agent.h"
+
+#include <string.h>
+
+#define BIT(k) (1u << (k))
+#define CAMERA_FILTERS (BIT(IDRA_FILTER_LOGPOLAR_GRAY) | BIT(IDRA_FILTER_LOGPOLAR_SATURATION))
+#define KNOWN_FILTERS (CAMERA_FILTERS | BIT(IDRA_FILTER_LOGPOLAR_SPECTRUM) | BIT(IDRA_FILTER_JOINT_VECTOR))
+
+/* The net description as the agent builds it: its own copy of the modules
+ * with the Hebbian source applied, and the filter lengths of its filters. */
+static int agent_net_desc(const idra_agent_desc *d, idra_net_module_desc *mods, idra_net_desc *out) {
+  if (!d->net.modules || d->net.n_modules == 0 || d->net.n_modules > IDRA_NET_MAX_MODULES) return IDRA_EINVAL;
+  memcpy(mods, d->net.modules, sizeof(idra_net_module_desc) * d->net.n_modules);
+  for (uint32_t i = 0; i < d->net.n_modules; i++)
+    mods[i].params.hebbian =
+        d->hebbian == IDRA_SIGNAL_PHYLOGENETIC ? IDRA_IM_HEBBIAN_PHYLOGENETIC : IDRA_IM_HEBBIAN_RELEVANT;
+  *out = d->net;
+  out->modules = mods;
+  memset(out->filter_len, 0, sizeof out->filter_len);
+  const uint32_t lp_cells = (uint32_t)d->logpolar.rings * d->logpolar.wedges;
+  if (d->filters & BIT(IDRA_FILTER_LOGPOLAR_GRAY)) out->filter_len[IDRA_FILTER_LOGPOLAR_GRAY] = lp_cells;
+  if (d->filters & BIT(IDRA_FILTER_LOGPOLAR_SATURATION)) out->filter_len[IDRA_FILTER_LOGPOLAR_SATURATION] = lp_cells;
+  if (d->filters & BIT(IDRA_FILTER_LOGPOLAR_SPECTRUM))
+    out->filter_len[IDRA_FILTER_LOGPOLAR_SPECTRUM] = (uint32_t)d->spectrum.geometry.rings * d->spectrum.harmonics;
+  if (d->filters & BIT(IDRA_FILTER_JOINT_VECTOR)) out->filter_len[IDRA_FILTER_JOINT_VECTOR] = d->n_joints;
+  return IDRA_OK;
+}
+
+static int desc_valid(const idra_agent_desc *d) {
+  if (!d || (d->filters & ~KNOWN_FILTERS) || (unsigned)d->hebbian > IDRA_SIGNAL_PHYLOGENETIC) return 0;
+  if ((d->filters & BIT(IDRA_FILTER_JOINT_VECTOR)) && (d->n_joints < 1 || d->n_joints > IDRA_JOINTS_MAX)) return 0;
+  return 1;
+}
+
+/* Every dynamic behavior's state must match its source; JOINTS actuators index the joint vector. */
+static int motor_wiring_valid(const idra_agent_desc *d, const idra_net_desc *nd) {
+  for (uint32_t b = 0; b < d->motor.n_behaviors && b < IDRA_MOTOR_MAX_BEHAVIORS; b++) {
+    const idra_motor_behavior_params *mb = &d->motor.behaviors[b];
+    if (mb->kind != IDRA_MOTOR_DYNAMIC) continue;
+    uint32_t want;
+    switch (mb->state_source) {
+    case IDRA_STATE_JOINTS:
+      if (!(d->filters & BIT(IDRA_FILTER_JOINT_VECTOR))) return 0;
+      for (uint32_t a = 0; a < mb->n_actuators; a++)
+        if (mb->actuators[a] >= d->n_joints) return 0;
+      want = mb->n_actuators;
+      break;
+    case IDRA_STATE_MODULE:
+      if (mb->state_module >= nd->n_modules) return 0;
+      want = idra_im_output_len(&nd->modules[mb->state_module].params);
+      break;
+    case IDRA_STATE_IA: {
+      uint32_t out = nd->output;
+      if (out == IDRA_NET_NONE) { /* the highest layer's module (validated by the net) */
+        out = 0;
+        for (uint32_t i = 1; i < nd->n_modules; i++)
+          if (nd->modules[i].layer > nd->modules[out].layer) out = i;
+      }
+      if (out >= nd->n_modules) return 0;
+      want = idra_im_output_len(&nd->modules[out].params);
+      break;
+    }
+    default:
+      return 0;
+    }
+    if (mb->state_dim != want) return 0;
+  }
+  return 1;
+}
+
+int idra_agent_bytes(const idra_agent_desc *desc, idra_im_storage storage, size_t *bytes) {
+  if (!bytes) return IDRA_EINVAL;
+  *bytes = 0;
+  if (!desc_valid(desc)) return IDRA_EINVAL;
+  idra_net_module_desc mods[IDRA_NET_MAX_MODULES];
+  idra_net_desc nd;
+  int rc = agent_net_desc(desc, mods, &nd);
+  if (rc != IDRA_OK) return rc;
+  size_t net_bytes = 0, total = 0;
+  rc = idra_net_bytes(&nd, storage, &net_bytes);
+  if (rc != IDRA_OK) return rc;
+  size_t motor_bytes = idra_motor_bytes(&desc->motor);
+  if (motor_bytes == 0 || !motor_wiring_valid(desc, &nd)) return IDRA_EINVAL;
+  const size_t lp_cells = (size_t)desc->logpolar.rings * desc->logpolar.wedges;
+  if (idra_arena_size_add(&total, net_bytes, 0) || idra_arena_size_add(&total, motor_bytes, 0))
+    return IDRA_ERANGE;
+  if (desc->filters & CAMERA_FILTERS) {
+    size_t lp = idra_logpolar_bytes(&desc->logpolar);
+    if (lp == 0) return IDRA_EINVAL;
+    if (idra_arena_size_add(&total, lp, 0) || idra_arena_size_add(&total, 2 * lp_cells * sizeof(idra_s), 0))
+      return IDRA_ERANGE;
+  }
+  if (desc->filters & BIT(IDRA_FILTER_LOGPOLAR_SPECTRUM)) {
+    size_t sp = idra_lpspectrum_bytes(&desc->spectrum);
+    if (sp == 0) return IDRA_EINVAL;
+    if (idra_arena_size_add(&total, sp, 0) ||
+        idra_arena_size_add(&total, (size_t)nd.filter_len[IDRA_FILTER_LOGPOLAR_SPECTRUM] * sizeof(idra_s), 0))
+      return IDRA_ERANGE;
+  }
+  if (idra_arena_size_add(&total, IDRA_JOINTS_MAX * sizeof(idra_s), 0)) return IDRA_ERANGE;
+  for (uint32_t b = 0; b < desc->motor.n_behaviors; b++)
+    if (idra_arena_size_add(&total, IDRA_BEHAVIOR_MAX_ACTUATORS * sizeof(idra_s), 0)) return IDRA_ERANGE;
+  *bytes = total;
+  return IDRA_OK;
+}
+
+int idra_agent_workspace_bytes(const idra_agent_desc *desc, size_t *bytes) {
+  if (!bytes) return IDRA_EINVAL;
+  *bytes = 0;
+  if (!desc_valid(desc)) return IDRA_EINVAL;
+  idra_net_module_desc mods[IDRA_NET_MAX_MODULES];
+  idra_net_desc nd;
+  int rc = agent_net_desc(desc, mods, &nd);
+  if (rc != IDRA_OK) return rc;
+  size_t net_ws = 0;
+  rc = idra_net_train_workspace_bytes(&nd, &net_ws);
+  if (rc != IDRA_OK) return rc;
+  size_t motor_ws = idra_motor_fit_bytes(&desc->motor);
+  if (motor_ws == 0) return IDRA_EINVAL;
+  /* idra_motor_fit asks for a little slack beyond its batch scratch. */
+  motor_ws += 4 * IDRA_ARENA_ALIGN;
+  *bytes = net_ws > motor_ws ? net_ws : motor_ws;
+  return IDRA_OK;
+}
+
+static void set_views(idra_agent *ag, uint32_t kind, const idra_s *data, size_t len) {
+  ag->views[kind].data = data;
+  ag->views[kind].len = len;
+}
+
+int idra_agent_init(idra_agent *ag, const idra_agent_desc *desc, idra_im_storage storage, idra_arena *arena,
+                    idra_arena *workspace, idra_net_error *err) {
+  if (!ag || !arena || !desc_valid(desc)) return IDRA_EINVAL;
+  size_t need;
+  int rc = idra_agent_bytes(desc, storage, &need);
+  if (rc != IDRA_OK) {
+    if (err && desc->net.modules) {
+      idra_net_module_desc mods[IDRA_NET_MAX_MODULES];
+      idra_net_desc nd;
+      if (agent_net_desc(desc, mods, &nd) == IDRA_OK && idra_net_validate(&nd, err) == IDRA_OK) err->kind = IDRA_NET_ERR_NONE;
+    }
+    return rc;
+  }
+  if (idra_arena_remaining(arena) < need) return IDRA_ENOMEM;
+  idra_arena_mark_t mark = idra_arena_mark(arena);
+  memset(ag, 0, sizeof *ag);
+  ag->filters = desc->filters;
+  ag->workspace = workspace;
+  idra_net_desc nd;
+  rc = agent_net_desc(desc, ag->modules, &nd);
+  const size_t lp_cells = (size_t)desc->logpolar.rings * desc->logpolar.wedges;
+  if (rc == IDRA_OK && (desc->filters & CAMERA_FILTERS)) {
+    rc = idra_logpolar_init(&ag->logpolar, &desc->logpolar, arena);
+    ag->gray = idra_arena_zalloc(arena, lp_cells * sizeof(idra_s), 0);
+    ag->sat = idra_arena_zalloc(arena, lp_cells * sizeof(idra_s), 0);
+    if (rc == IDRA_OK && (!ag->gray || !ag->sat)) rc = IDRA_ENOMEM;
+  }
+  if (rc == IDRA_OK && (desc->filters & BIT(IDRA_FILTER_LOGPOLAR_SPECTRUM))) {
+    rc = idra_lpspectrum_init(&ag->spectrum, &desc->spectrum, arena);
+    ag->spec = idra_arena_zalloc(arena, nd.filter_len[IDRA_FILTER_LOGPOLAR_SPECTRUM] * sizeof(idra_s), 0);
+    if (rc == IDRA_OK && !ag->spec) rc = IDRA_ENOMEM;
+  }
+  if (rc == IDRA_OK && (desc->filters & BIT(IDRA_FILTER_JOINT_VECTOR)))
+    rc = idra_jointvec_init(&ag->joints, desc->n_joints, desc->joint_lo, desc->joint_hi);
+  if (rc == IDRA_OK) {
+    ag->jvec = idra_arena_zalloc(arena, IDRA_JOINTS_MAX * sizeof(idra_s), 0);
+    if (!ag->jvec) rc = IDRA_ENOMEM;
+  }
+  if (rc == IDRA_OK) rc = idra_phylogenetic_init(&ag->phylogenetic, &desc->phylogenetic);
+  if (rc == IDRA_OK) rc = idra_net_init(&ag->net, &nd, storage, arena, err);
+  if (rc == IDRA_OK) rc = idra_motor_init(&ag->motor, &desc->motor, arena);
+  for (uint32_t b = 0; rc == IDRA_OK && b < desc->motor.n_behaviors; b++) {
+    const idra_motor_behavior_params *mb = &desc->motor.behaviors[b];
+    if (mb->kind != IDRA_MOTOR_DYNAMIC || mb->state_source != IDRA_STATE_JOINTS) continue;
+    ag->state[b] = idra_arena_zalloc(arena, IDRA_BEHAVIOR_MAX_ACTUATORS * sizeof(idra_s), 0);
+    if (!ag->state[b]) rc = IDRA_ENOMEM;
+  }
+  if (rc != IDRA_OK) {
+    idra_arena_reset(arena, mark);
+    memset(ag, 0, sizeof *ag);
+    return rc;
+  }
+  ag->mode = IDRA_AGENT_TRAIN_NET;
+  if (idra_net_trained(&ag->net)) {
+    ag->mode = IDRA_AGENT_TRAIN_MOTOR;
+    if (idra_motor_set_mode(&ag->motor, IDRA_MOTOR_COLLECT) != IDRA_OK) return IDRA_ESTATE;
+  }
+  return IDRA_OK;
+}
+
+/* Filters of this frame into the views. */
+static int run_filters(idra_agent *ag, const idra_agent_input *in) {
+  memset(ag->views, 0, sizeof ag->views);
+  int rc = IDRA_OK;
+  if (ag->filters & (CAMERA_FILTERS | BIT(IDRA_FILTER_LOGPOLAR_SPECTRUM))) {
+    if (!in->image) return IDRA_EINVAL;
+  }
+  if (ag->filters & CAMERA_FILTERS) {
+    rc = idra_logpolar_gray_saturation(&ag->logpolar, in->image, ag->gray, ag->sat);
+    if (rc != IDRA_OK) return rc;
+    size_t n = idra_logpolar_len(&ag->logpolar);
+    if (ag->filters & BIT(IDRA_FILTER_LOGPOLAR_GRAY)) set_views(ag, IDRA_FILTER_LOGPOLAR_GRAY, ag->gray, n);
+    if (ag->filters & BIT(IDRA_FILTER_LOGPOLAR_SATURATION)) set_views(ag, IDRA_FILTER_LOGPOLAR_SATURATION, ag->sat, n);
+  }
+  if (ag->filters & BIT(IDRA_FILTER_LOGPOLAR_SPECTRUM)) {
+    rc = idra_logpolar_spectrum(&ag->spectrum, in->image, ag->spec);
+    if (rc != IDRA_OK) return rc;
+    set_views(ag, IDRA_FILTER_LOGPOLAR_SPECTRUM, ag->spec, idra_lpspectrum_len(&ag->spectrum));
+  }
+  if (ag->filters & BIT(IDRA_FILTER_JOINT_VECTOR)) {
+    if (!in->joints) return IDRA_EINVAL;
+    rc = idra_joint_vector(&ag->joints, in->joints, ag->jvec);
+    if (rc != IDRA_OK) return rc;
+    set_views(ag, IDRA_FILTER_JOINT_VECTOR, ag->jvec, ag->joints.count);
+  }
+  return IDRA_OK;
+}
+
+/* Training that became due after this step. */
+static int advance(idra_agent *ag) {
+  if (ag->mode == IDRA_AGENT_TRAIN_NET) {
+    for (uint32_t o = 0; o < ag->net.n_modules; o++) {
+      idra_im *im = &ag->net.modules[ag->net.order[o]];
+      if (im->phase != IDRA_IM_READY) continue;
+      if (!ag->workspace) return IDRA_ESTATE;
+      idra_ica_report rep;
+      memset(&rep, 0, sizeof rep);
+      int rc = idra_im_train(im, ag->workspace, &rep);
+      ag->last_train_status = rc;
+      ag->ica_iterations = rep.iterations;
+      if (rc != IDRA_OK && rc != IDRA_ENOCONV) return rc;
+    }
+    if (idra_net_trained(&ag->net)) {
+      int rc = idra_motor_set_mode(&ag->motor, IDRA_MOTOR_COLLECT);
+      if (rc != IDRA_OK) return rc;
+      ag->mode = IDRA_AGENT_TRAIN_MOTOR;
+    }
+  } else if (ag->mode == IDRA_AGENT_TRAIN_MOTOR && idra_motor_collect_done(&ag->motor)) {
+    if (!ag->workspace) return IDRA_ESTATE;
+    int rc = idra_motor_fit(&ag->motor, ag->workspace);
+    ag->last_train_status = rc;
+    if (rc != IDRA_OK) return rc;
+    ag->mode = IDRA_AGENT_RUN;
+  }
+  return IDRA_OK;
+}
+
+int idra_agent_step(idra_agent *ag, const idra_agent_input *in, idra_motor_output *out) {
+  if (!ag || !in || !out) return IDRA_EINVAL;
+  int rc = run_filters(ag, in);
+  if (rc != IDRA_OK) return rc;
+  rc = idra_phylogenetic_step(&ag->phylogenetic, ag->views, &ag->phylo);
+  if (rc != IDRA_OK) return rc;
+  rc = idra_net_step(&ag->net, ag->views, ag->phylo);
+  if (rc != IDRA_OK) return rc;
+  const idra_s *ia;
+  idra_net_output(&ag->net, &ia, NULL, &ag->relevant);
+  idra_motor_input mi;
+  memset(&mi, 0, sizeof mi);
+  mi.relevant = ag->relevant;
+  mi.phylogenetic = ag->phylo;
+  for (uint32_t b = 0; b < ag->motor.params.n_behaviors; b++) {
+    const idra_motor_behavior_params *mb = &ag->motor.params.behaviors[b];
+    if (mb->kind != IDRA_MOTOR_DYNAMIC) continue;
+    switch (mb->state_source) {
+    case IDRA_STATE_JOINTS:
+      for (uint32_t a = 0; a < mb->n_actuators; a++) ag->state[b][a] = ag->jvec[mb->actuators[a]];
+      mi.state[b] = ag->state[b];
+      break;
+    case IDRA_STATE_MODULE:
+      mi.state[b] = ag->net.modules[mb->state_module].activations;
+      break;
+    case IDRA_STATE_IA:
+    default:
+      mi.state[b] = ia;
+      break;
+    }
+  }
+  rc = idra_motor_step(&ag->motor, &mi, out);
+  if (rc != IDRA_OK) return rc;
+  ag->steps++;
+  return advance(ag);
+}
+
+void idra_agent_progress_get(const idra_agent *ag, idra_agent_progress *p) {
+  if (!p) return;
+  memset(p, 0, sizeof *p);
+  p->module = IDRA_NET_NONE;
+  if (!ag) return;
+  idra_net_progress np;
+  idra_net_progress_get(&ag->net, &np);
+  p->mode = ag->mode;
+  p->modules_trained = np.trained;
+  p->n_modules = np.n_modules;
+  p->ica_iterations = ag->ica_iterations;
+  p->last_train_status = ag->last_train_status;
+  if (ag->mode == IDRA_AGENT_TRAIN_NET) {
+    p->module = np.module;
+    p->collected = np.collected;
+    p->required = np.required;
+  } else if (ag->mode == IDRA_AGENT_TRAIN_MOTOR) {
+    idra_motor_progress(&ag->motor, &p->collected, &p->required);
+  }
+}
+
+void idra_agent_signals(const idra_agent *ag, idra_s *phylogenetic, idra_s *relevant) {
+  if (phylogenetic) *phylogenetic = ag ? ag->phylo : 0;
+  if (relevant) *relevant = ag ? ag->relevant : 0;
+}
