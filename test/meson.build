@@ -97,6 +97,15 @@ if get_option('tools') and get_option('tests') == 'full'
   foreach mode : ['help', 'online', 'batch', 'bad-args']
     test('kmeans_sim_' + mode.underscorify(), sh, args : [tool_script, mode, kmeans_sim_exe], suite : 'tools')
   endforeach
+  # idra-behavior-sim (Appendix D) and its Fig. D.1 plot.
+  behavior_script = files('tool_behavior_sim.sh')
+  foreach mode : ['help', 'session', 'args', 'bad-args']
+    test('behavior_sim_' + mode.underscorify(), sh, args : [behavior_script, mode, behavior_sim_exe], suite : 'tools')
+  endforeach
+  if plot_python.found()
+    test('behavior_sim_plot', sh, args : [behavior_script, 'plot', behavior_sim_exe, plot_python.full_path(),
+      files('../tools/plot/behavior_sim.py')], suite : 'tools', timeout : 120)
+  endif
   if plot_python.found()
     test('kmeans_sim_plot', sh, args : [tool_script, 'plot', kmeans_sim_exe, plot_python.full_path(),
       files('../tools/plot/kmeans_sim.py')], suite : 'tools', timeout : 120)

@@ -3,3 +3,4 @@
 subdir('common')
 subdir('ica-demo')
 subdir('kmeans-sim')
+subdir('behavior-sim')
