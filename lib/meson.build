@@ -21,6 +21,8 @@ idra_sources = files(
   'src/gaze.c',
   'src/im.c',
   'src/net.c',
+  'src/crc32.c',
+  'src/persist.c',
   'src/motor.c',
   'src/agent.c',
 )
@@ -42,6 +44,8 @@ idra_public_headers = files(
   'include/idra/gaze.h',
   'include/idra/im.h',
   'include/idra/net.h',
+  'include/idra/crc32.h',
+  'include/idra/persist.h',
   'include/idra/motor.h',
   'include/idra/agent.h',
 )
