@@ -1,2 +1,382 @@
+/* The Motor System (idra/motor.h) and the agent (idra/agent.h): modes
+ * train-net -> train-motor -> run on the experiment-2 toy arm world,
+ * progress counts, save/load of the whole agent mid-run, error codes. */
+#include <stdlib.h>
+
+#include "exp2_agent.h"
 #include "test_util.h"
-int main(void) { return 0; }
+#include "toyworld_exp2.h"
+
+#define SMALL 300 /* training samples per module and for the motor clusters */
+
+static uint8_t frame[TOY2_W * TOY2_H * 3];
+
+static void small_desc(exp2_desc *d, idra_motor_preset_id preset, const toy_arm *arm) {
+  exp2_desc_make(d, preset, 7, arm->lo, arm->hi);
+  for (int i = 0; i < 3; i++) d->modules[i].params.train_samples = SMALL;
+  d->agent.motor.train_samples = SMALL;
+}
+
+typedef struct rig {
+  exp2_desc d;
+  idra_agent ag;
+  idra_arena arena, ws;
+  void *buf, *ws_buf;
+} rig;
+
+static void rig_init(rig *r, idra_motor_preset_id preset, const toy_arm *arm, idra_im_storage storage) {
+  small_desc(&r->d, preset, arm);
+  size_t bytes, ws;
+  assert_int_equal(idra_agent_bytes(&r->d.agent, storage, &bytes), IDRA_OK);
+  assert_int_equal(idra_agent_workspace_bytes(&r->d.agent, &ws), IDRA_OK);
+  r->buf = malloc(bytes);
+  r->ws_buf = malloc(ws);
+  assert_int_equal(idra_arena_init(&r->arena, r->buf, bytes), IDRA_OK);
+  assert_int_equal(idra_arena_init(&r->ws, r->ws_buf, ws), IDRA_OK);
+  assert_int_equal(idra_agent_init(&r->ag, &r->d.agent, storage, &r->arena, &r->ws, NULL), IDRA_OK);
+}
+static void rig_free(rig *r) {
+  free(r->buf);
+  free(r->ws_buf);
+}
+
+/* One world step: render, agent step, execute; returns a hash of the command. */
+static uint32_t world_step(idra_agent *ag, toy_arm *arm, idra_motor_output *out) {
+  toy_arm_render(arm, frame);
+  idra_image img = idra_image_packed(frame, TOY2_W, TOY2_H, IDRA_PIXEL_RGB8);
+  idra_agent_input in = {&img, arm->q};
+  assert_int_equal(idra_agent_step(ag, &in, out), IDRA_OK);
+  const idra_motor_command *c = &out->commands[0];
+  toy_arm_execute(arm, c->profiles, c->samples, c->stroke);
+  uint32_t h = FNV_INIT;
+  for (uint32_t k = 0; k < c->n_actuators * c->samples; k++) {
+#if IDRA_SCALAR_FIXED
+    h = fnv1a_u32(h, (uint32_t)c->profiles[k]);
+#else
+    uint32_t u;
+    memcpy(&u, &c->profiles[k], 4);
+    h = fnv1a_u32(h, u);
+#endif
+  }
+  return fnv1a_u32(h, (uint32_t)c->movement);
+}
+
+static void modes_and_progress(void **state) {
+  (void)state;
+  idra_rng wr;
+  idra_rng_seed(&wr, 1, 2);
+  toy_arm arm;
+  toy_arm_init(&arm, &wr);
+  static rig r;
+  rig_init(&r, IDRA_PRESET_FAITHFUL, &arm, IDRA_IM_STORAGE_TRAINING);
+  idra_agent_progress p;
+  idra_agent_progress_get(&r.ag, &p);
+  assert_int_equal(p.mode, IDRA_AGENT_TRAIN_NET);
+  assert_int_equal(p.n_modules, 3);
+  assert_int_equal(p.modules_trained, 0);
+  idra_motor_output out;
+  /* layer 1 collects SMALL frames: the motor moves randomly meanwhile */
+  for (uint32_t k = 1; k < SMALL; k++) {
+    world_step(&r.ag, &arm, &out);
+    idra_agent_progress_get(&r.ag, &p);
+    assert_int_equal(p.mode, IDRA_AGENT_TRAIN_NET);
+    assert_int_equal(p.collected, k);
+    assert_int_equal(p.required, SMALL);
+    assert_int_equal(out.commands[0].movement, -1);
+    assert_int_equal(out.commands[0].samples, EXP2_SAMPLES);
+  }
+  world_step(&r.ag, &arm, &out); /* the SMALL-th sample: layer 1 trains */
+  idra_agent_progress_get(&r.ag, &p);
+  assert_int_equal(p.mode, IDRA_AGENT_TRAIN_NET);
+  assert_int_equal(p.modules_trained, 2);
+  assert_int_equal(p.module, 2); /* IM3 collects now */
+  assert_int_equal(p.collected, 0);
+  assert_true(p.ica_iterations > 0);
+  assert_true(p.last_train_status == IDRA_OK || p.last_train_status == IDRA_ENOCONV);
+  for (uint32_t k = 1; k <= SMALL; k++) world_step(&r.ag, &arm, &out);
+  idra_agent_progress_get(&r.ag, &p);
+  assert_int_equal(p.mode, IDRA_AGENT_TRAIN_MOTOR);
+  assert_int_equal(p.modules_trained, 3);
+  assert_int_equal(p.collected, 0);
+  for (uint32_t k = 1; k < SMALL; k++) {
+    world_step(&r.ag, &arm, &out);
+    idra_agent_progress_get(&r.ag, &p);
+    assert_int_equal(p.mode, IDRA_AGENT_TRAIN_MOTOR);
+    assert_int_equal(p.collected, k);
+    assert_int_equal(out.commands[0].movement, -1);
+  }
+  world_step(&r.ag, &arm, &out);
+  idra_agent_progress_get(&r.ag, &p);
+  assert_int_equal(p.mode, IDRA_AGENT_RUN);
+  assert_int_equal(r.ag.motor.slots[0].clusters.count, 25);
+  for (int k = 0; k < 20; k++) {
+    world_step(&r.ag, &arm, &out);
+    assert_true(out.commands[0].movement >= 0);
+    assert_true(out.commands[0].motor_state >= 0 && out.commands[0].motor_state < 25);
+  }
+  assert_int_equal(r.ag.motor.slots[0].table.picks[0] + r.ag.motor.slots[0].table.picks[1] +
+                       r.ag.motor.slots[0].table.picks[2],
+                   20);
+  rig_free(&r);
+}
+
+/* Save mid-run, keep going; a fresh agent (run storage) loaded with the
+ * blob, from the same arm pose, does exactly the same. */
+static void save_load_continues(void **state) {
+  (void)state;
+  const idra_motor_preset_id presets[2] = {IDRA_PRESET_BEST, IDRA_PRESET_THESIS};
+  for (int pi = 0; pi < 2; pi++) {
+    idra_rng wr;
+    idra_rng_seed(&wr, 3, 2);
+    toy_arm arm;
+    toy_arm_init(&arm, &wr);
+    static rig a, b;
+    rig_init(&a, presets[pi], &arm, IDRA_IM_STORAGE_TRAINING);
+    idra_motor_output out;
+    while (a.ag.mode != IDRA_AGENT_RUN) world_step(&a.ag, &arm, &out);
+    for (int k = 0; k < 30; k++) world_step(&a.ag, &arm, &out);
+    size_t cap = idra_agent_save_bytes(&a.ag), len;
+    uint8_t *blob = malloc(cap);
+    assert_int_equal(idra_agent_save(&a.ag, blob, cap, &len), IDRA_OK);
+    assert_int_equal(len, cap);
+    assert_int_equal(idra_agent_save(&a.ag, blob, cap - 1, &len), IDRA_ENOMEM);
+    assert_int_equal(idra_agent_save(&a.ag, blob, cap, &len), IDRA_OK);
+    toy_arm arm2 = arm;
+    uint32_t ha[60], hb[60];
+    for (int k = 0; k < 60; k++) ha[k] = world_step(&a.ag, &arm, &out);
+
+    rig_init(&b, presets[pi], &arm2, IDRA_IM_STORAGE_RUN);
+    assert_int_equal(b.ag.mode, IDRA_AGENT_TRAIN_NET);
+    /* a damaged blob changes nothing */
+    size_t before_len = idra_agent_save_bytes(&b.ag);
+    uint8_t *before = malloc(before_len), *after = malloc(before_len);
+    assert_int_equal(idra_agent_save(&b.ag, before, before_len, NULL), IDRA_OK);
+    blob[len / 2] ^= 0x40;
+    assert_int_equal(idra_agent_load(&b.ag, blob, len), IDRA_ECORRUPT);
+    blob[len / 2] ^= 0x40;
+    assert_int_equal(idra_agent_load(&b.ag, blob, len - 4), IDRA_ECORRUPT);
+    assert_int_equal(idra_agent_save(&b.ag, after, before_len, NULL), IDRA_OK);
+    assert_memory_equal(before, after, before_len);
+    assert_int_equal(idra_agent_load(&b.ag, blob, len), IDRA_OK);
+    assert_int_equal(b.ag.mode, IDRA_AGENT_RUN);
+    for (int k = 0; k < 60; k++) hb[k] = world_step(&b.ag, &arm2, &out);
+    assert_memory_equal(ha, hb, sizeof ha);
+    assert_memory_equal(arm.q, arm2.q, sizeof arm.q);
+    free(blob);
+    free(before);
+    free(after);
+    rig_free(&a);
+    rig_free(&b);
+  }
+}
+
+/* ---- the Motor System alone ---- */
+
+static uint8_t mbuf[4 << 20], wbuf[1 << 20];
+
+static idra_motor_params two_behaviors(void) {
+  const idra_s lo[2] = {IDRA_C(-1.0), IDRA_C(-2.0)}, hi[2] = {IDRA_C(1.0), IDRA_C(0.5)};
+  idra_motor_behavior_params b = idra_motor_dynamic_params(2, lo, hi, 3, 4, 16);
+  idra_motor_params p = idra_motor_default_params(&b, 20, 5);
+  p.train_samples = 30;
+  idra_motor_behavior_params g;
+  memset(&g, 0, sizeof g);
+  g.kind = IDRA_MOTOR_GAZE;
+  g.n_actuators = 2;
+  g.gaze = idra_gaze_default_params();
+  p.behaviors[1] = g;
+  p.n_behaviors = 2;
+  return p;
+}
+
+static void motor_modes_and_errors(void **state) {
+  (void)state;
+  idra_motor_params p = two_behaviors();
+  idra_arena a, w;
+  assert_int_equal(idra_arena_init(&a, mbuf, sizeof mbuf), IDRA_OK);
+  assert_int_equal(idra_arena_init(&w, wbuf, sizeof wbuf), IDRA_OK);
+  static idra_motor m;
+  size_t need = idra_motor_bytes(&p);
+  assert_true(need > 0);
+  assert_int_equal(idra_motor_init(&m, &p, &a), IDRA_OK);
+  size_t used = a.used;
+  assert_true(used <= need);
+  idra_arena small;
+  assert_int_equal(idra_arena_init(&small, mbuf, used - 1), IDRA_OK);
+  assert_int_equal(idra_motor_init(&m, &p, &small), IDRA_ENOMEM);
+  assert_int_equal(small.used, 0);
+  assert_int_equal(idra_arena_init(&a, mbuf, sizeof mbuf), IDRA_OK);
+  idra_motor_params bad = p;
+  bad.behaviors[0].lo[1] = bad.behaviors[0].hi[1];
+  assert_int_equal(idra_motor_init(&m, &bad, &a), IDRA_EINVAL);
+  bad = p;
+  bad.behaviors[1].n_actuators = 3;
+  assert_int_equal(idra_motor_bytes(&bad), 0);
+  assert_int_equal(idra_motor_init(&m, &p, &a), IDRA_OK);
+  assert_true(a.used <= need);
+  assert_int_equal(m.mode, IDRA_MOTOR_RANDOM);
+  assert_int_equal(idra_motor_set_mode(&m, IDRA_MOTOR_RUN), IDRA_ESTATE);
+  assert_int_equal(idra_motor_fit(&m, &w), IDRA_ESTATE);
+
+  idra_s x[3] = {0, 0, 0};
+  idra_motor_input in = {{x, NULL}, IDRA_C(0.5), IDRA_C(0.2)};
+  idra_motor_output out;
+  assert_int_equal(idra_motor_step(&m, &in, &out), IDRA_OK);
+  assert_int_equal(out.n_behaviors, 2);
+  assert_int_equal(out.commands[0].kind, IDRA_MOTOR_DYNAMIC);
+  assert_int_equal(out.commands[0].samples, 20);
+  assert_int_equal(out.commands[0].movement, -1);
+  /* the profile is the synthesis of the performed weights */
+  idra_s ref[20];
+  idra_primitives_synthesize(&m.bank, m.slots[0].weights + 5, ref);
+  assert_memory_equal(ref, out.commands[0].profiles + 20, sizeof ref);
+  assert_int_equal(out.commands[1].kind, IDRA_MOTOR_GAZE);
+  assert_true(out.commands[1].targets[0] >= IDRA_NAO_HEAD_YAW_MIN && out.commands[1].targets[0] <= IDRA_NAO_HEAD_YAW_MAX);
+
+  assert_int_equal(idra_motor_set_mode(&m, IDRA_MOTOR_COLLECT), IDRA_OK);
+  idra_motor_input none = {{NULL, NULL}, 0, 0};
+  assert_int_equal(idra_motor_step(&m, &none, &out), IDRA_EINVAL);
+  idra_rng r;
+  idra_rng_seed(&r, 9, 9);
+  for (uint32_t k = 0; k < 40; k++) {
+    for (int j = 0; j < 3; j++) x[j] = idra_rng_uniform(&r, 0, IDRA_ONE);
+    assert_int_equal(idra_motor_step(&m, &in, &out), IDRA_OK);
+    uint32_t c, q;
+    idra_motor_progress(&m, &c, &q);
+    assert_int_equal(c, k + 1 < 30 ? k + 1 : 30);
+    assert_int_equal(q, 30);
+  }
+  assert_true(idra_motor_collect_done(&m));
+  idra_arena tiny;
+  assert_int_equal(idra_arena_init(&tiny, wbuf, 16), IDRA_OK);
+  assert_int_equal(idra_motor_fit(&m, &tiny), IDRA_ENOMEM);
+  assert_int_equal(m.mode, IDRA_MOTOR_COLLECT);
+  assert_int_equal(idra_motor_fit(&m, &w), IDRA_OK);
+  assert_int_equal(w.used, 0);
+  assert_int_equal(m.mode, IDRA_MOTOR_RUN);
+  assert_int_equal(m.slots[0].clusters.count, 4);
+  for (int k = 0; k < 25; k++) {
+    for (int j = 0; j < 3; j++) x[j] = idra_rng_uniform(&r, 0, IDRA_ONE);
+    assert_int_equal(idra_motor_step(&m, &in, &out), IDRA_OK);
+    uint32_t nearest;
+    assert_int_equal(idra_kmeans_nearest(&m.slots[0].clusters, x, &nearest, NULL), IDRA_OK);
+    assert_int_equal(out.commands[0].motor_state, (int32_t)nearest);
+    assert_memory_equal(m.slots[0].weights, idra_behavior_movement(&m.slots[0].table, (uint32_t)out.commands[0].movement),
+                        10 * sizeof(idra_s));
+  }
+  /* the reward source: phylogenetic for this behavior now */
+  m.params.behaviors[0].reward = IDRA_SIGNAL_PHYLOGENETIC;
+  int32_t st = out.commands[0].motor_state, mv = out.commands[0].movement;
+  assert_int_equal(idra_motor_step(&m, &in, &out), IDRA_OK);
+  uint32_t visits;
+  assert_true(idra_behavior_cell(&m.slots[0].table, (uint32_t)st, (uint32_t)mv, &visits) == IDRA_C(0.2) ||
+              m.slots[0].table.params.cell_rule == IDRA_CELL_MEAN);
+
+  /* save / load round trip and the load errors */
+  size_t n = idra_motor_save_bytes(&m), len;
+  uint8_t *blob = malloc(n);
+  assert_int_equal(idra_motor_save(&m, blob, n - 1, &len), IDRA_ENOMEM);
+  assert_int_equal(idra_motor_save(&m, blob, n, &len), IDRA_OK);
+  assert_int_equal(len, n);
+  static idra_motor m2;
+  idra_arena a2;
+  static uint8_t m2buf[4 << 20];
+  assert_int_equal(idra_arena_init(&a2, m2buf, sizeof m2buf), IDRA_OK);
+  assert_int_equal(idra_motor_init(&m2, &p, &a2), IDRA_OK);
+  m2.params.behaviors[0].reward = IDRA_SIGNAL_PHYLOGENETIC;
+  assert_int_equal(idra_motor_load(&m2, blob, n - 1), IDRA_ECORRUPT);
+  blob[8] ^= 1; /* scalar kind */
+  assert_int_equal(idra_motor_load(&m2, blob, n), IDRA_EMISMATCH);
+  blob[8] ^= 1;
+  blob[0] ^= 1;
+  assert_int_equal(idra_motor_load(&m2, blob, n), IDRA_ECORRUPT);
+  blob[0] ^= 1;
+  assert_int_equal(m2.mode, IDRA_MOTOR_RANDOM);
+  assert_int_equal(idra_motor_load(&m2, blob, n), IDRA_OK);
+  assert_int_equal(m2.mode, IDRA_MOTOR_RUN);
+  for (int k = 0; k < 20; k++) {
+    idra_motor_output o1, o2;
+    for (int j = 0; j < 3; j++) x[j] = idra_rng_uniform(&r, 0, IDRA_ONE);
+    assert_int_equal(idra_motor_step(&m, &in, &o1), IDRA_OK);
+    assert_int_equal(idra_motor_step(&m2, &in, &o2), IDRA_OK);
+    assert_int_equal(o1.commands[0].movement, o2.commands[0].movement);
+    assert_memory_equal(o1.commands[0].profiles, o2.commands[0].profiles, 40 * sizeof(idra_s));
+    assert_memory_equal(o1.commands[1].targets, o2.commands[1].targets, sizeof o1.commands[1].targets);
+  }
+  /* a state of other sizes */
+  idra_motor_params p3 = p;
+  p3.behaviors[0].n_clusters = 5;
+  static idra_motor m3;
+  assert_int_equal(idra_arena_init(&a2, m2buf, sizeof m2buf), IDRA_OK);
+  assert_int_equal(idra_motor_init(&m3, &p3, &a2), IDRA_OK);
+  free(blob);
+  n = idra_motor_save_bytes(&m); /* the tables grew meanwhile */
+  blob = malloc(n);
+  assert_int_equal(idra_motor_save(&m, blob, n, &len), IDRA_OK);
+  assert_int_equal(idra_motor_load(&m3, blob, len), IDRA_EMISMATCH);
+  free(blob);
+  /* presets reach the behavior's params */
+  idra_motor_behavior_params bp = p.behaviors[0];
+  idra_motor_apply_preset(&bp, idra_motor_preset_get(IDRA_PRESET_BEST));
+  assert_int_equal(bp.state_source, IDRA_STATE_JOINTS);
+  assert_int_equal(bp.n_clusters, 25);
+  assert_int_equal(bp.reward, IDRA_SIGNAL_PHYLOGENETIC);
+  assert_int_equal(bp.policy.explore, IDRA_EXPLORE_CAPPED);
+  assert_int_equal(bp.policy.cell_rule, IDRA_CELL_MEAN);
+}
+
+static void agent_bad_descriptions(void **state) {
+  (void)state;
+  idra_rng wr;
+  idra_rng_seed(&wr, 1, 2);
+  toy_arm arm;
+  toy_arm_init(&arm, &wr);
+  exp2_desc d;
+  small_desc(&d, IDRA_PRESET_FAITHFUL, &arm);
+  size_t bytes;
+  exp2_desc e = d;
+  e.agent.net.modules = e.modules;
+  e.agent.motor.behaviors[0].state_dim = 4; /* IA state is 10 long */
+  assert_int_equal(idra_agent_bytes(&e.agent, IDRA_IM_STORAGE_RUN, &bytes), IDRA_EINVAL);
+  e = d;
+  e.agent.net.modules = e.modules;
+  e.agent.filters |= 1u << IDRA_FILTER_CARTESIAN_RGB;
+  assert_int_equal(idra_agent_bytes(&e.agent, IDRA_IM_STORAGE_RUN, &bytes), IDRA_EINVAL);
+  e = d;
+  e.agent.net.modules = e.modules;
+  e.modules[2].inputs[0].len = 9; /* wrong link length: the net's validation */
+  idra_agent ag;
+  static uint8_t buf[1 << 16];
+  idra_arena a;
+  assert_int_equal(idra_arena_init(&a, buf, sizeof buf), IDRA_OK);
+  idra_net_error err;
+  assert_int_not_equal(idra_agent_init(&ag, &e.agent, IDRA_IM_STORAGE_RUN, &a, NULL, &err), IDRA_OK);
+  assert_int_equal(err.kind, IDRA_NET_ERR_DIMENSION);
+  assert_int_equal(err.module, 2);
+  d.agent.net.modules = d.modules;
+  assert_int_equal(idra_agent_init(&ag, &d.agent, IDRA_IM_STORAGE_RUN, &a, NULL, NULL), IDRA_ENOMEM);
+  assert_int_equal(a.used, 0);
+  /* no workspace: training cannot run */
+  static rig r;
+  rig_init(&r, IDRA_PRESET_FAITHFUL, &arm, IDRA_IM_STORAGE_TRAINING);
+  r.ag.workspace = NULL;
+  idra_motor_output out;
+  toy_arm_render(&arm, frame);
+  idra_image img = idra_image_packed(frame, TOY2_W, TOY2_H, IDRA_PIXEL_RGB8);
+  idra_agent_input in = {&img, arm.q}, no_image = {NULL, arm.q};
+  assert_int_equal(idra_agent_step(&r.ag, &no_image, &out), IDRA_EINVAL);
+  int rc = IDRA_OK;
+  for (int k = 0; k < SMALL && rc == IDRA_OK; k++) rc = idra_agent_step(&r.ag, &in, &out);
+  assert_int_equal(rc, IDRA_ESTATE);
+  rig_free(&r);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(modes_and_progress),
+      cmocka_unit_test(save_load_continues),
+      cmocka_unit_test(motor_modes_and_errors),
+      cmocka_unit_test(agent_bad_descriptions),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

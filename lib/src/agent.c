@@ -307,3 +307,81 @@ void idra_agent_signals(const idra_agent *ag, idra_s *phylogenetic, idra_s *rele
   if (phylogenetic) *phylogenetic = ag ? ag->phylo : 0;
   if (relevant) *relevant = ag ? ag->relevant : 0;
 }
+
+static void write_agent(const idra_agent *ag, idra_persist_writer *w) {
+  idra_persist_chunk_begin(w, IDRA_PERSIST_AGENT, 0);
+  idra_persist_put_u32(w, (uint32_t)ag->mode);
+  idra_persist_put_u64(w, ag->steps);
+  idra_persist_put_s(w, &ag->phylo, 1);
+  idra_persist_put_s(w, &ag->relevant, 1);
+  idra_persist_put_u32(w, ag->ica_iterations);
+  idra_persist_put_u32(w, (uint32_t)ag->last_train_status);
+  idra_persist_chunk_end(w);
+}
+
+size_t idra_agent_save_bytes(const idra_agent *ag) {
+  if (!ag) return 0;
+  size_t motor = idra_motor_save_bytes(&ag->motor);
+  /* header + agent chunk (header, 4 + 8 + 4 + 4 + 4 + 4) + net + motor chunk (header, padded payload) */
+  return IDRA_PERSIST_HEADER_BYTES + IDRA_PERSIST_CHUNK_HEADER_BYTES + 28 + idra_net_save_bytes(&ag->net) +
+         IDRA_PERSIST_CHUNK_HEADER_BYTES + 4 + ((motor + 3) & ~(size_t)3);
+}
+
+int idra_agent_save(const idra_agent *ag, void *buf, size_t cap, size_t *len) {
+  if (!ag || !buf) return IDRA_EINVAL;
+  idra_persist_writer w;
+  int rc = idra_persist_writer_init(&w, buf, cap);
+  if (rc != IDRA_OK) return rc;
+  write_agent(ag, &w);
+  rc = idra_net_save(&ag->net, &w);
+  if (rc != IDRA_OK) return rc;
+  /* The motor state is written straight into the blob: the chunk's payload
+   * goes where the writer is, once the chunk is open. */
+  idra_persist_chunk_begin(&w, IDRA_PERSIST_MOTOR, 0);
+  size_t motor = idra_motor_save_bytes(&ag->motor);
+  idra_persist_put_u32(&w, (uint32_t)motor); /* the payload's exact length (the chunk is padded) */
+  if (w.err == IDRA_OK && w.len + motor <= w.cap) {
+    size_t written = 0;
+    rc = idra_motor_save(&ag->motor, w.buf + w.len, w.cap - w.len, &written);
+    if (rc != IDRA_OK) return rc;
+    w.len += written;
+  } else if (w.err == IDRA_OK) {
+    w.err = IDRA_ENOMEM;
+  }
+  idra_persist_chunk_end(&w);
+  return idra_persist_writer_finish(&w, len);
+}
+
+int idra_agent_load(idra_agent *ag, const void *buf, size_t len) {
+  if (!ag || !buf) return IDRA_EINVAL;
+  idra_persist_reader r;
+  int rc = idra_persist_reader_init(&r, buf, len);
+  if (rc != IDRA_OK) return rc;
+  idra_persist_chunk c, mc;
+  if (idra_persist_find(&r, IDRA_PERSIST_AGENT, 0, &c) != IDRA_OK) return IDRA_ECORRUPT;
+  if (idra_persist_find(&r, IDRA_PERSIST_MOTOR, 0, &mc) != IDRA_OK) return IDRA_ECORRUPT;
+  uint32_t mode = idra_persist_get_u32(&c);
+  uint64_t steps = idra_persist_get_u64(&c);
+  idra_s phylo, relevant;
+  idra_persist_get_s(&c, &phylo, 1);
+  idra_persist_get_s(&c, &relevant, 1);
+  uint32_t ica_iter = idra_persist_get_u32(&c), train_status = idra_persist_get_u32(&c);
+  if (c.err != IDRA_OK || idra_persist_remaining(&c) != 0 || mode > IDRA_AGENT_RUN) return IDRA_ECORRUPT;
+  size_t motor_len = idra_persist_get_u32(&mc);
+  if (mc.err != IDRA_OK || motor_len > idra_persist_remaining(&mc) || idra_persist_remaining(&mc) - motor_len > 3)
+    return IDRA_ECORRUPT;
+  const uint8_t *motor = mc.data + mc.pos;
+  rc = idra_motor_check(&ag->motor, motor, motor_len);
+  if (rc != IDRA_OK) return rc;
+  rc = idra_net_load(&ag->net, &r); /* all or nothing */
+  if (rc != IDRA_OK) return rc;
+  rc = idra_motor_load(&ag->motor, motor, motor_len); /* checked above: cannot fail */
+  if (rc != IDRA_OK) return rc;
+  ag->mode = (idra_agent_mode)mode;
+  ag->steps = steps;
+  ag->phylo = phylo;
+  ag->relevant = relevant;
+  ag->ica_iterations = ica_iter;
+  ag->last_train_status = (int)train_status;
+  return IDRA_OK;
+}

@@ -585,3 +585,9 @@ int idra_motor_load(idra_motor *m, const uint8_t *buf, size_t size) {
   reader r2 = {buf, size, 0, 1};
   return read_state(m, &r2, 1);
 }
+
+int idra_motor_check(const idra_motor *m, const uint8_t *buf, size_t size) {
+  if (!m || !buf) return IDRA_EINVAL;
+  reader r = {buf, size, 0, 1};
+  return read_state((idra_motor *)m, &r, 0); /* the validating pass writes nothing */
+}

@@ -50,6 +50,7 @@
 #include "idra/filters.h"
 #include "idra/motor.h"
 #include "idra/net.h"
+#include "idra/persist.h"
 #include "idra/phylogenetic.h"
 #include "idra/scalar.h"
 #include "idra/status.h"
@@ -139,11 +140,34 @@ int idra_agent_init(idra_agent *ag, const idra_agent_desc *desc, idra_im_storage
  * training that became due. *out receives every behavior's command
  * (pointers owned by the agent, valid until the next step). IDRA_EINVAL for
  * a missing input, filters' and net's errors as they return them,
- * IDRA_ESTATE when training is due but there is no workspace. */
+ * IDRA_ESTATE when training is due but there is no workspace. A training
+ * error (e.g. IDRA_ERANGE: a module's samples have no variance) is returned
+ * after *out holds this step's commands; the module stays READY and the
+ * next step tries again. */
 int idra_agent_step(idra_agent *ag, const idra_agent_input *in, idra_motor_output *out) IDRA_MUST_CHECK;
 
 /* Training progress. */
 void idra_agent_progress_get(const idra_agent *ag, idra_agent_progress *p);
+
+/* Saved state (idra/persist.h): chunk IDRA_PERSIST_AGENT (mode, steps,
+ * signals, training status), the network's chunks (idra_net_save) and chunk
+ * IDRA_PERSIST_MOTOR (idra_motor_save's bytes: clusters, tables, movements,
+ * generator, gaze walk, collected vectors). Not saved: the net's collected
+ * samples (a save during TRAIN_NET restarts the collection of the module
+ * that was collecting) and the last step's filter outputs. */
+#define IDRA_PERSIST_AGENT IDRA_PERSIST_FOURCC('A', 'G', 'T', '1')
+#define IDRA_PERSIST_MOTOR IDRA_PERSIST_FOURCC('M', 'O', 'T', '1')
+
+/* Bytes of the whole blob idra_agent_save writes now. */
+size_t idra_agent_save_bytes(const idra_agent *ag);
+
+/* Writes the whole agent state as one blob into buf[0..cap). IDRA_ENOMEM if short. */
+int idra_agent_save(const idra_agent *ag, void *buf, size_t cap, size_t *len) IDRA_MUST_CHECK;
+
+/* Loads a blob into an agent built from the same description (either
+ * storage), all or nothing: IDRA_ECORRUPT / IDRA_EMISMATCH leave the agent
+ * exactly as it was. */
+int idra_agent_load(idra_agent *ag, const void *buf, size_t len) IDRA_MUST_CHECK;
 
 /* This step's phylogenetic and network relevant signals (either may be NULL). */
 void idra_agent_signals(const idra_agent *ag, idra_s *phylogenetic, idra_s *relevant);

@@ -239,6 +239,9 @@ int idra_motor_save(const idra_motor *m, uint8_t *buf, size_t size, size_t *writ
  * unchanged on error. */
 int idra_motor_load(idra_motor *m, const uint8_t *buf, size_t size) IDRA_MUST_CHECK;
 
+/* Checks a saved state as idra_motor_load would, changing nothing. */
+int idra_motor_check(const idra_motor *m, const uint8_t *buf, size_t size) IDRA_MUST_CHECK;
+
 #ifdef __cplusplus
 }
 #endif
