@@ -35,3 +35,10 @@ foreach variant : ['fixed', 'float']
   benchmark('filters_' + variant, executable('bench_filters_' + variant, 'bench_filters.c',
     dependencies : idra_dep[variant]), timeout : 300)
 endforeach
+
+# One idra_agent_step of the experiment-2 agent on the toy arm world, and the agent's memory.
+foreach variant : ['fixed', 'float']
+  benchmark('agent_' + variant, executable('bench_agent_' + variant, 'bench_agent.c',
+    '../test/toyworld_exp2.c', '../test/exp2_agent.c', include_directories : include_directories('../test'),
+    dependencies : [idra_dep[variant], m_dep, sim_geometry_dep]), timeout : 600)
+endforeach

@@ -1,9 +1,11 @@
 /* Cortex-M4 link probe: references the public API so the linker pulls every
  * object of libidra into an image; scripts/cross-check.sh then verifies that
  * nothing in that image needs an allocator, stdio or the OS. */
+#include "idra/agent.h"
 #include "idra/arena.h"
 #include "idra/behavior.h"
 #include "idra/kmeans.h"
+#include "idra/motor.h"
 #include "idra/ontogenetic.h"
 #include "idra/filters.h"
 #include "idra/gaze.h"
@@ -21,6 +23,73 @@ static uint8_t ica_buf[16384];
 static idra_s ica_data[8 * 2];
 static uint8_t km_buf[2048];
 volatile idra_s sink;
+
+/* Motor System and agent: every public function referenced (a one-joint
+ * agent on the joint vector; results only need to link). */
+static uint8_t motor_buf[65536];
+static idra_agent probe_agent;
+static idra_motor probe_motor;
+static uint8_t save_buf[4096];
+static int idra_motor_probe(void) {
+  idra_arena a;
+  if (idra_arena_init(&a, motor_buf, sizeof motor_buf) != IDRA_OK) return 1;
+  const idra_s lo[1] = {-IDRA_ONE}, hi[1] = {IDRA_ONE};
+  idra_motor_behavior_params b = idra_motor_dynamic_params(1, lo, hi, 1, 2, 4);
+  idra_motor_apply_preset(&b, idra_motor_preset_get(IDRA_PRESET_BEST));
+  idra_motor_params mp = idra_motor_default_params(&b, 10, 1);
+  mp.train_samples = 4;
+  if (idra_motor_bytes(&mp) == 0 || idra_motor_init(&probe_motor, &mp, &a) != IDRA_OK) return 2;
+  if (idra_motor_set_mode(&probe_motor, IDRA_MOTOR_COLLECT) != IDRA_OK) return 3;
+  idra_s x[1] = {IDRA_HALF};
+  idra_motor_input in = {{x}, IDRA_HALF, IDRA_HALF};
+  idra_motor_output out;
+  for (int k = 0; k < 4; k++)
+    if (idra_motor_step(&probe_motor, &in, &out) != IDRA_OK) return 4;
+  uint32_t c, q;
+  idra_motor_progress(&probe_motor, &c, &q);
+  if (!idra_motor_collect_done(&probe_motor) || idra_motor_fit(&probe_motor, &a) != IDRA_OK) return 5;
+  size_t n = idra_motor_save_bytes(&probe_motor), len;
+  if (n > sizeof save_buf || idra_motor_save(&probe_motor, save_buf, sizeof save_buf, &len) != IDRA_OK ||
+      idra_motor_check(&probe_motor, save_buf, len) != IDRA_OK || idra_motor_load(&probe_motor, save_buf, len) != IDRA_OK)
+    return 6;
+  sink = (idra_s)idra_motor_fit_bytes(&mp) + (idra_s)c + (idra_s)q;
+
+  static idra_net_module_desc mod;
+  mod.layer = 1;
+  mod.n_inputs = 1;
+  mod.inputs[0] = (idra_net_input){IDRA_NET_FROM_FILTER, IDRA_FILTER_JOINT_VECTOR, 1, 0};
+  mod.params = idra_im_default_params(1);
+  mod.params.train_samples = 4;
+  mod.params.kmeans.max_clusters = 2;
+  static idra_agent_desc d;
+  d.filters = 1u << IDRA_FILTER_JOINT_VECTOR;
+  d.n_joints = 1;
+  d.joint_lo[0] = -IDRA_ONE;
+  d.joint_hi[0] = IDRA_ONE;
+  d.phylogenetic.count = 0;
+  d.net.n_modules = 1;
+  d.net.modules = &mod;
+  d.net.output = IDRA_NET_NONE;
+  d.motor = mp;
+  d.motor.behaviors[0].state_source = IDRA_STATE_JOINTS;
+  size_t bytes, ws;
+  if (idra_agent_bytes(&d, IDRA_IM_STORAGE_RUN, &bytes) != IDRA_OK || idra_agent_workspace_bytes(&d, &ws) != IDRA_OK)
+    return 7;
+  if (idra_arena_init(&a, motor_buf, sizeof motor_buf) != IDRA_OK ||
+      idra_agent_init(&probe_agent, &d, IDRA_IM_STORAGE_RUN, &a, NULL, NULL) != IDRA_OK)
+    return 8;
+  idra_agent_input ain = {NULL, x};
+  (void)idra_agent_step(&probe_agent, &ain, &out);
+  idra_agent_progress pr;
+  idra_agent_progress_get(&probe_agent, &pr);
+  idra_s phy, rel;
+  idra_agent_signals(&probe_agent, &phy, &rel);
+  if (idra_agent_save_bytes(&probe_agent) <= sizeof save_buf &&
+      idra_agent_save(&probe_agent, save_buf, sizeof save_buf, &len) == IDRA_OK)
+    (void)idra_agent_load(&probe_agent, save_buf, len);
+  sink = phy + rel + (idra_s)pr.collected;
+  return 0;
+}
 
 /* Filters, instinct and gaze on a small frame (a 32 x 24 map fits the probe's arena). */
 static uint8_t frame[32 * 24 * 3];
@@ -156,6 +225,7 @@ int idra_link_probe(void) {
          (idra_s)idra_ontogenetic_bytes(&op);
   if (idra_ontogenetic_restore(&o, o.count, o.weights) != IDRA_OK) return 26;
   if (idra_filters_probe() != 0) return 30;
+  if (idra_motor_probe() != 0) return 31;
   return idra_strerror(IDRA_EINVAL)[0] == 'i' ? 0 : 4;
 }
 
