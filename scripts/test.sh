@@ -50,10 +50,11 @@ scripts/install-check.sh build | sed 's/^/  /'
 passed=$((passed + 1))
 
 echo "sanitizers (address, undefined)"
+# The synthetic experiment 2 runs one seed and 1,000 run iterations here (the native run does the full protocol).
 meson_configure build-san "${werror[@]}" -Dbuildtype=debug -Db_sanitize=address,undefined \
   -Db_lundef=false -Dc_args=-fno-sanitize-recover=all
 ninja -C build-san >/dev/null
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+IDRA_EXP2_SEEDS=1 IDRA_EXP2_RUN=1000 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   run_suite build-san "sanitized"
 
 echo "cortex-m4 cross build"
