@@ -219,7 +219,7 @@ static void motor_modes_and_errors(void **state) {
   assert_int_equal(idra_motor_fit(&m, &w), IDRA_ESTATE);
 
   idra_s x[3] = {0, 0, 0};
-  idra_motor_input in = {{x, NULL}, IDRA_C(0.5), IDRA_C(0.2)};
+  idra_motor_input in = {{x, NULL}, IDRA_C(0.5), IDRA_C(0.2), NULL, 0};
   idra_motor_output out;
   assert_int_equal(idra_motor_step(&m, &in, &out), IDRA_OK);
   assert_int_equal(out.n_behaviors, 2);
@@ -234,7 +234,7 @@ static void motor_modes_and_errors(void **state) {
   assert_true(out.commands[1].targets[0] >= IDRA_NAO_HEAD_YAW_MIN && out.commands[1].targets[0] <= IDRA_NAO_HEAD_YAW_MAX);
 
   assert_int_equal(idra_motor_set_mode(&m, IDRA_MOTOR_COLLECT), IDRA_OK);
-  idra_motor_input none = {{NULL, NULL}, 0, 0};
+  idra_motor_input none = {{NULL, NULL}, 0, 0, NULL, 0};
   assert_int_equal(idra_motor_step(&m, &none, &out), IDRA_EINVAL);
   idra_rng r;
   idra_rng_seed(&r, 9, 9);

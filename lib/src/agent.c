@@ -259,6 +259,10 @@ int idra_agent_step(idra_agent *ag, const idra_agent_input *in, idra_motor_outpu
   memset(&mi, 0, sizeof mi);
   mi.relevant = ag->relevant;
   mi.phylogenetic = ag->phylo;
+  if (ag->filters & BIT(IDRA_FILTER_JOINT_VECTOR)) { /* the readings tell a movement that did not move (motor.h) */
+    mi.joints = in->joints;
+    mi.n_joints = ag->joints.count;
+  }
   for (uint32_t b = 0; b < ag->motor.params.n_behaviors; b++) {
     const idra_motor_behavior_params *mb = &ag->motor.params.behaviors[b];
     if (mb->kind != IDRA_MOTOR_DYNAMIC) continue;

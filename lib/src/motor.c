@@ -22,6 +22,7 @@ idra_motor_behavior_params idra_motor_dynamic_params(uint32_t n_actuators, const
   b.reward = IDRA_SIGNAL_RELEVANT;
   b.policy = idra_behavior_default_params(n_actuators, 5, n_clusters, max_movements);
   b.duration = IDRA_ONE;
+  b.still_tolerance = IDRA_C(0.001);
   b.gaze = idra_gaze_default_params();
   return b;
 }
@@ -70,7 +71,7 @@ static int behavior_valid(const idra_motor_params *p, const idra_motor_behavior_
   if (b->n_actuators < 1 || b->n_actuators > IDRA_BEHAVIOR_MAX_ACTUATORS) return 0;
   if (b->state_dim < 1 || b->state_dim > IDRA_MOTOR_MAX_STATE_DIM || b->n_clusters < 1) return 0;
   if ((unsigned)b->state_source > IDRA_STATE_JOINTS || (unsigned)b->reward > IDRA_SIGNAL_PHYLOGENETIC) return 0;
-  if (b->duration <= 0) return 0;
+  if (b->duration <= 0 || b->still_tolerance < 0) return 0;
   for (uint32_t a = 0; a < b->n_actuators; a++)
     if (!(b->lo[a] < b->hi[a])) return 0;
   idra_behavior_params t = table_params(p, b);
@@ -153,6 +154,7 @@ int idra_motor_set_mode(idra_motor *m, idra_motor_mode mode) {
   for (uint32_t i = 0; i < m->params.n_behaviors; i++) {
     if (m->params.behaviors[i].kind != IDRA_MOTOR_DYNAMIC) continue;
     idra_behavior_forget_previous(&m->slots[i].table);
+    m->slots[i].q_valid = 0;
     if (mode == IDRA_MOTOR_COLLECT) m->slots[i].collected = 0;
   }
   m->mode = mode;
@@ -163,6 +165,23 @@ static void synthesize(const idra_motor *m, const idra_motor_behavior_params *b,
   const size_t P = m->params.primitives.count, S = m->params.primitives.samples;
   for (uint32_t a = 0; a < b->n_actuators; a++)
     idra_primitives_synthesize(&m->bank, s->weights + a * P, s->profiles + a * S);
+}
+
+/* The behavior's actuator readings, if the caller passed all of them. */
+static int read_actuators(const idra_motor_behavior_params *b, const idra_motor_input *in, idra_s *q) {
+  if (!in->joints) return 0;
+  for (uint32_t a = 0; a < b->n_actuators; a++) {
+    if (b->actuators[a] >= in->n_joints) return 0;
+    q[a] = in->joints[b->actuators[a]];
+  }
+  return 1;
+}
+
+/* True if no actuator moved by more than the tolerance since the command. */
+static int arm_still(const idra_motor_behavior_params *b, const idra_motor_slot *s, const idra_s *q) {
+  for (uint32_t a = 0; a < b->n_actuators; a++)
+    if (idra_abs(idra_sub(q[a], s->q_command[a])) > b->still_tolerance) return 0;
+  return 1;
 }
 
 static int step_dynamic(idra_motor *m, uint32_t i, const idra_motor_input *in, idra_motor_command *c) {
@@ -178,6 +197,14 @@ static int step_dynamic(idra_motor *m, uint32_t i, const idra_motor_input *in, i
     int rc = idra_kmeans_nearest(&s->clusters, x, &state, NULL);
     if (rc != IDRA_OK) return rc;
     idra_s reward = b->reward == IDRA_SIGNAL_PHYLOGENETIC ? in->phylogenetic : in->relevant;
+    idra_s q[IDRA_BEHAVIOR_MAX_ACTUATORS];
+    const int have_q = read_actuators(b, in, q);
+    if (have_q && s->q_valid && s->table.prev_movement >= 0 && arm_still(b, s, q)) {
+      reward = 0; /* the movement failed: see the file comment */
+      s->stills++;
+    }
+    if (have_q) memcpy(s->q_command, q, b->n_actuators * sizeof(idra_s));
+    s->q_valid = (uint8_t)have_q;
     idra_behavior_choice choice;
     rc = idra_behavior_step(&s->table, state, reward, &m->rng, &choice);
     if (rc != IDRA_OK) return rc;
@@ -186,6 +213,7 @@ static int step_dynamic(idra_motor *m, uint32_t i, const idra_motor_input *in, i
     s->movement = (int32_t)choice.movement;
     s->pick = choice.kind;
   } else {
+    s->q_valid = 0;
     if (m->mode == IDRA_MOTOR_COLLECT && s->collected < m->params.train_samples) {
       memcpy(s->samples + (size_t)s->collected * b->state_dim, x, b->state_dim * sizeof(idra_s));
       s->collected++;
@@ -272,6 +300,7 @@ int idra_motor_fit(idra_motor *m, idra_arena *workspace) {
     int rc = idra_kmeans_batch(&s->clusters, s->samples, s->collected, &bp, &m->rng, workspace, NULL, NULL);
     if (rc != IDRA_OK && rc != IDRA_ENOCONV) return rc;
     idra_behavior_forget_previous(&s->table);
+    s->q_valid = 0;
   }
   m->mode = IDRA_MOTOR_RUN;
   return IDRA_OK;
@@ -280,7 +309,7 @@ int idra_motor_fit(idra_motor *m, idra_arena *workspace) {
 /* ---- saving -------------------------------------------------------------- */
 
 #define MOTOR_MAGIC 0x544f4d49u /* "IMOT" little-endian */
-#define MOTOR_VERSION 1u
+#define MOTOR_VERSION 2u /* 2: still-movement readings */
 
 /* A byte writer; p == NULL only counts. */
 typedef struct writer {
@@ -408,6 +437,9 @@ static void write_state(const idra_motor *m, writer *w) {
     put_u32(w, (uint32_t)s->movement);
     put_u32(w, (uint32_t)s->pick);
     put_s_array(w, s->weights, per);
+    put_u32(w, s->q_valid);
+    put_u32(w, s->stills);
+    put_s_array(w, s->q_command, b->n_actuators);
   }
 }
 
@@ -557,8 +589,14 @@ static int read_state(idra_motor *m, reader *r, int apply) {
       idra_s v = get_s(r);
       if (apply) s->weights[e] = v;
     }
-    CHECK(r->ok, IDRA_ECORRUPT);
+    uint32_t q_valid = get_u32(r), stills = get_u32(r);
+    idra_s q_command[IDRA_BEHAVIOR_MAX_ACTUATORS];
+    for (uint32_t a = 0; a < b->n_actuators; a++) q_command[a] = get_s(r);
+    CHECK(r->ok && q_valid <= 1, IDRA_ECORRUPT);
     if (apply) {
+      s->q_valid = (uint8_t)q_valid;
+      s->stills = stills;
+      memcpy(s->q_command, q_command, b->n_actuators * sizeof(idra_s));
       s->collected = collected;
       s->state = state;
       s->movement = movement;

@@ -38,7 +38,20 @@
  *     the phylogenetic signal, chosen per behavior;
  *   - the caller resolves the state source: the motor system reads whatever
  *     state_dim-element vector the caller passes for each behavior (the
- *     agent, idra/agent.h, wires the options to the network's outputs).
+ *     agent, idra/agent.h, wires the options to the network's outputs);
+ *   - a movement that did not move the arm is a failed movement: when the
+ *     caller passes the joint readings, and none of the behavior's
+ *     actuators moved by more than still_tolerance between the command and
+ *     the next step, the table is credited with reward 0 for it instead of
+ *     the signal of the unchanged view. The thesis (§3.2.2) assumes every
+ *     chosen movement is performed; with the experiment-2 clearance rule
+ *     (DESIGN.md §6: a movement stops at contact) a movement can be refused
+ *     at its first sub-step. Crediting the unchanged view's signal then
+ *     scores "stay where the reward already is" as the movement's outcome:
+ *     the state recurs, the movement is chosen again and the arm freezes
+ *     wherever that signal clears the exploit threshold (measured: `best`
+ *     froze at phylogenetic 0.5 in 4 of 5 seeds). Without joint readings
+ *     every movement is credited with its signal, as the thesis says.
  *
  * Memory: everything comes from the arena given to init and is sized by
  * idra_motor_bytes(); the collected samples (train_samples x state_dim per
@@ -112,6 +125,9 @@ typedef struct idra_motor_behavior_params {
   idra_behavior_params policy;                   /* DYNAMIC: table policy; n_actuators, n_primitives and
                                                     max_states are set from the fields above at init */
   idra_s duration;                               /* DYNAMIC: movement duration T, s, > 0 */
+  idra_s still_tolerance;                        /* DYNAMIC: rad, >= 0; a movement after which no actuator
+                                                    moved by more than this is credited reward 0 (needs the
+                                                    joint readings; default 0.001 rad) */
   idra_gaze_params gaze;                         /* GAZE: the walk's constants and box */
 } idra_motor_behavior_params;
 
@@ -137,6 +153,9 @@ typedef struct idra_motor_slot {
   int32_t state;          /* motor state of the last step, -1 = none */
   int32_t movement;       /* table column of the last step, -1 = random movement */
   idra_pick_kind pick;    /* why that column (valid when movement >= 0) */
+  idra_s q_command[IDRA_BEHAVIOR_MAX_ACTUATORS]; /* actuator readings when the last RUN movement was chosen, rad */
+  uint8_t q_valid;        /* q_command holds the readings of a RUN movement still to be credited */
+  uint32_t stills;        /* RUN movements credited 0 because the arm did not move */
 } idra_motor_slot;
 
 typedef struct idra_motor {
@@ -153,6 +172,9 @@ typedef struct idra_motor_input {
   const idra_s *state[IDRA_MOTOR_MAX_BEHAVIORS]; /* DYNAMIC behavior b: state_dim elements (not owned); GAZE: unused */
   idra_s relevant;                               /* the network's relevant signal, [0, 1] */
   idra_s phylogenetic;                           /* the phylogenetic signal, [0, 1] */
+  const idra_s *joints;                          /* joint readings, rad, indexed by actuator index (not owned),
+                                                    or NULL: every movement is then credited with its signal */
+  uint32_t n_joints;                             /* elements of joints */
 } idra_motor_input;
 
 /* One behavior's command (pointers owned by the motor, valid until the next step). */
