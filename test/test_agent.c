@@ -272,6 +272,33 @@ static void motor_modes_and_errors(void **state) {
   assert_true(idra_behavior_cell(&m.slots[0].table, (uint32_t)st, (uint32_t)mv, &visits) == IDRA_C(0.2) ||
               m.slots[0].table.params.cell_rule == IDRA_CELL_MEAN);
 
+  /* a movement after which the arm did not move is credited 0 (motor.h) */
+  assert_int_equal(m.slots[0].table.params.cell_rule, IDRA_CELL_LATEST);
+  idra_s joints[2] = {IDRA_C(0.1), IDRA_C(-0.2)};
+  in.joints = joints;
+  in.n_joints = 2;
+  const uint32_t stills = m.slots[0].stills;
+  assert_int_equal(idra_motor_step(&m, &in, &out), IDRA_OK); /* the readings at this command */
+  assert_int_equal(m.slots[0].stills, stills);
+  for (int k = 0; k < 3; k++) {
+    st = out.commands[0].motor_state, mv = out.commands[0].movement;
+    /* k 0: no move; 1: within the tolerance (still); 2: moved */
+    if (k == 1) joints[1] = idra_add(joints[1], idra_div_int(m.params.behaviors[0].still_tolerance, 2));
+    if (k == 2) joints[0] = idra_add(joints[0], IDRA_C(0.01));
+    assert_int_equal(idra_motor_step(&m, &in, &out), IDRA_OK);
+    assert_int_equal(m.slots[0].stills, stills + (uint32_t)(k < 2 ? k + 1 : 2));
+    assert_true(idra_behavior_cell(&m.slots[0].table, (uint32_t)st, (uint32_t)mv, NULL) ==
+                (k < 2 ? 0 : IDRA_C(0.2)));
+  }
+  in.n_joints = 1; /* actuator 1 unread: no readings, the signal is credited */
+  st = out.commands[0].motor_state, mv = out.commands[0].movement;
+  assert_int_equal(idra_motor_step(&m, &in, &out), IDRA_OK);
+  assert_int_equal(m.slots[0].q_valid, 0);
+  assert_true(idra_behavior_cell(&m.slots[0].table, (uint32_t)st, (uint32_t)mv, NULL) == IDRA_C(0.2));
+  in.n_joints = 2;
+  assert_int_equal(idra_motor_step(&m, &in, &out), IDRA_OK); /* readings held for the saved state */
+  assert_int_equal(m.slots[0].q_valid, 1);
+
   /* save / load round trip and the load errors */
   size_t n = idra_motor_save_bytes(&m), len;
   uint8_t *blob = malloc(n);

@@ -10,6 +10,8 @@
  * (phylogenetic > 0.8), ball visible (any ball pixel), ball centred
  * (projected centre within 40 px of the image centre), table size, picks.
  * Ratios divide by the random share floored at 1/1,000 (one outcome).
+ * "stills": run movements after which the arm had not moved (refused at
+ * their first sub-step by the clearance rule), credited reward 0 (motor.h).
  *
  * IDRA_EXP2_SEEDS / IDRA_EXP2_RUN set fewer seeds / run iterations (the
  * sanitizer run); the assertions hold for the full protocol only. */
@@ -25,7 +27,7 @@
 
 typedef struct metrics {
   double high, visible, centred;
-  uint32_t states, movements;
+  uint32_t states, movements, stills;
   uint32_t picks[IDRA_PICK_KINDS];
 } metrics;
 
@@ -102,6 +104,7 @@ static void run_agent(idra_motor_preset_id preset, uint64_t seed, uint32_t run_i
   finish(m, counted);
   m->states = ag.motor.slots[0].table.n_states_seen;
   m->movements = ag.motor.slots[0].table.n_movements;
+  m->stills = ag.motor.slots[0].stills; /* whole run: movements credited 0, the arm did not move */
   free(buf);
   free(ws_buf);
 }
@@ -169,8 +172,8 @@ static void experiment2(void **state) {
   for (uint32_t s = 0; s < seeds; s++) run_random(s, run_iters, &rnd[s]);
   printf("experiment 2, synthetic (%s build), last %d of %u run iterations\n", IDRA_SCALAR_FIXED ? "fixed" : "float",
          COUNTED, run_iters);
-  printf("%-9s %4s %7s %7s %8s %8s %7s %6s %5s %15s\n", "preset", "seed", "high", "xrand", "visible", "centred",
-         "xrand", "states", "moves", "best/untr/new");
+  printf("%-9s %4s %7s %7s %8s %8s %7s %6s %5s %15s %6s\n", "preset", "seed", "high", "xrand", "visible", "centred",
+         "xrand", "states", "moves", "best/untr/new", "stills");
   for (uint32_t s = 0; s < seeds; s++)
     printf("%-9s %4u %6.1f%% %7s %7.1f%% %7.1f%%\n", "random", s, 100 * rnd[s].high, "", 100 * rnd[s].visible,
            100 * rnd[s].centred);
@@ -181,9 +184,9 @@ static void experiment2(void **state) {
       run_agent((idra_motor_preset_id)p, s, run_iters, m);
       hr[s] = ratio(m->high, rnd[s].high);
       cr[s] = ratio(m->centred, rnd[s].centred);
-      printf("%-9s %4u %6.1f%% %6.1fx %7.1f%% %7.1f%% %6.1fx %6u %5u %5u/%4u/%4u\n", idra_motor_preset_get(p)->name, s,
-             100 * m->high, hr[s], 100 * m->visible, 100 * m->centred, cr[s], m->states, m->movements, m->picks[0],
-             m->picks[1], m->picks[2]);
+      printf("%-9s %4u %6.1f%% %6.1fx %7.1f%% %7.1f%% %6.1fx %6u %5u %5u/%4u/%4u %6u\n", idra_motor_preset_get(p)->name,
+             s, 100 * m->high, hr[s], 100 * m->visible, 100 * m->centred, cr[s], m->states, m->movements, m->picks[0],
+             m->picks[1], m->picks[2], m->stills);
     }
     printf("%-9s median high %.1fx random, centred %.1fx random\n", idra_motor_preset_get(p)->name,
            median(hr, (int)seeds), median(cr, (int)seeds));

@@ -13,7 +13,12 @@
  *     sub-steps, clamped to the joint limits; the sub-steps are walked in
  *     order and the movement stops at the last allowed pose when the next
  *     would put the ball centre closer than 0.15 m to the camera or the ball
- *     inside the head or torso (sim_nao_ball_allowed);
+ *     inside the head or torso (sim_nao_ball_allowed). That is the
+ *     simulator's rule too: sim_model_step undoes the physics step that
+ *     would bring the ball into contact and holds, and sim_tick then ends
+ *     the movement (mv->profile = false), so no later sub-step runs
+ *     (DESIGN.md §6: "a movement stops at contact"). A movement refused at
+ *     its first sub-step leaves the arm where it was;
  *   - "visible" = any ball pixel in the frame, "centred" = the projected ball
  *     centre within 40 px of the image centre.
  * The toy world is compiled with one scalar build (it calls libidra). */
