@@ -47,3 +47,9 @@ benchmark('net_vs_numpy', find_program('python3'),
   args : [files('net_vs_numpy.py'), '--venv', meson.project_build_root() / '.venv-bench',
           '--fixed', bench_net_exe['fixed'], '--float', bench_net_exe['float']],
   timeout : 1800, verbose : true)
+# One idra_agent_step of the experiment-2 agent on the toy arm world, and the agent's memory.
+foreach variant : ['fixed', 'float']
+  benchmark('agent_' + variant, executable('bench_agent_' + variant, 'bench_agent.c',
+    '../test/toyworld_exp2.c', '../test/exp2_agent.c', include_directories : include_directories('../test'),
+    dependencies : [idra_dep[variant], m_dep, sim_geometry_dep]), timeout : 600)
+endforeach

@@ -23,6 +23,8 @@ idra_sources = files(
   'src/net.c',
   'src/crc32.c',
   'src/persist.c',
+  'src/motor.c',
+  'src/agent.c',
 )
 
 idra_public_headers = files(
@@ -44,6 +46,8 @@ idra_public_headers = files(
   'include/idra/net.h',
   'include/idra/crc32.h',
   'include/idra/persist.h',
+  'include/idra/motor.h',
+  'include/idra/agent.h',
 )
 install_headers(idra_public_headers, subdir : 'idra')
 
