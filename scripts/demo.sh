@@ -18,7 +18,7 @@ out=build/demo/exp1
 scripts/experiment.sh exp1 --out "$out" "$@"
 echo
 echo "IDRA demo, experiment 1 (targets: median R1 >= 3, R2 >= 2, R3 >= 1.5):"
-tail -n 1 "$out/metrics.txt" | grep median || true
+grep "median over" "$out/metrics.txt" | sed "s/^/  /" || true
 echo "  metrics:  $out/metrics.json (per seed, median, min, max; commit, build variant, config hash)"
 echo "  figures:  $(ls "$out"/*_gaze.png | head -1) (gaze points on each board, per phase)"
 echo "            $(ls "$out"/*_signals.png | head -1) (phylogenetic red, ontogenetic blue)"
