@@ -20,32 +20,62 @@ static _Alignas(16) uint8_t arena_buf[64 * 1024];
 static uint8_t view[TOY_VIEW_W * TOY_VIEW_H * 3];
 static idra_s gray[1024], sat[1024];
 
+/* Is board point (bx, by) (px) on the board? */
+static int on_board(const toy_world *w, double bx, double by) {
+  return fabs(bx) <= w->canvas_w / 2.0 && fabs(by) <= w->canvas_h / 2.0;
+}
+
 static void geometry_follows_design(void **state) {
   (void)state;
   toy_world w;
   assert_int_equal(toy_world_init(&w, TOY_BOARD_A), 0);
-  assert_close((double)TOY_BOARD_W / TOY_VIEW_W, 4.0, 1e-9);
-  assert_close((double)TOY_BOARD_H / TOY_VIEW_H, 3.7, 1e-9);
-  assert_close(TOY_SHAPE_SIZE / TOY_VIEW_H, 1 / 3.0, 1e-9);
+  /* DESIGN.md §6 / exp1.ini: the board is 4 x 3.7 views at 1.5 m, shapes 1/3 of the view height. */
   assert_close(w.f, 80 / tan(60.9 / 2 * M_PI / 180), 1e-6);
+  assert_close(w.px_per_m, w.f / 1.5, 1e-9);
+  assert_close((double)w.canvas_w / TOY_VIEW_W, 4.0, 0.01);
+  assert_close((double)w.canvas_h / TOY_VIEW_H, 3.7, 0.01);
+  assert_close(w.shapes[0].size / TOY_VIEW_H, 1 / 3.0, 0.005);
   assert_int_equal(w.count, 5);
-  double ym, pm, bx, by;
-  toy_world_gaze_limits(&w, &ym, &pm);
-  toy_world_view_centre(&w, ym, -pm, &bx, &by);
-  assert_close(bx, -TOY_BOARD_W / 2.0, 1e-9); /* yaw left: the left edge */
-  assert_close(by, TOY_BOARD_H / 2.0, 1e-9);  /* pitch up: the top edge */
-  /* Every shape is reachable by the view centre and more than a view width
-   * from the others (at most one shape at the fovea, rarely two in view). */
+  /* Straight ahead: the axis meets the board centre's column, a little below
+   * its centre (CameraTop is tilted 1.2 deg down). */
+  double bx, by;
+  toy_world_view_centre(&w, 0, 0, &bx, &by);
+  assert_true(fabs(bx) < 1e-9 && by < 0 && by > -5);
+  /* Yaw > 0 turns left, pitch > 0 looks down (NAO). */
+  toy_world_view_centre(&w, 0.3, 0.2, &bx, &by);
+  assert_true(bx < 0 && by < 0);
+  /* nao_sim.ini's gaze box keeps the view centre on the board: its corners
+   * and edge midpoints (the farthest points it reaches). */
+  const double yaws[3] = {TOY_YAW_MIN, 0, TOY_YAW_MAX}, pitches[3] = {TOY_PITCH_MIN, 0, TOY_PITCH_MAX};
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      toy_world_view_centre(&w, yaws[i], pitches[j], &bx, &by);
+      assert_true(on_board(&w, bx, by));
+    }
+  /* Every shape is on the board, reachable within the gaze box, more than two
+   * fovea radii from the others (at most one shape at the fovea), and
+   * toy_world_look_at inverts toy_world_view_centre. */
   for (int i = 0; i < w.count; i++) {
-    assert_true(fabs(w.shapes[i].cx) < TOY_BOARD_W / 2.0 && fabs(w.shapes[i].cy) < TOY_BOARD_H / 2.0);
+    assert_true(on_board(&w, w.shapes[i].cx, w.shapes[i].cy));
+    double yaw, pitch;
+    toy_world_look_at(&w, w.shapes[i].cx, w.shapes[i].cy, &yaw, &pitch);
+    assert_true(yaw > TOY_YAW_MIN && yaw < TOY_YAW_MAX && pitch > TOY_PITCH_MIN && pitch < TOY_PITCH_MAX);
+    toy_world_view_centre(&w, yaw, pitch, &bx, &by);
+    assert_close(bx, w.shapes[i].cx, 1e-6);
+    assert_close(by, w.shapes[i].cy, 1e-6);
     for (int j = 0; j < i; j++)
-      assert_true(hypot(w.shapes[i].cx - w.shapes[j].cx, w.shapes[i].cy - w.shapes[j].cy) > 1.3 * TOY_VIEW_W);
+      assert_true(hypot(w.shapes[i].cx - w.shapes[j].cx, w.shapes[i].cy - w.shapes[j].cy) > 2 * TOY_FOVEA_RADIUS);
   }
   toy_world_free(&w);
   assert_int_equal(toy_world_init(&w, TOY_BOARD_B), 0);
   assert_int_equal(w.count, 3);
   for (int i = 0; i < 3; i++) assert_int_equal(w.shapes[i].kind, SIM_SHAPE_STAR);
   toy_world_free(&w);
+}
+
+static int is_wall_or_board(const uint8_t *c) {
+  return (c[0] == 255 && c[1] == 255 && c[2] == 255) ||
+         (c[0] == TOY_WALL_GREY && c[1] == TOY_WALL_GREY && c[2] == TOY_WALL_GREY);
 }
 
 static void views_show_what_the_gaze_points_at(void **state) {
@@ -58,14 +88,17 @@ static void views_show_what_the_gaze_points_at(void **state) {
       toy_world_look_at(&w, w.shapes[k].cx, w.shapes[k].cy, &yaw, &pitch);
       assert_int_equal(toy_world_fovea_shape(&w, yaw, pitch), k);
       toy_world_render(&w, yaw, pitch, view);
-      /* The shape's centre is at the image centre, in its colour; the
-       * corners are the white board. */
+      /* The shape's centre is at the image centre, in its colour; 1.2 shape
+       * radii to the side is the white board or the grey wall (never
+       * another shape: they are more than a view's half width apart). */
       const uint8_t *c = view + 3 * (TOY_VIEW_H / 2 * TOY_VIEW_W + TOY_VIEW_W / 2);
       assert_memory_equal(c, w.shapes[k].rgb, 3);
-      assert_true(view[0] == 255 && view[sizeof view - 1] == 255);
-      /* Just outside the fovea radius: no shape there. */
-      toy_world_look_at(&w, w.shapes[k].cx + TOY_FOVEA_RADIUS + 0.5, w.shapes[k].cy, &yaw, &pitch);
-      assert_int_equal(toy_world_fovea_shape(&w, yaw, pitch), -1);
+      assert_true(is_wall_or_board(c + 3 * (int)(0.6 * w.shapes[k].size)));
+      /* The fovea radius is in image pixels: turning the head by 2 px less
+       * than it keeps the shape at the fovea, by 2 px more does not. */
+      assert_int_equal(toy_world_fovea_shape(&w, yaw + (TOY_FOVEA_RADIUS - 2) / w.f, pitch), k);
+      assert_int_equal(toy_world_fovea_shape(&w, yaw + (TOY_FOVEA_RADIUS + 2) / w.f, pitch), -1);
+      assert_int_equal(toy_world_fovea_shape(&w, yaw, pitch - (TOY_FOVEA_RADIUS + 2) / w.f), -1);
     }
     /* The shape moves with the gaze: yaw to the left moves the view left, so
      * the shape appears further right in the image. */
@@ -74,11 +107,11 @@ static void views_show_what_the_gaze_points_at(void **state) {
     toy_world_render(&w, yaw + 10 / w.f, pitch, view);
     const uint8_t *right = view + 3 * (TOY_VIEW_H / 2 * TOY_VIEW_W + TOY_VIEW_W / 2 + 10);
     assert_memory_equal(right, w.shapes[0].rgb, 3);
-    /* The board's corner: a valid view, white where the wall is. */
-    double ym, pm;
-    toy_world_gaze_limits(&w, &ym, &pm);
-    toy_world_render(&w, ym, pm, view);
-    assert_true(view[0] == 255);
+    /* The gaze box's top-left corner: the view centre is on the board, the
+     * image's top-left corner shows the grey wall beyond it (as the simulator). */
+    toy_world_render(&w, TOY_YAW_MAX, TOY_PITCH_MIN, view);
+    const uint8_t *mid = view + 3 * (TOY_VIEW_H / 2 * TOY_VIEW_W + TOY_VIEW_W / 2);
+    assert_true(mid[0] == 255 && view[0] == TOY_WALL_GREY);
     toy_world_free(&w);
   }
 }
@@ -110,11 +143,10 @@ static idra_s front_end_step(front_end *fe, const toy_world *w, double yaw, doub
   return signal;
 }
 
-static idra_gaze_params toy_gaze_params(const toy_world *w) {
-  double ym, pm;
-  toy_world_gaze_limits(w, &ym, &pm);
+/* The walk of eq. 5.1 in nao_sim.ini's gaze box. */
+static idra_gaze_params toy_gaze_params(void) {
   idra_gaze_params p = idra_gaze_default_params();
-  p.yaw_min = S(-ym), p.yaw_max = S(ym), p.pitch_min = S(-pm), p.pitch_max = S(pm);
+  p.yaw_min = S(TOY_YAW_MIN), p.yaw_max = S(TOY_YAW_MAX), p.pitch_min = S(TOY_PITCH_MIN), p.pitch_max = S(TOY_PITCH_MAX);
   return p;
 }
 
@@ -127,7 +159,7 @@ typedef struct walk_stats {
  * previous step's relevant signal sets this step's move). */
 static walk_stats walk(front_end *fe, const toy_world *w, uint64_t seed, int steps) {
   idra_gaze g;
-  idra_gaze_params gp = toy_gaze_params(w);
+  idra_gaze_params gp = toy_gaze_params();
   assert_int_equal(idra_gaze_init(&g, &gp, seed), IDRA_OK);
   walk_stats st = {0};
   idra_s relevant = 0, yaw = g.yaw, pitch = g.pitch;
@@ -152,7 +184,7 @@ static walk_stats walk(front_end *fe, const toy_world *w, uint64_t seed, int ste
  * geometry only, no rendering (the R2 denominator of DESIGN.md §6). */
 static double baseline_share(const toy_world *w, uint64_t seed, int steps) {
   idra_gaze g;
-  idra_gaze_params gp = toy_gaze_params(w);
+  idra_gaze_params gp = toy_gaze_params();
   assert_int_equal(idra_gaze_init(&g, &gp, seed), IDRA_OK);
   int hits = 0;
   for (int t = 0; t < steps; t++) {
@@ -180,8 +212,6 @@ static void phylogenetic_signal_on_boards_a_and_b(void **state) {
    * the distance from the view centre to the nearest star's centre. */
   idra_rng r;
   idra_rng_seed(&r, 99, 4);
-  double ym, pm;
-  toy_world_gaze_limits(&b, &ym, &pm);
   enum { BINS = 8 };
   const double bin_px = 5; /* 0-5, 5-10, ..., 35-40 px, then the rest */
   int n_bin[BINS + 1] = {0}, gate_bin[BINS + 1] = {0};
@@ -189,7 +219,8 @@ static void phylogenetic_signal_on_boards_a_and_b(void **state) {
   int n_fov = 0, gate_fov = 0;
   double s_fov = 0;
   for (int i = 0; i < 4000; i++) {
-    double yaw = ym * (2 * D(idra_rng_uniform01(&r)) - 1), pitch = pm * (2 * D(idra_rng_uniform01(&r)) - 1);
+    double yaw = TOY_YAW_MIN + (TOY_YAW_MAX - TOY_YAW_MIN) * D(idra_rng_uniform01(&r));
+    double pitch = TOY_PITCH_MIN + (TOY_PITCH_MAX - TOY_PITCH_MIN) * D(idra_rng_uniform01(&r));
     if (i % 2) {
       const sim_shape *s = &b.shapes[idra_rng_below(&r, (uint32_t)b.count)];
       double rr = 40 * sqrt(D(idra_rng_uniform01(&r))), ang = 2 * M_PI * D(idra_rng_uniform01(&r));
@@ -209,11 +240,13 @@ static void phylogenetic_signal_on_boards_a_and_b(void **state) {
                   n_bin[k] ? 100.0 * gate_bin[k] / n_bin[k] : 0.0);
   print_message("    at the fovea (< %.1f px): n %d, mean %.3f, > 0.6 in %.1f%%\n", TOY_FOVEA_RADIUS, n_fov, s_fov / n_fov,
                 100.0 * gate_fov / n_fov);
-  /* A star under the view centre saturates the instinct; at the fovea's rim
-   * (26 px, more than the star's 20 px radius) it still counts for much; a
-   * star beyond 40 px counts for little. */
+  /* A star under the view centre saturates the instinct; at the fovea (26 px
+   * in the image, more than the star's 20 px radius seen straight on) it
+   * still counts for much, less than straight on because a star to the side
+   * is farther and foreshortened (the simulator's flat wall: a star at
+   * yaw 0.9 rad is 2.4 m away); a star beyond 40 px counts for little. */
   assert_true(s_bin[0] / n_bin[0] > 0.99 && s_bin[1] / n_bin[1] > 0.99);
-  assert_true(s_fov / n_fov > 0.7 && (double)gate_fov / n_fov > 0.65);
+  assert_true(s_fov / n_fov > 0.5 && (double)gate_fov / n_fov > 0.33);
   assert_true(s_bin[BINS] / n_bin[BINS] < 0.1);
 
   /* The walk, seeds 0-4, 1,000 steps per board (a thesis phase). */

@@ -1,24 +1,26 @@
-/* Experiment-1 toy world (test-only): a board of shapes on a wall, seen by a
- * 160 x 120 camera whose head turns by HeadYaw / HeadPitch, rendered without
- * ODE or OSMesa. Geometry of ../shared/DESIGN.md §6:
- *   - the camera is CameraTop (60.9 deg horizontal field of view), so one
- *     board pixel is one camera pixel at the view centre: f = 80 / tan(30.45 deg)
- *     = 136.1 px per radian (sim_camera_fx);
- *   - the board is 4 view widths x 3.7 view heights (640 x 444 px), shapes
- *     are 1/3 of the view height (40 px, sim/shapes size convention);
- *   - board A: black circle, square, cross, triangle and star; board B: a red,
- *     a green and a blue star (saturated, S ~ 0.9);
- *   - gaze-to-board mapping: the view centre sits at board point
- *     (-f yaw, -f pitch) (board x to the right, y up, origin at the board
- *     centre; yaw > 0 turns left, pitch > 0 looks down, as NAO). The mapping is
- *     linear in the angles, as if the board were wrapped around the head, so a
- *     step of the gaze walk moves the view by the same number of pixels
- *     anywhere on the board and the box of idra_gaze is exactly "the view
- *     centre stays on the board". The view is a crop of the board rendered
- *     once (4 x 4 supersampled), at the nearest whole pixel: no perspective;
- *   - around the board the wall has the board's colour (white), so a view at
- *     the board's edge shows no spurious edge.
- * Shapes come from sim/shapes (the simulator draws the same outlines). */
+/* Experiment-1 toy world (test-only): the scene of config/scenes/exp1.ini
+ * seen by the head of config/robots/nao_sim.ini, rendered without ODE or
+ * OSMesa, in the simulator's geometry so results compare (DESIGN.md §6):
+ *   - a flat wall at TOY_WALL_DISTANCE (1.5 m) in front of the torso; the
+ *     board (7.06 x 4.90 m, centred 0.19 m up, at the camera's height) and
+ *     its shapes (0.44 m) are exp1.ini's board A (black circle, square, star,
+ *     triangle, cross in a zig-zag row) and board B (red, green, blue stars),
+ *     in metres; around the board the wall is the scene's grey (128);
+ *   - the camera is the simulator's CameraTop on the NAO head chain
+ *     (sim_nao_camera_pose: neck offset, camera offset and its 1.2 deg tilt),
+ *     a pin-hole of 60.9 x 47.6 deg at 160 x 120;
+ *   - a view is the wall seen through that camera: every pixel's ray is
+ *     intersected with the wall (a plane-to-plane homography, one division
+ *     per pixel) and reads the board, which is rendered once (4 x 4
+ *     supersampled) at f / 1.5 m = 90.7 px per metre, i.e. one board pixel
+ *     per camera pixel at the view centre when looking straight ahead
+ *     (640 x 444 px). Nearest board pixel, no filtering;
+ *   - "at the fovea": a shape's centre projected into the image within 1/6
+ *     of the view width of the image centre (as idra-report computes it);
+ *   - the gaze box is nao_sim.ini's [behavior gaze]: yaw +-1.1 rad, pitch
+ *     -0.6 (up) .. 0.5 (down).
+ * Board coordinates (board px): origin at the board centre, x to the right,
+ * y up. Shapes come from sim/shapes (the simulator draws the same outlines). */
 #ifndef IDRA_TEST_TOYWORLD_EXP1_H
 #define IDRA_TEST_TOYWORLD_EXP1_H
 
@@ -28,14 +30,21 @@
 
 #define TOY_VIEW_W 160
 #define TOY_VIEW_H 120
-#define TOY_BOARD_W 640 /* 4 view widths */
-#define TOY_BOARD_H 444 /* 3.7 view heights */
-#define TOY_SHAPE_SIZE 40.0
-#define TOY_FOVEA_RADIUS (TOY_VIEW_W / 6.0) /* DESIGN.md §6 "at the fovea" */
+#define TOY_WALL_DISTANCE 1.5 /* m, exp1.ini wall_distance */
+#define TOY_BOARD_W_M 7.06    /* m, exp1.ini board size: 4 view widths */
+#define TOY_BOARD_H_M 4.90    /* m: 3.7 view heights */
+#define TOY_BOARD_CY_M 0.19   /* m, board centre height on the wall (the camera's height) */
+#define TOY_SHAPE_M 0.44      /* m, shape size: 1/3 of the view height */
+#define TOY_WALL_GREY 128     /* exp1.ini background */
+#define TOY_YAW_MIN (-1.1)    /* rad, nao_sim.ini [behavior gaze] */
+#define TOY_YAW_MAX 1.1
+#define TOY_PITCH_MIN (-0.6)
+#define TOY_PITCH_MAX 0.5
+#define TOY_FOVEA_RADIUS (TOY_VIEW_W / 6.0) /* image px, DESIGN.md §6 "at the fovea" */
 #define TOY_MAX_SHAPES 8
 
 typedef enum toy_board_kind {
-  TOY_BOARD_A = 0, /* black circle, square, cross, triangle, star */
+  TOY_BOARD_A = 0, /* black circle, square, star, triangle, cross */
   TOY_BOARD_B = 1, /* red, green, blue stars */
 } toy_board_kind;
 
@@ -43,8 +52,9 @@ typedef struct toy_world {
   toy_board_kind kind;
   sim_shape shapes[TOY_MAX_SHAPES]; /* board coordinates, px */
   int count;
-  double f;                /* px per radian */
-  int canvas_w, canvas_h;  /* the board plus half a view of wall on each side */
+  double f;                /* camera focal length, px per unit of tan (sim_camera_fx) */
+  double px_per_m;         /* board px per metre on the wall: f / TOY_WALL_DISTANCE */
+  int canvas_w, canvas_h;  /* the board, px */
   uint8_t *canvas;         /* RGB, rendered at init (malloc'd) */
 } toy_world;
 
@@ -52,20 +62,18 @@ typedef struct toy_world {
 int toy_world_init(toy_world *w, toy_board_kind kind);
 void toy_world_free(toy_world *w);
 
-/* Largest |yaw| and |pitch| (rad) that keep the view centre on the board. */
-void toy_world_gaze_limits(const toy_world *w, double *yaw_max, double *pitch_max);
-
-/* The view centre on the board (board px) for head angles (rad). */
+/* Where the camera's optical axis meets the wall (board px) for head angles (rad). */
 void toy_world_view_centre(const toy_world *w, double yaw, double pitch, double *bx, double *by);
 
 /* Renders the TOY_VIEW_W x TOY_VIEW_H packed RGB view for head angles (rad). */
 void toy_world_render(const toy_world *w, double yaw, double pitch, uint8_t *rgb);
 
-/* Index of the shape whose centre lies within TOY_FOVEA_RADIUS of the view
- * centre, or -1 (geometry only, no rendering). */
+/* Index of the shape whose projected centre lies within TOY_FOVEA_RADIUS of
+ * the image centre, or -1 (geometry only, no rendering). */
 int toy_world_fovea_shape(const toy_world *w, double yaw, double pitch);
 
-/* Head angles that put the view centre on board point (bx, by). */
+/* Head angles whose optical axis meets the wall at board point (bx, by)
+ * (Newton iterations on toy_world_view_centre; not clamped to the gaze box). */
 void toy_world_look_at(const toy_world *w, double bx, double by, double *yaw, double *pitch);
 
 #endif
