@@ -207,7 +207,7 @@ int idra_msg_check_status(const void *buf, size_t len, const idra_msg_limits *li
     int32_t k = get_len(&c, 0, c.lim->max_categories);
     skip_array(&c, k, 4);
   }
-  skip(&c, 3 * 4 + 2 * 8);
+  skip(&c, 3 * 4 + 1 + 2 * 8); /* behavior states, movements, pick, pick kind, counters */
   return end(&c);
 }
 

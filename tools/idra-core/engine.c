@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "idra/arena.h"
+#include "idra/crc32.h"
 #include "idra/status.h"
 
 #define SLACK 64 /* alignment slack per allocation */
@@ -42,7 +43,8 @@ static int pick_filters(const cfg_all *cfg, int of_kind[IDRA_FILTER_KIND_COUNT],
       if (!net->modules[m].inputs[j].is_module) used[net->modules[m].inputs[j].index] = 1;
   for (int b = 0; b < net->n_behaviors; b++) {
     const cfg_robot_behavior *rb = &r->behaviors[net->behaviors[b].robot_behavior];
-    if (rb->joints_filter >= 0 && net->behaviors[b].state == CFG_STATE_JOINTS) used[rb->joints_filter] = 1;
+    /* a dynamic behavior's joints: its state (JOINTS) and the still-movement rule (motor.h) */
+    if (rb->kind == CFG_BEHAVIOR_DYNAMIC && rb->joints_filter >= 0) used[rb->joints_filter] = 1;
   }
   for (int i = 0; i < r->n_filters; i++) {
     if (!used[i]) continue;
@@ -104,18 +106,6 @@ static void module_desc(const cfg_all *cfg, int i, idra_net_module_desc *d) {
   d->params = p;
 }
 
-static void net_desc(const cfg_all *cfg, idra_net_module_desc *md, idra_net_desc *nd) {
-  memset(nd, 0, sizeof *nd);
-  for (int i = 0; i < cfg->net.n_modules; i++) module_desc(cfg, i, &md[i]);
-  nd->n_modules = (uint32_t)cfg->net.n_modules;
-  nd->modules = md;
-  for (int i = 0; i < cfg->robot.n_filters; i++) {
-    const cfg_filter *f = &cfg->robot.filters[i];
-    if (f->kind != CFG_FILTER_CARTESIAN_RGB) nd->filter_len[f->kind] = (uint32_t)f->len;
-  }
-  nd->output = (uint32_t)cfg->net.output;
-}
-
 static const char *NET_ERRORS[] = {"none", "module count", "layer", "duplicate name", "input count", "unknown filter",
                                    "unknown module", "dimension", "feedback from a filter", "backward link", "cycle",
                                    "module parameters", "output"};
@@ -128,124 +118,211 @@ static int net_error(const cfg_all *cfg, const idra_net_error *err, int rc, char
               err->kind <= IDRA_NET_ERR_OUTPUT ? NET_ERRORS[err->kind] : "?", mod, idra_strerror(rc));
 }
 
-int engine_sizes_get(const cfg_all *cfg, engine_sizes *sz, char *why, size_t n) {
-  memset(sz, 0, sizeof *sz);
-  int of_kind[IDRA_FILTER_KIND_COUNT];
-  if (pick_filters(cfg, of_kind, why, n)) return -1;
-  const cfg_robot *r = &cfg->robot;
-  for (int k = 0; k < IDRA_FILTER_KIND_COUNT; k++) {
-    if (of_kind[k] < 0) continue;
-    const cfg_filter *f = &r->filters[of_kind[k]];
-    const cfg_sensor *s = &r->sensors[f->sensor];
-    sz->filters += f->len * sizeof(idra_s) + SLACK;
-    if (k == IDRA_FILTER_LOGPOLAR_SPECTRUM) {
-      idra_lpspectrum_params p = idra_lpspectrum_default_params((uint16_t)s->width, (uint16_t)s->height);
-      p.geometry = lp_params(f, s);
-      p.sigma = idra_from_double(f->sigma), p.harmonics = (uint16_t)f->harmonics, p.gain = idra_from_double(f->gain);
-      size_t b = idra_lpspectrum_bytes(&p);
-      if (!b) return fail(why, n, "[filter %s]: the spectrum parameters are refused by the core", f->name);
-      sz->filters += b + SLACK;
-    } else if (k == IDRA_FILTER_LOGPOLAR_GRAY || k == IDRA_FILTER_LOGPOLAR_SATURATION) {
-      if (k == IDRA_FILTER_LOGPOLAR_SATURATION && of_kind[IDRA_FILTER_LOGPOLAR_GRAY] >= 0) continue;
-      idra_logpolar_params p = lp_params(f, s);
-      size_t b = idra_logpolar_bytes(&p);
-      if (!b) return fail(why, n, "[filter %s]: the log-polar parameters are refused by the core", f->name);
-      sz->filters += b + SLACK;
-    }
-  }
-  idra_net_module_desc md[IDRA_NET_MAX_MODULES];
-  idra_net_desc nd;
-  net_desc(cfg, md, &nd);
-  idra_net_error err;
-  int rc = idra_net_validate(&nd, &err);
-  if (rc != IDRA_OK) return net_error(cfg, &err, rc, why, n);
-  if (idra_net_bytes(&nd, IDRA_IM_STORAGE_RUN, &sz->net_run) != IDRA_OK ||
-      idra_net_bytes(&nd, IDRA_IM_STORAGE_TRAINING, &sz->net_train) != IDRA_OK ||
-      idra_net_train_workspace_bytes(&nd, &sz->workspace) != IDRA_OK)
-    return fail(why, n, "the network's sizes overflow");
-  sz->total = sz->filters + sz->net_train + sz->workspace + 4 * SLACK;
-  return 0;
+
+static idra_lpspectrum_params sp_params(const cfg_filter *f, const cfg_sensor *s) {
+  idra_lpspectrum_params p = idra_lpspectrum_default_params((uint16_t)s->width, (uint16_t)s->height);
+  p.geometry = lp_params(f, s);
+  p.sigma = idra_from_double(f->sigma), p.harmonics = (uint16_t)f->harmonics, p.gain = idra_from_double(f->gain);
+  return p;
 }
 
-int engine_init(engine *e, const cfg_all *cfg, engine_mode mode, char *why, size_t n) {
-  memset(e, 0, sizeof *e);
-  e->cfg = cfg, e->mode = mode, e->gaze_behavior = -1;
+/* Position of robot actuator `act` in the joint_vector filter, -1. */
+static int joint_index(const cfg_filter *f, int act) {
+  for (int j = 0; j < f->n_joints; j++)
+    if (f->joint_actuator[j] == act) return j;
+  return -1;
+}
+
+/* cfg -> idra_agent_desc (md receives the modules desc->net points to). */
+static int build_desc(const cfg_all *cfg, idra_net_module_desc *md, idra_agent_desc *d, int of_kind[IDRA_FILTER_KIND_COUNT],
+                      int net_behavior[IDRA_MOTOR_MAX_BEHAVIORS], int *n_dynamic, char *why, size_t n) {
   const cfg_robot *r = &cfg->robot;
   const cfg_net *net = &cfg->net;
-  for (int b = 0; b < net->n_behaviors; b++)
-    if (r->behaviors[net->behaviors[b].robot_behavior].kind == CFG_BEHAVIOR_DYNAMIC)
-      return fail(why, n, "[behavior %s] is a dynamic behavior: the Motor System (idra/agent.h) is not merged yet",
-                  net->behaviors[b].name);
-  engine_sizes sz;
-  if (engine_sizes_get(cfg, &sz, why, n)) return -1;
-  size_t want = mode == ENGINE_RUN ? sz.filters + sz.net_run + 4 * SLACK : sz.total;
-  if (want > (size_t)(net->arena_mb * 1048576.0))
-    return fail(why, n, "needs %.1f MB, more than [net] arena_mb = %g", (double)want / 1048576.0, net->arena_mb);
-  e->buf = malloc(want);
-  if (!e->buf) return fail(why, n, "cannot allocate %zu bytes", want);
-  e->buf_size = want;
-  size_t main_size = mode == ENGINE_RUN ? want : want - sz.workspace - SLACK;
-  if (idra_arena_init(&e->arena, e->buf, main_size) != IDRA_OK) return fail(why, n, "arena");
-  if (mode != ENGINE_RUN && idra_arena_init(&e->ws, e->buf + main_size, want - main_size) != IDRA_OK)
-    return fail(why, n, "workspace arena");
-  if (pick_filters(cfg, e->filter_of_kind, why, n)) return -1;
+  memset(d, 0, sizeof *d);
+  if (pick_filters(cfg, of_kind, why, n)) return -1;
   for (int k = 0; k < IDRA_FILTER_KIND_COUNT; k++) {
-    int fi = e->filter_of_kind[k];
-    if (fi < 0) continue;
-    const cfg_filter *f = &r->filters[fi];
+    if (of_kind[k] < 0 || k == IDRA_FILTER_CARTESIAN_RGB) continue;
+    const cfg_filter *f = &r->filters[of_kind[k]];
     const cfg_sensor *s = &r->sensors[f->sensor];
-    int rc = IDRA_OK;
-    if (k == IDRA_FILTER_LOGPOLAR_GRAY || (k == IDRA_FILTER_LOGPOLAR_SATURATION && e->filter_of_kind[0] < 0)) {
-      idra_logpolar_params p = lp_params(f, s);
-      rc = idra_logpolar_init(&e->lp, &p, &e->arena);
-    } else if (k == IDRA_FILTER_LOGPOLAR_SPECTRUM) {
-      idra_lpspectrum_params p = idra_lpspectrum_default_params((uint16_t)s->width, (uint16_t)s->height);
-      p.geometry = lp_params(f, s);
-      p.sigma = idra_from_double(f->sigma), p.harmonics = (uint16_t)f->harmonics, p.gain = idra_from_double(f->gain);
-      rc = idra_lpspectrum_init(&e->sp, &p, &e->arena);
-    } else if (k == IDRA_FILTER_JOINT_VECTOR) {
-      idra_s lo[IDRA_JOINTS_MAX], hi[IDRA_JOINTS_MAX];
+    d->filters |= 1u << k;
+    if (k == IDRA_FILTER_LOGPOLAR_SPECTRUM) d->spectrum = sp_params(f, s);
+    else if (k == IDRA_FILTER_LOGPOLAR_GRAY || (k == IDRA_FILTER_LOGPOLAR_SATURATION && of_kind[IDRA_FILTER_LOGPOLAR_GRAY] < 0))
+      d->logpolar = lp_params(f, s);
+    else if (k == IDRA_FILTER_JOINT_VECTOR) {
+      if (f->n_joints > IDRA_JOINTS_MAX) return fail(why, n, "[filter %s]: more than %d joints", f->name, IDRA_JOINTS_MAX);
+      d->n_joints = (uint32_t)f->n_joints;
       for (int j = 0; j < f->n_joints; j++) {
-        lo[j] = idra_from_double(r->actuators[f->joint_actuator[j]].lo);
-        hi[j] = idra_from_double(r->actuators[f->joint_actuator[j]].hi);
+        d->joint_lo[j] = idra_from_double(r->actuators[f->joint_actuator[j]].lo);
+        d->joint_hi[j] = idra_from_double(r->actuators[f->joint_actuator[j]].hi);
       }
-      rc = idra_jointvec_init(&e->jv, (uint32_t)f->n_joints, lo, hi);
     }
-    if (rc != IDRA_OK) return fail(why, n, "[filter %s]: %s", f->name, idra_strerror(rc));
-    e->out_len[k] = f->len;
-    e->out[k] = idra_arena_zalloc(&e->arena, f->len * sizeof(idra_s), 16);
-    if (!e->out[k]) return fail(why, n, "arena too small for [filter %s]", f->name);
   }
-  idra_phylogenetic_params pp = {0};
-  pp.count = (uint32_t)net->n_instincts;
-  pp.combine = (idra_phylo_combine)net->combine;
+  if (!(d->filters & ((1u << IDRA_FILTER_LOGPOLAR_GRAY) | (1u << IDRA_FILTER_LOGPOLAR_SATURATION))))
+    d->logpolar = idra_logpolar_default_params(160, 120);
+  /* the phylogenetic module */
+  idra_phylogenetic_params *pp = &d->phylogenetic;
+  pp->count = (uint32_t)net->n_instincts;
+  pp->combine = (idra_phylo_combine)net->combine;
   for (int i = 0; i < net->n_instincts; i++) {
     const cfg_instinct *in = &r->instincts[net->instincts[i]];
-    idra_instinct_params *ip = &pp.instincts[i];
+    idra_instinct_params *ip = &pp->instincts[i];
     ip->kind = (idra_instinct_kind)in->kind;
     ip->filter = (idra_filter_kind)r->filters[in->filter].kind;
     ip->threshold = idra_from_double(in->threshold);
     ip->gain = idra_from_double(in->gain);
     ip->expected_len = r->filters[in->filter].len;
   }
-  int rc = idra_phylogenetic_init(&e->phylo, &pp);
-  if (rc != IDRA_OK) return fail(why, n, "[phylogenetic]: %s", idra_strerror(rc));
-  net_desc(cfg, e->mdesc, &e->ndesc);
-  idra_net_error err;
-  rc = idra_net_init(&e->net, &e->ndesc, mode == ENGINE_RUN ? IDRA_IM_STORAGE_RUN : IDRA_IM_STORAGE_TRAINING, &e->arena,
-                     &err);
-  if (rc != IDRA_OK) return net_error(cfg, &err, rc, why, n);
+  /* the network; the agent has one Hebbian source for every module */
+  for (int i = 0; i < net->n_modules; i++) module_desc(cfg, i, &md[i]);
+  d->net.n_modules = (uint32_t)net->n_modules;
+  d->net.modules = md;
+  d->net.output = (uint32_t)net->output;
+  for (int i = 0; i < r->n_filters; i++) {
+    const cfg_filter *f = &r->filters[i];
+    if (f->kind != CFG_FILTER_CARTESIAN_RGB) d->net.filter_len[f->kind] = (uint32_t)f->len;
+  }
+  cfg_signal heb = net->modules[0].hebbian;
+  for (int i = 1; i < net->n_modules; i++)
+    if (net->modules[i].hebbian != heb)
+      return fail(why, n, "[module %s] hebbian differs from [module %s]: the agent has one Hebbian source",
+                  net->modules[i].name, net->modules[0].name);
+  d->hebbian = heb == CFG_SIGNAL_PHYLOGENETIC ? IDRA_SIGNAL_PHYLOGENETIC : IDRA_SIGNAL_RELEVANT;
+  /* the Motor System */
+  idra_motor_params *mp = &d->motor;
+  mp->primitives = idra_primitives_default_params(20);
+  mp->train_samples = 2000, mp->kmeans_max_iter = 100;
+  mp->seed = net->seed * 7919u + 17u;
+  int first_dyn = -1, gaze_slot = -1;
+  *n_dynamic = 0;
+  if (net->n_behaviors > IDRA_MOTOR_MAX_BEHAVIORS) return fail(why, n, "more than %d behaviors", IDRA_MOTOR_MAX_BEHAVIORS);
   for (int b = 0; b < net->n_behaviors; b++) {
-    const cfg_robot_behavior *rb = &r->behaviors[net->behaviors[b].robot_behavior];
-    if (rb->kind != CFG_BEHAVIOR_GAZE) continue;
-    e->gaze_behavior = b;
-    e->gaze_signal = net->behaviors[b].signal_module;
-    idra_gaze_params gp = idra_gaze_default_params();
-    gp.c1 = idra_from_double(rb->c1), gp.c2 = idra_from_double(rb->c2), gp.c3 = idra_from_double(rb->c3);
-    gp.yaw_min = idra_from_double(rb->yaw_min), gp.yaw_max = idra_from_double(rb->yaw_max);
-    gp.pitch_min = idra_from_double(rb->pitch_min), gp.pitch_max = idra_from_double(rb->pitch_max);
-    rc = idra_gaze_init(&e->gaze, &gp, net->seed * 7919u + 17);
-    if (rc != IDRA_OK) return fail(why, n, "[behavior %s]: %s", rb->name, idra_strerror(rc));
+    const cfg_net_behavior *nb = &net->behaviors[b];
+    const cfg_robot_behavior *rb = &r->behaviors[nb->robot_behavior];
+    idra_motor_behavior_params *mb = &mp->behaviors[mp->n_behaviors];
+    net_behavior[mp->n_behaviors] = b;
+    if (rb->kind == CFG_BEHAVIOR_GAZE) {
+      if (nb->signal_module != net->output)
+        return fail(why, n, "[behavior %s] signal: the gaze walks on the network output's relevant signal; set it to the output module",
+                    nb->name);
+      memset(mb, 0, sizeof *mb);
+      mb->kind = IDRA_MOTOR_GAZE;
+      if (gaze_slot < 0) gaze_slot = (int)mp->n_behaviors;
+      mb->n_actuators = 2, mb->actuators[0] = 0, mb->actuators[1] = 1;
+      for (int a = 0; a < 2; a++) {
+        mb->lo[a] = idra_from_double(r->actuators[rb->actuators[a]].lo);
+        mb->hi[a] = idra_from_double(r->actuators[rb->actuators[a]].hi);
+      }
+      idra_gaze_params gp = idra_gaze_default_params();
+      gp.c1 = idra_from_double(rb->c1), gp.c2 = idra_from_double(rb->c2), gp.c3 = idra_from_double(rb->c3);
+      gp.yaw_min = idra_from_double(rb->yaw_min), gp.yaw_max = idra_from_double(rb->yaw_max);
+      gp.pitch_min = idra_from_double(rb->pitch_min), gp.pitch_max = idra_from_double(rb->pitch_max);
+      mb->gaze = gp;
+    } else {
+      if (rb->joints_filter < 0)
+        return fail(why, n, "[behavior %s] needs a joints_filter (the arm state and the still-movement rule)", rb->name);
+      const cfg_filter *jf = &r->filters[rb->joints_filter];
+      if (first_dyn < 0) {
+        first_dyn = b;
+        mp->primitives = idra_primitives_default_params((uint32_t)rb->samples);
+        mp->primitives.count = (uint32_t)rb->primitives;
+        mp->primitives.sigma = idra_from_double(rb->sigma);
+        mp->train_samples = nb->motor_samples, mp->kmeans_max_iter = nb->kmeans_max_iter;
+      } else {
+        const cfg_robot_behavior *r0 = &r->behaviors[net->behaviors[first_dyn].robot_behavior];
+        const cfg_net_behavior *n0 = &net->behaviors[first_dyn];
+        if (r0->samples != rb->samples || r0->primitives != rb->primitives || r0->sigma != rb->sigma ||
+            n0->motor_samples != nb->motor_samples || n0->kmeans_max_iter != nb->kmeans_max_iter)
+          return fail(why, n, "[behavior %s] and [behavior %s]: dynamic behaviors share one primitive bank and motor training "
+                      "(primitives, sigma, samples, motor_samples, kmeans_max_iter must agree)", rb->name, r0->name);
+      }
+      idra_s lo[IDRA_BEHAVIOR_MAX_ACTUATORS], hi[IDRA_BEHAVIOR_MAX_ACTUATORS];
+      for (int a = 0; a < rb->n_actuators; a++) {
+        lo[a] = idra_from_double(r->actuators[rb->actuators[a]].lo);
+        hi[a] = idra_from_double(r->actuators[rb->actuators[a]].hi);
+      }
+      *mb = idra_motor_dynamic_params((uint32_t)rb->n_actuators, lo, hi, (uint32_t)nb->state_dim, nb->clusters,
+                                      nb->max_movements);
+      for (int a = 0; a < rb->n_actuators; a++) {
+        int j = joint_index(jf, rb->actuators[a]);
+        if (j < 0)
+          return fail(why, n, "[behavior %s]: actuator %s is not in its joints_filter %s", rb->name,
+                      r->actuators[rb->actuators[a]].name, jf->name);
+        mb->actuators[a] = (uint32_t)j; /* the agent indexes the joint vector */
+      }
+      mb->state_source = nb->state == CFG_STATE_JOINTS   ? IDRA_STATE_JOINTS
+                         : nb->state == CFG_STATE_MODULE ? IDRA_STATE_MODULE
+                                                         : IDRA_STATE_IA;
+      mb->state_module = nb->state == CFG_STATE_MODULE ? (uint32_t)nb->state_module : 0;
+      mb->reward = nb->reward == CFG_SIGNAL_PHYLOGENETIC ? IDRA_SIGNAL_PHYLOGENETIC : IDRA_SIGNAL_RELEVANT;
+      idra_behavior_params *pol = &mb->policy;
+      pol->cell_rule = nb->cell_mean ? IDRA_CELL_MEAN : IDRA_CELL_LATEST;
+      pol->explore = (idra_explore_rule)nb->explore;
+      pol->untried_order = nb->untried_random ? IDRA_UNTRIED_RANDOM : IDRA_UNTRIED_FIRST;
+      pol->select_threshold = idra_from_double(nb->select_threshold);
+      pol->capped_k = nb->capped_k;
+      pol->capped_threshold = idra_from_double(nb->capped_threshold);
+      pol->epsilon = idra_from_double(nb->epsilon);
+      pol->stroke = idra_from_double(rb->stroke);
+      mb->duration = idra_from_double(rb->duration);
+      (*n_dynamic)++;
+    }
+    mp->n_behaviors++;
+  }
+  if (mp->n_behaviors == 0) return fail(why, n, "the net uses no behavior");
+  /* The motor seeds gaze behavior i with seed ^ (0x9e3779b97f4a7c15 (i + 1))
+   * (motor.c): choose the seed so that the first gaze walk draws from
+   * net.seed * 7919 + 17, the stream experiment 1's results were measured with. */
+  if (gaze_slot >= 0) mp->seed ^= 0x9e3779b97f4a7c15ull * (uint64_t)(gaze_slot + 1);
+  return 0;
+}
+
+int engine_sizes_get(const cfg_all *cfg, engine_sizes *sz, char *why, size_t n) {
+  memset(sz, 0, sizeof *sz);
+  static idra_net_module_desc md[IDRA_NET_MAX_MODULES];
+  idra_agent_desc d;
+  int of_kind[IDRA_FILTER_KIND_COUNT], nb[IDRA_MOTOR_MAX_BEHAVIORS], ndyn;
+  if (build_desc(cfg, md, &d, of_kind, nb, &ndyn, why, n)) return -1;
+  idra_net_desc nd = d.net;
+  idra_net_error err;
+  int rc = idra_net_validate(&nd, &err);
+  if (rc != IDRA_OK) return net_error(cfg, &err, rc, why, n);
+  if (idra_net_bytes(&nd, IDRA_IM_STORAGE_RUN, &sz->net_run) != IDRA_OK ||
+      idra_net_bytes(&nd, IDRA_IM_STORAGE_TRAINING, &sz->net_train) != IDRA_OK)
+    return fail(why, n, "the network's sizes overflow");
+  rc = idra_agent_bytes(&d, IDRA_IM_STORAGE_TRAINING, &sz->agent);
+  if (rc == IDRA_OK) rc = idra_agent_workspace_bytes(&d, &sz->workspace);
+  /* idra_agent_workspace_bytes refuses a motor without a dynamic behavior
+   * (idra_motor_fit_bytes is 0 then): the gaze-only agent's scratch is the net's. */
+  if (rc == IDRA_EINVAL && ndyn == 0) rc = idra_net_train_workspace_bytes(&nd, &sz->workspace);
+  if (rc != IDRA_OK)
+    return fail(why, n, "the agent (filters, instincts, behaviors) is refused by the core: %s", idra_strerror(rc));
+  sz->filters = sz->agent - sz->net_train - idra_motor_bytes(&d.motor);
+  sz->total = sz->agent + sz->workspace + 4 * SLACK;
+  return 0;
+}
+
+int engine_init(engine *e, const cfg_all *cfg, char *why, size_t n) {
+  memset(e, 0, sizeof *e);
+  e->cfg = cfg;
+  const cfg_net *net = &cfg->net;
+  engine_sizes sz;
+  if (engine_sizes_get(cfg, &sz, why, n)) return -1;
+  if (sz.total > (size_t)(net->arena_mb * 1048576.0))
+    return fail(why, n, "needs %.1f MB, more than [net] arena_mb = %g", (double)sz.total / 1048576.0, net->arena_mb);
+  if (build_desc(cfg, e->mdesc, &e->desc, e->filter_of_kind, e->net_behavior, &e->n_dynamic, why, n)) return -1;
+  e->buf = malloc(sz.total);
+  if (!e->buf) return fail(why, n, "cannot allocate %zu bytes", sz.total);
+  e->buf_size = sz.total;
+  size_t main_size = sz.agent + 2 * SLACK;
+  if (idra_arena_init(&e->arena, e->buf, main_size) != IDRA_OK ||
+      idra_arena_init(&e->ws, e->buf + main_size, sz.total - main_size) != IDRA_OK)
+    return fail(why, n, "arena");
+  idra_net_error err;
+  memset(&err, 0, sizeof err);
+  int rc = idra_agent_init(&e->ag, &e->desc, IDRA_IM_STORAGE_TRAINING, &e->arena, &e->ws, &err);
+  if (rc != IDRA_OK) {
+    if (err.kind != IDRA_NET_ERR_NONE) return net_error(cfg, &err, rc, why, n);
+    return fail(why, n, "the agent is refused by the core: %s", idra_strerror(rc));
   }
   idra_rng_seed(&e->train_rng, net->seed, 99);
   return 0;
@@ -256,72 +333,83 @@ void engine_free(engine *e) {
   e->buf = NULL;
 }
 
+engine_mode engine_mode_get(const engine *e) {
+  switch (e->ag.mode) {
+  case IDRA_AGENT_TRAIN_NET: return ENGINE_TRAIN_NET;
+  case IDRA_AGENT_TRAIN_MOTOR: return e->n_dynamic ? ENGINE_TRAIN_MOTOR : ENGINE_RUN;
+  default: return ENGINE_RUN;
+  }
+}
+
+int engine_set_random(engine *e, char *why, size_t n) {
+  if (!idra_net_trained(&e->ag.net)) return fail(why, n, "the random baseline needs a trained network");
+  int rc = idra_motor_set_mode(&e->ag.motor, IDRA_MOTOR_RANDOM);
+  if (rc != IDRA_OK) return fail(why, n, "motor: %s", idra_strerror(rc));
+  /* RUN: the agent trains nothing more; its motor stays RANDOM. */
+  e->ag.mode = IDRA_AGENT_RUN;
+  e->random_baseline = 1;
+  return 0;
+}
+
 int engine_step(engine *e, const idra_image *img, const double *joints, engine_output *out, char *why, size_t n) {
   memset(out, 0, sizeof *out);
   const cfg_robot *r = &e->cfg->robot;
-  idra_filter_view views[IDRA_FILTER_KIND_COUNT] = {{0}};
-  int rc = IDRA_OK;
-  int g = e->filter_of_kind[IDRA_FILTER_LOGPOLAR_GRAY], s = e->filter_of_kind[IDRA_FILTER_LOGPOLAR_SATURATION];
-  if ((g >= 0 || s >= 0 || e->filter_of_kind[IDRA_FILTER_LOGPOLAR_SPECTRUM] >= 0) && !img)
-    return fail(why, n, "no camera frame");
-  if (g >= 0 && s >= 0) rc = idra_logpolar_gray_saturation(&e->lp, img, e->out[0], e->out[1]);
-  else if (g >= 0) rc = idra_logpolar_gray(&e->lp, img, e->out[0]);
-  else if (s >= 0) rc = idra_logpolar_saturation(&e->lp, img, e->out[1]);
-  if (rc != IDRA_OK) return fail(why, n, "log-polar filter: %s", idra_strerror(rc));
-  if (e->filter_of_kind[IDRA_FILTER_LOGPOLAR_SPECTRUM] >= 0) {
-    rc = idra_logpolar_spectrum(&e->sp, img, e->out[IDRA_FILTER_LOGPOLAR_SPECTRUM]);
-    if (rc != IDRA_OK) return fail(why, n, "spectrum filter: %s", idra_strerror(rc));
-  }
+  idra_s q[IDRA_JOINTS_MAX] = {0};
+  idra_agent_input in = {img, NULL};
   int jf = e->filter_of_kind[IDRA_FILTER_JOINT_VECTOR];
   if (jf >= 0) {
     if (!joints) return fail(why, n, "no joint state");
     const cfg_filter *f = &r->filters[jf];
-    idra_s q[IDRA_JOINTS_MAX];
     for (int j = 0; j < f->n_joints; j++) q[j] = idra_from_double(joints[f->joints[j]]);
-    rc = idra_joint_vector(&e->jv, q, e->out[IDRA_FILTER_JOINT_VECTOR]);
-    if (rc != IDRA_OK) return fail(why, n, "joint filter: %s", idra_strerror(rc));
+    in.joints = q;
   }
-  for (int k = 0; k < IDRA_FILTER_KIND_COUNT; k++)
-    if (e->out[k]) views[k] = (idra_filter_view){e->out[k], e->out_len[k]};
-  idra_s phylo = 0;
-  rc = idra_phylogenetic_step(&e->phylo, views, &phylo);
-  if (rc != IDRA_OK) return fail(why, n, "phylogenetic: %s", idra_strerror(rc));
-  e->last_phylo = phylo;
-  rc = idra_net_step(&e->net, views, phylo);
-  if (rc != IDRA_OK) return fail(why, n, "network step: %s", idra_strerror(rc));
-  if (e->gaze_behavior >= 0) {
-    idra_s yaw, pitch;
-    if (e->mode == ENGINE_TRAIN_NET) {
-      /* ICA samples at uniformly random gazes (DESIGN §6), not along the walk. */
-      const idra_gaze_params *gp = &e->gaze.params;
-      yaw = idra_rng_uniform(&e->train_rng, gp->yaw_min, gp->yaw_max);
-      pitch = idra_rng_uniform(&e->train_rng, gp->pitch_min, gp->pitch_max);
+  if ((e->desc.filters & ~(1u << IDRA_FILTER_JOINT_VECTOR)) && !img) return fail(why, n, "no camera frame");
+  int train_net = e->ag.mode == IDRA_AGENT_TRAIN_NET;
+  uint64_t before = e->ag.steps;
+  /* While the net trains the gaze looks at uniformly random points (below)
+   * and its walk does not advance: the walk starts when the run does. */
+  idra_gaze walks[IDRA_MOTOR_MAX_BEHAVIORS];
+  for (uint32_t b = 0; b < e->ag.motor.params.n_behaviors; b++) walks[b] = e->ag.motor.slots[b].gaze;
+  int rc = idra_agent_step(&e->ag, &in, &e->out);
+  if (train_net)
+    for (uint32_t b = 0; b < e->ag.motor.params.n_behaviors; b++)
+      if (e->ag.motor.params.behaviors[b].kind == IDRA_MOTOR_GAZE) e->ag.motor.slots[b].gaze = walks[b];
+  if (rc != IDRA_OK && e->ag.steps == before) return fail(why, n, "agent step: %s", idra_strerror(rc));
+  if (rc != IDRA_OK) out->train_status = rc; /* commands are valid; training retries next step */
+  for (uint32_t b = 0; b < e->out.n_behaviors; b++) {
+    const idra_motor_command *c = &e->out.commands[b];
+    if (c->kind == IDRA_MOTOR_GAZE) {
+      idra_s yaw = c->targets[0], pitch = c->targets[1];
+      if (train_net) {
+        /* ICA samples at uniformly random gazes (DESIGN §6), not along the walk. */
+        const idra_gaze_params *gp = &e->desc.motor.behaviors[b].gaze;
+        yaw = idra_rng_uniform(&e->train_rng, gp->yaw_min, gp->yaw_max);
+        pitch = idra_rng_uniform(&e->train_rng, gp->pitch_min, gp->pitch_max);
+      }
+      out->has_gaze = 1;
+      out->gaze_behavior = e->net_behavior[b];
+      out->yaw = idra_to_double(yaw), out->pitch = idra_to_double(pitch);
     } else {
-      idra_s rel = e->net.modules[e->gaze_signal].relevant;
-      rc = idra_gaze_step(&e->gaze, rel, &yaw, &pitch);
-      if (rc != IDRA_OK) return fail(why, n, "gaze: %s", idra_strerror(rc));
+      out->motor_behavior[out->n_motor] = e->net_behavior[b];
+      out->motor[out->n_motor++] = c;
     }
-    out->has_gaze = 1;
-    out->yaw = idra_to_double(yaw), out->pitch = idra_to_double(pitch);
   }
-  e->steps++;
   return 0;
 }
 
-int engine_train(engine *e, uint32_t *trained, char *why, size_t n) {
-  uint32_t t = 0;
-  int rc = idra_net_train(&e->net, &e->ws, &t);
-  if (trained) *trained = t;
-  if (rc != IDRA_OK && rc != IDRA_ENOCONV) return fail(why, n, "training: %s", idra_strerror(rc));
-  return 0;
-}
+int engine_net_trained(const engine *e) { return idra_net_trained(&e->ag.net); }
 
-int engine_net_trained(const engine *e) { return idra_net_trained(&e->net); }
+uint64_t engine_steps(const engine *e) { return e->ag.steps; }
 
 double engine_progress(const engine *e) {
+  idra_agent_progress p;
+  idra_agent_progress_get(&e->ag, &p);
+  engine_mode m = engine_mode_get(e);
+  if (m == ENGINE_RUN) return 1.0;
+  if (m == ENGINE_TRAIN_MOTOR) return p.required ? (double)p.collected / p.required : 1.0;
   double got = 0, need = 0;
-  for (uint32_t i = 0; i < e->net.n_modules; i++) {
-    const idra_im *im = &e->net.modules[i];
+  for (uint32_t i = 0; i < e->ag.net.n_modules; i++) {
+    const idra_im *im = &e->ag.net.modules[i];
     need += im->params.train_samples;
     got += im->phase == IDRA_IM_TRAINED ? im->params.train_samples : im->collected;
   }
@@ -331,163 +419,56 @@ double engine_progress(const engine *e) {
 /* ---- saved state ---- */
 
 #define MAGIC "IDRACORE"
-#define FORMAT_VERSION 1u
+#define FORMAT_VERSION 2u
+#define HEADER (8 + 4 + 4 + 8 + 8)
 
-static uint32_t crc32_of(const uint8_t *p, size_t n) {
-  uint32_t c = 0xffffffffu;
-  for (size_t i = 0; i < n; i++) {
-    c ^= p[i];
-    for (int k = 0; k < 8; k++) c = (c >> 1) ^ (0xedb88320u & (0u - (c & 1u)));
-  }
-  return ~c;
+static void put_le(uint8_t *p, uint64_t v, int bytes) {
+  for (int i = 0; i < bytes; i++) p[i] = (uint8_t)(v >> (8 * i));
 }
-
-typedef struct wbuf {
-  uint8_t *p;
-  size_t len, cap;
-} wbuf;
-
-static void put(wbuf *w, const void *src, size_t n) {
-  if (w->len + n > w->cap) {
-    w->cap = (w->len + n) * 2 + 256;
-    w->p = realloc(w->p, w->cap);
-    if (!w->p) abort();
-  }
-  memcpy(w->p + w->len, src, n);
-  w->len += n;
+static uint64_t get_le(const uint8_t *p, int bytes) {
+  uint64_t v = 0;
+  for (int i = 0; i < bytes; i++) v |= (uint64_t)p[i] << (8 * i);
+  return v;
 }
-static void put_u32(wbuf *w, uint32_t v) { put(w, &v, sizeof v); }
-static void put_u64(wbuf *w, uint64_t v) { put(w, &v, sizeof v); }
 
 int engine_save(const engine *e, void **data, size_t *size) {
-  wbuf w = {0};
-  put(&w, MAGIC, 8);
-  put_u32(&w, FORMAT_VERSION);
-  put_u32(&w, IDRA_SCALAR_FIXED ? 1u : 2u);
-  put_u64(&w, e->cfg->hash);
-  put_u32(&w, e->net.n_modules);
-  put_u64(&w, e->steps);
-  for (uint32_t i = 0; i < e->net.n_modules; i++) {
-    const idra_im *im = &e->net.modules[i];
-    uint32_t nc = im->phase == IDRA_IM_TRAINED ? im->ica.n_components : 0, dim = im->ica.dim;
-    put_u32(&w, dim);
-    put_u32(&w, nc);
-    if (!nc) continue;
-    put(&w, im->ica.mean, dim * sizeof(idra_s));
-    put(&w, im->ica.ic, (size_t)nc * dim * sizeof(idra_s));
-    put(&w, im->ica.ic_shift, nc * sizeof(int32_t));
-    put(&w, im->ica.offset, nc * sizeof(idra_acc));
-    uint32_t count = im->kmeans.count, kdim = im->kmeans.params.dim;
-    put_u32(&w, kdim);
-    put_u32(&w, count);
-    put(&w, im->kmeans.counts, count * sizeof(uint32_t));
-    put(&w, im->kmeans.sums, (size_t)count * kdim * sizeof(idra_kmeans_sum));
-    put_u32(&w, im->ontogenetic.count);
-    put(&w, im->ontogenetic.weights, im->ontogenetic.count * sizeof(idra_s));
+  size_t blob = idra_agent_save_bytes(&e->ag);
+  uint8_t *p = malloc(HEADER + blob + 4);
+  if (!p) return -1;
+  memcpy(p, MAGIC, 8);
+  put_le(p + 8, FORMAT_VERSION, 4);
+  put_le(p + 12, IDRA_SCALAR_FIXED ? 1u : 2u, 4);
+  put_le(p + 16, e->cfg->hash, 8);
+  size_t len = 0;
+  if (idra_agent_save(&e->ag, p + HEADER, blob, &len) != IDRA_OK) {
+    free(p);
+    return -1;
   }
-  put(&w, &e->gaze.rng, sizeof e->gaze.rng);
-  put(&w, &e->gaze.yaw, sizeof e->gaze.yaw);
-  put(&w, &e->gaze.pitch, sizeof e->gaze.pitch);
-  put_u32(&w, crc32_of(w.p, w.len));
-  *data = w.p;
-  *size = w.len;
+  put_le(p + 24, len, 8);
+  put_le(p + HEADER + len, idra_crc32(0, p, HEADER + len), 4);
+  *data = p;
+  *size = HEADER + len + 4;
   return 0;
-}
-
-typedef struct rbuf {
-  const uint8_t *p;
-  size_t len, off;
-  int bad;
-} rbuf;
-
-static const void *get(rbuf *r, size_t n) {
-  if (r->bad || n > r->len - r->off) {
-    r->bad = 1;
-    return NULL;
-  }
-  const void *p = r->p + r->off;
-  r->off += n;
-  return p;
-}
-static uint32_t get_u32(rbuf *r) {
-  uint32_t v = 0;
-  const void *p = get(r, sizeof v);
-  if (p) memcpy(&v, p, sizeof v);
-  return v;
-}
-static uint64_t get_u64(rbuf *r) {
-  uint64_t v = 0;
-  const void *p = get(r, sizeof v);
-  if (p) memcpy(&v, p, sizeof v);
-  return v;
 }
 
 int engine_load(engine *e, const void *data, size_t size, char *why, size_t n) {
   const uint8_t *b = data;
-  if (size < 8 + 4 + 4 || memcmp(b, MAGIC, 8)) return fail(why, n, "not an idra-core state file (bad magic)");
-  uint32_t crc;
-  memcpy(&crc, b + size - 4, 4);
-  if (crc32_of(b, size - 4) != crc) return fail(why, n, "corrupt: CRC-32 mismatch");
-  rbuf r = {b, size - 4, 8, 0};
-  uint32_t ver = get_u32(&r), scalar = get_u32(&r);
+  if (size < HEADER + 4 || memcmp(b, MAGIC, 8)) return fail(why, n, "not an idra-core state file (bad magic)");
+  if (idra_crc32(0, b, size - 4) != (uint32_t)get_le(b + size - 4, 4)) return fail(why, n, "corrupt: CRC-32 mismatch");
+  uint32_t ver = (uint32_t)get_le(b + 8, 4), scalar = (uint32_t)get_le(b + 12, 4);
   if (ver != FORMAT_VERSION) return fail(why, n, "format version %u, this program reads %u", ver, FORMAT_VERSION);
   if (scalar != (IDRA_SCALAR_FIXED ? 1u : 2u))
     return fail(why, n, "saved by the %s build, this is the %s build", scalar == 1 ? "fixed" : "float",
                 IDRA_SCALAR_FIXED ? "fixed" : "float");
-  uint64_t hash = get_u64(&r);
+  uint64_t hash = get_le(b + 16, 8), len = get_le(b + 24, 8);
   if (hash != e->cfg->hash)
     return fail(why, n, "saved with another configuration (hash %016llx, now %016llx)", (unsigned long long)hash,
                 (unsigned long long)e->cfg->hash);
-  uint32_t nm = get_u32(&r);
-  if (nm != e->net.n_modules) return fail(why, n, "mismatch: %u modules saved, the net has %u", nm, e->net.n_modules);
-  uint64_t steps = get_u64(&r);
-  for (uint32_t i = 0; i < nm && !r.bad; i++) {
-    idra_im *im = &e->net.modules[i];
-    uint32_t dim = get_u32(&r), nc = get_u32(&r);
-    if (dim != im->ica.dim || nc > im->ica.capacity)
-      return fail(why, n, "mismatch: module %s saved with dim %u / %u components", e->cfg->net.modules[i].name, dim, nc);
-    if (!nc) continue;
-    const void *mean = get(&r, dim * sizeof(idra_s)), *ic = get(&r, (size_t)nc * dim * sizeof(idra_s));
-    const void *sh = get(&r, nc * sizeof(int32_t)), *off = get(&r, nc * sizeof(idra_acc));
-    if (r.bad) break;
-    memcpy(im->ica.mean, mean, dim * sizeof(idra_s));
-    memcpy(im->ica.ic, ic, (size_t)nc * dim * sizeof(idra_s));
-    memcpy(im->ica.ic_shift, sh, nc * sizeof(int32_t));
-    memcpy(im->ica.offset, off, nc * sizeof(idra_acc));
-    im->ica.n_components = nc;
-    int rc = idra_im_activate(im);
-    if (rc != IDRA_OK) return fail(why, n, "module %s: %s", e->cfg->net.modules[i].name, idra_strerror(rc));
-    uint32_t kdim = get_u32(&r), count = get_u32(&r);
-    if (r.bad) break;
-    if (kdim != im->kmeans.params.dim || count > im->kmeans.params.max_clusters)
-      return fail(why, n, "corrupt: module %s clusters", e->cfg->net.modules[i].name);
-    const void *counts = get(&r, count * sizeof(uint32_t)), *sums = get(&r, (size_t)count * kdim * sizeof(idra_kmeans_sum));
-    if (r.bad) break;
-    uint32_t *cbuf = malloc(count * sizeof(uint32_t) + 1);
-    idra_kmeans_sum *sbuf = malloc((size_t)count * kdim * sizeof(idra_kmeans_sum) + 1);
-    if (!cbuf || !sbuf) abort();
-    memcpy(cbuf, counts, count * sizeof(uint32_t));
-    memcpy(sbuf, sums, (size_t)count * kdim * sizeof(idra_kmeans_sum));
-    rc = idra_kmeans_restore(&im->kmeans, count, sbuf, cbuf);
-    free(cbuf);
-    free(sbuf);
-    if (rc != IDRA_OK) return fail(why, n, "module %s clusters: %s", e->cfg->net.modules[i].name, idra_strerror(rc));
-    uint32_t oc = get_u32(&r);
-    if (r.bad || oc != count) return fail(why, n, "corrupt: module %s weights", e->cfg->net.modules[i].name);
-    const void *wts = get(&r, oc * sizeof(idra_s));
-    if (r.bad) break;
-    idra_s *wbuf2 = malloc(oc * sizeof(idra_s) + 1);
-    if (!wbuf2) abort();
-    memcpy(wbuf2, wts, oc * sizeof(idra_s));
-    rc = idra_ontogenetic_restore(&im->ontogenetic, oc, wbuf2);
-    free(wbuf2);
-    if (rc != IDRA_OK) return fail(why, n, "module %s weights: %s", e->cfg->net.modules[i].name, idra_strerror(rc));
-  }
-  const void *rng = get(&r, sizeof e->gaze.rng), *yaw = get(&r, sizeof e->gaze.yaw), *pitch = get(&r, sizeof e->gaze.pitch);
-  if (r.bad || r.off != r.len) return fail(why, n, "corrupt: truncated or trailing bytes");
-  memcpy(&e->gaze.rng, rng, sizeof e->gaze.rng);
-  memcpy(&e->gaze.yaw, yaw, sizeof e->gaze.yaw);
-  memcpy(&e->gaze.pitch, pitch, sizeof e->gaze.pitch);
-  e->steps = steps;
+  if (len != size - HEADER - 4) return fail(why, n, "corrupt: the agent blob is %llu bytes, the file holds %zu",
+                                            (unsigned long long)len, size - HEADER - 4);
+  int rc = idra_agent_load(&e->ag, b + HEADER, (size_t)len);
+  if (rc == IDRA_ECORRUPT) return fail(why, n, "corrupt: the agent refuses its state (%s)", idra_strerror(rc));
+  if (rc == IDRA_EMISMATCH) return fail(why, n, "mismatch: the state is of another agent shape (%s)", idra_strerror(rc));
+  if (rc != IDRA_OK) return fail(why, n, "the agent refuses its state: %s", idra_strerror(rc));
   return 0;
 }

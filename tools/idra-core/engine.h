@@ -1,19 +1,23 @@
 /* The agent idra-core runs, built from a bound configuration (config.h):
- * filters -> phylogenetic -> network of Intentional Modules (idra/net.h)
- * -> behaviors -> commands, in one arena sized up front.
+ * a thin adapter that maps the parsed configuration (cfg_*) onto the
+ * core's idra_agent_desc (idra/agent.h: filters -> phylogenetic -> network
+ * of Intentional Modules -> Motor System) and drives idra_agent_step.
  *
- * This is idra-core's own thin adapter over the core modules while the
- * Motor System's agent (idra/agent.h, branch motor) is being written: it
- * covers the filters, the phylogenetic module, the network and the gaze
- * behavior of experiment 1. Dynamic (motor) behaviors bind and are
- * described by --check, but engine_init refuses them until idra/agent.h is
- * merged.
+ * What the adapter adds to the agent:
+ *   - the experiment-1 training rule: while the network trains, the gaze
+ *     looks at uniformly random points of its box (ICA samples from all
+ *     over the board, DESIGN §6) instead of following the walk;
+ *   - the random-movement baseline (engine_set_random): the Motor System is
+ *     kept in RANDOM (a new random movement every step, no table learning);
+ *   - an agent whose net is trained but that has no dynamic behavior has
+ *     nothing to train in TRAIN_MOTOR: the engine reports it as RUN.
  *
- * Saved state (engine_save / engine_load): magic "IDRACORE", format version,
- * scalar kind, configuration hash, sizes, then per module the ICA model, the
- * clusters (counts and sums) and the Hebbian weights, the gaze walk, and a
+ * Saved state (engine_save / engine_load): magic "IDRACORE", format
+ * version 2, scalar kind, configuration hash, blob length, the agent's blob
+ * (idra_agent_save: idra/persist.h chunks with their own CRC), and a
  * CRC-32 over everything. Loading validates all of it and refuses a file
- * from another configuration or scalar build with the reason. */
+ * from another configuration or scalar build, or one the agent refuses
+ * (IDRA_ECORRUPT / IDRA_EMISMATCH), with the reason. */
 #ifndef IDRA_CORE_ENGINE_H
 #define IDRA_CORE_ENGINE_H
 
@@ -21,80 +25,84 @@
 #include <stdint.h>
 
 #include "config.h"
-#include "idra/filters.h"
-#include "idra/gaze.h"
-#include "idra/net.h"
-#include "idra/phylogenetic.h"
+#include "idra/agent.h"
+#include "idra/rng.h"
 
 typedef enum engine_mode { ENGINE_TRAIN_NET = 1, ENGINE_TRAIN_MOTOR = 2, ENGINE_RUN = 3 } engine_mode;
 
 /* Memory of one configuration. */
 typedef struct engine_sizes {
-  size_t filters;   /* filter tables and outputs */
+  size_t filters;   /* filter tables and outputs (included in agent) */
   size_t net_run;   /* network, run storage */
   size_t net_train; /* network, training storage (samples) */
-  size_t workspace; /* ICA training scratch */
-  size_t total;     /* what engine_init allocates for the mode (training storage + workspace when training) */
+  size_t agent;     /* the whole agent, training storage */
+  size_t workspace; /* training scratch (ICA, motor batch k-means) */
+  size_t total;     /* what engine_init allocates */
 } engine_sizes;
 
 /* What one step asks the robot to do. */
 typedef struct engine_output {
-  int has_gaze;          /* a joint command for the gaze behavior */
-  double yaw, pitch;     /* targets, rad */
-  int trained_now;       /* 1 when this step finished the network's training */
+  int has_gaze;                     /* a joint command for the gaze behavior */
+  int gaze_behavior;                /* its net behavior index */
+  double yaw, pitch;                /* targets, rad */
+  int n_motor;                      /* dynamic behaviors' commands this step */
+  int motor_behavior[IDRA_MOTOR_MAX_BEHAVIORS];                 /* net behavior index of each */
+  const idra_motor_command *motor[IDRA_MOTOR_MAX_BEHAVIORS];   /* owned by the agent, valid until the next step */
+  int train_status;                 /* an agent training error after this step's commands (0 = none) */
 } engine_output;
 
 typedef struct engine {
   const cfg_all *cfg;
-  engine_mode mode;
-  uint8_t *buf;          /* the arena's memory (malloc'ed once) */
+  uint8_t *buf;          /* the arenas' memory (malloc'ed once) */
   size_t buf_size;
   idra_arena arena, ws;
   int filter_of_kind[IDRA_FILTER_KIND_COUNT]; /* robot filter index per kind the agent computes, -1 */
-  idra_logpolar lp;      /* shared geometry of gray/saturation */
-  idra_lpspectrum sp;
-  idra_jointvec jv;
-  idra_s *out[IDRA_FILTER_KIND_COUNT];
-  size_t out_len[IDRA_FILTER_KIND_COUNT];
-  idra_phylogenetic phylo;
   idra_net_module_desc mdesc[IDRA_NET_MAX_MODULES];
-  idra_net_desc ndesc;
-  idra_net net;
-  int gaze_behavior;     /* net behavior index of the gaze, -1 */
-  int gaze_signal;       /* module whose relevant signal drives it */
-  idra_gaze gaze;
-  idra_rng train_rng;    /* uniform gazes while training */
-  uint64_t steps;        /* agent steps since the state began (saved) */
-  idra_s last_phylo;
+  idra_agent_desc desc;
+  idra_agent ag;
+  int n_dynamic;                             /* dynamic behaviors */
+  int net_behavior[IDRA_MOTOR_MAX_BEHAVIORS]; /* net behavior index of each motor behavior */
+  int random_baseline;                       /* 1: movements stay random (engine_set_random) */
+  idra_rng train_rng;                        /* uniform gazes while the net trains */
+  idra_motor_output out;                     /* the last step's commands */
 } engine;
 
 /* Sizes for cfg (0 on success, -1 with a reason). */
 int engine_sizes_get(const cfg_all *cfg, engine_sizes *sz, char *why, size_t why_size);
 
-/* Builds the agent for mode. Returns 0, or -1 with a reason. */
-int engine_init(engine *e, const cfg_all *cfg, engine_mode mode, char *why, size_t why_size);
+/* Builds the agent (training storage, so that any missing training can
+ * run). Returns 0, or -1 with a reason. */
+int engine_init(engine *e, const cfg_all *cfg, char *why, size_t why_size);
 void engine_free(engine *e);
+
+/* Where the agent is (see the file comment for a net with no dynamic behavior). */
+engine_mode engine_mode_get(const engine *e);
+
+/* Random-movement baseline: the Motor System performs random movements and
+ * learns nothing (the network still runs). Needs a trained net; 0 or -1. */
+int engine_set_random(engine *e, char *why, size_t why_size);
 
 /* One step on a camera frame (may be NULL if the robot has no camera) and
  * the joint angles of the joint_state sensor (indexed like its joints;
- * NULL if none). Returns 0, or -1 with a reason. */
+ * NULL if none). The agent trains what became due after the step.
+ * Returns 0, or -1 with a reason. */
 int engine_step(engine *e, const idra_image *img, const double *joints, engine_output *out, char *why,
                 size_t why_size);
-
-/* Trains the ready modules (the expensive part); 0 or -1 with a reason. */
-int engine_train(engine *e, uint32_t *trained, char *why, size_t why_size);
 
 /* 1 when every module of the net is trained. */
 int engine_net_trained(const engine *e);
 
-/* Training progress in [0, 1] over all modules' samples. */
+/* Training progress in [0, 1] within the current training mode (1 in RUN). */
 double engine_progress(const engine *e);
 
-/* Serialises the learned state into a malloc'ed buffer. */
+/* Agent steps since the state began (saved). */
+uint64_t engine_steps(const engine *e);
+
+/* Serialises the learned state into a malloc'ed buffer (0, or -1 on failure). */
 int engine_save(const engine *e, void **data, size_t *size);
 
 /* Loads a saved state. Returns 0, or -1 with the reason (corrupt,
- * other configuration, other scalar build). */
+ * other configuration, other scalar build, refused by the agent). */
 int engine_load(engine *e, const void *data, size_t size, char *why, size_t why_size);
 
 #endif

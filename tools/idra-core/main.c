@@ -30,7 +30,9 @@ static const char usage[] =
     "  --check             bind robot and net, print the network and its memory, exit 0 (or 2)\n"
     "  --dot               print the network as Graphviz DOT and exit\n"
     "  --state DIR         saved state folder (DIR/state.bin, DIR/state.bin.prev); loaded when present\n"
-    "  --mode M            auto (default: train what is missing, save, run), train-net, run\n"
+    "  --mode M            auto (default: train what is missing, save, run), train-net (stop once the net is\n"
+    "                      trained), train-motor (stop once the motor clusters are built), run, or random\n"
+    "                      (the random-movement baseline: a trained state, random movements, nothing saved)\n"
     "  --lcm-url URL       default: the robot file's lcm_url (" IDRA_LCM_DEFAULT_URL ")\n"
     "  --allow-network     accept ttl > 0 (never used by tests)\n"
     "  --steps N           exit (saving) after N agent steps in this session (default: until SIGINT/SIGTERM)\n"
@@ -48,9 +50,11 @@ typedef struct options {
   int n_sets;
   char seed_set[64];
   int check, dot, allow_network, quiet;
-  int mode; /* 0 auto, else engine_mode */
+  int mode; /* 0 auto, else engine_mode, or MODE_RANDOM */
   long long steps;
 } options;
+
+#define MODE_RANDOM 4
 
 static volatile sig_atomic_t stop_flag, save_flag;
 static void on_stop(int sig) {
@@ -108,10 +112,13 @@ static void pending_clear(pending *p) {
 }
 
 static int save_state(app *a, const char *when) {
-  if (!a->opt.state) return 0;
+  if (!a->opt.state || a->opt.mode == MODE_RANDOM) return 0;
   void *data;
   size_t size;
-  engine_save(&a->eng, &data, &size);
+  if (engine_save(&a->eng, &data, &size)) {
+    fprintf(stderr, "idra-core: cannot serialise the state\n");
+    return -1;
+  }
   char why[256];
   int rc = atomic_file_write(a->state_path, data, size, why);
   free(data);
@@ -146,16 +153,17 @@ static void show_progress(app *a) {
     int n = (int)(p * 40);
     for (int i = 0; i < 40; i++) bar[i] = i < n ? '#' : '.';
     bar[40] = '\0';
-    fprintf(stderr, "\rtraining [%s] %3d%%", bar, pct);
+    fprintf(stderr, "\r%s [%s] %3d%%", a->mode == ENGINE_TRAIN_MOTOR ? "motor training" : "training", bar, pct);
     if (pct >= 100) fputc('\n', stderr);
   } else if (pct / 10 != a->last_pct / 10) {
-    fprintf(stderr, "idra-core: training %d%%\n", pct);
+    fprintf(stderr, "idra-core: %s %d%%\n", a->mode == ENGINE_TRAIN_MOTOR ? "motor training" : "training", pct);
   }
   a->last_pct = pct;
 }
 
-static void publish_status(app *a, int64_t utime, int64_t seq, int64_t session) {
+static void publish_status(app *a, const engine_output *out, int64_t utime, int64_t seq, int64_t session) {
   const engine *e = &a->eng;
+  const idra_net *net = &e->ag.net;
   idra_status_t st;
   memset(&st, 0, sizeof st);
   st.utime = utime, st.seq = seq, st.session = session;
@@ -163,13 +171,13 @@ static void publish_status(app *a, int64_t utime, int64_t seq, int64_t session) 
                                                  : a->mode == ENGINE_TRAIN_MOTOR ? IDRA_STATUS_T_MODE_TRAIN_MOTOR
                                                                                  : IDRA_STATUS_T_MODE_RUN);
   st.training_progress = (float)engine_progress(e);
-  st.num_modules = (int32_t)e->net.n_modules;
+  st.num_modules = (int32_t)net->n_modules;
   idra_im_status_t mods[IDRA_NET_MAX_MODULES];
   float *acts[IDRA_NET_MAX_MODULES] = {0};
-  for (uint32_t i = 0; i < e->net.n_modules; i++) {
+  for (uint32_t i = 0; i < net->n_modules; i++) {
     idra_net_telemetry t;
     memset(&mods[i], 0, sizeof mods[i]);
-    if (idra_net_telemetry_get(&e->net, i, &t) != IDRA_OK) continue;
+    if (idra_net_telemetry_get(net, i, &t) != IDRA_OK) continue;
     mods[i].name = (char *)a->cfg.net.modules[i].name;
     mods[i].phylogenetic = (float)idra_to_double(t.phylogenetic);
     mods[i].ontogenetic = (float)idra_to_double(t.ontogenetic);
@@ -181,6 +189,18 @@ static void publish_status(app *a, int64_t utime, int64_t seq, int64_t session) 
   }
   st.modules = mods;
   st.behavior_pick = -1;
+  if (out && out->n_motor > 0) { /* the first dynamic behavior's table */
+    const idra_motor_command *c = out->motor[0];
+    const idra_behavior *tb = NULL;
+    for (uint32_t b = 0; b < e->ag.motor.params.n_behaviors; b++)
+      if (e->ag.motor.params.behaviors[b].kind == IDRA_MOTOR_DYNAMIC) {
+        tb = &e->ag.motor.slots[b].table;
+        break;
+      }
+    if (tb) st.behavior_states = (int32_t)tb->n_states_seen, st.behavior_movements = (int32_t)tb->n_movements;
+    st.behavior_pick = c->movement;
+    st.behavior_pick_kind = (int8_t)(c->movement >= 0 ? c->pick : 0);
+  }
   st.dropped_messages = (int64_t)a->counters.dropped;
   st.stale_messages = a->stale + a->incomplete;
   int len = idra_status_t_encoded_size(&st);
@@ -188,7 +208,7 @@ static void publish_status(app *a, int64_t utime, int64_t seq, int64_t session) 
   idra_status_t_encode(buf, 0, len, &st);
   publish(a, a->chan_status, buf, len, utime);
   free(buf);
-  for (uint32_t i = 0; i < e->net.n_modules; i++) free(acts[i]);
+  for (uint32_t i = 0; i < net->n_modules; i++) free(acts[i]);
 }
 
 /* Runs one agent step on the assembled sensor set and answers it. */
@@ -220,11 +240,36 @@ static void run_step(app *a) {
     pending_clear(p);
     return;
   }
+  if (out.train_status)
+    fprintf(stderr, "idra-core: step %lld: training failed (%s); retrying on the next step\n", (long long)p->seq,
+            idra_strerror(out.train_status));
   free(a->cached_cmd);
   a->cached_cmd = NULL;
-  if (out.has_gaze) {
-    const cfg_robot *r = &a->cfg.robot;
-    const cfg_robot_behavior *rb = &r->behaviors[a->cfg.net.behaviors[a->eng.gaze_behavior].robot_behavior];
+  const cfg_robot *r = &a->cfg.robot;
+  if (out.n_motor > 0) {
+    /* One movement per step: the first dynamic behavior's (the simulator executes one command per step). */
+    const idra_motor_command *c = out.motor[0];
+    const cfg_robot_behavior *rb = &r->behaviors[a->cfg.net.behaviors[out.motor_behavior[0]].robot_behavior];
+    idra_motor_command_t mc;
+    memset(&mc, 0, sizeof mc);
+    char *names[IDRA_BEHAVIOR_MAX_ACTUATORS];
+    float prof[IDRA_BEHAVIOR_MAX_ACTUATORS * 1024];
+    float *rows[IDRA_BEHAVIOR_MAX_ACTUATORS];
+    for (uint32_t j = 0; j < c->n_actuators; j++) {
+      names[j] = (char *)r->actuators[rb->actuators[j]].name;
+      rows[j] = prof + (size_t)j * c->samples;
+      for (uint32_t k = 0; k < c->samples; k++) rows[j][k] = (float)idra_to_double(c->profiles[j * c->samples + k]);
+    }
+    mc.utime = p->utime, mc.seq = p->seq, mc.session = p->session;
+    mc.num_joints = (int32_t)c->n_actuators, mc.name = names, mc.samples = (int32_t)c->samples, mc.profile = rows;
+    mc.duration = idra_to_double(c->duration), mc.stroke = idra_to_double(c->stroke);
+    a->cached_len = idra_motor_command_t_encoded_size(&mc);
+    a->cached_cmd = malloc((size_t)a->cached_len);
+    idra_motor_command_t_encode(a->cached_cmd, 0, a->cached_len, &mc);
+    a->cached_chan = a->chan_motor_cmd;
+    publish(a, a->cached_chan, a->cached_cmd, a->cached_len, p->utime);
+  } else if (out.has_gaze) {
+    const cfg_robot_behavior *rb = &r->behaviors[a->cfg.net.behaviors[out.gaze_behavior].robot_behavior];
     idra_joint_command_t jc;
     memset(&jc, 0, sizeof jc);
     char *names[2];
@@ -240,27 +285,19 @@ static void run_step(app *a) {
   }
   a->answered = 1, a->last_session = p->session, a->last_seq = p->seq;
   a->steps_done++;
-  if (a->mode == ENGINE_TRAIN_NET) {
+  if (a->mode != ENGINE_RUN) {
     show_progress(a);
-    idra_net_progress np;
-    idra_net_progress_get(&a->eng.net, &np);
-    if (np.ready) {
-      if (!a->opt.quiet) fprintf(stderr, "%sidra-core: training %u module(s)...\n", isatty(2) ? "\n" : "", np.ready);
-      uint32_t trained;
-      if (engine_train(&a->eng, &trained, why, sizeof why)) {
-        fprintf(stderr, "idra-core: %s\n", why);
-        a->fatal = 1;
-      }
-    }
-    if (engine_net_trained(&a->eng)) {
-      show_progress(a);
-      save_state(a, "after training");
-      if (a->opt.mode == ENGINE_TRAIN_NET) stop_flag = 1;
-      a->mode = ENGINE_RUN;
-      a->eng.mode = ENGINE_RUN;
+    int now = engine_mode_get(&a->eng);
+    if (now != a->mode) { /* the agent trained the net (or built the motor clusters) after this step */
+      int was = a->mode;
+      a->last_pct = -10;
+      a->mode = now;
+      save_state(a, was == ENGINE_TRAIN_NET ? "after training" : "after motor training");
+      if (!a->opt.quiet && now == ENGINE_TRAIN_MOTOR) fprintf(stderr, "idra-core: motor training (collecting states)\n");
+      if (a->opt.mode == was) stop_flag = 1;
     }
   }
-  publish_status(a, p->utime, p->seq, p->session);
+  publish_status(a, &out, p->utime, p->seq, p->session);
   if (a->cfg.net.save_every && a->steps_done % a->cfg.net.save_every == 0) save_state(a, "periodic");
   if (a->opt.steps > 0 && a->steps_done >= a->opt.steps) stop_flag = 1;
   pending_clear(p);
@@ -372,7 +409,8 @@ static int parse_args(int argc, char **argv, options *o) {
       else if (!strcmp(optarg, "train-net")) o->mode = ENGINE_TRAIN_NET;
       else if (!strcmp(optarg, "train-motor")) o->mode = ENGINE_TRAIN_MOTOR;
       else if (!strcmp(optarg, "run")) o->mode = ENGINE_RUN;
-      else return fprintf(stderr, "idra-core: --mode '%s': auto, train-net, train-motor or run\n", optarg), -1;
+      else if (!strcmp(optarg, "random")) o->mode = MODE_RANDOM;
+      else return fprintf(stderr, "idra-core: --mode '%s': auto, train-net, train-motor, run or random\n", optarg), -1;
       break;
     case 'u': o->lcm_url = optarg; break;
     case 'A': o->allow_network = 1; break;
@@ -401,7 +439,6 @@ static int parse_args(int argc, char **argv, options *o) {
   if (!o->robot || !o->net) return fprintf(stderr, "idra-core: --robot and --net are required\n"), -1;
   if (o->out && !o->replay) return fprintf(stderr, "idra-core: --out needs --replay\n"), -1;
   if (o->replay && !o->out) return fprintf(stderr, "idra-core: --replay needs --out\n"), -1;
-  if (o->mode == ENGINE_TRAIN_MOTOR) return fprintf(stderr, "idra-core: --mode train-motor needs the Motor System (not merged yet)\n"), -1;
   return 0;
 }
 
@@ -442,8 +479,7 @@ int main(int argc, char **argv) {
   if (idra_lcm_url_check(url, a.opt.allow_network, why, sizeof why))
     return fprintf(stderr, "idra-core: --lcm-url %s: %s\n", url, why), 2;
 
-  int start_mode = a.opt.mode ? a.opt.mode : ENGINE_RUN;
-  /* Saved state decides what auto does: train the net unless it is trained. */
+  /* Saved state decides what auto does: the agent trains what is missing (net, then motor), then runs. */
   void *saved = NULL;
   size_t saved_size = 0;
   if (a.opt.state) {
@@ -453,13 +489,11 @@ int main(int argc, char **argv) {
     if (access(a.state_path, F_OK) == 0 && atomic_file_read(a.state_path, 1u << 30, &saved, &saved_size, why))
       return fprintf(stderr, "idra-core: %s: %s\n", a.state_path, why), 1;
   }
-  if (!a.opt.mode) start_mode = saved ? ENGINE_RUN : ENGINE_TRAIN_NET;
-  if (start_mode == ENGINE_TRAIN_NET && saved && a.opt.mode == ENGINE_TRAIN_NET) {
+  if (saved && a.opt.mode == ENGINE_TRAIN_NET) {
     free(saved);
     saved = NULL; /* retraining from scratch on request */
   }
-  if (engine_init(&a.eng, &a.cfg, (engine_mode)start_mode, why, sizeof why))
-    return fprintf(stderr, "idra-core: %s\n", why), 2;
+  if (engine_init(&a.eng, &a.cfg, why, sizeof why)) return fprintf(stderr, "idra-core: %s\n", why), 2;
   if (saved) {
     if (engine_load(&a.eng, saved, saved_size, why, sizeof why)) {
       fprintf(stderr, "idra-core: refusing %s: %s\n", a.state_path, why);
@@ -469,16 +503,30 @@ int main(int argc, char **argv) {
       return 1;
     }
     free(saved);
-    if (!a.opt.quiet) fprintf(stderr, "idra-core: loaded %s (%llu steps learned)\n", a.state_path, (unsigned long long)a.eng.steps);
-    if (start_mode == ENGINE_RUN && !engine_net_trained(&a.eng)) {
-      fprintf(stderr, "idra-core: %s holds an untrained network; run --mode train-net first\n", a.state_path);
-      return 1;
-    }
-  } else if (start_mode == ENGINE_RUN) {
-    fprintf(stderr, "idra-core: --mode run needs a trained state (--state DIR with DIR/state.bin)\n");
+    if (!a.opt.quiet)
+      fprintf(stderr, "idra-core: loaded %s (%llu steps learned)\n", a.state_path, (unsigned long long)engine_steps(&a.eng));
+  } else if (a.opt.mode == ENGINE_RUN || a.opt.mode == ENGINE_TRAIN_MOTOR || a.opt.mode == MODE_RANDOM) {
+    fprintf(stderr, "idra-core: --mode %s needs a saved state (--state DIR with DIR/state.bin)\n",
+            a.opt.mode == ENGINE_RUN ? "run" : a.opt.mode == MODE_RANDOM ? "random" : "train-motor");
     return 2;
   }
-  a.mode = start_mode;
+  int have = engine_mode_get(&a.eng);
+  if ((a.opt.mode == ENGINE_RUN || a.opt.mode == MODE_RANDOM) && !engine_net_trained(&a.eng)) {
+    fprintf(stderr, "idra-core: %s holds an untrained network; run --mode train-net first\n", a.state_path);
+    return 1;
+  }
+  if (a.opt.mode == ENGINE_RUN && have != ENGINE_RUN) {
+    fprintf(stderr, "idra-core: %s has no motor clusters yet; run --mode train-motor first\n", a.state_path);
+    return 1;
+  }
+  if (a.opt.mode == ENGINE_TRAIN_MOTOR && have != ENGINE_TRAIN_MOTOR) {
+    fprintf(stderr, "idra-core: %s: nothing to train in train-motor (%s)\n", a.state_path,
+            have == ENGINE_TRAIN_NET ? "the network is untrained: run --mode train-net first" : "the motor is trained");
+    return 1;
+  }
+  if (a.opt.mode == MODE_RANDOM && engine_set_random(&a.eng, why, sizeof why))
+    return fprintf(stderr, "idra-core: %s\n", why), 1;
+  a.mode = engine_mode_get(&a.eng);
 
   a.lcm = lcm_create(url);
   if (!a.lcm) return fprintf(stderr, "idra-core: lcm_create(%s) failed\n", url), 1;
@@ -521,7 +569,8 @@ int main(int argc, char **argv) {
   signal(SIGPIPE, SIG_IGN);
   if (!a.opt.quiet)
     fprintf(stderr, "idra-core: %s on %s, mode %s, listening on %s\n", a.cfg.net.name, a.cfg.robot.name,
-            a.mode == ENGINE_TRAIN_NET ? "train-net" : "run", url);
+            a.opt.mode == MODE_RANDOM ? "random (baseline)" : a.mode == ENGINE_TRAIN_NET ? "train-net"
+                                     : a.mode == ENGINE_TRAIN_MOTOR ? "train-motor" : "run", url);
   a.last_pct = -10;
   while (!stop_flag && !a.fatal) {
     int rc = lcm_handle_timeout(a.lcm, 100);
@@ -542,6 +591,16 @@ int main(int argc, char **argv) {
     }
   }
   if (engine_net_trained(&a.eng)) save_state(&a, stop_flag ? "on exit" : "at the end");
+  if (!a.opt.quiet && a.eng.n_dynamic) {
+    const idra_motor *m = &a.eng.ag.motor;
+    for (uint32_t b = 0; b < m->params.n_behaviors; b++) {
+      if (m->params.behaviors[b].kind != IDRA_MOTOR_DYNAMIC) continue;
+      const idra_behavior *t = &m->slots[b].table;
+      fprintf(stderr, "idra-core: behavior %u: %u states seen, %u movements, picks best %u untried %u new %u, %u still movements\n",
+              b, t->n_states_seen, t->n_movements, t->picks[IDRA_PICK_BEST], t->picks[IDRA_PICK_UNTRIED], t->picks[IDRA_PICK_NEW],
+              m->slots[b].stills);
+    }
+  }
   if (!a.opt.quiet)
     fprintf(stderr, "idra-core: %lld steps, %llu messages accepted, %llu dropped (malformed), %lld stale, %lld incomplete sets\n",
             a.steps_done, (unsigned long long)a.counters.accepted, (unsigned long long)a.counters.dropped, (long long)a.stale,
