@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs one of the thesis's experiments end to end on the simulated NAO:
 #   scripts/experiment.sh exp1|exp1_spectrum|exp2 [--short] [--out DIR] [--seed S] [--build DIR]
-#                         [--set S.K=V ...]
+#                         [--set S.K=V ...] [--preset best|faithful|thesis]
 # For each seed (0-4, or the one given) it starts idra-sim (lockstep),
 # idra-core and lcm-logger over LCM in a private network namespace
 # (unshare -rn: nothing can leave the machine; ttl=0 otherwise), runs the
@@ -12,13 +12,23 @@
 # exp1 (§5.1): train-net session (ICA on views of the black board A at
 # uniformly random gazes), then the three phases of the scene
 # (A, B, A; 1,000 steps each, 400 with --short and 500 ICA samples).
+#
+# exp2 (§5.2): one scene (config/scenes/exp2.ini: head fixed, white
+# background, red ball in the right hand). Sessions: train-net (the three
+# IMs collect and train while the arm moves randomly), train-motor (the
+# motor clusters), then the logged run of 5,000 iterations (2,000 with
+# --short) and, from the same trained state and seed, the logged
+# random-movement baseline (idra-core --mode random). --preset
+# best|faithful|thesis chooses the behavior preset (default: the net
+# file's, best). idra-report exp2 computes the metrics over the last 1,000
+# iterations of each.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 
 exp=${1:-}
 shift || true
-short=0 out="" seeds="0 1 2 3 4" build=build extra=()
+short=0 out="" seeds="0 1 2 3 4" build=build extra=() preset=""
 while [ $# -gt 0 ]; do
   case $1 in
     --short) short=1 ;;
@@ -26,17 +36,23 @@ while [ $# -gt 0 ]; do
     --seed) seeds=$2; shift ;;
     --build) build=$2; shift ;;
     --set) extra+=(--set "$2"); shift ;;
+    --preset) preset=$2; shift ;;
     *) echo "experiment.sh: unknown option $1" >&2; exit 2 ;;
   esac
   shift
 done
 case $exp in
   exp1|exp1_spectrum) net=config/nets/$exp.ini ;;
-  exp2) echo "experiment.sh: exp2 needs the Motor System (idra/agent.h), not merged into idra-core yet" >&2; exit 2 ;;
-  *) echo "usage: scripts/experiment.sh exp1|exp1_spectrum|exp2 [--short] [--out DIR] [--seed S]" >&2; exit 2 ;;
+  exp2) net=config/nets/exp2.ini ;;
+  *) echo "usage: scripts/experiment.sh exp1|exp1_spectrum|exp2 [--short] [--out DIR] [--seed S] [--preset P]" >&2; exit 2 ;;
 esac
 robot=config/robots/nao_sim.ini
-out=${out:-$build/experiments/$exp$([ $short = 1 ] && echo -short || true)}
+if [ -n "$preset" ]; then
+  case $preset in best|faithful|thesis) ;; *) echo "experiment.sh: --preset best|faithful|thesis" >&2; exit 2 ;; esac
+  [ $exp = exp2 ] || { echo "experiment.sh: --preset is for exp2" >&2; exit 2; }
+  extra+=(--set "behavior:right_arm.preset=$preset")
+fi
+out=${out:-$build/experiments/$exp${preset:+-$preset}$([ $short = 1 ] && echo -short || true)}
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
 core=$root/$build/tools/idra-core/idra-core
@@ -46,6 +62,81 @@ for p in "$core" "$sim" "$report"; do
   [ -x "$p" ] || { echo "experiment.sh: $p is not built (ninja -C $build)" >&2; exit 2; }
 done
 command -v lcm-logger >/dev/null || { echo "experiment.sh: lcm-logger missing (liblcm-bin)" >&2; exit 2; }
+
+url='udpm://239.255.76.67:7667?ttl=0'
+if unshare -rn true 2>/dev/null; then ns=(env IDRA_NETNS=1 unshare -rn); else ns=(); echo "experiment.sh: no network namespace; using ttl=0 on the host"; fi
+
+if [ $exp = exp2 ]; then
+  steps=5000
+  [ $short = 1 ] && steps=2000
+  sets=(${extra[@]+"${extra[@]}"})
+  cp config/scenes/exp2.ini "$out/scene.ini"
+  "$core" --check --robot $robot --net $net ${sets[@]+"${sets[@]}"} > "$out/check.txt"
+  # One seed inside the namespace: $1 seed, $2 seed dir.
+  cat > "$out/run_seed.sh" <<EOF
+set -eu
+seed=\$1 dir=\$2
+if [ "\${IDRA_NETNS:-}" = 1 ]; then ip link set lo up; ip route add 224.0.0.0/4 dev lo; fi
+cd "$root"
+rm -rf "\$dir/state" "\$dir/trained" "\$dir/run.lcmlog" "\$dir/random.lcmlog"
+core=("$core" --robot $robot --net $net ${sets[*]:-} --seed \$seed --lcm-url '$url')
+# 1. net training, then 2. motor training: a simulator session each
+for m in train-net train-motor; do
+  "$sim" --scene "$out/scene.ini" --lockstep --session \$((1000 + seed)) --lcm-url '$url' > "\$dir/sim_\$m.log" 2>&1 &
+  simpid=\$!
+  "\${core[@]}" --state "\$dir/state" --mode \$m > "\$dir/core_\$m.log" 2>&1 || { kill \$simpid; cat "\$dir/core_\$m.log" >&2; exit 1; }
+  kill \$simpid; wait \$simpid 2>/dev/null || true
+done
+cp -r "\$dir/state" "\$dir/trained"
+# 3. the run (policy), then 4. the random-movement baseline from the same trained state; each logged
+run() { # name mode state
+  lcm-logger --lcm-url='$url' -q -c 'IDRA_(JOINT_STATE|SIM_TRUTH|STATUS|MOTOR_COMMAND)' -f "\$dir/\$1.lcmlog" > "\$dir/logger_\$1.log" 2>&1 &
+  logpid=\$!
+  sleep 0.5
+  "\${core[@]}" --state "\$3" --mode \$2 --steps $steps > "\$dir/core_\$1.log" 2>&1 &
+  corepid=\$!
+  sleep 0.2
+  "$sim" --scene "$out/scene.ini" --lockstep --session \$((2000 + seed)) --steps $((steps + 1)) --lcm-url '$url' \\
+    > "\$dir/sim_\$1.log" 2>&1 &
+  simpid=\$!
+  wait \$corepid || { kill \$simpid \$logpid 2>/dev/null; cat "\$dir/core_\$1.log" >&2; exit 1; }
+  kill \$simpid 2>/dev/null; wait \$simpid 2>/dev/null || true
+  for i in \$(seq 1 100); do
+    last=\$("$report" count "\$dir/\$1.lcmlog" IDRA_STATUS 2>/dev/null | awk '{print \$2}')
+    [ "\${last:--1}" -ge $((steps - 1)) ] && break
+    sleep 0.1
+  done
+  sleep 0.3
+  kill -INT \$logpid; wait \$logpid 2>/dev/null || true
+}
+run run run "\$dir/state"
+run random random "\$dir/trained"
+EOF
+  status=0
+  t0=$(date +%s)
+  pairs=()
+  for s in $seeds; do
+    dir=$out/seed$s
+    mkdir -p "$dir"
+    ts=$(date +%s)
+    "${ns[@]}" bash "$out/run_seed.sh" "$s" "$dir"
+    for name in run random; do
+      n=$("$report" count "$dir/$name.lcmlog" IDRA_STATUS | awk '{print $1}')
+      if [ "$n" -lt $steps ]; then
+        echo "seed $s: the $name log holds $n of $steps steps (messages lost), running the seed again"
+        "${ns[@]}" bash "$out/run_seed.sh" "$s" "$dir"
+        break
+      fi
+    done
+    echo "seed $s: training, $steps run and $steps random steps in $(( $(date +%s) - ts )) s"
+    pairs+=("$s=$dir/run.lcmlog,$dir/random.lcmlog")
+  done
+  commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
+  "$report" exp2 --robot $robot --net $net ${sets[@]+"${sets[@]}"} --out "$out" --commit "$commit" \
+    --last 1000 "${pairs[@]}" | tee "$out/metrics.txt" || status=1
+  echo "experiment $exp: $(( $(date +%s) - t0 )) s; metrics $out/metrics.json, per-step CSV $out/seed*_steps.csv"
+  exit $status
+fi
 
 phase_len=1000 sets=()
 if [ $short = 1 ]; then
@@ -61,7 +152,6 @@ awk -v L=$phase_len '/^from_step *=/ { split($0, a, "="); n = a[2] + 0; if (n > 
   config/scenes/exp1.ini > "$out/scene_run.ini"
 "$core" --check --robot $robot --net $net "${sets[@]}" > "$out/check.txt"
 
-url='udpm://239.255.76.67:7667?ttl=0'
 # One seed inside the namespace: $1 seed, $2 seed dir.
 cat > "$out/run_seed.sh" <<EOF
 set -eu
@@ -100,7 +190,6 @@ sleep 0.3
 kill -INT \$logpid; wait \$logpid 2>/dev/null || true
 EOF
 
-if unshare -rn true 2>/dev/null; then ns=(env IDRA_NETNS=1 unshare -rn); else ns=(); echo "experiment.sh: no network namespace; using ttl=0 on the host"; fi
 pairs=()
 first=1
 status=0

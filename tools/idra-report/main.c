@@ -11,6 +11,16 @@
  *                    --out DIR [--commit C] [--variant V] SEED=LOG ...
  *       per seed: DIR/seedS_steps.csv, the metrics; then DIR/metrics.json
  *       with per-seed values, median, min and max.
+ *   idra-report exp2 --robot R --net N [--set S.K=V ...] --out DIR
+ *                    [--commit C] [--last N] SEED=RUNLOG,RANDOMLOG ...
+ *       per seed, over the last N (1,000) iterations of the policy run and
+ *       of the random-movement baseline: the high-instinct share
+ *       (phylogenetic > 0.8), the ball-visible and ball-centred shares
+ *       (sim_truth_t; centred = projected centre within width/4 of the
+ *       image centre, DESIGN §6) and their ratios policy / random (random
+ *       share floored at one step of the window), table size and pick mix;
+ *       DIR/seedS_steps.csv (both runs, with the learning curve per block
+ *       of 500) and DIR/metrics.json.
  *
  * A log with a gap in the status seq (a lost message), or a step without
  * its joint state or ground truth, is refused: metrics over an incomplete
@@ -36,7 +46,9 @@
 static const char usage[] =
     "usage: idra-report count LOG CHANNEL\n"
     "       idra-report exp1 --robot R --net N [--set S.K=V ...] --scene SCENE --out DIR\n"
-    "                        [--commit C] [--prefix P] SEED=LOG ...\n";
+    "                        [--commit C] [--prefix P] SEED=LOG ...\n"
+    "       idra-report exp2 --robot R --net N [--set S.K=V ...] --out DIR [--commit C] [--prefix P]\n"
+    "                        [--last N] SEED=RUNLOG,RANDOMLOG ...\n";
 
 /* One step as the logs tell it. */
 typedef struct step_rec {
@@ -49,6 +61,10 @@ typedef struct step_rec {
   int gaze_valid;
   double phylo, onto, relevant;
   uint32_t categories;
+  /* experiment 2 */
+  int ball_visible, ball_in_front, contact;
+  double ball_image[2], hand[3];
+  int32_t states, movements, pick, pick_kind;
 } step_rec;
 
 typedef struct steps {
@@ -134,6 +150,9 @@ static int read_log(const char *path, const char *prefix, steps *out) {
           r->phase = m.phase;
           r->gaze_valid = m.gaze_valid;
           r->gaze[0] = m.gaze[0], r->gaze[1] = m.gaze[1];
+          r->ball_visible = m.ball_visible, r->ball_in_front = m.ball_in_front, r->contact = m.contact;
+          r->ball_image[0] = m.ball_image[0], r->ball_image[1] = m.ball_image[1];
+          for (int k = 0; k < 3; k++) r->hand[k] = m.hand[k];
           r->have_truth = 1;
         }
         idra_sim_truth_t_decode_cleanup(&m);
@@ -149,6 +168,8 @@ static int read_log(const char *path, const char *prefix, steps *out) {
           r->onto = m.modules[0].ontogenetic;
           r->relevant = m.modules[0].relevant;
           r->categories = (uint32_t)m.modules[0].num_categories;
+          r->states = m.behavior_states, r->movements = m.behavior_movements;
+          r->pick = m.behavior_pick, r->pick_kind = m.behavior_pick_kind;
           r->have_status = 1;
         }
         idra_status_t_decode_cleanup(&m);
@@ -389,9 +410,221 @@ static int cmd_exp1(int argc, char **argv) {
   return refused ? 1 : 0;
 }
 
+/* ---- experiment 2 ---- */
+
+#define EXP2_BLOCK 500
+
+/* Shares of one log over its last `last` steps. */
+typedef struct exp2_shares {
+  long steps, window;          /* steps in the log, steps measured */
+  double high, visible, centred; /* shares of the window */
+  int32_t states, movements;   /* table at the last step */
+  long picks[4];               /* best, untried, new, random (pick -1) */
+  long contacts;
+} exp2_shares;
+
+static int exp2_centred(const step_rec *r, int width, int height) {
+  if (!r->ball_in_front || !r->ball_visible) return 0;
+  return hypot(r->ball_image[0] - (width - 1) / 2.0, r->ball_image[1] - (height - 1) / 2.0) <= width / 4.0;
+}
+
+static void exp2_measure(const steps *st, long last, int width, int height, exp2_shares *o) {
+  memset(o, 0, sizeof *o);
+  o->steps = (long)st->n;
+  int64_t from = st->n > last ? st->n - last : 0;
+  o->window = (long)(st->n - from);
+  for (int64_t i = from; i < st->n; i++) {
+    const step_rec *r = &st->v[i];
+    o->high += r->phylo > 0.8;
+    o->visible += r->ball_visible;
+    o->centred += exp2_centred(r, width, height);
+    o->picks[r->pick < 0 ? 3 : (r->pick_kind >= 0 && r->pick_kind < 3 ? r->pick_kind : 3)]++;
+    o->contacts += r->contact;
+  }
+  if (o->window) o->high /= o->window, o->visible /= o->window, o->centred /= o->window;
+  if (st->n) o->states = st->v[st->n - 1].states, o->movements = st->v[st->n - 1].movements;
+}
+
+/* policy / random, the denominator floored at one step of the window (a
+ * share of 0 under random movement would make every ratio infinite). */
+static double exp2_ratio(double policy, double random, long window) {
+  double floor = window ? 1.0 / (double)window : 1.0;
+  return policy / (random > floor ? random : floor);
+}
+
+typedef struct exp2_result {
+  long seed;
+  uint64_t hash;
+  exp2_shares run, rnd;
+  double r_high, r_visible, r_centred;
+} exp2_result;
+
+static double e2_high(const exp2_result *r) { return r->r_high; }
+static double e2_visible(const exp2_result *r) { return r->r_visible; }
+static double e2_centred(const exp2_result *r) { return r->r_centred; }
+static double e2_share_high(const exp2_result *r) { return r->run.high; }
+static double e2_share_high_rnd(const exp2_result *r) { return r->rnd.high; }
+
+static void exp2_stat(FILE *f, const char *name, const exp2_result *res, int n, double (*get)(const exp2_result *),
+                      int last) {
+  double v[MAX_SEEDS], med, lo, hi;
+  for (int i = 0; i < n; i++) v[i] = get(&res[i]);
+  stats(v, n, &med, &lo, &hi);
+  fprintf(f, "    \"%s\": {\"median\": %.6g, \"min\": %.6g, \"max\": %.6g}%s\n", name, med, lo, hi, last ? "" : ",");
+}
+
+static void exp2_json_shares(FILE *j, const char *name, const exp2_shares *s) {
+  fprintf(j,
+          "\"%s\": {\"steps\": %ld, \"window\": %ld, \"high_instinct\": %.5f, \"ball_visible\": %.5f, "
+          "\"ball_centred\": %.5f, \"table_states\": %d, \"table_movements\": %d, "
+          "\"picks\": {\"best\": %ld, \"untried\": %ld, \"new\": %ld, \"random\": %ld}, \"contacts\": %ld}",
+          name, s->steps, s->window, s->high, s->visible, s->centred, s->states, s->movements, s->picks[0],
+          s->picks[1], s->picks[2], s->picks[3], s->contacts);
+}
+
+static int cmd_exp2(int argc, char **argv) {
+  const char *robot = NULL, *net = NULL, *outdir = NULL, *commit = "unknown", *prefix = "IDRA_";
+  const char *sets[64];
+  int n_sets = 0;
+  const char *logs[MAX_SEEDS][2];
+  long seeds[MAX_SEEDS], last = 1000;
+  int n_logs = 0;
+  static char pairbuf[MAX_SEEDS][2048];
+  for (int i = 0; i < argc; i++) {
+    const char *a = argv[i];
+    const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+    if (!strcmp(a, "--robot") && v) robot = v, i++;
+    else if (!strcmp(a, "--net") && v) net = v, i++;
+    else if (!strcmp(a, "--out") && v) outdir = v, i++;
+    else if (!strcmp(a, "--commit") && v) commit = v, i++;
+    else if (!strcmp(a, "--prefix") && v) prefix = v, i++;
+    else if (!strcmp(a, "--last") && v) {
+      char *end;
+      last = strtol(v, &end, 10), i++;
+      if (*end || last < 1) return fprintf(stderr, "idra-report: --last '%s': a positive integer\n", v), 2;
+    } else if (!strcmp(a, "--set") && v && n_sets < 62) sets[n_sets++] = v, i++;
+    else if (strchr(a, '=') && a[0] != '-' && n_logs < MAX_SEEDS) {
+      char *end;
+      seeds[n_logs] = strtol(a, &end, 10);
+      if (*end != '=') return fprintf(stderr, "idra-report: '%s': expected SEED=RUNLOG,RANDOMLOG\n", a), 2;
+      snprintf(pairbuf[n_logs], sizeof pairbuf[n_logs], "%s", end + 1);
+      char *comma = strchr(pairbuf[n_logs], ',');
+      if (!comma) return fprintf(stderr, "idra-report: '%s': expected SEED=RUNLOG,RANDOMLOG\n", a), 2;
+      *comma = '\0';
+      logs[n_logs][0] = pairbuf[n_logs], logs[n_logs][1] = comma + 1;
+      n_logs++;
+    } else {
+      return fprintf(stderr, "idra-report: exp2: unexpected '%s'\n%s", a, usage), 2;
+    }
+  }
+  if (!robot || !net || !outdir || !n_logs) return fputs(usage, stderr), 2;
+  exp2_result res[MAX_SEEDS];
+  int n_res = 0, refused = 0;
+  for (int li = 0; li < n_logs; li++) {
+    char seed_set[64];
+    snprintf(seed_set, sizeof seed_set, "net.seed=%ld", seeds[li]);
+    sets[n_sets] = seed_set;
+    cfg_all cfg;
+    ini_errors errs = {0};
+    if (cfg_load(&cfg, robot, net, sets, n_sets + 1, &errs)) {
+      ini_errors_print(&errs, stderr);
+      return 2;
+    }
+    ini_errors_free(&errs);
+    int width = 160, height = 120;
+    for (int k = 0; k < cfg.robot.n_sensors; k++)
+      if (cfg.robot.sensors[k].type == CFG_SENSOR_CAMERA)
+        width = cfg.robot.sensors[k].width, height = cfg.robot.sensors[k].height;
+    steps st[2] = {{0}, {0}};
+    if (read_log(logs[li][0], prefix, &st[0]) || read_log(logs[li][1], prefix, &st[1])) {
+      fprintf(stderr, "idra-report: seed %ld left out\n", seeds[li]);
+      refused++;
+      free(st[0].v), free(st[1].v);
+      cfg_free(&cfg);
+      continue;
+    }
+    exp2_result *r = &res[n_res++];
+    memset(r, 0, sizeof *r);
+    r->seed = seeds[li], r->hash = cfg.hash;
+    exp2_measure(&st[0], last, width, height, &r->run);
+    exp2_measure(&st[1], last, width, height, &r->rnd);
+    r->r_high = exp2_ratio(r->run.high, r->rnd.high, r->rnd.window);
+    r->r_visible = exp2_ratio(r->run.visible, r->rnd.visible, r->rnd.window);
+    r->r_centred = exp2_ratio(r->run.centred, r->rnd.centred, r->rnd.window);
+    char csv[1024];
+    snprintf(csv, sizeof csv, "%s/seed%ld_steps.csv", outdir, seeds[li]);
+    FILE *f = fopen(csv, "w");
+    if (!f) return fprintf(stderr, "idra-report: cannot write %s\n", csv), 1;
+    fprintf(f, "run,seq,phylogenetic,relevant,high,ball_visible,ball_centred,hand_x,hand_y,hand_z,contact,"
+               "table_states,table_movements,pick,pick_kind,block_high\n");
+    for (int k = 0; k < 2; k++) {
+      double block = 0;
+      for (int64_t i = 0; i < st[k].n; i++) {
+        const step_rec *s = &st[k].v[i];
+        if (i % EXP2_BLOCK == 0) { /* the learning curve: high-instinct share of the block starting here */
+          long hits = 0, n = 0;
+          for (int64_t j = i; j < st[k].n && j < i + EXP2_BLOCK; j++, n++) hits += st[k].v[j].phylo > 0.8;
+          block = n ? (double)hits / n : 0;
+        }
+        fprintf(f, "%s,%lld,%.5f,%.5f,%d,%d,%d,%.4f,%.4f,%.4f,%d,%d,%d,%d,%d,%.4f\n", k ? "random" : "policy",
+                (long long)s->seq, s->phylo, s->relevant, s->phylo > 0.8, s->ball_visible, exp2_centred(s, width, height),
+                s->hand[0], s->hand[1], s->hand[2], s->contact, s->states, s->movements, s->pick, s->pick_kind, block);
+      }
+    }
+    fclose(f);
+    const exp2_shares *p = &r->run, *q = &r->rnd;
+    long np = p->picks[0] + p->picks[1] + p->picks[2] + p->picks[3];
+    printf("seed %ld: last %ld of %ld steps; high-instinct %.4f vs random %.4f (%.2fx); ball visible %.4f vs %.4f "
+           "(%.2fx); centred %.4f vs %.4f (%.2fx); table %d states x %d movements; picks best %.0f%% untried %.0f%% "
+           "new %.0f%% random %.0f%%\n",
+           r->seed, p->window, p->steps, p->high, q->high, r->r_high, p->visible, q->visible, r->r_visible,
+           p->centred, q->centred, r->r_centred, p->states, p->movements, np ? 100.0 * p->picks[0] / np : 0,
+           np ? 100.0 * p->picks[1] / np : 0, np ? 100.0 * p->picks[2] / np : 0, np ? 100.0 * p->picks[3] / np : 0);
+    free(st[0].v), free(st[1].v);
+    cfg_free(&cfg);
+  }
+  char path[1024];
+  snprintf(path, sizeof path, "%s/metrics.json", outdir);
+  FILE *j = fopen(path, "w");
+  if (!j) return fprintf(stderr, "idra-report: cannot write %s\n", path), 1;
+  fprintf(j, "{\n  \"experiment\": \"exp2\",\n  \"provenance\": {\"commit\": \"%s\", \"variant\": \"%s\", \"robot\": \"%s\", "
+             "\"net\": \"%s\", \"sets\": [",
+          commit, IDRA_SCALAR_FIXED ? "fixed" : "float", robot, net);
+  for (int i = 0; i < n_sets; i++) fprintf(j, "%s\"%s\"", i ? ", " : "", sets[i]);
+  fprintf(j, "], \"last\": %ld, \"high_threshold\": 0.8, \"centred_px\": \"width/4\"},\n  \"seeds\": [\n", last);
+  for (int i = 0; i < n_res; i++) {
+    fprintf(j, "    {\"seed\": %ld, \"config_hash\": \"%016llx\", ", res[i].seed, (unsigned long long)res[i].hash);
+    exp2_json_shares(j, "policy", &res[i].run);
+    fputs(", ", j);
+    exp2_json_shares(j, "random", &res[i].rnd);
+    fprintf(j, ", \"ratio_high_instinct\": %.4f, \"ratio_ball_visible\": %.4f, \"ratio_ball_centred\": %.4f}%s\n",
+            res[i].r_high, res[i].r_visible, res[i].r_centred, i + 1 < n_res ? "," : "");
+  }
+  fprintf(j, "  ],\n  \"summary\": {\n");
+  exp2_stat(j, "high_instinct_policy", res, n_res, e2_share_high, 0);
+  exp2_stat(j, "high_instinct_random", res, n_res, e2_share_high_rnd, 0);
+  exp2_stat(j, "ratio_high_instinct", res, n_res, e2_high, 0);
+  exp2_stat(j, "ratio_ball_visible", res, n_res, e2_visible, 0);
+  exp2_stat(j, "ratio_ball_centred", res, n_res, e2_centred, 1);
+  fprintf(j, "  }\n}\n");
+  fclose(j);
+  double v[MAX_SEEDS], med[3], lo[3], hi[3];
+  double (*gets[3])(const exp2_result *) = {e2_high, e2_visible, e2_centred};
+  for (int k = 0; k < 3; k++) {
+    for (int i = 0; i < n_res; i++) v[i] = gets[k](&res[i]);
+    stats(v, n_res, &med[k], &lo[k], &hi[k]);
+  }
+  printf("median over %d seed(s): high-instinct %.2fx [%.2f, %.2f]  visible %.2fx [%.2f, %.2f]  centred %.2fx [%.2f, %.2f]\n",
+         n_res, med[0], lo[0], hi[0], med[1], lo[1], hi[1], med[2], lo[2], hi[2]);
+  printf("wrote %s\n", path);
+  if (refused) printf("%d seed(s) refused (see above): the summary covers %d seed(s)\n", refused, n_res);
+  return refused ? 1 : 0;
+}
+
 int main(int argc, char **argv) {
   if (argc >= 4 && !strcmp(argv[1], "count")) return cmd_count(argv[2], argv[3]);
   if (argc >= 2 && !strcmp(argv[1], "exp1")) return cmd_exp1(argc - 2, argv + 2);
+  if (argc >= 2 && !strcmp(argv[1], "exp2")) return cmd_exp2(argc - 2, argv + 2);
   fputs(usage, stderr);
   return 2;
 }
