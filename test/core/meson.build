@@ -12,3 +12,11 @@ if get_option('sim')
     args : [meson.project_build_root(), meson.project_source_root()],
     depends : [idra_core_exe, idra_sim_exe, idra_report_exe], timeout : 300, is_parallel : false)
 endif
+# Experiment 2 end to end (~70 s natively); suite exp2_e2e so that the
+# sanitized run of scripts/test.sh can leave it out (ICA training there is 10-20x slower).
+if get_option('sim')
+  test('experiment2_short', find_program('exp2_short_test.sh'),
+    args : [meson.project_build_root(), meson.project_source_root()],
+    depends : [idra_core_exe, idra_sim_exe, idra_report_exe], timeout : 400, is_parallel : false,
+    suite : ['exp2_e2e'])
+endif
