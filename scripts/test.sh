@@ -76,40 +76,32 @@ fuzz_types="motor_command joint_command scene_command image joint_state sim_trut
 ninja -C build-fuzz test/fuzz/make_seeds $(for t in $fuzz_types; do echo test/fuzz/fuzz_$t; done) >/dev/null
 corpus=build-fuzz/corpus
 build-fuzz/test/fuzz/make_seeds "$corpus"
-for t in $fuzz_types; do
-  secs=${FUZZ_SECONDS:-20}
-  case $t in motor_command|joint_command|scene_command) ;; *) secs=$(( (secs + 1) / 2 ));; esac
-  log=build-fuzz/fuzz_$t.log
+# Runs one libFuzzer target for SECONDS over its corpus folder; a crash stops the script.
+run_fuzzer() {
+  local name=$1 secs=$2 dir=$3 log=build-fuzz/$1.log
   if ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-      build-fuzz/test/fuzz/fuzz_$t -max_total_time="$secs" -rss_limit_mb=2048 -print_final_stats=1 \
-      "$corpus/$t" >"$log" 2>&1; then
-    echo "  fuzz_$t: $(awk '/stat::number_of_executed_units/ {print $2}' "$log") inputs in ${secs} s, clean"
+      "build-fuzz/test/fuzz/$name" -max_total_time="$secs" -rss_limit_mb=2048 -print_final_stats=1 \
+      "$dir" >"$log" 2>&1; then
+    echo "  $name: $(awk '/stat::number_of_executed_units/ {print $2}' "$log") inputs in ${secs} s, clean"
     passed=$((passed + 1))
   else
     tail -40 "$log"
     failed=$((failed + 1))
-    echo "fuzz_$t: FAILED (log: $log)"
+    echo "$name: FAILED (log: $log)"
     echo "test.sh: $passed passed, $failed failed"
     exit 1
   fi
+}
+
+for t in $fuzz_types; do
+  secs=${FUZZ_SECONDS:-20}
+  case $t in motor_command|joint_command|scene_command) ;; *) secs=$(( (secs + 1) / 2 ));; esac
+  run_fuzzer "fuzz_$t" "$secs" "$corpus/$t"
 done
 
 echo "fuzzing the saved-state loader (CRC compiled out, address, undefined)"
 ninja -C build-fuzz test/fuzz/fuzz_persist test/fuzz/make_persist_seeds >/dev/null
 build-fuzz/test/fuzz/make_persist_seeds "$corpus/persist"
-log=build-fuzz/fuzz_persist.log
-secs=${FUZZ_PERSIST_SECONDS:-30}
-if ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    build-fuzz/test/fuzz/fuzz_persist -max_total_time="$secs" -rss_limit_mb=2048 -print_final_stats=1 \
-    "$corpus/persist" >"$log" 2>&1; then
-  echo "  fuzz_persist: $(awk '/stat::number_of_executed_units/ {print $2}' "$log") inputs in ${secs} s, clean"
-  passed=$((passed + 1))
-else
-  tail -40 "$log"
-  failed=$((failed + 1))
-  echo "fuzz_persist: FAILED (log: $log)"
-  echo "test.sh: $passed passed, $failed failed"
-  exit 1
-fi
+run_fuzzer fuzz_persist "${FUZZ_PERSIST_SECONDS:-30}" "$corpus/persist"
 
 echo "test.sh: $passed passed, $failed failed"
