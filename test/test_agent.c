@@ -383,6 +383,24 @@ static void agent_bad_descriptions(void **state) {
   d.agent.net.modules = d.modules;
   assert_int_equal(idra_agent_init(&ag, &d.agent, IDRA_IM_STORAGE_RUN, &a, NULL, NULL), IDRA_ENOMEM);
   assert_int_equal(a.used, 0);
+  /* a gaze-only motor has nothing to fit: the workspace is the net's training scratch alone */
+  e = d;
+  e.agent.net.modules = e.modules;
+  idra_motor_behavior_params g;
+  memset(&g, 0, sizeof g);
+  g.kind = IDRA_MOTOR_GAZE;
+  g.n_actuators = 2;
+  g.gaze = idra_gaze_default_params();
+  e.agent.motor.behaviors[0] = g;
+  e.agent.motor.n_behaviors = 1;
+  assert_int_equal(idra_motor_fit_bytes(&e.agent.motor), 0);
+  size_t ws, with_arm;
+  assert_int_equal(idra_agent_workspace_bytes(&e.agent, &ws), IDRA_OK);
+  assert_true(ws > 0); /* the ICA's training scratch */
+  assert_int_equal(idra_agent_workspace_bytes(&d.agent, &with_arm), IDRA_OK);
+  assert_true(ws <= with_arm);
+  e.agent.motor.behaviors[0].n_actuators = 3; /* a gaze drives exactly two actuators */
+  assert_int_equal(idra_agent_workspace_bytes(&e.agent, &ws), IDRA_EINVAL);
   /* no workspace: training cannot run */
   static rig r;
   rig_init(&r, IDRA_PRESET_FAITHFUL, &arm, IDRA_IM_STORAGE_TRAINING);

@@ -115,10 +115,11 @@ int idra_agent_workspace_bytes(const idra_agent_desc *desc, size_t *bytes) {
   size_t net_ws = 0;
   rc = idra_net_train_workspace_bytes(&nd, &net_ws);
   if (rc != IDRA_OK) return rc;
+  if (idra_motor_bytes(&desc->motor) == 0) return IDRA_EINVAL;
+  /* 0 here means no dynamic behavior, so nothing to fit (a gaze-only agent). */
   size_t motor_ws = idra_motor_fit_bytes(&desc->motor);
-  if (motor_ws == 0) return IDRA_EINVAL;
   /* idra_motor_fit asks for a little slack beyond its batch scratch. */
-  motor_ws += 4 * IDRA_ARENA_ALIGN;
+  if (motor_ws > 0) motor_ws += 4 * IDRA_ARENA_ALIGN;
   *bytes = net_ws > motor_ws ? net_ws : motor_ws;
   return IDRA_OK;
 }

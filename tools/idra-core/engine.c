@@ -291,9 +291,6 @@ int engine_sizes_get(const cfg_all *cfg, engine_sizes *sz, char *why, size_t n) 
     return fail(why, n, "the network's sizes overflow");
   rc = idra_agent_bytes(&d, IDRA_IM_STORAGE_TRAINING, &sz->agent);
   if (rc == IDRA_OK) rc = idra_agent_workspace_bytes(&d, &sz->workspace);
-  /* idra_agent_workspace_bytes refuses a motor without a dynamic behavior
-   * (idra_motor_fit_bytes is 0 then): the gaze-only agent's scratch is the net's. */
-  if (rc == IDRA_EINVAL && ndyn == 0) rc = idra_net_train_workspace_bytes(&nd, &sz->workspace);
   if (rc != IDRA_OK)
     return fail(why, n, "the agent (filters, instincts, behaviors) is refused by the core: %s", idra_strerror(rc));
   sz->filters = sz->agent - sz->net_train - idra_motor_bytes(&d.motor);
