@@ -68,13 +68,18 @@ static int motor_wiring_valid(const idra_agent_desc *d, const idra_net_desc *nd)
   return 1;
 }
 
-int idra_agent_bytes(const idra_agent_desc *desc, idra_im_storage storage, size_t *bytes) {
+/* The sizing queries' common start: clear *bytes, check desc, derive its net. */
+static int sizing_net_desc(const idra_agent_desc *desc, size_t *bytes, idra_net_module_desc *mods, idra_net_desc *nd) {
   if (!bytes) return IDRA_EINVAL;
   *bytes = 0;
   if (!desc_valid(desc)) return IDRA_EINVAL;
+  return agent_net_desc(desc, mods, nd);
+}
+
+int idra_agent_bytes(const idra_agent_desc *desc, idra_im_storage storage, size_t *bytes) {
   idra_net_module_desc mods[IDRA_NET_MAX_MODULES];
   idra_net_desc nd;
-  int rc = agent_net_desc(desc, mods, &nd);
+  int rc = sizing_net_desc(desc, bytes, mods, &nd);
   if (rc != IDRA_OK) return rc;
   size_t net_bytes = 0, total = 0;
   rc = idra_net_bytes(&nd, storage, &net_bytes);
@@ -105,12 +110,9 @@ int idra_agent_bytes(const idra_agent_desc *desc, idra_im_storage storage, size_
 }
 
 int idra_agent_workspace_bytes(const idra_agent_desc *desc, size_t *bytes) {
-  if (!bytes) return IDRA_EINVAL;
-  *bytes = 0;
-  if (!desc_valid(desc)) return IDRA_EINVAL;
   idra_net_module_desc mods[IDRA_NET_MAX_MODULES];
   idra_net_desc nd;
-  int rc = agent_net_desc(desc, mods, &nd);
+  int rc = sizing_net_desc(desc, bytes, mods, &nd);
   if (rc != IDRA_OK) return rc;
   size_t net_ws = 0;
   rc = idra_net_train_workspace_bytes(&nd, &net_ws);
