@@ -5,20 +5,8 @@
 #   MODE: help | session | args | bad-args | plot
 set -u
 mode=$1 tool=$2
-tmp=$(mktemp -d) || exit 1
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-expect_line() {
-  if ! grep -Fxq -- "$2" "$1"; then
-    echo "missing line: '$2' in:"; cat "$1"; failures=$((failures + 1))
-  fi
-}
-run_bad() {
-  "$tool" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null
-  rc=$?
-  if [ $rc -ne 2 ]; then echo "exit $rc (want 2) for: $*"; failures=$((failures + 1)); fi
-  if ! grep -q '^idra-behavior-sim: ' "$tmp/err"; then echo "no message for: $*"; cat "$tmp/err"; failures=$((failures + 1)); fi
-}
+name=idra-behavior-sim
+. "$(dirname "$0")/tool_test_lib.sh"
 # Appendix D.2: a state with a good signal, the same state again, a new
 # state with a poor signal, that state again. Each of the policy's three
 # branches is taken: new movement, best above 0.8, untried, then new.
@@ -72,11 +60,9 @@ plot)
   head -1 "$tmp/csv/primitives.csv" | grep -qx 't,p_0,p_1,p_2,p_3,p_4' || { echo "primitives.csv header"; failures=$((failures + 1)); }
   [ "$(wc -l <"$tmp/csv/movement.csv")" -eq 102 ] || { echo "movement.csv rows"; failures=$((failures + 1)); }
   "$python" "$script" "$tmp/csv" >"$tmp/plot" 2>&1 || { cat "$tmp/plot"; failures=$((failures + 1)); }
-  head -c 8 "$tmp/csv/behavior.png" | od -An -tx1 | grep -q '89 50 4e 47 0d 0a 1a 0a' ||
-    { echo "no PNG written"; failures=$((failures + 1)); }
+  expect_png "$tmp/csv/behavior.png"
   ;;
 *)
   echo "unknown mode $mode"; exit 1 ;;
 esac
-[ $failures -eq 0 ] && echo "$mode: ok" || echo "$mode: $failures failure(s)"
-[ $failures -eq 0 ]
+tool_test_finish "$mode"

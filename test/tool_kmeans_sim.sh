@@ -4,30 +4,8 @@
 #   MODE: help | online | batch | bad-args | plot
 set -u
 mode=$1 tool=$2
-tmp=$(mktemp -d) || exit 1
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-
-# expect_line FILE TEXT: FILE holds a line equal to TEXT.
-expect_line() {
-  if ! grep -Fxq -- "$2" "$1"; then
-    echo "missing line: '$2' in:"; cat "$1"; failures=$((failures + 1))
-  fi
-}
-# run_ok ARGS...: the tool exits 0; its stdout goes to $tmp/out.
-run_ok() {
-  "$tool" "$@" >"$tmp/out" 2>"$tmp/err"
-  rc=$?
-  if [ $rc -ne 0 ]; then echo "exit $rc for: $*"; cat "$tmp/err"; failures=$((failures + 1)); fi
-}
-# run_bad ARGS...: exit status 2 and a one-line message naming the program.
-run_bad() {
-  "$tool" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null
-  rc=$?
-  if [ $rc -ne 2 ]; then echo "exit $rc (want 2) for: $*"; failures=$((failures + 1)); fi
-  if ! grep -q '^idra-kmeans-sim: ' "$tmp/err"; then echo "no message for: $*"; cat "$tmp/err"; failures=$((failures + 1)); fi
-  if [ -s "$tmp/out" ]; then echo "stdout not empty for: $*"; failures=$((failures + 1)); fi
-}
+name=idra-kmeans-sim
+. "$(dirname "$0")/tool_test_lib.sh"
 
 case $mode in
 help)
@@ -96,11 +74,9 @@ plot)
   python=$3 script=$4
   run_ok --random 300 --k 6 --quiet --out "$tmp/csv"
   "$python" "$script" "$tmp/csv" >"$tmp/plot" 2>&1 || { cat "$tmp/plot"; failures=$((failures + 1)); }
-  head -c 8 "$tmp/csv/kmeans.png" | od -An -tx1 | grep -q '89 50 4e 47 0d 0a 1a 0a' ||
-    { echo "no PNG written"; failures=$((failures + 1)); }
+  expect_png "$tmp/csv/kmeans.png"
   ;;
 *)
   echo "unknown mode $mode"; exit 1 ;;
 esac
-[ $failures -eq 0 ] && echo "$mode: ok" || echo "$mode: $failures failure(s)"
-[ $failures -eq 0 ]
+tool_test_finish "$mode"

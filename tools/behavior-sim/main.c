@@ -131,14 +131,22 @@ static const char *outcome_name(idra_kmeans_outcome o) {
   }
 }
 
+/* Parses one input into v and sig; *dim is the first input's length (0:
+ * none yet, then set). Returns the state's length, or -2 for a bad input. */
+static int parse_input(const char *state_text, const char *signal_text, uint32_t *dim, double *v, double *sig) {
+  int n = parse_state(state_text, v);
+  if (n < 0) return -fail("bad state (want comma-separated numbers)", state_text);
+  if (parse_real(signal_text, sig) || *sig < 0 || *sig > 1) return -fail("bad signal (want a number in [0, 1])", signal_text);
+  if (*dim == 0) *dim = (uint32_t)n;
+  if ((uint32_t)n != *dim) return -fail("state has another length than the first input", state_text);
+  return n;
+}
+
 /* One input: returns 0, or 2 for a bad input. */
 static int feed(sim *s, const char *state_text, const char *signal_text) {
   double v[MAX_DIM], sig;
-  int n = parse_state(state_text, v);
-  if (n < 0) return fail("bad state (want comma-separated numbers)", state_text);
-  if (parse_real(signal_text, &sig) || sig < 0 || sig > 1) return fail("bad signal (want a number in [0, 1])", signal_text);
-  if (s->dim == 0) s->dim = (uint32_t)n;
-  if ((uint32_t)n != s->dim) return fail("state has another length than the first input", state_text);
+  int n = parse_input(state_text, signal_text, &s->dim, v, &sig);
+  if (n < 0) return -n;
   if (s->inputs >= MAX_INPUTS) return fail("too many inputs", NULL);
   idra_s x[MAX_DIM];
   for (int i = 0; i < n; i++) x[i] = idra_from_double(v[i]);
@@ -251,6 +259,12 @@ int main(int argc, char **argv) {
     inputs[n_inputs++] = a;
   }
   if (n_inputs % 2) return fail("inputs come in pairs: STATE SIGNAL", inputs[n_inputs - 1]);
+  /* every argument input is checked before anything runs or prints */
+  uint32_t dim0 = 0;
+  for (int i = 0; i < n_inputs; i += 2) {
+    double v[MAX_DIM], sig;
+    if (parse_input(inputs[i], inputs[i + 1], &dim0, v, &sig) < 0) return 2;
+  }
   pp.sigma = idra_from_double(sigma);
 
   static sim s;
