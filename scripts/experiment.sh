@@ -66,6 +66,18 @@ command -v lcm-logger >/dev/null || { echo "experiment.sh: lcm-logger missing (l
 url='udpm://239.255.76.67:7667?ttl=0'
 if unshare -rn true 2>/dev/null; then ns=(env IDRA_NETNS=1 unshare -rn); else ns=(); echo "experiment.sh: no network namespace; using ttl=0 on the host"; fi
 
+# plot_figures SCRIPT ARGS...: draws the figures with matplotlib (Debian's
+# python3-matplotlib; a PATH python such as pyenv's may lack it).
+plot_figures() {
+  local py=/usr/bin/python3
+  [ -x $py ] || py=python3
+  if $py -c 'import matplotlib' 2>/dev/null; then
+    $py "$@" || { echo "experiment.sh: $1 failed, figures incomplete"; status=1; }
+  else
+    echo "experiment.sh: matplotlib missing, no figures"
+  fi
+}
+
 if [ $exp = exp2 ]; then
   steps=5000
   [ $short = 1 ] && steps=2000
@@ -96,8 +108,11 @@ run() { # name mode state
   "\${core[@]}" --state "\$3" --mode \$2 --steps $steps > "\$dir/core_\$1.log" 2>&1 &
   corepid=\$!
   sleep 0.2
+  snap=()
+  # the policy run keeps every 10th camera frame for the figures (frames at high-signal hand positions)
+  if [ \$1 = run ]; then rm -rf "\$dir/frames"; snap=(--snapshot "\$dir/frames" --snapshot-every 10); fi
   "$sim" --scene "$out/scene.ini" --lockstep --session \$((2000 + seed)) --steps $((steps + 1)) --lcm-url '$url' \\
-    > "\$dir/sim_\$1.log" 2>&1 &
+    \${snap[@]+"\${snap[@]}"} > "\$dir/sim_\$1.log" 2>&1 &
   simpid=\$!
   wait \$corepid || { kill \$simpid \$logpid 2>/dev/null; cat "\$dir/core_\$1.log" >&2; exit 1; }
   kill \$simpid 2>/dev/null; wait \$simpid 2>/dev/null || true
@@ -134,7 +149,9 @@ EOF
   commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
   "$report" exp2 --robot $robot --net $net ${sets[@]+"${sets[@]}"} --out "$out" --commit "$commit" \
     --last 1000 "${pairs[@]}" | tee "$out/metrics.txt" || status=1
-  echo "experiment $exp: $(( $(date +%s) - t0 )) s; metrics $out/metrics.json, per-step CSV $out/seed*_steps.csv"
+  plot_figures tools/plot/exp2.py --out "$out" --last 1000 $(for s in $seeds; do echo "$out/seed${s}_steps.csv"; done)
+  echo "experiment $exp: $(( $(date +%s) - t0 )) s; metrics $out/metrics.json, per-step CSV $out/seed*_steps.csv," \
+    "figures $out/*.png"
   exit $status
 fi
 
@@ -213,12 +230,6 @@ done
 commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
 "$report" exp1 --robot $robot --net $net "${sets[@]}" --scene "$out/scene_run.ini" --out "$out" --commit "$commit" \
   "${pairs[@]}" | tee "$out/metrics.txt" || status=1
-py=/usr/bin/python3
-[ -x $py ] || py=python3
-if $py -c 'import matplotlib' 2>/dev/null; then
-  $py tools/plot/exp1.py --scene "$out/scene_run.ini" --out "$out" $(for s in $seeds; do echo "$out/seed${s}_steps.csv"; done)
-else
-  echo "experiment.sh: matplotlib missing, no figures"
-fi
+plot_figures tools/plot/exp1.py --scene "$out/scene_run.ini" --out "$out" $(for s in $seeds; do echo "$out/seed${s}_steps.csv"; done)
 echo "experiment $exp: $(( $(date +%s) - t0 )) s; metrics $out/metrics.json, figures $out/*.png"
 exit $status

@@ -116,6 +116,11 @@ if get_option('tools') and get_option('tests') == 'full'
       files('../tools/plot/behavior_sim.py')], suite : 'tools', timeout : 120)
   endif
   if plot_python.found()
+    # The experiment-2 figures (Fig. 5.10-5.11, learning curve) on a small synthetic CSV.
+    test('plot_exp2', plot_python, args : [files('plot_exp2_test.py'), files('../tools/plot/exp2.py')],
+      suite : 'tools', timeout : 120)
+  endif
+  if plot_python.found()
     test('kmeans_sim_plot', sh, args : [tool_script, 'plot', kmeans_sim_exe, plot_python.full_path(),
       files('../tools/plot/kmeans_sim.py')], suite : 'tools', timeout : 120)
   endif
