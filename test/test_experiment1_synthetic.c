@@ -20,11 +20,20 @@
  * gaze box of nao_sim.ini), and the relevant = 0 walk finds the star at the
  * fovea in 3.5 % of steps, as on the simulator. Asserted, every seed: no
  * categories in phase 1, phylogenetic ~ 0 in phases 1 and 3, categories in
- * phase 2, R1 >= 2; over the seeds: the median targets of issue 4, except
- * the spectrum feed's median R1 >= 10, which this geometry does not reach
- * (measured 8.4 fixed, 9.0 float: the star's mean ontogenetic signal is
- * ~0.74, the no-shape steps' ~0.08); it is printed as met or MISSED, not
- * asserted.
+ * phase 2, R1 >= 2; over the seeds: the median targets of issue 4.
+ *
+ * The spectrum feed's IM uses a Gaussian activation width of 0.4 instead of
+ * the 0.5 the prototype chose for gray (config/nets/exp1_spectrum.ini
+ * carries the same value; the thesis gives no activation function). The
+ * spectrum's star views lie closer to their categories (phase 3: mean
+ * distance to the nearest centroid 0.37 on the L2-normalised projections,
+ * vs 0.55-0.63 for gray; no-shape views ~1.15 for both), and at width 0.5
+ * the Gaussian's tail still gave no-shape views a mean signal of ~0.08,
+ * which held median R1 at 8.4 (fixed) / 9.0 (float). That signal came from
+ * categories founded on colour stars at the fovea (none from off-fovea
+ * views or from phase 3), about half of it on views 2-4 fovea radii from
+ * any shape. At width 0.4 it is ~0.02; narrower (0.35, 0.3) costs dwell
+ * (R2 median 3.8, 1.7 fixed).
  *
  * IDRA_EXP1_SEEDS=n runs seeds 0..n-1 only (default 5; the sanitizer run of
  * scripts/test.sh uses fewer): the median targets then apply to those seeds. */
@@ -43,6 +52,10 @@
 enum { PHASE_STEPS = 1000, TRAIN_VIEWS = 2000, BASELINE_STEPS = 100000, MAX_SEEDS = 5 };
 
 typedef enum feed { FEED_GRAY = 0, FEED_SPECTRUM = 1 } feed;
+
+/* Activation width of the spectrum feed's IM, as in config/nets/exp1_spectrum.ini
+ * (the gray feed keeps idra_im_default_params' 0.5; see the file comment). */
+#define SPECTRUM_WIDTH IDRA_C(0.4)
 
 /* The experiment's core: filters, instinct, a one-module network. */
 typedef struct rig {
@@ -67,6 +80,7 @@ static idra_net_module_desc module_desc(feed f, uint32_t len, uint64_t seed) {
   m.params = idra_im_default_params(len);
   m.params.ica.seed = seed + 1;
   if (getenv("IDRA_EXP1_HEBB_PHYLO")) m.params.hebbian = IDRA_IM_HEBBIAN_PHYLOGENETIC;
+  if (f == FEED_SPECTRUM) m.params.kmeans.width = SPECTRUM_WIDTH;
   return m;
 }
 
@@ -208,10 +222,8 @@ static exp1_metrics run_seed(feed f, uint64_t seed, const toy_world *a, const to
   return m;
 }
 
-/* Runs seeds 0..n-1 and checks the targets; r1_med_asserted = 0 prints the
- * median R1 target without asserting it (see the file comment). */
-static void run_experiment(feed f, double r1_med_min, int r1_med_asserted, double r1_each_min, double r2_med_min,
-                           double r3_med_min) {
+/* Runs seeds 0..n-1 and checks the targets. */
+static void run_experiment(feed f, double r1_med_min, double r1_each_min, double r2_med_min, double r3_med_min) {
   int n = MAX_SEEDS;
   const char *env = getenv("IDRA_EXP1_SEEDS");
   if (env && atoi(env) >= 1 && atoi(env) <= MAX_SEEDS) n = atoi(env);
@@ -239,14 +251,13 @@ static void run_experiment(feed f, double r1_med_min, int r1_med_asserted, doubl
   }
   double m1 = exp1_median(r1, (size_t)n), m2 = exp1_median(r2, (size_t)n), m3 = exp1_median(r3, (size_t)n);
   int met = m1 >= r1_med_min && m2 >= r2_med_min && m3 >= r3_med_min && ok_each;
-  print_message("  median, %d seeds | R1 %6.2f (target >= %.1f%s) | R2 %6.2f (>= %.1f) | R3 %6.2f (>= %.1f): %s\n", n, m1,
-                r1_med_min, r1_med_asserted ? "" : ", not asserted", m2, r2_med_min, m3, r3_med_min,
-                met ? "targets met" : "TARGETS MISSED");
+  print_message("  median, %d seeds | R1 %6.2f (target >= %.1f) | R2 %6.2f (>= %.1f) | R3 %6.2f (>= %.1f): %s\n", n, m1,
+                r1_med_min, m2, r2_med_min, m3, r3_med_min, met ? "targets met" : "TARGETS MISSED");
   assert_true(ok_p1);
   assert_true(ok_phylo);
   assert_true(ok_p2);
   assert_true(ok_each);
-  if (r1_med_asserted) assert_true(m1 >= r1_med_min);
+  assert_true(m1 >= r1_med_min);
   assert_true(m2 >= r2_med_min);
   assert_true(m3 >= r3_med_min);
   toy_world_free(&a);
@@ -255,12 +266,12 @@ static void run_experiment(feed f, double r1_med_min, int r1_med_asserted, doubl
 
 static void experiment1_gray(void **state) {
   (void)state;
-  run_experiment(FEED_GRAY, 3.0, 1, 2.0, 2.0, 1.5);
+  run_experiment(FEED_GRAY, 3.0, 2.0, 2.0, 1.5);
 }
 
 static void experiment1_spectrum(void **state) {
   (void)state;
-  run_experiment(FEED_SPECTRUM, 10.0, 0, 2.0, 2.0, 4.0);
+  run_experiment(FEED_SPECTRUM, 10.0, 2.0, 2.0, 4.0);
 }
 
 int main(void) {
