@@ -64,6 +64,18 @@ done
 command -v lcm-logger >/dev/null || { echo "experiment.sh: lcm-logger missing (liblcm-bin)" >&2; exit 2; }
 
 url='udpm://239.255.76.67:7667?ttl=0'
+# The logger gets a bigger socket buffer (the kernel caps it at
+# net.core.rmem_max): on a loaded machine the default 208 KiB, under four
+# camera frames, overflowed and the log lost messages.
+logger_url="$url&recv_buf_size=4194304"
+# log_complete LOG STEPS: LOG holds STEPS statuses and ground-truth messages.
+log_complete() {
+  local c n
+  for c in IDRA_STATUS IDRA_SIM_TRUTH; do
+    n=$("$report" count "$1" $c 2>/dev/null | awk '{print $1}')
+    [ "${n:-0}" -ge "$2" ] || return 1
+  done
+}
 if unshare -rn true 2>/dev/null; then ns=(env IDRA_NETNS=1 unshare -rn); else ns=(); echo "experiment.sh: no network namespace; using ttl=0 on the host"; fi
 
 # plot_figures SCRIPT ARGS...: draws the figures with matplotlib (Debian's
@@ -102,7 +114,7 @@ done
 cp -r "\$dir/state" "\$dir/trained"
 # 3. the run (policy), then 4. the random-movement baseline from the same trained state; each logged
 run() { # name mode state
-  lcm-logger --lcm-url='$url' -q -c 'IDRA_(JOINT_STATE|SIM_TRUTH|STATUS|MOTOR_COMMAND)' -f "\$dir/\$1.lcmlog" > "\$dir/logger_\$1.log" 2>&1 &
+  lcm-logger --lcm-url='$logger_url' -q -c 'IDRA_(JOINT_STATE|SIM_TRUTH|STATUS|MOTOR_COMMAND)' -f "\$dir/\$1.lcmlog" > "\$dir/logger_\$1.log" 2>&1 &
   logpid=\$!
   sleep 0.5
   "\${core[@]}" --state "\$3" --mode \$2 --steps $steps > "\$dir/core_\$1.log" 2>&1 &
@@ -129,27 +141,27 @@ run random random "\$dir/trained"
 EOF
   status=0
   t0=$(date +%s)
-  pairs=()
+  pairs=() kept=()
   for s in $seeds; do
     dir=$out/seed$s
     mkdir -p "$dir"
     ts=$(date +%s)
     "${ns[@]}" bash "$out/run_seed.sh" "$s" "$dir"
-    for name in run random; do
-      n=$("$report" count "$dir/$name.lcmlog" IDRA_STATUS | awk '{print $1}')
-      if [ "$n" -lt $steps ]; then
-        echo "seed $s: the $name log holds $n of $steps steps (messages lost), running the seed again"
-        "${ns[@]}" bash "$out/run_seed.sh" "$s" "$dir"
-        break
-      fi
-    done
+    if ! { log_complete "$dir/run.lcmlog" $steps && log_complete "$dir/random.lcmlog" $steps; }; then
+      echo "seed $s: messages lost in a log, running the seed again"
+      "${ns[@]}" bash "$out/run_seed.sh" "$s" "$dir"
+      { log_complete "$dir/run.lcmlog" $steps && log_complete "$dir/random.lcmlog" $steps; } ||
+        { echo "seed $s: messages lost again; the seed is left out" >&2; status=1; continue; }
+    fi
     echo "seed $s: training, $steps run and $steps random steps in $(( $(date +%s) - ts )) s"
     pairs+=("$s=$dir/run.lcmlog,$dir/random.lcmlog")
+    kept+=("$s")
   done
   commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
   "$report" exp2 --robot $robot --net $net ${sets[@]+"${sets[@]}"} --out "$out" --commit "$commit" \
     --last 1000 "${pairs[@]}" | tee "$out/metrics.txt" || status=1
-  plot_figures tools/plot/exp2.py --out "$out" --last 1000 $(for s in $seeds; do echo "$out/seed${s}_steps.csv"; done)
+  [ ${#kept[@]} -gt 0 ] &&
+    plot_figures tools/plot/exp2.py --out "$out" --last 1000 $(for s in "${kept[@]}"; do echo "$out/seed${s}_steps.csv"; done)
   echo "experiment $exp: $(( $(date +%s) - t0 )) s; metrics $out/metrics.json, per-step CSV $out/seed*_steps.csv," \
     "figures $out/*.png"
   exit $status
@@ -185,7 +197,7 @@ kill \$simpid; wait \$simpid 2>/dev/null || true
 # 2. the three phases, logged
 chan='.*'
 [ "\$logcam" = 1 ] || chan='IDRA_(JOINT_STATE|SIM_TRUTH|STATUS|JOINT_COMMAND|MOTOR_COMMAND)'
-lcm-logger --lcm-url='$url' -q -c "\$chan" -f "\$dir/run.lcmlog" > "\$dir/logger.log" 2>&1 &
+lcm-logger --lcm-url='$logger_url' -q -c "\$chan" -f "\$dir/run.lcmlog" > "\$dir/logger.log" 2>&1 &
 logpid=\$!
 sleep 0.5
 "$core" --robot $robot --net $net ${sets[*]} --seed \$seed --state "\$dir/state" --mode run --steps $steps \
@@ -209,6 +221,7 @@ EOF
 
 pairs=()
 first=1
+kept=()
 status=0
 t0=$(date +%s)
 for s in $seeds; do
@@ -216,20 +229,23 @@ for s in $seeds; do
   mkdir -p "$dir"
   ts=$(date +%s)
   "${ns[@]}" bash "$out/run_seed.sh" "$s" "$dir" "$first"
-  # lcm-logger can lose a message when the machine is loaded: a log with
-  # fewer statuses than steps is run again once (idra-report refuses gaps).
-  n=$("$report" count "$dir/run.lcmlog" IDRA_STATUS | awk '{print $1}')
-  if [ "$n" -lt $steps ]; then
-    echo "seed $s: the log holds $n of $steps steps (messages lost), running it again"
+  # lcm-logger can still lose a message when the machine is loaded: a log
+  # missing a status or a ground-truth message of some step is run again
+  # once (idra-report refuses gaps).
+  if ! log_complete "$dir/run.lcmlog" $steps; then
+    echo "seed $s: messages lost in the log, running it again"
     "${ns[@]}" bash "$out/run_seed.sh" "$s" "$dir" "$first"
+    log_complete "$dir/run.lcmlog" $steps || { echo "seed $s: messages lost again; the seed is left out" >&2; status=1; continue; }
   fi
   echo "seed $s: $((steps)) steps in $(( $(date +%s) - ts )) s"
   pairs+=("$s=$dir/run.lcmlog")
+  kept+=("$s")
   first=0
 done
 commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
 "$report" exp1 --robot $robot --net $net "${sets[@]}" --scene "$out/scene_run.ini" --out "$out" --commit "$commit" \
   "${pairs[@]}" | tee "$out/metrics.txt" || status=1
-plot_figures tools/plot/exp1.py --scene "$out/scene_run.ini" --out "$out" $(for s in $seeds; do echo "$out/seed${s}_steps.csv"; done)
+[ ${#kept[@]} -gt 0 ] &&
+  plot_figures tools/plot/exp1.py --scene "$out/scene_run.ini" --out "$out" $(for s in "${kept[@]}"; do echo "$out/seed${s}_steps.csv"; done)
 echo "experiment $exp: $(( $(date +%s) - t0 )) s; metrics $out/metrics.json, figures $out/*.png"
 exit $status
