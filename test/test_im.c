@@ -45,6 +45,8 @@ static void params_are_checked(void **state) {
   assert_int_equal(idra_im_params_check(&q), IDRA_EINVAL);
   q = p, q.hebbian = (idra_im_hebbian)7;
   assert_int_equal(idra_im_params_check(&q), IDRA_EINVAL);
+  q = p, q.full = (idra_im_full)2;
+  assert_int_equal(idra_im_params_check(&q), IDRA_EINVAL);
   q = p, q.kmeans.threshold = 0;
   assert_int_equal(idra_im_params_check(&q), IDRA_EINVAL);
   q = p, q.ica.max_components = IDRA_KMEANS_MAX_DIM + 1;
@@ -62,6 +64,7 @@ static void params_are_checked(void **state) {
   assert_close(D(d.kmeans.threshold), 0.3, 1e-4);
   assert_close(D(d.ontogenetic.learning_rate), 0.1, 1e-4);
   assert_close(D(d.ontogenetic.fix_threshold), 0.8, 1e-4);
+  assert_int_equal(d.full, IDRA_IM_FULL_JOIN);
 }
 
 static void storage_is_sized_and_refused_when_short(void **state) {
@@ -241,6 +244,49 @@ static void unnormalised_option(void **state) {
   for (uint32_t i = 0; i < im.ica.n_components; i++) assert_true(w[i] == im.projection[i]);
 }
 
+static void full_module_option(void **state) {
+  (void)state;
+  /* Two categories of a module that keeps meeting its prototypes above the
+   * gate: with full = join a point keeps joining them (their counts grow),
+   * with full = stop (Appendix A.2.1) nothing is categorised once both
+   * exist, and the centroids stay where they are. */
+  for (int opt = 0; opt < 2; opt++) {
+    fx_source src;
+    fx_source_init(&src, DIM, 13);
+    idra_im_params p = fx_params(DIM, COMPS, 2, SAMPLES);
+    p.full = opt ? IDRA_IM_FULL_STOP : IDRA_IM_FULL_JOIN;
+    idra_im im;
+    trained_module(&im, p, &src);
+    idra_s x[DIM];
+    int t = 0;
+    for (; t < 400 && idra_im_categories(&im) < 2; t++) {
+      fx_sample(&src, t % FX_PROTOS, x);
+      assert_int_equal(idra_im_step(&im, x, S(0.9)), IDRA_OK);
+    }
+    assert_int_equal(idra_im_categories(&im), 2);
+    assert_true(im.categorised); /* the step that founded the second one */
+    static idra_s centroids[2 * COMPS];
+    const size_t n = (size_t)2 * im.kmeans.params.dim;
+    memcpy(centroids, im.kmeans.centroids, n * sizeof(idra_s));
+    const uint32_t points = im.kmeans.counts[0] + im.kmeans.counts[1];
+    int categorised = 0;
+    for (int k = 0; k < 40; k++) { /* x, the point the second category was founded at */
+      assert_int_equal(idra_im_step(&im, x, S(0.9)), IDRA_OK);
+      categorised += im.categorised;
+    }
+    assert_int_equal(idra_im_categories(&im), 2);
+    if (opt) {
+      assert_int_equal(categorised, 0);
+      assert_int_equal(im.kmeans.counts[0] + im.kmeans.counts[1], points);
+      assert_memory_equal(centroids, im.kmeans.centroids, n * sizeof(idra_s));
+    } else {
+      assert_int_equal(categorised, 40);
+      assert_int_equal(im.outcome, IDRA_KMEANS_JOINED);
+      assert_int_equal(im.kmeans.counts[0] + im.kmeans.counts[1], points + 40);
+    }
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(params_are_checked),
@@ -249,6 +295,7 @@ int main(void) {
     cmocka_unit_test(step_follows_the_canonical_order),
     cmocka_unit_test(hebbian_signal_option),
     cmocka_unit_test(unnormalised_option),
+    cmocka_unit_test(full_module_option),
   };
   return cmocka_run_group_tests_name("im_" IDRA_SCALAR_NAME, tests, NULL, NULL);
 }

@@ -15,6 +15,7 @@ idra_im_params idra_im_default_params(uint32_t input_dim) {
   p.creation_gate = IDRA_C(0.6);
   p.norm = IDRA_IM_NORM_L2;
   p.hebbian = IDRA_IM_HEBBIAN_RELEVANT;
+  p.full = IDRA_IM_FULL_JOIN;
   return p;
 }
 
@@ -39,6 +40,7 @@ int idra_im_params_check(const idra_im_params *p) {
   if (!(d.creation_gate >= 0 && d.creation_gate <= IDRA_ONE)) return IDRA_EINVAL;
   if (d.norm != IDRA_IM_NORM_L2 && d.norm != IDRA_IM_NORM_NONE) return IDRA_EINVAL;
   if (d.hebbian != IDRA_IM_HEBBIAN_RELEVANT && d.hebbian != IDRA_IM_HEBBIAN_PHYLOGENETIC) return IDRA_EINVAL;
+  if (d.full != IDRA_IM_FULL_JOIN && d.full != IDRA_IM_FULL_STOP) return IDRA_EINVAL;
   return IDRA_OK;
 }
 
@@ -166,7 +168,8 @@ int idra_im_step(idra_im *im, const idra_s *x, idra_s phylogenetic) {
   idra_kmeans_activations(&im->kmeans, w, y);                /* 2. eq. 3.2 */
   idra_s o = idra_ontogenetic_signal(&im->ontogenetic, y);   /* 3. eq. 3.3 */
   idra_s r = idra_max(phylogenetic, o);                      /* 4. */
-  if (r > im->params.creation_gate) {                        /* 5. A.2.1 categorize() */
+  const int full = im->params.full == IDRA_IM_FULL_STOP && im->kmeans.count >= im->kmeans.params.max_clusters;
+  if (r > im->params.creation_gate && !full) {               /* 5. A.2.1 categorize() */
     rc = idra_kmeans_update(&im->kmeans, w, NULL, &im->outcome);
     if (rc != IDRA_OK) return rc;
     im->categorised = 1;

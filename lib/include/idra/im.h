@@ -15,7 +15,10 @@
  *   5. if r > creation_gate: idra_kmeans_update (join the nearest category
  *      within the threshold, else found one); a founded category gets a
  *      Hebbian weight 0 (idra_ontogenetic_grow); y is recomputed. The gate
- *      covers all categorisation, as Appendix A.2.1 categorize() does;
+ *      covers all categorisation, as Appendix A.2.1 categorize() does. With
+ *      full = IDRA_IM_FULL_STOP the gate also has A.2.1's other condition,
+ *      `catMemory.Count < maxNumOfCluster`: once every category exists the
+ *      module stops categorising (centroids no longer move);
  *   6. Hebbian update (eq. 3.4) with h = r (default) or h = phylogenetic;
  *   7. outputs y (max_categories values, 0 for unused categories), r, o.
  * o is computed before the categorisation of step 5 (it is what the goals
@@ -67,6 +70,15 @@ typedef enum idra_im_hebbian {
   IDRA_IM_HEBBIAN_PHYLOGENETIC = 1, /* h = phylogenetic input */
 } idra_im_hebbian;
 
+/* What categorisation does once all max_clusters categories exist (step 5). */
+typedef enum idra_im_full {
+  IDRA_IM_FULL_JOIN = 0, /* points within the threshold keep joining the nearest category (default) */
+  IDRA_IM_FULL_STOP = 1, /* no more categorisation: Appendix A.2.1 categorize() gates on
+                          * catMemory.Count < maxNumOfCluster. Experiment 2 uses it: joins gated by
+                          * the module's own learned signal otherwise drag a category whose weight is
+                          * fixed at 1 onto inputs that never had the instinct (test/exp2_agent.c). */
+} idra_im_full;
+
 /* Which storage a module is built with. */
 typedef enum idra_im_storage {
   IDRA_IM_STORAGE_RUN = 0,      /* trained model only (loaded from saved state) */
@@ -95,6 +107,7 @@ typedef struct idra_im_params {
   idra_s creation_gate;                /* categorise only when r > this, [0, 1] (thesis 0.6) */
   idra_im_norm norm;                   /* projection normalisation (default L2) */
   idra_im_hebbian hebbian;             /* Hebbian signal (default relevant) */
+  idra_im_full full;                   /* categorisation once every category exists (default join) */
 } idra_im_params;
 
 /* A module. Caller-owned; arrays point into the arena given to init. Fields
@@ -124,7 +137,7 @@ typedef struct idra_im {
  * 2,000 samples, 32 components, 200 iterations, tol 1e-5, eigenvalue
  * threshold 1e-4; 128 categories, Euclidean on L2-normalised projections,
  * join threshold 0.3, Gaussian width 0.5; Hebbian 0.1 / fix 0.8; creation
- * gate 0.6; h = relevant. */
+ * gate 0.6; h = relevant; a full module keeps joining. */
 idra_im_params idra_im_default_params(uint32_t input_dim);
 
 /* Checks every field (size fields of the sub-parameters are ignored):
