@@ -132,6 +132,9 @@ static void capped_explores_k_then_exploits(void **state) {
   assert_int_equal(step(0, 0.9, IDRA_PICK_BEST), m);
 }
 
+/* Epsilon (behavior.h): a row with a cell above the threshold exploits the
+ * best such cell with probability 1 - epsilon, else explores; a row without
+ * one (no tried cell, or every cell <= the threshold) always explores. */
 static void epsilon_explores_with_probability_epsilon(void **state) {
   (void)state;
   for (int e = 0; e <= 2; e++) {
@@ -142,12 +145,59 @@ static void epsilon_explores_with_probability_epsilon(void **state) {
     const int n = 400;
     for (int i = 0; i < n; i++) {
       idra_behavior_choice c;
-      assert_int_equal(idra_behavior_step(&fx.b, 0, S(0.5), &fx.rng, &c), IDRA_OK);
+      assert_int_equal(idra_behavior_step(&fx.b, 0, S(0.9), &fx.rng, &c), IDRA_OK); /* every cell good */
       explored += c.kind != IDRA_PICK_BEST;
     }
     if (e == 0) assert_int_equal(explored, 0);
     if (e == 1) assert_int_equal(explored, n);
     if (e == 2) assert_true(explored > n * 0.15 && explored < n * 0.35);
+  }
+}
+
+static void epsilon_never_exploits_a_cell_at_or_below_the_threshold(void **state) {
+  (void)state;
+  make(IDRA_EXPLORE_EPSILON, IDRA_CELL_LATEST, IDRA_UNTRIED_FIRST, 2, 64);
+  fx.b.params.epsilon = 0; /* no chance draw: only the threshold decides */
+  step(0, 0, IDRA_PICK_NEW);                    /* m0 */
+  step(0, 0.8, IDRA_PICK_NEW);                  /* (0,m0) = 0.8, not above: m1 */
+  step(0, 0.5, IDRA_PICK_NEW);                  /* (0,m1) = 0.5: m2 */
+  /* state 1 has m0..m2 untried: the first of them, no draw made */
+  idra_rng before = fx.rng;
+  assert_int_equal(step(1, 0.3, IDRA_PICK_UNTRIED), 0);
+  assert_memory_equal(&before, &fx.rng, sizeof before);
+  assert_int_equal(step(1, 0.7, IDRA_PICK_UNTRIED), 1); /* (1,m0) = 0.7 */
+}
+
+static void epsilon_leaves_a_good_cell_for_an_untried_then_a_new_movement(void **state) {
+  (void)state;
+  for (int e = 0; e <= 1; e++) {
+    make(IDRA_EXPLORE_EPSILON, IDRA_CELL_LATEST, IDRA_UNTRIED_RANDOM, 2, 64);
+    fx.b.params.epsilon = e ? IDRA_ONE : 0;
+    step(1, 0, IDRA_PICK_NEW);                    /* state 1 makes m0, m1, m2 */
+    step(1, 0, IDRA_PICK_NEW);
+    step(1, 0, IDRA_PICK_NEW);
+    uint32_t good = step(0, 0, IDRA_PICK_UNTRIED); /* state 0: nothing tried yet */
+    idra_behavior_choice c;
+    if (!e) {
+      /* epsilon 0: the good cell every time, one uniform draw per step */
+      for (int i = 0; i < 3; i++) {
+        idra_rng want = fx.rng;
+        (void)idra_rng_uniform01(&want);
+        assert_int_equal(idra_behavior_step(&fx.b, 0, S(0.9), &fx.rng, &c), IDRA_OK);
+        assert_int_equal(c.kind, IDRA_PICK_BEST);
+        assert_int_equal(c.movement, good);
+        assert_memory_equal(&want, &fx.rng, sizeof want);
+      }
+      continue;
+    }
+    /* epsilon 1: the two untried movements, then new ones, though (0,good) = 0.9 */
+    uint32_t a = step(0, 0.9, IDRA_PICK_UNTRIED), b = step(0, 0.95, IDRA_PICK_UNTRIED);
+    assert_true(a != good && b != good && a != b && a < 3 && b < 3);
+    assert_int_equal(step(0, 0.85, IDRA_PICK_NEW), 3);
+    assert_int_equal(step(0, 0.9, IDRA_PICK_NEW), 4);
+    assert_close(cell(0, good, NULL), D(S(0.9)), 0);
+    assert_close(cell(0, a, NULL), D(S(0.95)), 0);
+    assert_close(cell(0, b, NULL), D(S(0.85)), 0);
   }
 }
 
@@ -283,6 +333,8 @@ int main(void) {
     cmocka_unit_test(appendix_d_tries_untried_movements_first),
     cmocka_unit_test(capped_explores_k_then_exploits),
     cmocka_unit_test(epsilon_explores_with_probability_epsilon),
+    cmocka_unit_test(epsilon_never_exploits_a_cell_at_or_below_the_threshold),
+    cmocka_unit_test(epsilon_leaves_a_good_cell_for_an_untried_then_a_new_movement),
     cmocka_unit_test(random_untried_spreads_first_untried_does_not),
     cmocka_unit_test(a_full_movement_list_replaces_the_least_visited),
     cmocka_unit_test(profiles_synthesize_every_actuator),

@@ -193,9 +193,15 @@ static uint32_t choose(idra_behavior *b, uint32_t state, idra_rng *rng, idra_pic
     if (n_tried >= p->capped_k && best_value >= p->capped_threshold) return (uint32_t)best;
     return explore(b, state, n_tried, rng, kind);
   case IDRA_EXPLORE_EPSILON:
-    if (has_good) return (uint32_t)best;
-    if (best < 0 || idra_rng_uniform01(rng) < p->epsilon) return explore(b, state, n_tried, rng, kind);
-    return (uint32_t)best;
+    /* epsilon-greedy over the thesis rule (issue 5: "best cell above the
+     * threshold, else / with probability epsilon explore"): the §3.2.2 rule
+     * with its first line taken with probability 1 - epsilon only. A good
+     * cell is left with probability epsilon, so a cell that stays above the
+     * threshold after its movement stopped paying (cells keep the latest
+     * reward and are only rewritten when chosen again) cannot hold its row
+     * for good; a row with no good cell explores, as in §3.2.2. */
+    if (has_good && idra_rng_uniform01(rng) >= p->epsilon) return (uint32_t)best;
+    return explore(b, state, n_tried, rng, kind);
   case IDRA_EXPLORE_THESIS:
   default:
     if (has_good) return (uint32_t)best;

@@ -25,8 +25,18 @@
  *   - capped: a row explores until it has tried K movements (untried ones,
  *     else a new one); then it exploits its best cell if that is >=
  *     capped_threshold, else explores again.
- *   - epsilon: a row with no tried cell explores; otherwise with probability
- *     epsilon it explores, else it exploits its best cell.
+ *   - epsilon: epsilon-greedy over the thesis rule (the issue's "best cell
+ *     above the threshold, else / with probability epsilon explore"): a row
+ *     with a cell above select_threshold exploits the best such cell with
+ *     probability 1 - epsilon and explores with probability epsilon; a row
+ *     without one explores. One uniform draw per step with a good cell, none
+ *     otherwise. Cells below the threshold are never exploited (§3.2.2).
+ *     Synthetic experiment 2, preset faithful, seeds 0-4, >= 2x random in
+ *     (fixed/float build): this reading 4/5 and 5/5; never leaving a good cell
+ *     and exploiting the best cell below the threshold otherwise 3/5 and 3/5
+ *     (a row whose cell stays above 0.8 holds the arm for good); plain
+ *     epsilon-greedy (exploit the best tried cell whatever its value) 3/5 and
+ *     3/5.
  *   - "explore" takes an untried movement of the row (the first in list order
  *     or a random one, by untried_order) and adds a new random movement only
  *     when the row has tried them all.
