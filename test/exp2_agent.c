@@ -14,6 +14,14 @@ static idra_im_params module_params(uint32_t input_dim, uint64_t seed) {
   p.ontogenetic.learning_rate = IDRA_C(0.1);
   p.ontogenetic.fix_threshold = IDRA_C(0.8);
   p.creation_gate = IDRA_C(0.5);
+  /* Appendix A.2.1: a module holding its 10 categories stops categorising.
+   * Joining on after that, gated by r = max(phylogenetic, o), lets a
+   * category whose weight is fixed at 1 absorb inputs that are relevant only
+   * through its own learned signal: measured (fixed build, faithful, seed 0)
+   * an IM3 category founded on a ball frame took 957 ball-less frames, its
+   * centroid moved into them and the arm locked onto poses with the ball out
+   * of view (relevant 0.96, phylogenetic 0). */
+  p.full = IDRA_IM_FULL_STOP;
   return p;
 }
 

@@ -123,18 +123,13 @@ endif
 
 # Experiment 2 without the simulator: the toy arm world and the exp-2 agent
 # description are compiled per scalar build (they call libidra).
-# The synthetic experiment 2 is in the 'experiments' suite, outside the default
-# test setup, until it meets every target of its issue (the fixed build's
-# `faithful` preset reaches 2x random in 2 of 5 seeds where 4 are required):
-#   meson test -C build --setup experiments --suite experiments
 if get_option('tests') == 'full'
   exp2_sources = files('toyworld_exp2.c', 'exp2_agent.c')
   foreach suite_name : ['experiment2_synthetic', 'agent']
     foreach variant : ['fixed', 'float']
       exe = executable('test_' + suite_name + '_' + variant, 'test_' + suite_name + '.c', exp2_sources,
         dependencies : [idra_dep[variant], cmocka_dep, m_dep, sim_geometry_dep])
-      suites = suite_name == 'experiment2_synthetic' ? ['experiments', variant] : ['core', variant]
-      test(suite_name + '_' + variant, exe, suite : suites, timeout : 600)
+      test(suite_name + '_' + variant, exe, suite : ['core', variant], timeout : 600)
     endforeach
   endforeach
 endif
