@@ -129,7 +129,9 @@ if get_option('tests') == 'full'
     foreach variant : ['fixed', 'float']
       exe = executable('test_' + suite_name + '_' + variant, 'test_' + suite_name + '.c', exp2_sources,
         dependencies : [idra_dep[variant], cmocka_dep, m_dep, sim_geometry_dep])
-      test(suite_name + '_' + variant, exe, suite : ['core', variant], timeout : 600)
+      # suite exp2_synthetic: left out of the sanitized run of scripts/test.sh
+      suites = suite_name == 'experiment2_synthetic' ? ['core', variant, 'exp2_synthetic'] : ['core', variant]
+      test(suite_name + '_' + variant, exe, suite : suites, timeout : 600)
     endforeach
   endforeach
 endif
