@@ -48,6 +48,11 @@ check not_a_number "${base/inputs = gray/inputs = gray
 max_categories = many}" "not_a_number.ini:7: [module im1] max_categories: 'many' is not an integer"
 check bad_enum "${base/inputs = gray/inputs = gray
 normalise = l3}" "bad_enum.ini:7: [module im1] normalise: 'l3' is not one of: none, l2"
+check bad_when_full "${base/inputs = gray/inputs = gray
+when_full = always}" "bad_when_full.ini:7: [module im1] when_full: 'always' is not one of: join, stop"
+printf '%s\n' "${base/inputs = gray/inputs = gray
+when_full = stop}" > "$tmp/when_full.ini"
+"$core" --check --robot "$robot" --net "$tmp/when_full.ini" 2>&1 | grep -q '^bind: ok' || { echo "FAIL: when_full = stop does not bind"; fail=1; }
 check dangling_filter "${base/inputs = gray/inputs = grey}" "dangling_filter.ini:6: [module im1] inputs: 'grey' is neither a filter"
 check dangling_module "${base/signal = im1/signal = im7}" "dangling_module.ini:8: [behavior gaze] signal: no [module im7] in the net"
 check dangling_instinct "${base/instincts = saturation/instincts = curiosity}" "dangling_instinct.ini:4: [phylogenetic] instincts: no [instinct curiosity] in the robot"

@@ -23,6 +23,7 @@ static const char *const EXPLORE[] = {"thesis", "appendix_d", "capped", "epsilon
 static const char *const UNTRIED[] = {"first", "random", NULL};
 static const char *const CELLS[] = {"latest", "mean", NULL};
 static const char *const NORMALISE[] = {"none", "l2", NULL};
+static const char *const WHEN_FULL[] = {"join", "stop", NULL};
 static const char *const METRICS[] = {"euclidean", "rms", NULL};
 static const char *const ACTIVATIONS[] = {"gaussian", "linear", NULL};
 static const char *const CONTRAST[] = {"none", "minmax", NULL};
@@ -478,7 +479,7 @@ static void load_module(cfg_net *net, const cfg_robot *r, ini_section *s, cfg_mo
   /* Thesis values (§5.1.2, §5.1.3): ICA list, 0.6 thresholds, 128 categories, 0.8 / 0.1 Hebbian. */
   m->layer = 1;
   m->ica_samples = 2000, m->ica_components = 32, m->ica_max_iter = 200, m->ica_tol = 1e-5, m->ica_eig_threshold = 1e-4;
-  m->normalise_l2 = 0, m->max_categories = 128, m->join_threshold = 0.6, m->width = 0.5, m->gate = 0.6;
+  m->normalise_l2 = 0, m->full_stop = 0, m->max_categories = 128, m->join_threshold = 0.6, m->width = 0.5, m->gate = 0.6;
   m->learning_rate = 0.1, m->fix_threshold = 0.8, m->hebbian = CFG_SIGNAL_RELEVANT;
   get_int(s, "layer", 1, CFG_MAX_LAYERS, &m->layer, errs);
   parse_inputs(net, r, s, "inputs", 0, m, errs);
@@ -502,6 +503,7 @@ static void load_module(cfg_net *net, const cfg_robot *r, ini_section *s, cfg_mo
   get_enum(s, "activation", ACTIVATIONS, &m->activation_linear, errs);
   ini_get_real(s, "width", INI_OPTIONAL, 1e-6, 1e3, &m->width, errs);
   ini_get_real(s, "gate", INI_OPTIONAL, 0, 1, &m->gate, errs);
+  get_enum(s, "when_full", WHEN_FULL, &m->full_stop, errs);
   ini_get_real(s, "learning_rate", INI_OPTIONAL, 1e-6, 1, &m->learning_rate, errs);
   ini_get_real(s, "fix_threshold", INI_OPTIONAL, 1e-6, 2, &m->fix_threshold, errs);
   int h = (int)m->hebbian;

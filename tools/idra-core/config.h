@@ -172,6 +172,7 @@ typedef struct cfg_module {
   int activation_linear;           /* 0 Gaussian, 1 linear */
   double width;                    /* activation width */
   double gate;                     /* categorise only when relevant > gate */
+  int full_stop;                   /* when_full: 0 join, 1 stop categorising once full (App. A.2.1) */
   /* ontogenetic */
   double learning_rate, fix_threshold;
   cfg_signal hebbian;

@@ -102,6 +102,7 @@ static void module_desc(const cfg_all *cfg, int i, idra_net_module_desc *d) {
   p.ontogenetic.fix_threshold = idra_from_double(m->fix_threshold);
   p.creation_gate = idra_from_double(m->gate);
   p.norm = m->normalise_l2 ? IDRA_IM_NORM_L2 : IDRA_IM_NORM_NONE;
+  p.full = m->full_stop ? IDRA_IM_FULL_STOP : IDRA_IM_FULL_JOIN;
   p.hebbian = m->hebbian == CFG_SIGNAL_PHYLOGENETIC ? IDRA_IM_HEBBIAN_PHYLOGENETIC : IDRA_IM_HEBBIAN_RELEVANT;
   d->params = p;
 }
