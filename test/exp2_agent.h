@@ -7,7 +7,8 @@
  * 0.28, minimum centroid distance 0.3, 1,000 points per cluster, 10
  * categories, Hebbian 0.1 / fix 0.8, best-movement threshold 0.8; ICA 2,000
  * samples, 200 iterations, tol 1e-5, <= 32 components, eigenvalue 1e-4;
- * motor clustering on 2,000 vectors. The preset sets the state source,
+ * motor clustering on 2,000 vectors; a module holding its 10 categories
+ * stops categorising (Appendix A.2.1, IDRA_IM_FULL_STOP). The preset sets the state source,
  * motor clusters, reward, cell rule, exploration and Hebbian source. */
 #ifndef IDRA_TEST_EXP2_AGENT_H
 #define IDRA_TEST_EXP2_AGENT_H
