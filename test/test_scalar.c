@@ -181,6 +181,35 @@ static void exp_log_match_libm(void **state) {
 #endif
 }
 
+#if IDRA_SCALAR_FIXED
+/* The fixed exp as first written (before its table fast path): 2^(a log2 e)
+ * by the degree-11 polynomial in Q31 alone. The library must return exactly
+ * this on every argument (its fast path defers to the polynomial near a
+ * rounding boundary). */
+static idra_s exp_polynomial_only(idra_s a) {
+  static const uint64_t c[12] = {2147483648u, 1488522236u, 515882496u, 119194166u, 20654775u, 2863360u,
+                                 330788u,     32755u,      2838u,      219u,       15u,      1u};
+  if (a >= IDRA_C(10.5)) return IDRA_S_MAX;
+  if (a <= IDRA_C(-12.0)) return 0;
+  int64_t biased = (int64_t)a * 1586259972792LL + ((int64_t)32 << 56);
+  int k = (int)(biased >> 56) - 32;
+  uint64_t f = (((uint64_t)(biased & (((int64_t)1 << 56) - 1))) + ((uint64_t)1 << 24)) >> 25;
+  uint64_t m = c[11];
+  for (int i = 10; i >= 0; i--) m = c[i] + ((m * f + ((uint64_t)1 << 30)) >> 31);
+  if (k >= 15) return idra_sat64((int64_t)(m << (k - 15)));
+  int s = 15 - k;
+  return idra_sat64((int64_t)((m + ((uint64_t)1 << (s - 1))) >> s));
+}
+
+static void exp_is_the_polynomial_on_every_argument(void **state) {
+  (void)state;
+  /* every Q16 argument where exp is neither 0 nor saturated, and a margin */
+  uint32_t differ = 0;
+  for (int32_t a = IDRA_C(-12.5); a <= IDRA_C(11.0); a++) differ += idra_exp(a) != exp_polynomial_only(a);
+  assert_int_equal(differ, 0);
+}
+#endif
+
 static void tanh_matches_libm(void **state) {
   (void)state;
   sweep("tanh", idra_tanh, ref_tanh, -8, 8, 0.000317, PER_BUILD(FIXED_LSB, FLOAT_ABS), PER_BUILD(0, FLOAT_REL));
@@ -246,6 +275,9 @@ int main(void) {
     cmocka_unit_test(mul_div_saturate_at_the_extremes),
     cmocka_unit_test(sqrt_and_recip_match_libm),
     cmocka_unit_test(exp_log_match_libm),
+#if IDRA_SCALAR_FIXED /* the float exp is libm's */
+    cmocka_unit_test(exp_is_the_polynomial_on_every_argument),
+#endif
     cmocka_unit_test(tanh_matches_libm),
     cmocka_unit_test(sin_cos_match_libm),
     cmocka_unit_test(atan2_matches_libm),

@@ -1369,39 +1369,86 @@ int idra_ica_train(idra_ica_model *m, const idra_ica_params *p, const idra_s *da
   return rc;
 }
 
+#if IDRA_SCALAR_FIXED
+/* Projection rows handled together: each x[j] is loaded once for all of
+ * them (the sums, and so the results, are those of one row at a time). */
+#define PROJECT_ROWS 4
+/* Terms summed exactly before a saturating add: ic < 2^23, x < 2^31, so
+ * 256 products stay below 2^62. */
+#define PROJECT_BLOCK 256
+
+/* Adds one exact block sum to a row's total, or marks the row saturated in
+ * the block's direction when the total would leave the int64 range. */
+static inline void project_accumulate(int64_t *total, int *sat, int64_t blk) {
+  if ((blk > 0 && *total > INT64_MAX - blk) || (blk < 0 && *total < -INT64_MAX - blk))
+    *sat = blk > 0 ? 1 : -1;
+  else
+    *total += blk;
+}
+
+/* Row r's output from its total: the exact offset subtracted, rescaled. */
+static idra_s project_finish(const idra_ica_model *m, size_t r, int64_t total, int sat) {
+  if (!sat) {
+    int64_t off = m->offset[r];
+    if ((off < 0 && total > INT64_MAX + off) || (off > 0 && total < -INT64_MAX + off)) sat = off < 0 ? 1 : -1;
+    else total -= off;
+  }
+  int s = 16 + m->ic_shift[r];
+  return sat > 0 ? IDRA_S_MAX : sat < 0 ? IDRA_S_MIN : idra_sat64(rshift(total, s));
+}
+#endif
+
 int idra_ica_project(const idra_ica_model *m, const idra_s *x, idra_s *w) {
   if (!m || !x || !w) return IDRA_EINVAL;
   if (m->n_components == 0) return IDRA_ESTATE;
-  const size_t d = m->dim;
-  for (size_t r = 0; r < m->n_components; r++) {
-    const idra_s *row = m->ic + r * d;
+  const size_t d = m->dim, k = m->n_components;
 #if IDRA_SCALAR_FIXED
-    /* sum ic * x exactly: ic < 2^23, x < 2^31, blocks of 256 terms < 2^62;
-     * blocks add with saturation, then the exact offset is subtracted. */
+  /* sum ic * x exactly per block; blocks add with saturation, then the
+   * exact offset is subtracted. */
+  size_t r = 0;
+  for (; r + PROJECT_ROWS <= k; r += PROJECT_ROWS) {
+    const idra_s *r0 = m->ic + r * d, *r1 = r0 + d, *r2 = r1 + d, *r3 = r2 + d;
+    int64_t total[PROJECT_ROWS] = {0};
+    int sat[PROJECT_ROWS] = {0};
+    for (size_t j0 = 0; j0 < d; j0 += PROJECT_BLOCK) {
+      size_t j1 = j0 + PROJECT_BLOCK < d ? j0 + PROJECT_BLOCK : d;
+      int64_t b0 = 0, b1 = 0, b2 = 0, b3 = 0;
+      for (size_t j = j0; j < j1; j++) {
+        int64_t xj = x[j];
+        b0 += r0[j] * xj;
+        b1 += r1[j] * xj;
+        b2 += r2[j] * xj;
+        b3 += r3[j] * xj;
+      }
+      project_accumulate(&total[0], &sat[0], b0);
+      project_accumulate(&total[1], &sat[1], b1);
+      project_accumulate(&total[2], &sat[2], b2);
+      project_accumulate(&total[3], &sat[3], b3);
+    }
+    for (size_t q = 0; q < PROJECT_ROWS; q++) w[r + q] = project_finish(m, r + q, total[q], sat[q]);
+  }
+  for (; r < k; r++) {
+    const idra_s *row = m->ic + r * d;
     int64_t total = 0;
     int sat = 0;
-    for (size_t j0 = 0; j0 < d; j0 += 256) {
-      size_t j1 = j0 + 256 < d ? j0 + 256 : d;
+    for (size_t j0 = 0; j0 < d; j0 += PROJECT_BLOCK) {
+      size_t j1 = j0 + PROJECT_BLOCK < d ? j0 + PROJECT_BLOCK : d;
       int64_t blk = 0;
       for (size_t j = j0; j < j1; j++) blk += (int64_t)row[j] * x[j];
-      if ((blk > 0 && total > INT64_MAX - blk) || (blk < 0 && total < -INT64_MAX - blk)) sat = blk > 0 ? 1 : -1;
-      else total += blk;
+      project_accumulate(&total, &sat, blk);
     }
-    if (!sat) {
-      int64_t off = m->offset[r];
-      if ((off < 0 && total > INT64_MAX + off) || (off > 0 && total < -INT64_MAX + off)) sat = off < 0 ? 1 : -1;
-      else total -= off;
-    }
-    int s = 16 + m->ic_shift[r];
-    w[r] = sat > 0 ? IDRA_S_MAX : sat < 0 ? IDRA_S_MIN : idra_sat64(rshift(total, s));
+    w[r] = project_finish(m, r, total, sat);
+  }
 #else
+  for (size_t r = 0; r < k; r++) {
+    const idra_s *row = m->ic + r * d;
     float lane[8] = {0};
     size_t j = 0;
     for (; j + 8 <= d; j += 8)
       for (size_t q = 0; q < 8; q++) lane[q] += row[j + q] * (x[j + q] - m->mean[j + q]);
     for (; j < d; j++) lane[0] += row[j] * (x[j] - m->mean[j]);
     w[r] = ((lane[0] + lane[4]) + (lane[1] + lane[5])) + ((lane[2] + lane[6]) + (lane[3] + lane[7]));
-#endif
   }
+#endif
   return IDRA_OK;
 }

@@ -42,9 +42,12 @@ static int all_finite(const idra_s *x, size_t n) {
 #endif
 
 #if IDRA_SCALAR_FIXED
+/* (a - b)^2 of two in-range elements: the difference fits 32 bits (below
+ * 2^27), so the square is one widening 32 x 32 multiply, which vectorises
+ * where the target has one. */
 static inline uint64_t square_diff(idra_s a, idra_s b) {
-  int64_t d = (int64_t)a - b;
-  return (uint64_t)(d * d);
+  int32_t d = a - b;
+  return (uint64_t)((int64_t)d * d);
 }
 #endif
 
@@ -104,8 +107,12 @@ static inline km_d2 d2_bounded(const idra_s *x, const idra_s *c, uint32_t n, int
   return d + d2_fast(x + j, c + j, n - j);
 }
 
+/* The full squared distance: the same value as d2_bounded with no bound (an
+ * exact integer sum in the fixed build, one piece in the float build), by
+ * one loop over the whole vector, which compilers vectorise more readily
+ * than the blocks (GCC -O3 unrolls a 16-element block to scalar code). */
 static inline km_d2 d2_of(const idra_s *a, const idra_s *b, uint32_t n, int fast) {
-  return d2_bounded(a, b, n, fast, KM_D2_MAX);
+  return fast ? d2_fast(a, b, n) : d2_clamped(a, b, n);
 }
 
 /* A squared distance in the units of the metric (RMS divides by dim, rounded). */
@@ -342,35 +349,68 @@ uint32_t idra_kmeans_distances(const idra_kmeans *km, const idra_s *x, idra_s *d
 }
 
 /* exp(-m2 / (2 width^2)) from a squared distance m2 in metric units: no
- * square root, one rounding of the exponent. */
-static idra_s gauss_of(km_d2 m2, idra_s width) {
+ * square root, one rounding of the exponent. The divisor depends on the
+ * width only, so it is prepared once per call of idra_kmeans_activations. */
+typedef struct gauss_divisor {
 #if IDRA_SCALAR_FIXED
-  uint64_t w2 = square(width);
-  if (m2 / 24 >= w2) return 0; /* exponent >= 12: below half an LSB */
-  /* exponent in Q16.16 = m2 * 2^15 / w2; shift both so m2 * 2^15 (< 24 w2 2^15) fits. */
-  int s = 0;
-  while ((w2 >> s) >= ((uint64_t)1 << 44)) s++;
-  uint64_t num = (m2 >> s) << 15, den = w2 >> s;
-  return idra_exp(-(idra_s)((num + den / 2) / den));
+  uint64_t w2;  /* width^2 on the scale of km_d2 */
+  uint64_t den; /* w2 >> shift, below 2^44 */
+  int shift;    /* m2 and w2 are shifted right by this much */
+  int log2_den; /* den = 2^log2_den, or -1 when den is no power of two */
 #else
-  return expf((float)(-m2 / (2.0 * (double)width * (double)width)));
+  double two_w2; /* 2 width^2 */
+#endif
+} gauss_divisor;
+
+static gauss_divisor gauss_prepare(idra_s width) {
+  gauss_divisor g;
+#if IDRA_SCALAR_FIXED
+  g.w2 = square(width);
+  g.shift = 0;
+  while ((g.w2 >> g.shift) >= ((uint64_t)1 << 44)) g.shift++;
+  g.den = g.w2 >> g.shift;
+  g.log2_den = -1;
+  if (g.den != 0 && (g.den & (g.den - 1)) == 0) {
+    g.log2_den = 0;
+    while (((uint64_t)1 << g.log2_den) != g.den) g.log2_den++;
+  }
+#else
+  g.two_w2 = 2.0 * (double)width * (double)width;
+#endif
+  return g;
+}
+
+static idra_s gauss_of(const gauss_divisor *g, km_d2 m2) {
+#if IDRA_SCALAR_FIXED
+  if (m2 / 24 >= g->w2) return 0; /* exponent >= 12: below half an LSB */
+  /* exponent in Q16.16 = m2 * 2^15 / w2, rounded; m2 * 2^15 (< 24 w2 2^15) fits
+   * once both are shifted. A power-of-two divisor (a width such as 0.5)
+   * gives the same quotient by a shift. */
+  uint64_t num = (m2 >> g->shift) << 15, half = g->den / 2;
+  uint64_t e = g->log2_den >= 0 ? (num + half) >> g->log2_den : (num + half) / g->den;
+  return idra_exp(-(idra_s)e);
+#else
+  return expf((float)(-m2 / g->two_w2));
 #endif
 }
 
-static idra_s activation_of(const idra_kmeans_params *p, km_d2 m2) {
-  if (p->activation == IDRA_KMEANS_GAUSSIAN) return gauss_of(m2, p->width);
+static idra_s activation_of(const idra_kmeans_params *p, const gauss_divisor *g, km_d2 m2) {
+  if (p->activation == IDRA_KMEANS_GAUSSIAN) return gauss_of(g, m2);
   return idra_max(idra_sub(IDRA_ONE, idra_div(root(m2), p->width)), 0);
 }
 
 idra_s idra_kmeans_activation(const idra_kmeans_params *params, idra_s distance) {
-  return activation_of(params, square(distance));
+  gauss_divisor g = gauss_prepare(params->width);
+  return activation_of(params, &g, square(distance));
 }
 
 void idra_kmeans_activations(const idra_kmeans *km, const idra_s *x, idra_s *y) {
   const uint32_t dim = km->params.dim;
   int fast = in_range(x, dim);
+  gauss_divisor g = gauss_prepare(km->params.width);
   for (uint32_t i = 0; i < km->count; i++)
-    y[i] = activation_of(&km->params, metric2(&km->params, d2_of(x, km->centroids + (size_t)i * dim, dim, fast)));
+    y[i] = activation_of(&km->params, &g,
+                         metric2(&km->params, d2_of(x, km->centroids + (size_t)i * dim, dim, fast)));
   for (uint32_t i = km->count; i < km->params.max_clusters; i++) y[i] = 0;
 }
 

@@ -77,25 +77,76 @@ idra_s idra_acc_sqrt(idra_acc acc) {
   return idra_sat64((int64_t)isqrt64_rounded((uint64_t)acc));
 }
 
-/* 2^y for y in Q56: returns the mantissa 2^frac(y) in unsigned Q31, in
- * [2^31, 2^32), and stores floor(y) in *k. |y| must stay below 2^61. */
-static uint64_t exp2_parts(int64_t y_q56, int *k) {
+/* 2^y for y in Q56, split: stores floor(y) in *k and returns frac(y) in
+ * Q31, rounded, in [0, 2^31]. |y| must stay below 2^61. */
+static uint64_t exp2_split(int64_t y_q56, int *k) {
   const int64_t bias = (int64_t)32 << 56; /* keeps the shift operand positive */
   int64_t biased = y_q56 + bias;
   *k = (int)(biased >> 56) - 32;
   uint64_t f = (uint64_t)(biased & (((int64_t)1 << 56) - 1)); /* Q56 in [0,1) */
-  f = (f + ((uint64_t)1 << 24)) >> 25;                        /* Q31, rounded */
+  return (f + ((uint64_t)1 << 24)) >> 25;                     /* Q31, rounded */
+}
+
+/* 2^f for f in Q31 [0, 1] as an unsigned Q31 mantissa in [2^31, 2^32]: the
+ * degree-11 polynomial that defines every exp and tanh result. */
+static uint64_t exp2_poly(uint64_t f) {
   uint64_t p = EXP2_POLY_Q31[11];
   for (int i = 10; i >= 0; i--) p = EXP2_POLY_Q31[i] + ((p * f + ((uint64_t)1 << 30)) >> 31);
   return p;
 }
 
+/* 2^y for y in Q56: the mantissa 2^frac(y) in unsigned Q31 and floor(y) in *k. */
+static uint64_t exp2_parts(int64_t y_q56, int *k) { return exp2_poly(exp2_split(y_q56, k)); }
+
+/* 2^(i/64) in Q31, i = 0..63 (from 60-digit values): idra_exp's fast path. */
+static const uint32_t EXP2_64TH_Q31[64] = {
+  2147483648u, 2170868212u, 2194507417u, 2218404036u, 2242560872u, 2266980759u,
+  2291666561u, 2316621173u, 2341847524u, 2367348571u, 2393127307u, 2419186755u,
+  2445529972u, 2472160047u, 2499080105u, 2526293303u, 2553802834u, 2581611923u,
+  2609723834u, 2638141863u, 2666869345u, 2695909648u, 2725266179u, 2754942382u,
+  2784941738u, 2815267765u, 2845924021u, 2876914102u, 2908241642u, 2939910317u,
+  2971923842u, 3004285971u, 3037000500u, 3070071267u, 3103502151u, 3137297074u,
+  3171459999u, 3205994934u, 3240905930u, 3276197082u, 3311872529u, 3347936457u,
+  3384393094u, 3421246719u, 3458501653u, 3496162267u, 3534232978u, 3572718252u,
+  3611622603u, 3650950594u, 3690706840u, 3730896002u, 3771522796u, 3812591987u,
+  3854108391u, 3896076880u, 3938502376u, 3981389855u, 4024744348u, 4068570940u,
+  4112874773u, 4157661043u, 4202935003u, 4248701965u};
+static const uint64_t LN2_Q31 = 1488522236u;
+
+/* exp2_poly(f) for f in Q31 [0, 2^31) to within a few Q31 units, in a
+ * fraction of the time: 2^(i/64) from the table times 2^r for the rest
+ * r < 1/64, by its cubic in t = r ln 2 < 0.011 (the t^4/24 left out is
+ * below 1.3 units; measured at most 10 units from exp2_poly over a sweep of
+ * every 37th f). */
+static uint64_t exp2_fast(uint64_t f) {
+  uint64_t t = ((f & (((uint64_t)1 << 25) - 1)) * LN2_Q31 + ((uint64_t)1 << 30)) >> 31; /* < 2^24.5 */
+  uint64_t t2 = (t * t + ((uint64_t)1 << 30)) >> 31;
+  uint64_t t3 = (t2 * t + ((uint64_t)1 << 30)) >> 31;
+  uint64_t e = t + (t2 >> 1) + t3 / 6; /* 2^r - 1 in Q31 */
+  uint64_t base = EXP2_64TH_Q31[f >> 25];
+  return base + ((base * e + ((uint64_t)1 << 30)) >> 31);
+}
+
+/* idra_exp keeps the fast mantissa's rounding only when its dropped bits lie
+ * at least this many Q31 units from a rounding boundary, so that the
+ * polynomial (within a few units of it) rounds the same way; otherwise the
+ * polynomial decides. test_scalar compares idra_exp with the polynomial
+ * alone on every Q16 argument. */
+#define EXP_FAST_MARGIN 64u
+
 idra_s idra_exp(idra_s a) {
   if (a >= IDRA_C(10.5)) return IDRA_S_MAX;
   if (a <= IDRA_C(-12.0)) return 0;
   int k;
-  uint64_t m = exp2_parts((int64_t)a * LOG2E_Q40, &k);
-  /* value = m * 2^(k-31); in Q16 that is m * 2^(k-15). */
+  uint64_t f = exp2_split((int64_t)a * LOG2E_Q40, &k);
+  /* value = m * 2^(k-31) for the mantissa m; in Q16 that is m * 2^(k-15).
+   * k >= -18 here, so the shift s stays <= 33. */
+  if (k < 15 && f < ((uint64_t)1 << 31)) {
+    int s = 15 - k;
+    uint64_t v = exp2_fast(f) + ((uint64_t)1 << (s - 1)), low = v & (((uint64_t)1 << s) - 1);
+    if (low >= EXP_FAST_MARGIN && low < ((uint64_t)1 << s) - EXP_FAST_MARGIN) return idra_sat64((int64_t)(v >> s));
+  }
+  uint64_t m = exp2_poly(f);
   if (k >= 15) return idra_sat64((int64_t)(m << (k - 15)));
   int s = 15 - k;
   return idra_sat64((int64_t)((m + ((uint64_t)1 << (s - 1))) >> s));
