@@ -110,7 +110,7 @@ static err_stats compare(const idra_s *got, const double *want, size_t n) {
 }
 
 /* Runs gray or saturation on a frame and compares with OpenCV. */
-static err_stats against_opencv(const idra_logpolar *lp, const uint8_t *pixels, int channels, cvref_kind kind) {
+static err_stats against_opencv(idra_logpolar *lp, const uint8_t *pixels, int channels, cvref_kind kind) {
   const idra_logpolar_params *p = &lp->params;
   size_t n = idra_logpolar_len(lp);
   idra_s *got = malloc((n + 1) * sizeof *got);
@@ -265,6 +265,54 @@ static void stride_and_repeated_calls(void **state) {
   /* No state between calls: the second call on the same frame repeats the first. */
   assert_int_equal(idra_logpolar_saturation(&lp, &packed, b1), IDRA_OK);
   assert_memory_equal(a1, b1, sizeof a1);
+}
+
+/* The inner rings read through the pixel box: the same values as reading
+ * every cell's own taps (the map with box_cells = 0), for gray, saturation
+ * and both, on maps of several shapes, random and shape frames. */
+static void box_cells_equal_their_own_taps(void **state) {
+  (void)state;
+  static const uint16_t shapes[][4] = {{W, H, 32, 32}, {64, 48, 32, 32}, {400, 300, 64, 128}, {W, H, 16, 64}, {9, 7, 3, 16}};
+  static uint8_t big[400 * 300 * 3];
+  static idra_s g1[8192], s1[8192], g2[8192], s2[8192], g3[8192], s3[8192];
+  for (size_t k = 0; k < sizeof shapes / sizeof shapes[0]; k++) {
+    idra_logpolar_params p = idra_logpolar_default_params(shapes[k][0], shapes[k][1]);
+    p.rings = shapes[k][2];
+    p.wedges = shapes[k][3];
+    if (k == 3) p.r_outer = S(80); /* beyond the frame: clamped taps */
+    idra_arena a;
+    arena_fresh(&a);
+    idra_logpolar lp;
+    assert_int_equal(idra_logpolar_init(&lp, &p, &a), IDRA_OK);
+    assert_true(a.used <= idra_logpolar_bytes(&p));
+    const size_t n = idra_logpolar_len(&lp);
+    assert_true(lp.box_cells > 0 && lp.box_cells <= n && lp.box_cells % p.wedges == 0);
+    for (size_t c = 0; c < lp.box_cells; c++) {
+      const idra_logpolar_tap *t = &lp.taps[c];
+      assert_true(t->x0 >= lp.box_x && t->x0 + 1 < lp.box_x + lp.box_w);
+      assert_true(t->y0 >= lp.box_y && t->y0 + 1 < lp.box_y + lp.box_h);
+    }
+    idra_logpolar direct = lp;
+    direct.box_cells = 0;
+    for (int f = 0; f < 4; f++) {
+      if (f < 2) {
+        idra_rng r;
+        idra_rng_seed(&r, 40 + (uint64_t)f, k);
+        for (size_t i = 0; i < (size_t)p.width * p.height * 3; i++) big[i] = (uint8_t)idra_rng_below(&r, 256);
+      } else {
+        shapes_frame(big, p.width, p.height, 9 + (uint64_t)f);
+      }
+      idra_image img = idra_image_packed(big, p.width, p.height, IDRA_PIXEL_RGB8);
+      assert_int_equal(idra_logpolar_gray_saturation(&lp, &img, g1, s1), IDRA_OK);
+      assert_int_equal(idra_logpolar_gray(&lp, &img, g2), IDRA_OK);
+      assert_int_equal(idra_logpolar_saturation(&lp, &img, s2), IDRA_OK);
+      assert_int_equal(idra_logpolar_gray_saturation(&direct, &img, g3, s3), IDRA_OK);
+      assert_memory_equal(g1, g3, n * sizeof *g1);
+      assert_memory_equal(s1, s3, n * sizeof *s1);
+      assert_memory_equal(g2, g3, n * sizeof *g2);
+      assert_memory_equal(s2, s3, n * sizeof *s2);
+    }
+  }
 }
 
 static void contrast_normalisation_removes_colour(void **state) {
@@ -632,6 +680,7 @@ int main(void) {
     cmocka_unit_test(gray_and_saturation_match_opencv),
     cmocka_unit_test(other_sizes_match_opencv),
     cmocka_unit_test(stride_and_repeated_calls),
+    cmocka_unit_test(box_cells_equal_their_own_taps),
     cmocka_unit_test(contrast_normalisation_removes_colour),
     cmocka_unit_test(blur_matches_opencv_gaussian),
     cmocka_unit_test(spectrum_is_the_dft_of_the_blurred_rings),

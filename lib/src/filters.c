@@ -45,6 +45,13 @@ static inline int32_t saturation_rgb(const uint8_t *p, const uint32_t *recip) {
   return (int32_t)(((mx - mn) * recip[mx] + 128u) >> 8);
 }
 
+/* BT.601 luma of one RGB pixel on the scale of the packed sums: the
+ * bilinear sum of these over a cell's taps equals luma_packed's sum (the
+ * weights are applied before or after the channel weights, exactly). */
+static inline uint32_t luma_sum(const uint8_t *p) {
+  return (uint32_t)p[0] * LUMA_KR + (uint32_t)p[1] * LUMA_KG + (uint32_t)p[2] * LUMA_KB;
+}
+
 /* v / 2^s rounded to nearest, ties away from zero, for either sign. */
 static inline int64_t rshift_round(int64_t v, int s) {
   uint64_t u = v >= 0 ? (uint64_t)v : -(uint64_t)v;
@@ -164,22 +171,79 @@ static void bilinear_tap(idra_s x, idra_s y, uint16_t width, uint16_t height, id
   t->w[3] = (uint16_t)w11;
 }
 
+/* The pixel box of the inner rings (see idra_logpolar): rings 0..rings-1
+ * read through a box_w x box_h box at (box_x, box_y). Depends on the
+ * parameters only, so idra_logpolar_bytes sizes it exactly. */
+typedef struct box_layout {
+  uint16_t rings;
+  int32_t x, y, w, h;
+} box_layout;
+
+/* The box around the taps of rings 0..k-1 (k >= 1): ring k-1's disk, with
+ * a pixel of margin for the rounding of the sample points and one for the
+ * right and lower taps, clamped to the frame (as the taps are). */
+static void box_of_rings(const idra_logpolar_params *p, uint16_t k, box_layout *b) {
+  idra_s r = idra_logpolar_ring_radius(p, (uint16_t)(k - 1)), frac;
+  idra_s cx = idra_div_int(idra_from_int(p->width - 1), 2), cy = idra_div_int(idra_from_int(p->height - 1), 2);
+  int32_t x0 = split_floor(idra_sub(cx, r), &frac) - 1, x1 = split_floor(idra_add(cx, r), &frac) + 2;
+  int32_t y0 = split_floor(idra_sub(cy, r), &frac) - 1, y1 = split_floor(idra_add(cy, r), &frac) + 2;
+  x0 = x0 < 0 ? 0 : x0;
+  y0 = y0 < 0 ? 0 : y0;
+  x1 = x1 > p->width - 1 ? p->width - 1 : x1;
+  y1 = y1 > p->height - 1 ? p->height - 1 : y1;
+  b->rings = k;
+  b->x = x0;
+  b->y = y0;
+  b->w = x1 - x0 + 1;
+  b->h = y1 - y0 + 1;
+}
+
+/* Rings join the box from the centre while each adds no more pixels to it
+ * than it has taps (converting a box pixel costs about what reading one tap
+ * directly does; the box's cells then cost a quarter of that per tap). */
+static void box_layout_of(const idra_logpolar_params *p, box_layout *b) {
+  memset(b, 0, sizeof *b);
+  uint32_t area = 0, ring_taps = 4u * p->wedges;
+  for (uint16_t k = 1; k <= p->rings; k++) {
+    box_layout t;
+    box_of_rings(p, k, &t);
+    uint32_t a = (uint32_t)t.w * (uint32_t)t.h;
+    if (a - area > ring_taps) break; /* boxes grow with k: a >= area */
+    *b = t;
+    area = a;
+  }
+}
+
 size_t idra_logpolar_bytes(const idra_logpolar_params *params) {
   if (!logpolar_params_valid(params)) return 0;
   size_t total = 0, cells = (size_t)params->rings * params->wedges;
+  box_layout b;
+  box_layout_of(params, &b);
   if (idra_arena_size_add(&total, cells * sizeof(idra_logpolar_tap), 4) != IDRA_OK ||
-      idra_arena_size_add(&total, 256 * sizeof(uint32_t), 4) != IDRA_OK)
+      idra_arena_size_add(&total, 256 * sizeof(uint32_t), 4) != IDRA_OK ||
+      (b.rings && idra_arena_size_add(&total, (size_t)b.w * (size_t)b.h * 2 * sizeof(uint32_t), 4) != IDRA_OK))
     return 0;
   return total;
+}
+
+/* 1 if every tap of the first n cells lies inside the box. */
+static int taps_in_box(const idra_logpolar_tap *taps, size_t n, const box_layout *b) {
+  for (size_t c = 0; c < n; c++)
+    if (taps[c].x0 < b->x || taps[c].x0 + 1 >= b->x + b->w || taps[c].y0 < b->y || taps[c].y0 + 1 >= b->y + b->h)
+      return 0;
+  return 1;
 }
 
 int idra_logpolar_init(idra_logpolar *lp, const idra_logpolar_params *params, idra_arena *arena) {
   if (!lp || !arena || !logpolar_params_valid(params)) return IDRA_EINVAL;
   idra_arena_mark_t mark = idra_arena_mark(arena);
   size_t cells = (size_t)params->rings * params->wedges;
+  box_layout b;
+  box_layout_of(params, &b);
   idra_logpolar_tap *taps = idra_arena_alloc(arena, cells * sizeof *taps, 4);
   uint32_t *recip = idra_arena_alloc(arena, 256 * sizeof *recip, 4);
-  if (!taps || !recip) {
+  uint32_t *box = b.rings ? idra_arena_zalloc(arena, (size_t)b.w * (size_t)b.h * 2 * sizeof *box, 4) : NULL;
+  if (!taps || !recip || (b.rings && !box)) {
     idra_arena_reset(arena, mark);
     return IDRA_ENOMEM;
   }
@@ -194,6 +258,15 @@ int idra_logpolar_init(idra_logpolar *lp, const idra_logpolar_params *params, id
   lp->params = *params;
   lp->taps = taps;
   lp->sat_recip = recip;
+  /* The margin keeps every inner tap inside the box; should one not be,
+   * every cell reads its pixels directly (same values, slower). */
+  size_t inner = (size_t)b.rings * params->wedges;
+  lp->box_cells = taps_in_box(taps, inner, &b) ? (uint32_t)inner : 0;
+  lp->box_x = (uint16_t)b.x;
+  lp->box_y = (uint16_t)b.y;
+  lp->box_w = (uint16_t)b.w;
+  lp->box_h = (uint16_t)b.h;
+  lp->box = box;
   return IDRA_OK;
 }
 
@@ -219,14 +292,6 @@ static inline int32_t gray_cell(const idra_logpolar_tap *t, const uint8_t *p, si
   return luma_packed(acc, BILINEAR_BITS);
 }
 
-static void gray_pass_rgb(const idra_logpolar *lp, const idra_image *img, idra_s *out) {
-  const size_t cells = idra_logpolar_len(lp), st = img->stride;
-  for (size_t c = 0; c < cells; c++) {
-    const idra_logpolar_tap *t = &lp->taps[c];
-    out[c] = from_q16(gray_cell(t, TAP_PIXEL(t, 3), st));
-  }
-}
-
 static void gray_pass_gray(const idra_logpolar *lp, const idra_image *img, idra_s *out) {
   const size_t cells = idra_logpolar_len(lp), st = img->stride;
   for (size_t c = 0; c < cells; c++) {
@@ -245,37 +310,86 @@ static inline int32_t sat_cell(const idra_logpolar_tap *t, const uint8_t *p, siz
   return (acc + BILINEAR_ONE / 2) >> BILINEAR_BITS;
 }
 
-int idra_logpolar_gray(const idra_logpolar *lp, const idra_image *img, idra_s *out) {
+/* Luma sum and saturation of every box pixel (saturation only if asked). */
+static void box_fill(const idra_logpolar *lp, const idra_image *img, int want_sat) {
+  const uint32_t *recip = lp->sat_recip;
+  const size_t w = lp->box_w, h = lp->box_h, st = img->stride;
+  const uint8_t *row = img->data + (size_t)lp->box_y * st + (size_t)lp->box_x * 3;
+  uint32_t *v = lp->box;
+  for (size_t y = 0; y < h; y++, row += st, v += 2 * w) {
+    if (want_sat)
+      for (size_t x = 0; x < w; x++) {
+        v[2 * x] = luma_sum(row + 3 * x);
+        v[2 * x + 1] = (uint32_t)saturation_rgb(row + 3 * x, recip);
+      }
+    else
+      for (size_t x = 0; x < w; x++) v[2 * x] = luma_sum(row + 3 * x);
+  }
+}
+
+/* Gray and/or saturation (either may be NULL) of an RGB frame: the box's
+ * cells from the converted box pixels, the rest from their own taps. Both
+ * give exactly the values of the per-tap formulas above. The map's fields
+ * are read into locals first: the output stores could alias them. */
+static void rgb_pass(idra_logpolar *lp, const idra_image *img, idra_s *gray, idra_s *sat) {
+  const size_t cells = idra_logpolar_len(lp), st = img->stride, inner = lp->box_cells;
+  const idra_logpolar_tap *taps = lp->taps;
+  const uint32_t *recip = lp->sat_recip;
+  const uint8_t *data = img->data;
+  size_t c = 0;
+  if (inner) {
+    box_fill(lp, img, sat != NULL);
+    const uint32_t *box = lp->box;
+    const size_t bw = lp->box_w, row = 2 * bw, origin = (size_t)lp->box_y * bw + lp->box_x;
+    for (; c < inner; c++) {
+      const idra_logpolar_tap t = taps[c];
+      const uint32_t *a = box + 2 * ((size_t)t.y0 * bw + t.x0 - origin), *b = a + row;
+      if (gray) {
+        uint64_t y = (uint64_t)t.w[0] * a[0] + (uint64_t)t.w[1] * a[2] + (uint64_t)t.w[2] * b[0] +
+                     (uint64_t)t.w[3] * b[2];
+        gray[c] = from_q16((int32_t)((y + (UINT64_C(1) << 25)) >> 26));
+      }
+      if (sat) {
+        uint32_t q = t.w[0] * a[1] + t.w[1] * a[3] + t.w[2] * b[1] + t.w[3] * b[3];
+        sat[c] = from_q16((int32_t)((q + BILINEAR_ONE / 2) >> BILINEAR_BITS));
+      }
+    }
+  }
+  for (; c < cells; c++) {
+    const idra_logpolar_tap t = taps[c];
+    const uint8_t *p = data + (size_t)t.y0 * st + (size_t)t.x0 * 3;
+    if (gray) gray[c] = from_q16(gray_cell(&t, p, st));
+    if (sat) sat[c] = from_q16(sat_cell(&t, p, st, recip));
+  }
+}
+
+int idra_logpolar_gray(idra_logpolar *lp, const idra_image *img, idra_s *out) {
   if (!lp || !out || !lp->taps) return IDRA_EINVAL;
   int rc = check_image(img, lp->params.width, lp->params.height);
   if (rc != IDRA_OK) return rc;
   const size_t cells = idra_logpolar_len(lp);
   if (img->format == IDRA_PIXEL_RGB8)
-    gray_pass_rgb(lp, img, out);
+    rgb_pass(lp, img, out, NULL);
   else
     gray_pass_gray(lp, img, out);
   if (lp->params.contrast == IDRA_CONTRAST_MINMAX) contrast_minmax(out, cells, lp->params.contrast_floor);
   return IDRA_OK;
 }
 
-int idra_logpolar_saturation(const idra_logpolar *lp, const idra_image *img, idra_s *out) {
+int idra_logpolar_saturation(idra_logpolar *lp, const idra_image *img, idra_s *out) {
   if (!lp || !out || !lp->taps) return IDRA_EINVAL;
   int rc = check_image(img, lp->params.width, lp->params.height);
   if (rc != IDRA_OK) return rc;
-  const size_t cells = idra_logpolar_len(lp), st = img->stride;
+  const size_t cells = idra_logpolar_len(lp);
   if (img->format == IDRA_PIXEL_GRAY8) { /* no colour, no saturation */
     for (size_t c = 0; c < cells; c++) out[c] = 0;
     return IDRA_OK;
   }
-  const uint32_t *recip = lp->sat_recip;
-  for (size_t c = 0; c < cells; c++) {
-    const idra_logpolar_tap *t = &lp->taps[c];
-    out[c] = from_q16(sat_cell(t, TAP_PIXEL(t, 3), st, recip));
-  }
+  rgb_pass(lp, img, NULL, out);
   return IDRA_OK;
 }
 
-int idra_logpolar_gray_saturation(const idra_logpolar *lp, const idra_image *img, idra_s *gray, idra_s *sat) {
+int idra_logpolar_gray_saturation(idra_logpolar *lp, const idra_image *img, idra_s *gray, idra_s *sat) {
   if (!lp || !gray || !sat || !lp->taps) return IDRA_EINVAL;
   int rc = check_image(img, lp->params.width, lp->params.height);
   if (rc != IDRA_OK) return rc;
@@ -283,14 +397,8 @@ int idra_logpolar_gray_saturation(const idra_logpolar *lp, const idra_image *img
     rc = idra_logpolar_gray(lp, img, gray);
     return rc == IDRA_OK ? idra_logpolar_saturation(lp, img, sat) : rc;
   }
-  const size_t cells = idra_logpolar_len(lp), st = img->stride;
-  const uint32_t *recip = lp->sat_recip;
-  for (size_t c = 0; c < cells; c++) {
-    const idra_logpolar_tap *t = &lp->taps[c];
-    const uint8_t *p = TAP_PIXEL(t, 3);
-    gray[c] = from_q16(gray_cell(t, p, st));
-    sat[c] = from_q16(sat_cell(t, p, st, recip));
-  }
+  const size_t cells = idra_logpolar_len(lp);
+  rgb_pass(lp, img, gray, sat);
   if (lp->params.contrast == IDRA_CONTRAST_MINMAX) contrast_minmax(gray, cells, lp->params.contrast_floor);
   return IDRA_OK;
 }

@@ -26,7 +26,8 @@
  * test/test_filters.c checks that on the same frames.
  *
  * Cost: the sampling map is a table built once at init in arena storage; a
- * step is one pass over it (4 bilinear taps per cell for gray/saturation).
+ * step is one pass over it (4 bilinear taps per cell for gray/saturation,
+ * the inner rings' pixels converted once each: see idra_logpolar).
  * Arithmetic is integer-only in both scalar builds: 8-bit pixels, per-pixel
  * values in Q16 (1.0 = 65536), table weights in Q12, 32- and 64-bit sums;
  * only the final value is converted to idra_s. The tables themselves are
@@ -131,11 +132,21 @@ typedef struct idra_logpolar_tap {
   uint16_t w[4];    /* weights of those taps, in that order */
 } idra_logpolar_tap;
 
-/* A built map: the struct points into the arena given to init. */
+/* A built map: the struct points into the arena given to init. The inner
+ * rings sample overlapping pixels (a ring of radius r < wedges / 2 pi has
+ * its taps less than a pixel apart, and neighbouring rings share pixels),
+ * so an RGB pass first converts the pixel box around them once (luma and
+ * saturation per pixel) and interpolates their cells from it; the other
+ * cells read their 4 pixels directly. A ring joins the box while that adds
+ * no more pixels to it than the ring has taps. */
 typedef struct idra_logpolar {
   idra_logpolar_params params;
   idra_logpolar_tap *taps; /* rings * wedges cells, row-major (ring, wedge) */
   uint32_t *sat_recip;     /* 256 entries: round(2^24 / v), the HSV saturation divisor */
+  uint32_t box_cells;      /* cells (whole inner rings, first in taps) interpolated from the box; may be 0 */
+  uint16_t box_x, box_y;   /* top-left pixel of the box */
+  uint16_t box_w, box_h;   /* box size, px (0 x 0 when there is no box) */
+  uint32_t *box;           /* scratch of the RGB passes: box_w * box_h pixels, row-major, 2 values each */
 } idra_logpolar;
 
 /* 32 x 32 map of a width x height frame: r_in 1 px, r_out height / 2, no
@@ -156,18 +167,19 @@ idra_s idra_logpolar_ring_radius(const idra_logpolar_params *params, uint16_t ri
 
 /* Log-polar luma (BT.601: 0.299 R + 0.587 G + 0.114 B, / 255; a gray frame
  * is used as is) into out[0 .. rings*wedges), in [0, 1], then the contrast
- * normalisation of params. IDRA_EMISMATCH if the frame size differs from the
- * map's, IDRA_EINVAL for a NULL pointer, unknown format or short stride. */
-int idra_logpolar_gray(const idra_logpolar *lp, const idra_image *img, idra_s *out) IDRA_MUST_CHECK;
+ * normalisation of params. Overwrites the map's box scratch (one call at a
+ * time per map). IDRA_EMISMATCH if the frame size differs from the map's,
+ * IDRA_EINVAL for a NULL pointer, unknown format or short stride. */
+int idra_logpolar_gray(idra_logpolar *lp, const idra_image *img, idra_s *out) IDRA_MUST_CHECK;
 
 /* Log-polar HSV saturation S = (max - min) / max of each pixel (0 where
  * max = 0; a gray frame gives 0), interpolated like the gray map, in [0, 1].
- * Errors as idra_logpolar_gray. */
-int idra_logpolar_saturation(const idra_logpolar *lp, const idra_image *img, idra_s *out) IDRA_MUST_CHECK;
+ * Scratch and errors as idra_logpolar_gray. */
+int idra_logpolar_saturation(idra_logpolar *lp, const idra_image *img, idra_s *out) IDRA_MUST_CHECK;
 
 /* Both of the above from one pass over the table (what experiment 1 needs
  * each step; cheaper than two calls). gray and sat must not overlap. */
-int idra_logpolar_gray_saturation(const idra_logpolar *lp, const idra_image *img, idra_s *gray,
+int idra_logpolar_gray_saturation(idra_logpolar *lp, const idra_image *img, idra_s *gray,
                                   idra_s *sat) IDRA_MUST_CHECK;
 
 /* The angular spectrum filter (beyond the thesis, DESIGN.md §7):
