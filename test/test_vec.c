@@ -167,6 +167,40 @@ static void huge_sums_saturate(void **state) {
 #endif
 }
 
+/* idra_mat_tvec's column sums equal the exact (wide) dot product of each
+ * column with x, rounded and saturated, on both sides of its plain-int64
+ * bound m * max|x| < 2^32 (fixed build), with A at its extremes or random. */
+static void transposed_product_is_exact_at_its_bound(void **state) {
+  (void)state;
+#if IDRA_SCALAR_FIXED
+  enum { M = 7, N = 70 };
+  static idra_s A[M * N];
+  idra_s x[M], col[M], t[N];
+  idra_rng r;
+  idra_rng_seed(&r, 5, 9);
+  /* |x| just inside the bound, just outside, and far outside (where plain
+   * int64 sums of S_MAX * x would overflow) */
+  const idra_s mags[3] = {(idra_s)((UINT64_C(1) << 32) / M - 1), (idra_s)((UINT64_C(1) << 32) / M), IDRA_S_MAX};
+  for (int pattern = 0; pattern < 2; pattern++)
+    for (int side = 0; side < 3; side++) {
+      /* pattern 0: every column all S_MAX (even j) or all S_MIN (odd j), x of one sign: the largest sums */
+      for (size_t i = 0; i < M * N; i++)
+        A[i] = pattern == 0 ? (i % 2 ? IDRA_S_MIN : IDRA_S_MAX) : (idra_s)idra_rng_u32(&r) / 256;
+      for (size_t i = 0; i < M; i++) x[i] = pattern == 0 ? mags[side] : (i % 3 == 1 ? -1 : 1) * mags[side] / (idra_s)(i + 1);
+      idra_mat_tvec(t, A, x, M, N);
+      for (size_t j = 0; j < N; j++) {
+        for (size_t i = 0; i < M; i++) col[i] = A[i * N + j];
+        assert_int_equal(t[j], idra_acc_to_s(idra_vec_dot_acc(col, x, M)));
+      }
+    }
+#else
+  /* float: column sums in order, as idra_vec_dot's lanes do not apply */
+  idra_s A[6] = {1.5f, -2.0f, 0.25f, 4.0f, 3.0f, -1.0f}, x[2] = {2.0f, 0.5f}, t[3];
+  idra_mat_tvec(t, A, x, 2, 3);
+  assert_true(t[0] == 5.0f && t[1] == -2.5f && t[2] == 0.0f);
+#endif
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(dot_sum_dist_norm_match_references),
@@ -174,6 +208,7 @@ int main(void) {
     cmocka_unit_test(matrix_products_match_references),
     cmocka_unit_test(normalize_argmax_argmin_max),
     cmocka_unit_test(huge_sums_saturate),
+    cmocka_unit_test(transposed_product_is_exact_at_its_bound),
   };
   return cmocka_run_group_tests_name("vec_" IDRA_SCALAR_NAME, tests, NULL, NULL);
 }

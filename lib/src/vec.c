@@ -87,8 +87,33 @@ void idra_mat_vec(idra_s *out, const idra_s *A, const idra_s *x, size_t m, size_
 
 void idra_mat_tvec(idra_s *out, const idra_s *A, const idra_s *x, size_t m, size_t n) {
 #if IDRA_SCALAR_FIXED
-  /* Column sums need their own exact accumulators: one pass per column keeps
-   * the code free of a scratch buffer, at the price of strided reads. */
+  /* When m * max|x| < 2^32, no partial column sum can leave int64 (|A| <
+   * 2^31): plain sums are exact, taken for a chunk of columns at a time with
+   * the rows outer (A read in order; e.g. a primitive bank times movement
+   * weights in [0, 1]). */
+  uint64_t xmax = 0;
+  for (size_t i = 0; i < m; i++) {
+    uint64_t u = x[i] < 0 ? 0u - (uint64_t)x[i] : (uint64_t)x[i];
+    if (u > xmax) xmax = u;
+  }
+  if (m <= UINT32_MAX && (m == 0 || xmax < (UINT64_C(1) << 32) / m)) {
+    enum { CHUNK = 64 };
+    for (size_t j0 = 0; j0 < n; j0 += CHUNK) {
+      const size_t len = n - j0 < CHUNK ? n - j0 : CHUNK;
+      int64_t acc[CHUNK];
+      for (size_t k = 0; k < len; k++) acc[k] = 0;
+      for (size_t i = 0; i < m; i++) {
+        const int64_t xi = x[i];
+        const idra_s *row = A + i * n + j0;
+        for (size_t k = 0; k < len; k++) acc[k] += row[k] * xi;
+      }
+      for (size_t k = 0; k < len; k++) out[j0 + k] = idra_acc_to_s(acc[k]);
+    }
+    return;
+  }
+  /* Otherwise column sums need their own exact accumulators: one pass per
+   * column keeps the code free of a scratch buffer, at the price of strided
+   * reads. */
   for (size_t j = 0; j < n; j++) {
     wide_sum w = {0, 0};
     for (size_t i = 0; i < m; i++) wide_add(&w, (int64_t)A[i * n + j] * x[i]);
