@@ -4,7 +4,10 @@
  * a plain-double reference measured in the same run (the 32 x 1,024
  * matrix-vector product of IM1's projection), and the agent's arena bytes
  * in run storage (what a board holds after loading saved state).
- * Target: <= 50 us per step in the fixed build. Never pass/fail on timing. */
+ * Target: <= 50 us per step in the fixed build. The median step is the
+ * figure to compare (a loaded machine inflates the mean through
+ * preemptions; the worst step is printed too), and the reference is the
+ * best of 20 runs. Never pass/fail on timing. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 #include <stdlib.h>
@@ -26,18 +29,39 @@ static double reference_us(void) {
   static double m[32 * 1024], x[1024], y[32];
   for (int i = 0; i < 32 * 1024; i++) m[i] = (i % 97) * 0.01;
   for (int i = 0; i < 1024; i++) x[i] = (i % 13) * 0.1;
-  const int reps = 20000;
-  double t0 = now_s();
-  for (int r = 0; r < reps; r++) {
-    x[r & 1023] += 1e-9;
-    for (int i = 0; i < 32; i++) {
-      double s = 0;
-      for (int j = 0; j < 1024; j++) s += m[i * 1024 + j] * x[j];
-      y[i] = s;
+  const int reps = 1000;
+  double best = 1e30;
+  for (int run = 0; run < 20; run++) {
+    double t0 = now_s();
+    for (int r = 0; r < reps; r++) {
+      x[r & 1023] += 1e-9;
+      for (int i = 0; i < 32; i++) {
+        double s = 0;
+        for (int j = 0; j < 1024; j++) s += m[i * 1024 + j] * x[j];
+        y[i] = s;
+      }
+      sink += y[r & 31];
     }
-    sink += y[r & 31];
+    double dt = (now_s() - t0) / reps * 1e6;
+    if (dt < best) best = dt;
   }
-  return (now_s() - t0) / reps * 1e6;
+  return best;
+}
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* The 1-minute load average (Linux), or -1. */
+static double load_average(void) {
+  double l = -1;
+  FILE *f = fopen("/proc/loadavg", "r");
+  if (f) {
+    if (fscanf(f, "%lf", &l) != 1) l = -1;
+    fclose(f);
+  }
+  return l;
 }
 
 static int bench_preset(idra_motor_preset_id preset, double ref) {
@@ -72,7 +96,8 @@ static int bench_preset(idra_motor_preset_id preset, double ref) {
   if (!blob || idra_agent_save(&ag, blob, cap, &len) ||
       idra_agent_init(&run, &d.agent, IDRA_IM_STORAGE_RUN, &run_arena, NULL, NULL) || idra_agent_load(&run, blob, len))
     return 4;
-  const int steps = 3000;
+  enum { steps = 3000 };
+  static double times[steps];
   double total = 0, worst = 0;
   for (int k = 0; k < steps; k++) {
     toy_arm_render(&arm, frame);
@@ -83,13 +108,17 @@ static int bench_preset(idra_motor_preset_id preset, double ref) {
     double dt = now_s() - t0;
     if (rc) return 5;
     total += dt;
+    times[k] = dt;
     if (k >= 100 && dt > worst) worst = dt;
     toy_arm_execute(&arm, out.commands[0].profiles, out.commands[0].samples, out.commands[0].stroke);
   }
   double mean = total / steps * 1e6;
-  printf("%-9s %s: agent step %.1f us mean (worst %.1f us) = %.1fx the reference; run-storage arena %zu bytes"
-         " (used %zu), training arena %zu, training workspace %zu, saved state %zu bytes, table %u x %u\n",
-         idra_motor_preset_get(preset)->name, IDRA_SCALAR_FIXED ? "fixed" : "float", mean, worst * 1e6, mean / ref,
+  qsort(times, steps, sizeof times[0], cmp_double);
+  double median = times[steps / 2] * 1e6;
+  printf("%-9s %s: agent step %.1f us median = %.2fx the reference (mean %.1f, worst %.1f us); run-storage arena"
+         " %zu bytes (used %zu), training arena %zu, training workspace %zu, saved state %zu bytes, table %u x %u\n",
+         idra_motor_preset_get(preset)->name, IDRA_SCALAR_FIXED ? "fixed" : "float", median, median / ref, mean,
+         worst * 1e6,
          run_bytes, run_arena.used, bytes, ws_bytes, len, run.motor.slots[0].table.n_states_seen,
          run.motor.slots[0].table.n_movements);
   free(buf);
@@ -101,7 +130,8 @@ static int bench_preset(idra_motor_preset_id preset, double ref) {
 
 int main(void) {
   double ref = reference_us();
-  printf("reference: 32 x 1024 double matrix-vector product %.2f us\n", ref);
+  printf("reference: 32 x 1024 double matrix-vector product %.2f us (best of 20 runs); load average %.2f\n", ref,
+         load_average());
   for (int p = 0; p < IDRA_PRESET_COUNT; p++) {
     int rc = bench_preset((idra_motor_preset_id)p, ref);
     if (rc) {

@@ -8,6 +8,8 @@
  *         (joints), IM3 (layer 2, fed by both: 256 -> 32 -> 128);
  *   proj+act: the IM's projection (1,024 -> 32), L2 normalisation and the
  *         activations of 128 categories, alone (issue 3's kernel target).
+ * Each time is the best of 250 short runs (per call), so a loaded machine
+ * mostly shows in the spread, not the figures; the load average is printed.
  * The reference measured in the same run is a plain float32 32 x 1,024
  * matrix-vector product in C; bench/net_vs_numpy.py adds numpy's. Models
  * are trained on synthetic frames (a dark disc or square of random gray at
@@ -38,20 +40,33 @@ static double now_ns(void) {
   return (double)t.tv_sec * 1e9 + (double)t.tv_nsec;
 }
 
-/* Best of 5 runs of n calls, ns per call. */
-#define BEST_NS(out, n, stmt)                   \
-  do {                                          \
-    double best_ = 1e30;                        \
-    for (int run_ = 0; run_ < 5; run_++) {      \
-      double t0_ = now_ns();                    \
-      for (int it = 0; it < (n); it++) {        \
-        stmt;                                   \
-      }                                         \
-      double dt_ = (now_ns() - t0_) / (n);      \
-      if (dt_ < best_) best_ = dt_;             \
-    }                                           \
-    (out) = best_;                              \
+/* Best of 250 short runs of n / 50 calls (5 n calls in all), ns per call:
+ * short runs let the best one miss the preemptions of a shared machine. */
+#define BEST_NS(out, n, stmt)                          \
+  do {                                                 \
+    const int per_ = (n) / 50 > 0 ? (n) / 50 : 1;      \
+    double best_ = 1e30;                               \
+    for (int run_ = 0; run_ < 250; run_++) {           \
+      double t0_ = now_ns();                           \
+      for (int it = run_ * per_; it < (run_ + 1) * per_; it++) { \
+        stmt;                                          \
+      }                                                \
+      double dt_ = (now_ns() - t0_) / per_;            \
+      if (dt_ < best_) best_ = dt_;                    \
+    }                                                  \
+    (out) = best_;                                     \
   } while (0)
+
+/* The 1-minute load average (Linux), or -1: timings on a shared machine. */
+static double load_average(void) {
+  double l = -1;
+  FILE *f = fopen("/proc/loadavg", "r");
+  if (f) {
+    if (fscanf(f, "%lf", &l) != 1) l = -1;
+    fclose(f);
+  }
+  return l;
+}
 
 static void draw(uint8_t *f, idra_rng *r) {
   int cx = 20 + (int)idra_rng_below(r, W - 40), cy = 20 + (int)idra_rng_below(r, H - 40);
@@ -227,7 +242,9 @@ int main(int argc, char **argv) {
   for (int i = 0; i < FRAMES; i++) pre[i][IDRA_FILTER_JOINT_VECTOR] = (idra_filter_view){joints, 4};
   BEST_NS(net2_ns, 2000, if (idra_net_step(&e2->net, pre[it % FRAMES], 0)) abort());
 
-  printf("IA step, %s build (reference: float32 32x1024 mat-vec in C, %.0f ns)\n", IDRA_SCALAR_NAME, ref_ns);
+  printf("IA step, %s build (reference: float32 32x1024 mat-vec in C, %.0f ns); best of 250 short runs, load "
+         "average %.2f\n",
+         IDRA_SCALAR_NAME, ref_ns, load_average());
   printf("  %-52s %9s %8s\n", "", "us", "x ref");
   printf("  %-52s %9.2f %8.1f\n", "proj+act (1024 -> 32, L2, 128 categories)", proj_ns / 1e3, proj_ns / ref_ns);
   printf("  %-52s %9.2f %8.1f\n", "exp1 filters + instinct (gray+sat 1024)", filt_ns / 1e3, filt_ns / ref_ns);
