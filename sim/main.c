@@ -58,6 +58,15 @@ typedef struct pending {
   idra_joint_command_t joint;
 } pending;
 
+/* Realtime: how fast the commands answer the frames. A command for frame
+ * k is on time if it arrives before frame k + 1 is published, late after. */
+#define RT_RING 256
+typedef struct rt_stats {
+  double published_at[RT_RING]; /* now_s() of frame k at [k % RT_RING] */
+  uint64_t on_time, late, unknown; /* commands; unknown = for no recent frame */
+  double delay_sum, delay_max;     /* frame published -> its command received (s) */
+} rt_stats;
+
 typedef struct app {
   options opt;
   sim_scene scene;
@@ -69,6 +78,7 @@ typedef struct app {
   uint64_t stale, refused;
   bool controller_seen;
   pending cmd;
+  rt_stats rt;
   char ch_camera[96], ch_joints[96], ch_truth[96], ch_motor[96], ch_joint_cmd[96], ch_scene[96];
 } app;
 
@@ -108,6 +118,16 @@ static void take_command(app *a, int kind, int64_t seq, void *msg) {
     return;
   }
   if (now) {
+    long next = sim_step_index(a->sim); /* the frame to publish next */
+    if (seq >= 0 && seq < next && next - seq <= RT_RING) {
+      double d = now_s() - a->rt.published_at[seq % RT_RING];
+      a->rt.delay_sum += d;
+      if (d > a->rt.delay_max) a->rt.delay_max = d;
+      if (seq + 1 < next) a->rt.late++;
+      else a->rt.on_time++;
+    } else {
+      a->rt.unknown++;
+    }
     int rc = kind == CMD_MOTOR ? sim_apply_motor_command(a->sim, msg) : sim_apply_joint_command(a->sim, msg);
     if (rc) a->refused++;
     if (kind == CMD_MOTOR) idra_motor_command_t_decode_cleanup(msg);
@@ -161,6 +181,7 @@ static int publish_step(app *a, sim_msgs *m, bool fresh) {
     int64_t utime = a->opt.realtime ? wall_utime() : (int64_t)(sim_time(a->sim) * 1e6 + 0.5);
     sim_msgs_fill(m, a->sim, &a->scene, rgb, &truth, utime, a->session);
     long k = sim_step_index(a->sim);
+    if (a->opt.realtime) a->rt.published_at[k % RT_RING] = now_s();
     if (a->opt.snapshot && k % a->opt.snapshot_every == 0) {
       char path[1200];
       snprintf(path, sizeof path, "%s/frame_%06ld.png", a->opt.snapshot, k);
@@ -270,6 +291,14 @@ static int run_realtime(app *a) {
     double now = now_s();
     while (sim_time(a->sim) + dt <= now - t0) sim_tick(a->sim);
     if (now >= next_pub) {
+      /* commands that came while this process was not running belong before the frame */
+      int got;
+      while ((got = lcm_handle_timeout(a->lcm, 0)) > 0) {
+      }
+      if (got < 0) {
+        fprintf(stderr, "idra-sim: LCM receive failed\n");
+        return 1;
+      }
       if (publish_step(a, &m, true)) return 1;
       published++;
       next_pub += period;
@@ -431,6 +460,14 @@ int main(int argc, char **argv) {
   fprintf(stderr, "idra-sim: %ld steps, %llu commands accepted, %llu dropped (malformed), %llu stale, %llu refused\n",
           sim_step_index(a.sim), (unsigned long long)a.counters.accepted, (unsigned long long)a.counters.dropped,
           (unsigned long long)a.stale, (unsigned long long)a.refused);
+  if (a.opt.realtime) {
+    uint64_t n = a.rt.on_time + a.rt.late;
+    fprintf(stderr,
+            "idra-sim: realtime at %g Hz: %ld frames published, %llu commands on time, %llu late (after the next "
+            "frame), %llu for no recent frame; frame to command mean %.1f ms, max %.1f ms\n",
+            a.opt.rate, sim_step_index(a.sim), (unsigned long long)a.rt.on_time, (unsigned long long)a.rt.late,
+            (unsigned long long)a.rt.unknown, n ? 1e3 * a.rt.delay_sum / (double)n : 0.0, 1e3 * a.rt.delay_max);
+  }
   lcm_destroy(a.lcm);
   sim_destroy(a.sim);
   sim_scene_free(&a.scene);

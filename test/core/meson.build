@@ -20,3 +20,10 @@ if get_option('sim')
     depends : [idra_core_exe, idra_sim_exe, idra_report_exe], timeout : 400, is_parallel : false,
     suite : ['exp2_e2e'])
 endif
+# idra-sim --realtime (no lockstep) with idra-core: the loop keeps up and
+# nothing is dropped (~25 s: a quick lockstep training, then 300 frames at 20 Hz).
+if get_option('sim')
+  test('realtime_loop', find_program('realtime_test.sh'),
+    args : [meson.project_build_root(), meson.project_source_root()],
+    depends : [idra_core_exe, idra_sim_exe, idra_report_exe], timeout : 180, is_parallel : false)
+endif
