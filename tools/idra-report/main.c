@@ -254,77 +254,155 @@ typedef struct seed_result {
   long steps;
 } seed_result;
 
+/* ---- what exp1 and exp2 share: arguments, per-seed configuration, the
+ * metrics JSON's provenance and its summary of medians ---- */
+
+/* The arguments of `idra-report exp1|exp2`. */
+typedef struct report_args {
+  const char *robot, *net, *scene, *outdir, *commit, *prefix;
+  const char *sets[64];
+  int n_sets;
+  long last; /* exp2: iterations measured at the end of each run */
+  int n_logs;
+  long seeds[MAX_SEEDS];
+  const char *logs[MAX_SEEDS][2]; /* exp1: [0] the log; exp2: the run and the random baseline */
+  char pair[MAX_SEEDS][2048];
+} report_args;
+
+/* Parses the arguments after `idra-report EXP`: exp1 takes --scene and
+ * SEED=LOG, exp2 --last and SEED=RUNLOG,RANDOMLOG. Returns 0, or 2 with a
+ * message. */
+static int parse_report_args(int argc, char **argv, int exp, report_args *a) {
+  memset(a, 0, sizeof *a);
+  a->commit = "unknown", a->prefix = "IDRA_", a->last = 1000;
+  const char *want = exp == 1 ? "SEED=LOG" : "SEED=RUNLOG,RANDOMLOG";
+  for (int i = 0; i < argc; i++) {
+    const char *o = argv[i];
+    const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+    if (!strcmp(o, "--robot") && v) a->robot = v, i++;
+    else if (!strcmp(o, "--net") && v) a->net = v, i++;
+    else if (!strcmp(o, "--scene") && v && exp == 1) a->scene = v, i++;
+    else if (!strcmp(o, "--out") && v) a->outdir = v, i++;
+    else if (!strcmp(o, "--commit") && v) a->commit = v, i++;
+    else if (!strcmp(o, "--prefix") && v) a->prefix = v, i++;
+    else if (!strcmp(o, "--last") && v && exp == 2) {
+      char *end;
+      a->last = strtol(v, &end, 10), i++;
+      if (*end || a->last < 1) return fprintf(stderr, "idra-report: --last '%s': a positive integer\n", v), 2;
+    } else if (!strcmp(o, "--set") && v && a->n_sets < 62) a->sets[a->n_sets++] = v, i++;
+    else if (strchr(o, '=') && o[0] != '-' && a->n_logs < MAX_SEEDS) {
+      char *end;
+      int k = a->n_logs;
+      a->seeds[k] = strtol(o, &end, 10);
+      if (*end != '=') return fprintf(stderr, "idra-report: '%s': expected %s\n", o, want), 2;
+      snprintf(a->pair[k], sizeof a->pair[k], "%s", end + 1);
+      a->logs[k][0] = a->pair[k];
+      if (exp == 2) {
+        char *comma = strchr(a->pair[k], ',');
+        if (!comma) return fprintf(stderr, "idra-report: '%s': expected %s\n", o, want), 2;
+        *comma = '\0';
+        a->logs[k][1] = comma + 1;
+      }
+      a->n_logs++;
+    } else {
+      return fprintf(stderr, "idra-report: exp%d: unexpected '%s'\n%s", exp, o, usage), 2;
+    }
+  }
+  if (!a->robot || !a->net || !a->outdir || !a->n_logs || (exp == 1 && !a->scene)) return fputs(usage, stderr), 2;
+  return 0;
+}
+
+/* The configuration of one seed's run: the files with the --set values
+ * and net.seed=SEED. Returns 0, or 2 with the errors printed. */
+static int load_seed_config(const report_args *a, long seed, cfg_all *cfg) {
+  const char *sets[65];
+  char seed_set[64];
+  memcpy(sets, a->sets, sizeof(const char *) * (size_t)a->n_sets);
+  snprintf(seed_set, sizeof seed_set, "net.seed=%ld", seed);
+  sets[a->n_sets] = seed_set;
+  ini_errors errs = {0};
+  if (cfg_load(cfg, a->robot, a->net, sets, a->n_sets + 1, &errs)) {
+    ini_errors_print(&errs, stderr);
+    return 2;
+  }
+  ini_errors_free(&errs);
+  return 0;
+}
+
+/* Opens DIR/metrics.json and writes its head up to the provenance's list of
+ * --set values; the caller adds its own provenance fields and the seeds.
+ * Returns the file (path in path), or NULL with a message. */
+static FILE *json_begin(const report_args *a, const char *experiment, char *path, size_t cap) {
+  snprintf(path, cap, "%s/metrics.json", a->outdir);
+  FILE *j = fopen(path, "w");
+  if (!j) return fprintf(stderr, "idra-report: cannot write %s\n", path), NULL;
+  fprintf(j, "{\n  \"experiment\": \"%s\",\n  \"provenance\": {\"commit\": \"%s\", \"variant\": \"%s\", \"robot\": \"%s\", "
+             "\"net\": \"%s\", ",
+          experiment, a->commit, IDRA_SCALAR_FIXED ? "fixed" : "float", a->robot, a->net);
+  if (a->scene) fprintf(j, "\"scene\": \"%s\", ", a->scene);
+  fputs("\"sets\": [", j);
+  for (int i = 0; i < a->n_sets; i++) fprintf(j, "%s\"%s\"", i ? ", " : "", a->sets[i]);
+  fputc(']', j);
+  return j;
+}
+
+/* One metric over the seeds, for the summary. */
+typedef struct metric {
+  const char *name;  /* JSON key */
+  const char *label; /* in the printed median line; NULL = JSON only */
+  const char *unit;  /* after the printed median ("x" for ratios) */
+  double v[MAX_SEEDS];
+} metric;
+
 static void stats(const double *v, int n, double *med, double *lo, double *hi) {
   *med = exp1_median(v, (size_t)n);
   *lo = *hi = n ? v[0] : 0;
   for (int i = 1; i < n; i++) *lo = fmin(*lo, v[i]), *hi = fmax(*hi, v[i]);
 }
 
-static void json_stat(FILE *f, const char *name, const seed_result *res, int n, double (*get)(const seed_result *),
-                      int last) {
-  double v[MAX_SEEDS], med, lo, hi;
-  for (int i = 0; i < n; i++) v[i] = get(&res[i]);
-  stats(v, n, &med, &lo, &hi);
-  fprintf(f, "    \"%s\": {\"median\": %.6g, \"min\": %.6g, \"max\": %.6g}%s\n", name, med, lo, hi, last ? "" : ",");
+/* Closes the seeds list and writes the summary (median, min, max of every
+ * metric over the n seeds), then closes the JSON; prints the median line of
+ * the labelled metrics, the path and, if some were refused, how many. */
+static void summary_end(FILE *j, const char *path, const metric *m, int n_metrics, int n, int refused,
+                        const char *refused_what) {
+  double med, lo, hi;
+  fprintf(j, "  ],\n  \"summary\": {\n");
+  for (int k = 0; k < n_metrics; k++) {
+    stats(m[k].v, n, &med, &lo, &hi);
+    fprintf(j, "    \"%s\": {\"median\": %.6g, \"min\": %.6g, \"max\": %.6g}%s\n", m[k].name, med, lo, hi,
+            k + 1 < n_metrics ? "," : "");
+  }
+  fprintf(j, "  }\n}\n");
+  fclose(j);
+  printf("median over %d seed(s):", n);
+  for (int k = 0, shown = 0; k < n_metrics; k++) {
+    if (!m[k].label) continue;
+    stats(m[k].v, n, &med, &lo, &hi);
+    printf("%s%s %.2f%s [%.2f, %.2f]", shown++ ? "  " : " ", m[k].label, med, m[k].unit, lo, hi);
+  }
+  printf("\nwrote %s\n", path);
+  if (refused) printf("%d %s refused (see above): the summary covers %d seed(s)\n", refused, refused_what, n);
 }
-static double g_r1(const seed_result *r) { return r->m.r1; }
-static double g_r2(const seed_result *r) { return r->m.r2; }
-static double g_r3(const seed_result *r) { return r->m.r3; }
-static double g_c1(const seed_result *r) { return r->m.categories_created[0]; }
-static double g_c2(const seed_result *r) { return r->m.categories_created[1]; }
-static double g_c3(const seed_result *r) { return r->m.categories_created[2]; }
 
 static int cmd_exp1(int argc, char **argv) {
-  const char *robot = NULL, *net = NULL, *scene_path = NULL, *outdir = NULL, *commit = "unknown", *prefix = "IDRA_";
-  const char *sets[64];
-  int n_sets = 0;
-  const char *logs[MAX_SEEDS];
-  long seeds[MAX_SEEDS];
-  int n_logs = 0;
-  for (int i = 0; i < argc; i++) {
-    const char *a = argv[i];
-    const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-    if (!strcmp(a, "--robot") && v) robot = v, i++;
-    else if (!strcmp(a, "--net") && v) net = v, i++;
-    else if (!strcmp(a, "--scene") && v) scene_path = v, i++;
-    else if (!strcmp(a, "--out") && v) outdir = v, i++;
-    else if (!strcmp(a, "--commit") && v) commit = v, i++;
-    else if (!strcmp(a, "--prefix") && v) prefix = v, i++;
-    else if (!strcmp(a, "--set") && v && n_sets < 62) sets[n_sets++] = v, i++;
-    else if (strchr(a, '=') && a[0] != '-' && n_logs < MAX_SEEDS) {
-      char *end;
-      seeds[n_logs] = strtol(a, &end, 10);
-      if (*end != '=') return fprintf(stderr, "idra-report: '%s': expected SEED=LOG\n", a), 2;
-      logs[n_logs++] = end + 1;
-    } else {
-      return fprintf(stderr, "idra-report: exp1: unexpected '%s'\n%s", a, usage), 2;
-    }
-  }
-  if (!robot || !net || !scene_path || !outdir || !n_logs) return fputs(usage, stderr), 2;
+  static report_args a;
+  if (parse_report_args(argc, argv, 1, &a)) return 2;
   static sim_scene sc;
-  if (sim_scene_load(scene_path, &sc, stderr)) return 2;
+  if (sim_scene_load(a.scene, &sc, stderr)) return 2;
   int board_a = sim_scene_board(&sc, "A");
   seed_result res[MAX_SEEDS];
   int n_res = 0, refused = 0;
-  for (int li = 0; li < n_logs; li++) {
-    char seed_set[64];
-    snprintf(seed_set, sizeof seed_set, "net.seed=%ld", seeds[li]);
-    sets[n_sets] = seed_set;
+  for (int li = 0; li < a.n_logs; li++) {
     cfg_all cfg;
-    ini_errors errs = {0};
-    if (cfg_load(&cfg, robot, net, sets, n_sets + 1, &errs)) {
-      ini_errors_print(&errs, stderr);
-      return 2;
-    }
-    ini_errors_free(&errs);
+    if (load_seed_config(&a, a.seeds[li], &cfg)) return 2;
     const cfg_robot_behavior *gaze = NULL;
     for (int b = 0; b < cfg.net.n_behaviors; b++)
       if (cfg.robot.behaviors[cfg.net.behaviors[b].robot_behavior].kind == CFG_BEHAVIOR_GAZE)
         gaze = &cfg.robot.behaviors[cfg.net.behaviors[b].robot_behavior];
-    if (!gaze) return fprintf(stderr, "idra-report: %s has no gaze behavior: not an experiment-1 net\n", net), 2;
+    if (!gaze) return fprintf(stderr, "idra-report: %s has no gaze behavior: not an experiment-1 net\n", a.net), 2;
     steps st = {0};
-    if (read_log(logs[li], prefix, &st)) {
-      fprintf(stderr, "idra-report: seed %ld left out\n", seeds[li]);
+    if (read_log(a.logs[li][0], a.prefix, &st)) {
+      fprintf(stderr, "idra-report: seed %ld left out\n", a.seeds[li]);
       refused++;
       free(st.v);
       cfg_free(&cfg);
@@ -332,7 +410,7 @@ static int cmd_exp1(int argc, char **argv) {
     }
     exp1_step *rec = calloc((size_t)st.n, sizeof *rec);
     char csv[1024];
-    snprintf(csv, sizeof csv, "%s/seed%ld_steps.csv", outdir, seeds[li]);
+    snprintf(csv, sizeof csv, "%s/seed%ld_steps.csv", a.outdir, a.seeds[li]);
     FILE *f = fopen(csv, "w");
     if (!f || !rec) return fprintf(stderr, "idra-report: cannot write %s\n", csv), 1;
     fprintf(f, "seq,phase,board,yaw,pitch,gaze_x,gaze_y,fovea,shape,phylogenetic,ontogenetic,relevant,categories\n");
@@ -350,9 +428,9 @@ static int cmd_exp1(int argc, char **argv) {
               r->phylo, r->onto, r->relevant, r->categories);
     }
     fclose(f);
-    double base = baseline_share(&sc, board_a, gaze, (uint64_t)seeds[li] * 7919u + 1000003u);
+    double base = baseline_share(&sc, board_a, gaze, (uint64_t)a.seeds[li] * 7919u + 1000003u);
     seed_result *sr = &res[n_res++];
-    sr->seed = seeds[li], sr->hash = cfg.hash, sr->steps = (long)st.n;
+    sr->seed = a.seeds[li], sr->hash = cfg.hash, sr->steps = (long)st.n;
     exp1_metrics_compute(rec, (size_t)st.n, base, &sr->m);
     const exp1_metrics *m = &sr->m;
     printf("seed %ld: %ld steps; categories per phase %u %u %u; mean phylogenetic %.3f %.3f %.3f; "
@@ -365,14 +443,9 @@ static int cmd_exp1(int argc, char **argv) {
     cfg_free(&cfg);
   }
   char path[1024];
-  snprintf(path, sizeof path, "%s/metrics.json", outdir);
-  FILE *j = fopen(path, "w");
-  if (!j) return fprintf(stderr, "idra-report: cannot write %s\n", path), 1;
-  fprintf(j, "{\n  \"experiment\": \"exp1\",\n  \"provenance\": {\"commit\": \"%s\", \"variant\": \"%s\", \"robot\": \"%s\", "
-             "\"net\": \"%s\", \"scene\": \"%s\", \"sets\": [",
-          commit, IDRA_SCALAR_FIXED ? "fixed" : "float", robot, net, scene_path);
-  for (int i = 0; i < n_sets; i++) fprintf(j, "%s\"%s\"", i ? ", " : "", sets[i]);
-  fprintf(j, "], \"baseline_steps\": %d},\n  \"seeds\": [\n", BASELINE_STEPS);
+  FILE *j = json_begin(&a, "exp1", path, sizeof path);
+  if (!j) return 1;
+  fprintf(j, ", \"baseline_steps\": %d},\n  \"seeds\": [\n", BASELINE_STEPS);
   for (int i = 0; i < n_res; i++) {
     const exp1_metrics *m = &res[i].m;
     fprintf(j,
@@ -387,26 +460,15 @@ static int cmd_exp1(int argc, char **argv) {
             m->p3_star, m->p3_other, m->p3_none, m->p3_onto_star, m->p3_onto_other, m->p3_onto_none, m->star_share,
             m->baseline_share, m->r1, m->r2, m->r3, i + 1 < n_res ? "," : "");
   }
-  fprintf(j, "  ],\n  \"summary\": {\n");
-  json_stat(j, "categories_phase1", res, n_res, g_c1, 0);
-  json_stat(j, "categories_phase2", res, n_res, g_c2, 0);
-  json_stat(j, "categories_phase3", res, n_res, g_c3, 0);
-  json_stat(j, "r1", res, n_res, g_r1, 0);
-  json_stat(j, "r2", res, n_res, g_r2, 0);
-  json_stat(j, "r3", res, n_res, g_r3, 1);
-  fprintf(j, "  }\n}\n");
-  fclose(j);
-  double v[MAX_SEEDS], med[3], lo[3], hi[3];
-  double (*gets[3])(const seed_result *) = {g_r1, g_r2, g_r3};
-  for (int k = 0; k < 3; k++) {
-    for (int i = 0; i < n_res; i++) v[i] = gets[k](&res[i]);
-    stats(v, n_res, &med[k], &lo[k], &hi[k]);
+  metric m[6] = {{.name = "categories_phase1"}, {.name = "categories_phase2"}, {.name = "categories_phase3"},
+                 {.name = "r1", .label = "R1", .unit = ""}, {.name = "r2", .label = "R2", .unit = ""},
+                 {.name = "r3", .label = "R3", .unit = ""}};
+  for (int i = 0; i < n_res; i++) {
+    for (int k = 0; k < 3; k++) m[k].v[i] = res[i].m.categories_created[k];
+    m[3].v[i] = res[i].m.r1, m[4].v[i] = res[i].m.r2, m[5].v[i] = res[i].m.r3;
   }
-  printf("median over %d seed(s): R1 %.2f [%.2f, %.2f]  R2 %.2f [%.2f, %.2f]  R3 %.2f [%.2f, %.2f]\n", n_res, med[0],
-         lo[0], hi[0], med[1], lo[1], hi[1], med[2], lo[2], hi[2]);
-  printf("wrote %s\n", path);
+  summary_end(j, path, m, 6, n_res, refused, "log(s)");
   sim_scene_free(&sc);
-  if (refused) printf("%d log(s) refused (see above): the summary covers %d seed(s)\n", refused, n_res);
   return refused ? 1 : 0;
 }
 
@@ -459,20 +521,6 @@ typedef struct exp2_result {
   double r_high, r_visible, r_centred;
 } exp2_result;
 
-static double e2_high(const exp2_result *r) { return r->r_high; }
-static double e2_visible(const exp2_result *r) { return r->r_visible; }
-static double e2_centred(const exp2_result *r) { return r->r_centred; }
-static double e2_share_high(const exp2_result *r) { return r->run.high; }
-static double e2_share_high_rnd(const exp2_result *r) { return r->rnd.high; }
-
-static void exp2_stat(FILE *f, const char *name, const exp2_result *res, int n, double (*get)(const exp2_result *),
-                      int last) {
-  double v[MAX_SEEDS], med, lo, hi;
-  for (int i = 0; i < n; i++) v[i] = get(&res[i]);
-  stats(v, n, &med, &lo, &hi);
-  fprintf(f, "    \"%s\": {\"median\": %.6g, \"min\": %.6g, \"max\": %.6g}%s\n", name, med, lo, hi, last ? "" : ",");
-}
-
 static void exp2_json_shares(FILE *j, const char *name, const exp2_shares *s) {
   fprintf(j,
           "\"%s\": {\"steps\": %ld, \"window\": %ld, \"high_instinct\": %.5f, \"ball_visible\": %.5f, "
@@ -483,61 +531,20 @@ static void exp2_json_shares(FILE *j, const char *name, const exp2_shares *s) {
 }
 
 static int cmd_exp2(int argc, char **argv) {
-  const char *robot = NULL, *net = NULL, *outdir = NULL, *commit = "unknown", *prefix = "IDRA_";
-  const char *sets[64];
-  int n_sets = 0;
-  const char *logs[MAX_SEEDS][2];
-  long seeds[MAX_SEEDS], last = 1000;
-  int n_logs = 0;
-  static char pairbuf[MAX_SEEDS][2048];
-  for (int i = 0; i < argc; i++) {
-    const char *a = argv[i];
-    const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-    if (!strcmp(a, "--robot") && v) robot = v, i++;
-    else if (!strcmp(a, "--net") && v) net = v, i++;
-    else if (!strcmp(a, "--out") && v) outdir = v, i++;
-    else if (!strcmp(a, "--commit") && v) commit = v, i++;
-    else if (!strcmp(a, "--prefix") && v) prefix = v, i++;
-    else if (!strcmp(a, "--last") && v) {
-      char *end;
-      last = strtol(v, &end, 10), i++;
-      if (*end || last < 1) return fprintf(stderr, "idra-report: --last '%s': a positive integer\n", v), 2;
-    } else if (!strcmp(a, "--set") && v && n_sets < 62) sets[n_sets++] = v, i++;
-    else if (strchr(a, '=') && a[0] != '-' && n_logs < MAX_SEEDS) {
-      char *end;
-      seeds[n_logs] = strtol(a, &end, 10);
-      if (*end != '=') return fprintf(stderr, "idra-report: '%s': expected SEED=RUNLOG,RANDOMLOG\n", a), 2;
-      snprintf(pairbuf[n_logs], sizeof pairbuf[n_logs], "%s", end + 1);
-      char *comma = strchr(pairbuf[n_logs], ',');
-      if (!comma) return fprintf(stderr, "idra-report: '%s': expected SEED=RUNLOG,RANDOMLOG\n", a), 2;
-      *comma = '\0';
-      logs[n_logs][0] = pairbuf[n_logs], logs[n_logs][1] = comma + 1;
-      n_logs++;
-    } else {
-      return fprintf(stderr, "idra-report: exp2: unexpected '%s'\n%s", a, usage), 2;
-    }
-  }
-  if (!robot || !net || !outdir || !n_logs) return fputs(usage, stderr), 2;
+  static report_args a;
+  if (parse_report_args(argc, argv, 2, &a)) return 2;
   exp2_result res[MAX_SEEDS];
   int n_res = 0, refused = 0;
-  for (int li = 0; li < n_logs; li++) {
-    char seed_set[64];
-    snprintf(seed_set, sizeof seed_set, "net.seed=%ld", seeds[li]);
-    sets[n_sets] = seed_set;
+  for (int li = 0; li < a.n_logs; li++) {
     cfg_all cfg;
-    ini_errors errs = {0};
-    if (cfg_load(&cfg, robot, net, sets, n_sets + 1, &errs)) {
-      ini_errors_print(&errs, stderr);
-      return 2;
-    }
-    ini_errors_free(&errs);
+    if (load_seed_config(&a, a.seeds[li], &cfg)) return 2;
     int width = 160, height = 120;
     for (int k = 0; k < cfg.robot.n_sensors; k++)
       if (cfg.robot.sensors[k].type == CFG_SENSOR_CAMERA)
         width = cfg.robot.sensors[k].width, height = cfg.robot.sensors[k].height;
     steps st[2] = {{0}, {0}};
-    if (read_log(logs[li][0], prefix, &st[0]) || read_log(logs[li][1], prefix, &st[1])) {
-      fprintf(stderr, "idra-report: seed %ld left out\n", seeds[li]);
+    if (read_log(a.logs[li][0], a.prefix, &st[0]) || read_log(a.logs[li][1], a.prefix, &st[1])) {
+      fprintf(stderr, "idra-report: seed %ld left out\n", a.seeds[li]);
       refused++;
       free(st[0].v), free(st[1].v);
       cfg_free(&cfg);
@@ -545,14 +552,14 @@ static int cmd_exp2(int argc, char **argv) {
     }
     exp2_result *r = &res[n_res++];
     memset(r, 0, sizeof *r);
-    r->seed = seeds[li], r->hash = cfg.hash;
-    exp2_measure(&st[0], last, width, height, &r->run);
-    exp2_measure(&st[1], last, width, height, &r->rnd);
+    r->seed = a.seeds[li], r->hash = cfg.hash;
+    exp2_measure(&st[0], a.last, width, height, &r->run);
+    exp2_measure(&st[1], a.last, width, height, &r->rnd);
     r->r_high = exp2_ratio(r->run.high, r->rnd.high, r->rnd.window);
     r->r_visible = exp2_ratio(r->run.visible, r->rnd.visible, r->rnd.window);
     r->r_centred = exp2_ratio(r->run.centred, r->rnd.centred, r->rnd.window);
     char csv[1024];
-    snprintf(csv, sizeof csv, "%s/seed%ld_steps.csv", outdir, seeds[li]);
+    snprintf(csv, sizeof csv, "%s/seed%ld_steps.csv", a.outdir, a.seeds[li]);
     FILE *f = fopen(csv, "w");
     if (!f) return fprintf(stderr, "idra-report: cannot write %s\n", csv), 1;
     fprintf(f, "run,seq,phylogenetic,relevant,high,ball_visible,ball_centred,hand_x,hand_y,hand_z,contact,"
@@ -584,14 +591,9 @@ static int cmd_exp2(int argc, char **argv) {
     cfg_free(&cfg);
   }
   char path[1024];
-  snprintf(path, sizeof path, "%s/metrics.json", outdir);
-  FILE *j = fopen(path, "w");
-  if (!j) return fprintf(stderr, "idra-report: cannot write %s\n", path), 1;
-  fprintf(j, "{\n  \"experiment\": \"exp2\",\n  \"provenance\": {\"commit\": \"%s\", \"variant\": \"%s\", \"robot\": \"%s\", "
-             "\"net\": \"%s\", \"sets\": [",
-          commit, IDRA_SCALAR_FIXED ? "fixed" : "float", robot, net);
-  for (int i = 0; i < n_sets; i++) fprintf(j, "%s\"%s\"", i ? ", " : "", sets[i]);
-  fprintf(j, "], \"last\": %ld, \"high_threshold\": 0.8, \"centred_px\": \"width/4\"},\n  \"seeds\": [\n", last);
+  FILE *j = json_begin(&a, "exp2", path, sizeof path);
+  if (!j) return 1;
+  fprintf(j, ", \"last\": %ld, \"high_threshold\": 0.8, \"centred_px\": \"width/4\"},\n  \"seeds\": [\n", a.last);
   for (int i = 0; i < n_res; i++) {
     fprintf(j, "    {\"seed\": %ld, \"config_hash\": \"%016llx\", ", res[i].seed, (unsigned long long)res[i].hash);
     exp2_json_shares(j, "policy", &res[i].run);
@@ -600,24 +602,16 @@ static int cmd_exp2(int argc, char **argv) {
     fprintf(j, ", \"ratio_high_instinct\": %.4f, \"ratio_ball_visible\": %.4f, \"ratio_ball_centred\": %.4f}%s\n",
             res[i].r_high, res[i].r_visible, res[i].r_centred, i + 1 < n_res ? "," : "");
   }
-  fprintf(j, "  ],\n  \"summary\": {\n");
-  exp2_stat(j, "high_instinct_policy", res, n_res, e2_share_high, 0);
-  exp2_stat(j, "high_instinct_random", res, n_res, e2_share_high_rnd, 0);
-  exp2_stat(j, "ratio_high_instinct", res, n_res, e2_high, 0);
-  exp2_stat(j, "ratio_ball_visible", res, n_res, e2_visible, 0);
-  exp2_stat(j, "ratio_ball_centred", res, n_res, e2_centred, 1);
-  fprintf(j, "  }\n}\n");
-  fclose(j);
-  double v[MAX_SEEDS], med[3], lo[3], hi[3];
-  double (*gets[3])(const exp2_result *) = {e2_high, e2_visible, e2_centred};
-  for (int k = 0; k < 3; k++) {
-    for (int i = 0; i < n_res; i++) v[i] = gets[k](&res[i]);
-    stats(v, n_res, &med[k], &lo[k], &hi[k]);
+  metric m[5] = {{.name = "high_instinct_policy"},
+                 {.name = "high_instinct_random"},
+                 {.name = "ratio_high_instinct", .label = "high-instinct", .unit = "x"},
+                 {.name = "ratio_ball_visible", .label = "visible", .unit = "x"},
+                 {.name = "ratio_ball_centred", .label = "centred", .unit = "x"}};
+  for (int i = 0; i < n_res; i++) {
+    m[0].v[i] = res[i].run.high, m[1].v[i] = res[i].rnd.high;
+    m[2].v[i] = res[i].r_high, m[3].v[i] = res[i].r_visible, m[4].v[i] = res[i].r_centred;
   }
-  printf("median over %d seed(s): high-instinct %.2fx [%.2f, %.2f]  visible %.2fx [%.2f, %.2f]  centred %.2fx [%.2f, %.2f]\n",
-         n_res, med[0], lo[0], hi[0], med[1], lo[1], hi[1], med[2], lo[2], hi[2]);
-  printf("wrote %s\n", path);
-  if (refused) printf("%d seed(s) refused (see above): the summary covers %d seed(s)\n", refused, n_res);
+  summary_end(j, path, m, 5, n_res, refused, "seed(s)");
   return refused ? 1 : 0;
 }
 
