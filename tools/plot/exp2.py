@@ -102,13 +102,12 @@ def clusters(points):
 
 def view_limits(*sets):
     """Per view ((xmin, xmax), (ymin, ymax)) covering every position set and
-    the landmarks, so the panels of one figure compare."""
+    the landmarks, all with the same span so the panels of one figure have
+    the same scale and size."""
     p = np.concatenate([np.asarray(s).reshape(-1, 3) for s in sets] + [np.array([CAMERA, SHOULDER])])
-    lims = []
-    for _, hx, vy, _, _ in VIEWS:
-        h, v = hx(p), vy(p)
-        lims.append(((h.min() - 0.02, h.max() + 0.02), (v.min() - 0.02, v.max() + 0.02)))
-    return lims
+    boxes = [((hx(p).min(), hx(p).max()), (vy(p).min(), vy(p).max())) for _, hx, vy, _, _ in VIEWS]
+    span = max(max(b[0][1] - b[0][0], b[1][1] - b[1][0]) for b in boxes) + 0.04
+    return [tuple(((lo + hi - span) / 2, (lo + hi + span) / 2) for lo, hi in b) for b in boxes]
 
 
 def draw_views(fig, grid_row, pos, colour, title, lims, high=None, groups=()):
@@ -131,6 +130,7 @@ def draw_views(fig, grid_row, pos, colour, title, lims, high=None, groups=()):
             ax.annotate(str(g + 1), (hx(c)[0], vy(c)[0]), xytext=(6, 6), textcoords="offset points",
                         fontsize=10, fontweight="bold", color="darkred")
         ax.set_aspect("equal", adjustable="box")
+        ax.xaxis.set_major_locator(idra_plot.plt.MaxNLocator(5))
         ax.set_xlabel(xl)
         ax.set_ylabel(yl)
         ax.set_title(f"{title}: {name}")
