@@ -20,7 +20,8 @@
  *       image centre, DESIGN §6) and their ratios policy / random (random
  *       share floored at one step of the window), table size and pick mix;
  *       DIR/seedS_steps.csv (both runs, with the learning curve per block
- *       of 500) and DIR/metrics.json.
+ *       of 500; the relevant column is that of the module driving the
+ *       behavior, im3 in exp2.ini) and DIR/metrics.json.
  *
  * A log with a gap in the status seq (a lost message), or a step without
  * its joint state or ground truth, is refused: metrics over an incomplete
@@ -114,8 +115,10 @@ static int cmd_count(const char *path, const char *channel) {
   return 0;
 }
 
-/* Reads one log into per-step records. Returns 0, or -1 with a reason on stderr. */
-static int read_log(const char *path, const char *prefix, steps *out) {
+/* Reads one log into per-step records; the signals are those of the net's
+ * module `module` (the one driving the behavior). Returns 0, or -1 with a
+ * reason on stderr. */
+static int read_log(const char *path, const char *prefix, int module, steps *out) {
   lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
   if (!log) return fprintf(stderr, "idra-report: cannot read %s\n", path), -1;
   char c_js[96], c_truth[96], c_status[96];
@@ -163,11 +166,11 @@ static int read_log(const char *path, const char *prefix, steps *out) {
       idra_status_t m;
       if (idra_msg_decode_status(ev->data, (size_t)ev->datalen, &lim, &m) == IDRA_MSG_OK) {
         step_rec *r = at(out, m.seq);
-        if (r && m.num_modules > 0) {
-          r->phylo = m.modules[0].phylogenetic;
-          r->onto = m.modules[0].ontogenetic;
-          r->relevant = m.modules[0].relevant;
-          r->categories = (uint32_t)m.modules[0].num_categories;
+        if (r && m.num_modules > module) {
+          r->phylo = m.modules[module].phylogenetic;
+          r->onto = m.modules[module].ontogenetic;
+          r->relevant = m.modules[module].relevant;
+          r->categories = (uint32_t)m.modules[module].num_categories;
           r->states = m.behavior_states, r->movements = m.behavior_movements;
           r->pick = m.behavior_pick, r->pick_kind = m.behavior_pick_kind;
           r->have_status = 1;
@@ -396,12 +399,15 @@ static int cmd_exp1(int argc, char **argv) {
     cfg_all cfg;
     if (load_seed_config(&a, a.seeds[li], &cfg)) return 2;
     const cfg_robot_behavior *gaze = NULL;
+    int module = 0;
     for (int b = 0; b < cfg.net.n_behaviors; b++)
-      if (cfg.robot.behaviors[cfg.net.behaviors[b].robot_behavior].kind == CFG_BEHAVIOR_GAZE)
+      if (cfg.robot.behaviors[cfg.net.behaviors[b].robot_behavior].kind == CFG_BEHAVIOR_GAZE) {
         gaze = &cfg.robot.behaviors[cfg.net.behaviors[b].robot_behavior];
+        module = cfg.net.behaviors[b].signal_module;
+      }
     if (!gaze) return fprintf(stderr, "idra-report: %s has no gaze behavior: not an experiment-1 net\n", a.net), 2;
     steps st = {0};
-    if (read_log(a.logs[li][0], a.prefix, &st)) {
+    if (read_log(a.logs[li][0], a.prefix, module, &st)) {
       fprintf(stderr, "idra-report: seed %ld left out\n", a.seeds[li]);
       refused++;
       free(st.v);
@@ -542,8 +548,13 @@ static int cmd_exp2(int argc, char **argv) {
     for (int k = 0; k < cfg.robot.n_sensors; k++)
       if (cfg.robot.sensors[k].type == CFG_SENSOR_CAMERA)
         width = cfg.robot.sensors[k].width, height = cfg.robot.sensors[k].height;
+    /* the signals of the module driving the (first dynamic) behavior: im3 in exp2.ini */
+    int module = cfg.net.output;
+    for (int b = cfg.net.n_behaviors - 1; b >= 0; b--)
+      if (cfg.robot.behaviors[cfg.net.behaviors[b].robot_behavior].kind == CFG_BEHAVIOR_DYNAMIC)
+        module = cfg.net.behaviors[b].signal_module;
     steps st[2] = {{0}, {0}};
-    if (read_log(a.logs[li][0], a.prefix, &st[0]) || read_log(a.logs[li][1], a.prefix, &st[1])) {
+    if (read_log(a.logs[li][0], a.prefix, module, &st[0]) || read_log(a.logs[li][1], a.prefix, module, &st[1])) {
       fprintf(stderr, "idra-report: seed %ld left out\n", a.seeds[li]);
       refused++;
       free(st[0].v), free(st[1].v);
