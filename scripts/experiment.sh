@@ -64,6 +64,10 @@ done
 command -v lcm-logger >/dev/null || { echo "experiment.sh: lcm-logger missing (liblcm-bin)" >&2; exit 2; }
 
 url='udpm://239.255.76.67:7667?ttl=0'
+# lcm-logger receives every packet of the multicast group, camera frames
+# included, and lost a few statuses in 5,000-step runs on a loaded machine
+# with the default ~208 KB socket buffer: it asks for 2 MB.
+logurl="$url&recv_buf_size=2097152"
 if unshare -rn true 2>/dev/null; then ns=(env IDRA_NETNS=1 unshare -rn); else ns=(); echo "experiment.sh: no network namespace; using ttl=0 on the host"; fi
 
 # plot_figures SCRIPT ARGS...: draws the figures with matplotlib (Debian's
@@ -102,7 +106,7 @@ done
 cp -r "\$dir/state" "\$dir/trained"
 # 3. the run (policy), then 4. the random-movement baseline from the same trained state; each logged
 run() { # name mode state
-  lcm-logger --lcm-url='$url' -q -c 'IDRA_(JOINT_STATE|SIM_TRUTH|STATUS|MOTOR_COMMAND)' -f "\$dir/\$1.lcmlog" > "\$dir/logger_\$1.log" 2>&1 &
+  lcm-logger --lcm-url='$logurl' -q -c 'IDRA_(JOINT_STATE|SIM_TRUTH|STATUS|MOTOR_COMMAND)' -f "\$dir/\$1.lcmlog" > "\$dir/logger_\$1.log" 2>&1 &
   logpid=\$!
   sleep 0.5
   "\${core[@]}" --state "\$3" --mode \$2 --steps $steps > "\$dir/core_\$1.log" 2>&1 &
@@ -185,7 +189,7 @@ kill \$simpid; wait \$simpid 2>/dev/null || true
 # 2. the three phases, logged
 chan='.*'
 [ "\$logcam" = 1 ] || chan='IDRA_(JOINT_STATE|SIM_TRUTH|STATUS|JOINT_COMMAND|MOTOR_COMMAND)'
-lcm-logger --lcm-url='$url' -q -c "\$chan" -f "\$dir/run.lcmlog" > "\$dir/logger.log" 2>&1 &
+lcm-logger --lcm-url='$logurl' -q -c "\$chan" -f "\$dir/run.lcmlog" > "\$dir/logger.log" 2>&1 &
 logpid=\$!
 sleep 0.5
 "$core" --robot $robot --net $net ${sets[*]} --seed \$seed --state "\$dir/state" --mode run --steps $steps \
