@@ -5,7 +5,8 @@
 # and coming back (a new session) is survived; SIGUSR1 saves; SIGTERM saves
 # and exits 0; a restart continues from the saved state; kill -9 during
 # saves leaves a loadable state; two replays of a log from the same state
-# give byte-identical output logs.
+# give byte-identical output logs; a training that fails for good stops it
+# with exit 1, naming the module.
 # usage: daemon_test.sh BUILD SRC
 set -u
 if [ "${IDRA_NETNS:-}" != 1 ]; then
@@ -95,4 +96,14 @@ for k in 1 2; do
 done
 n=$(statuses "$tmp/out1.lcmlog")
 if [ "$n" -gt 10 ] && cmp -s "$tmp/out1.lcmlog" "$tmp/out2.lcmlog"; then ok "two replays byte-identical ($n steps)"; else bad "replays differ or are empty ($n)"; fi
+
+# 7. a training that cannot succeed stops idra-core (exit 1), naming the module, instead of
+#    retrying the same samples forever: experiment 2's fixed camera gives 200 near-identical frames.
+"$sim" --scene config/scenes/exp2.ini --session 7 > /dev/null 2>&1 & simpid=$!
+timeout 120 "$core" --robot $robot --net config/nets/exp2.ini --set module:im1.ica_samples=200 --state "$tmp/tf" \
+  --mode train-net > "$tmp/tf.log" 2>&1
+rc=$?; kill $simpid; wait $simpid 2>/dev/null
+[ $rc -eq 1 ] && grep -q 'training \[module im1\] failed: ' "$tmp/tf.log" && [ ! -e "$tmp/tf/state.bin" ] &&
+  ok "failed training: exit 1, $(grep -o 'training \[module im1\] failed: [^(]*' "$tmp/tf.log")" ||
+  { bad "failed training (rc $rc)"; tail -5 "$tmp/tf.log"; }
 exit $fail

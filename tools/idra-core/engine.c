@@ -373,7 +373,19 @@ int engine_step(engine *e, const idra_image *img, const double *joints, engine_o
     for (uint32_t b = 0; b < e->ag.motor.params.n_behaviors; b++)
       if (e->ag.motor.params.behaviors[b].kind == IDRA_MOTOR_GAZE) e->ag.motor.slots[b].gaze = walks[b];
   if (rc != IDRA_OK && e->ag.steps == before) return fail(why, n, "agent step: %s", idra_strerror(rc));
-  if (rc != IDRA_OK) out->train_status = rc; /* commands are valid; training retries next step */
+  if (rc != IDRA_OK) { /* the commands are valid; the training failed for good (same samples, same result) */
+    out->train_status = rc;
+    idra_net_progress pr;
+    idra_net_progress_get(&e->ag.net, &pr);
+    if (train_net && pr.module != IDRA_NET_NONE) {
+      const idra_im *im = &e->ag.net.modules[pr.module];
+      fail(why, n, "training [module %s] failed: %s (%u samples of %u values, %u components asked)",
+           e->mdesc[pr.module].name, idra_strerror(rc), im->params.train_samples, im->params.input_dim,
+           im->params.ica.max_components);
+    } else {
+      fail(why, n, "building the motor clusters failed: %s", idra_strerror(rc));
+    }
+  }
   for (uint32_t b = 0; b < e->out.n_behaviors; b++) {
     const idra_motor_command *c = &e->out.commands[b];
     if (c->kind == IDRA_MOTOR_GAZE) {

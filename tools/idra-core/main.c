@@ -240,9 +240,11 @@ static void run_step(app *a) {
     pending_clear(p);
     return;
   }
-  if (out.train_status)
-    fprintf(stderr, "idra-core: step %lld: training failed (%s); retrying on the next step\n", (long long)p->seq,
-            idra_strerror(out.train_status));
+  if (out.train_status) { /* this step's commands still go out; then idra-core stops, saving nothing new */
+    fprintf(stderr, "idra-core: step %lld: %s\n", (long long)p->seq, why);
+    a->fatal = 1;
+    stop_flag = 1;
+  }
   free(a->cached_cmd);
   a->cached_cmd = NULL;
   const cfg_robot *r = &a->cfg.robot;
