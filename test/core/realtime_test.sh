@@ -76,7 +76,8 @@ cat "$tmp/sim.log" "$tmp/core.log" | grep -E 'idra-(sim|core): .*(steps|realtime
 awk -v a="$t0" -v b="$t1" -v n=$((frames + 1)) -v r=$rate 'BEGIN{printf "simulator ran %.1f s for %d frames at %d Hz\n", b - a, n, r}'
 
 # 3. the checks
-[ $simrc -eq 0 ] && [ $corerc -eq 0 ] && ok "both exited 0" || bad "exit status: idra-sim $simrc, idra-core $corerc"
+[ $simrc -eq 0 ] && [ $corerc -eq 0 ] && ok "both exited 0" ||
+  { bad "exit status: idra-sim $simrc, idra-core $corerc"; tail -n 40 "$tmp/sim.log" "$tmp/core.log"; }
 rt=$(grep 'realtime at' "$tmp/sim.log")
 [ "$(field "$tmp/sim.log" 'frames published')" = $((frames + 1)) ] && ok "$((frames + 1)) frames published" ||
   bad "frames published: $rt"
