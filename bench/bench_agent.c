@@ -14,14 +14,11 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_clock.h"
+
 #include "exp2_agent.h"
 #include "toyworld_exp2.h"
 
-static double now_s(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 static volatile double sink;
 static uint8_t frame[TOY2_W * TOY2_H * 3];
 
@@ -32,7 +29,7 @@ static double reference_us(void) {
   const int reps = 1000;
   double best = 1e30;
   for (int run = 0; run < 20; run++) {
-    double t0 = now_s();
+    double t0 = bench_seconds();
     for (int r = 0; r < reps; r++) {
       x[r & 1023] += 1e-9;
       for (int i = 0; i < 32; i++) {
@@ -42,7 +39,7 @@ static double reference_us(void) {
       }
       sink += y[r & 31];
     }
-    double dt = (now_s() - t0) / reps * 1e6;
+    double dt = (bench_seconds() - t0) / reps * 1e6;
     if (dt < best) best = dt;
   }
   return best;
@@ -51,17 +48,6 @@ static double reference_us(void) {
 static int cmp_double(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
   return x < y ? -1 : x > y;
-}
-
-/* The 1-minute load average (Linux), or -1. */
-static double load_average(void) {
-  double l = -1;
-  FILE *f = fopen("/proc/loadavg", "r");
-  if (f) {
-    if (fscanf(f, "%lf", &l) != 1) l = -1;
-    fclose(f);
-  }
-  return l;
 }
 
 static int bench_preset(idra_motor_preset_id preset, double ref) {
@@ -103,9 +89,9 @@ static int bench_preset(idra_motor_preset_id preset, double ref) {
     toy_arm_render(&arm, frame);
     idra_image img = idra_image_packed(frame, TOY2_W, TOY2_H, IDRA_PIXEL_RGB8);
     idra_agent_input in = {&img, arm.q};
-    double t0 = now_s();
+    double t0 = bench_seconds();
     int rc = idra_agent_step(&run, &in, &out);
-    double dt = now_s() - t0;
+    double dt = bench_seconds() - t0;
     if (rc) return 5;
     total += dt;
     times[k] = dt;
@@ -131,7 +117,7 @@ static int bench_preset(idra_motor_preset_id preset, double ref) {
 int main(void) {
   double ref = reference_us();
   printf("reference: 32 x 1024 double matrix-vector product %.2f us (best of 20 runs); load average %.2f\n", ref,
-         load_average());
+         bench_load_average());
   for (int p = 0; p < IDRA_PRESET_COUNT; p++) {
     int rc = bench_preset((idra_motor_preset_id)p, ref);
     if (rc) {

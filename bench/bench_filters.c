@@ -8,6 +8,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_clock.h"
+
 #include "idra/filters.h"
 #include "idra/gaze.h"
 #include "idra/phylogenetic.h"
@@ -19,22 +21,16 @@ static _Alignas(16) uint8_t arena_buf[256 * 1024];
 static uint8_t frame[W * H * 3];
 static volatile uint32_t sink;
 
-static double now_ns(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec * 1e9 + (double)t.tv_nsec;
-}
-
 /* Best of 5 runs of n calls, ns per call. */
 #define TIME_IT(label, n, stmt)                                       \
   do {                                                                \
     double best = 1e30;                                               \
     for (int run = 0; run < 5; run++) {                               \
-      double t0 = now_ns();                                           \
+      double t0 = (bench_seconds() * 1e9);                                           \
       for (int it = 0; it < (n); it++) {                              \
         stmt;                                                         \
       }                                                               \
-      double dt = (now_ns() - t0) / (n);                              \
+      double dt = ((bench_seconds() * 1e9) - t0) / (n);                              \
       if (dt < best) best = dt;                                       \
     }                                                                 \
     results[count].name = (label);                                    \

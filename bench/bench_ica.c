@@ -10,14 +10,10 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_clock.h"
+
 #include "ica_eval.h"
 #include "idra/ica.h"
-
-static double now_ms(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec * 1e3 + (double)t.tv_nsec * 1e-6;
-}
 
 static int cmp_double(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
@@ -66,9 +62,9 @@ int main(int argc, char **argv) {
   idra_ica_report rep;
   int rc = IDRA_OK;
   for (int r = 0; r < repeat; r++) {
-    double t0 = now_ms();
+    double t0 = (bench_seconds() * 1e3);
     rc = idra_ica_train(&m, &p, x, (uint32_t)n, &wa, &rep);
-    times[r] = now_ms() - t0;
+    times[r] = (bench_seconds() * 1e3) - t0;
     if (rc != IDRA_OK && rc != IDRA_ENOCONV) {
       fprintf(stderr, "bench_ica: training failed: %s\n", idra_strerror(rc));
       return 1;

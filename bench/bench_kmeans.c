@@ -16,14 +16,10 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_clock.h"
+
 #include "idra/kmeans.h"
 #include "idra/rng.h"
-
-static double now_s(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 static volatile double sink;
 
@@ -95,7 +91,7 @@ static int bench_online(void) {
       if (guarded) p.min_centroid_distance = idra_from_double(0.3);
       if (idra_arena_init(&a, buf, sizeof buf) != IDRA_OK || idra_kmeans_init(&km, &p, &a) != IDRA_OK) return 1;
       uint32_t at[1] = {0};
-      double t0 = now_s();
+      double t0 = bench_seconds();
       for (uint32_t t = 0; t < ON; t++) {
         idra_kmeans_outcome what;
         if (idra_kmeans_update(&km, xs + t * OD, at, &what) != IDRA_OK) return 1;
@@ -104,16 +100,16 @@ static int bench_online(void) {
           founded += what == IDRA_KMEANS_FOUNDED;
         }
       }
-      double dt = (now_s() - t0) / ON;
+      double dt = (bench_seconds() - t0) / ON;
       if (guarded)
         best_guarded = fmin(best_guarded, dt);
       else
         best_ours = fmin(best_ours, dt);
     }
     memset(&naive, 0, sizeof naive);
-    double t0 = now_s();
+    double t0 = bench_seconds();
     for (uint32_t t = 0; t < ON; t++) sink = naive_update(&naive, xd + t * OD, 0.09);
-    best_naive = fmin(best_naive, (now_s() - t0) / ON);
+    best_naive = fmin(best_naive, (bench_seconds() - t0) / ON);
   }
   /* The same decisions on the same stream (a sanity check of the reference). */
   {
@@ -146,10 +142,10 @@ static int bench_online(void) {
   static idra_s y[OK];
   double best_act = INFINITY, best_nact = INFINITY;
   for (int rep = 0; rep < reps; rep++) {
-    double t0 = now_s();
+    double t0 = bench_seconds();
     for (uint32_t t = 0; t < ON; t++) idra_kmeans_activations(&km, xs + t * OD, y);
-    best_act = fmin(best_act, (now_s() - t0) / ON);
-    t0 = now_s();
+    best_act = fmin(best_act, (bench_seconds() - t0) / ON);
+    t0 = bench_seconds();
     for (uint32_t t = 0; t < ON; t++) {
       const double *x = xd + t * OD;
       double acc = 0;
@@ -160,7 +156,7 @@ static int bench_online(void) {
       }
       sink = acc;
     }
-    best_nact = fmin(best_nact, (now_s() - t0) / ON);
+    best_nact = fmin(best_nact, (bench_seconds() - t0) / ON);
   }
   printf("activations %ux%u (%s): %.0f ns/input; naive double loop %.0f ns/input; ratio %.2f\n", OK, OD,
          IDRA_SCALAR_NAME, best_act * 1e9, best_nact * 1e9, best_act / best_nact);
@@ -229,16 +225,16 @@ static int bench_batch(void) {
     idra_rng seed, copy;
     idra_rng_seed(&seed, 7, 7);
     copy = seed;
-    double t0 = now_s();
+    double t0 = bench_seconds();
     if (idra_kmeans_plusplus(xs, BN, BD, BK, &copy, &ws, start) != IDRA_OK) return 1;
-    best_pp = fmin(best_pp, now_s() - t0);
-    t0 = now_s();
+    best_pp = fmin(best_pp, bench_seconds() - t0);
+    t0 = bench_seconds();
     int st = idra_kmeans_batch(&km, xs, BN, &bp, &seed, &ws, labels, &rep);
     if (st != IDRA_OK && st != IDRA_ENOCONV) return 1;
-    best = fmin(best, now_s() - t0);
-    t0 = now_s();
+    best = fmin(best, bench_seconds() - t0);
+    t0 = bench_seconds();
     naive_lloyd(xd, start, rep.iterations, naive_labels);
-    best_naive = fmin(best_naive, now_s() - t0);
+    best_naive = fmin(best_naive, bench_seconds() - t0);
   }
   uint32_t differ = 0;
   for (uint32_t i = 0; i < BN; i++) differ += labels[i] != naive_labels[i];

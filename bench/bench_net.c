@@ -21,6 +21,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_clock.h"
+
 #include "idra/filters.h"
 #include "idra/net.h"
 #include "idra/phylogenetic.h"
@@ -34,12 +36,6 @@ static idra_s gray[CELLS], sat[CELLS], joints_in[4], joints[4];
 static volatile float fsink;
 static volatile idra_s sink;
 
-static double now_ns(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec * 1e9 + (double)t.tv_nsec;
-}
-
 /* Best of 250 short runs of n / 50 calls (5 n calls in all), ns per call:
  * short runs let the best one miss the preemptions of a shared machine. */
 #define BEST_NS(out, n, stmt)                          \
@@ -47,26 +43,15 @@ static double now_ns(void) {
     const int per_ = (n) / 50 > 0 ? (n) / 50 : 1;      \
     double best_ = 1e30;                               \
     for (int run_ = 0; run_ < 250; run_++) {           \
-      double t0_ = now_ns();                           \
+      double t0_ = (bench_seconds() * 1e9);                           \
       for (int it = run_ * per_; it < (run_ + 1) * per_; it++) { \
         stmt;                                          \
       }                                                \
-      double dt_ = (now_ns() - t0_) / per_;            \
+      double dt_ = ((bench_seconds() * 1e9) - t0_) / per_;            \
       if (dt_ < best_) best_ = dt_;                    \
     }                                                  \
     (out) = best_;                                     \
   } while (0)
-
-/* The 1-minute load average (Linux), or -1: timings on a shared machine. */
-static double load_average(void) {
-  double l = -1;
-  FILE *f = fopen("/proc/loadavg", "r");
-  if (f) {
-    if (fscanf(f, "%lf", &l) != 1) l = -1;
-    fclose(f);
-  }
-  return l;
-}
 
 static void draw(uint8_t *f, idra_rng *r) {
   int cx = 20 + (int)idra_rng_below(r, W - 40), cy = 20 + (int)idra_rng_below(r, H - 40);
@@ -244,7 +229,7 @@ int main(int argc, char **argv) {
 
   printf("IA step, %s build (reference: float32 32x1024 mat-vec in C, %.0f ns); best of 250 short runs, load "
          "average %.2f\n",
-         IDRA_SCALAR_NAME, ref_ns, load_average());
+         IDRA_SCALAR_NAME, ref_ns, bench_load_average());
   printf("  %-52s %9s %8s\n", "", "us", "x ref");
   printf("  %-52s %9.2f %8.1f\n", "proj+act (1024 -> 32, L2, 128 categories)", proj_ns / 1e3, proj_ns / ref_ns);
   printf("  %-52s %9.2f %8.1f\n", "exp1 filters + instinct (gray+sat 1024)", filt_ns / 1e3, filt_ns / ref_ns);

@@ -10,16 +10,12 @@
 #include <stdio.h>
 #include <time.h>
 
+#include "bench_clock.h"
+
 #include "idra/primitives.h"
 #include "idra/profile.h"
 #include "idra/rng.h"
 #include "sim.h"
-
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
 
 enum { S = 50, P = 5 };
 static idra_primitives bank;
@@ -51,30 +47,30 @@ int main(int argc, char **argv) {
   idra_rng_seed(&rng, 1, 1);
   const int steps = 600;
   /* Reference: rendering alone. */
-  double t0 = now();
+  double t0 = bench_seconds();
   sim_truth tr;
   for (int k = 0; k < steps; k++) sim_frame(s, &tr);
-  double render_s = (now() - t0) / steps;
+  double render_s = (bench_seconds() - t0) / steps;
   /* Lockstep: frame + movement. */
   double sim_t0 = sim_time(s);
-  t0 = now();
+  t0 = bench_seconds();
   for (int k = 0; k < steps; k++) {
     sim_frame(s, &tr);
     random_move(s, &rng);
     sim_finish(s);
     sim_advance(s);
   }
-  double wall = now() - t0, simulated = sim_time(s) - sim_t0;
+  double wall = bench_seconds() - t0, simulated = sim_time(s) - sim_t0;
   sim_destroy(s);
   /* Physics alone. */
   s = sim_create(&sc, false, err, sizeof err);
   sim_t0 = sim_time(s);
-  t0 = now();
+  t0 = bench_seconds();
   for (int k = 0; k < steps; k++) {
     random_move(s, &rng);
     sim_finish(s);
   }
-  double pwall = now() - t0, psim = sim_time(s) - sim_t0;
+  double pwall = bench_seconds() - t0, psim = sim_time(s) - sim_t0;
   sim_destroy(s);
   sim_scene_free(&sc);
   printf("render only: %.0f frames/s (%.1f us/frame, %dx%d)\n", 1 / render_s, render_s * 1e6, sc.camera_width, sc.camera_height);

@@ -346,6 +346,17 @@ static void load_rbehavior(cfg_robot *r, ini_section *s, ini_errors *errs) {
   r->n_behaviors++;
 }
 
+/* Loads every [KIND NAME] section of doc, in file order, with load. */
+static void load_kind(cfg_robot *r, ini_doc *doc, const char *kind, int max,
+                      void (*load)(cfg_robot *, ini_section *, ini_errors *), ini_errors *errs) {
+  int n = count_kind(doc, kind, max, errs);
+  for (int i = 0; i < n; i++) {
+    ini_section *x = ini_doc_nth(doc, kind, (size_t)i);
+    x->used = 1;
+    load(r, x, errs);
+  }
+}
+
 static void load_robot(cfg_robot *r, ini_doc *doc, ini_errors *errs) {
   ini_section *s = ini_doc_find(doc, "robot", "");
   strcpy(r->name, "robot");
@@ -361,37 +372,12 @@ static void load_robot(cfg_robot *r, ini_doc *doc, ini_errors *errs) {
     copy_string(s, "prefix", r->prefix, sizeof r->prefix, errs);
     get_int(s, "sensor_timeout_ms", 1, 600000, &r->sensor_timeout_ms, errs);
   }
-  /* Kinds in dependency order: sensors, filters, instincts, actuators, behaviors. */
-  int n = count_kind(doc, "sensor", CFG_MAX_SENSORS, errs);
-  for (int i = 0; i < n; i++) {
-    ini_section *x = ini_doc_nth(doc, "sensor", (size_t)i);
-    x->used = 1;
-    load_sensor(r, x, errs);
-  }
-  n = count_kind(doc, "filter", CFG_MAX_FILTERS, errs);
-  for (int i = 0; i < n; i++) {
-    ini_section *x = ini_doc_nth(doc, "filter", (size_t)i);
-    x->used = 1;
-    load_filter(r, x, errs);
-  }
-  n = count_kind(doc, "actuator", CFG_MAX_ACTUATORS, errs);
-  for (int i = 0; i < n; i++) {
-    ini_section *x = ini_doc_nth(doc, "actuator", (size_t)i);
-    x->used = 1;
-    load_actuator(r, x, errs);
-  }
-  n = count_kind(doc, "instinct", CFG_MAX_INSTINCTS, errs);
-  for (int i = 0; i < n; i++) {
-    ini_section *x = ini_doc_nth(doc, "instinct", (size_t)i);
-    x->used = 1;
-    load_instinct(r, x, errs);
-  }
-  n = count_kind(doc, "behavior", CFG_MAX_BEHAVIORS, errs);
-  for (int i = 0; i < n; i++) {
-    ini_section *x = ini_doc_nth(doc, "behavior", (size_t)i);
-    x->used = 1;
-    load_rbehavior(r, x, errs);
-  }
+  /* Kinds in dependency order: sensors, filters, actuators, instincts, behaviors. */
+  load_kind(r, doc, "sensor", CFG_MAX_SENSORS, load_sensor, errs);
+  load_kind(r, doc, "filter", CFG_MAX_FILTERS, load_filter, errs);
+  load_kind(r, doc, "actuator", CFG_MAX_ACTUATORS, load_actuator, errs);
+  load_kind(r, doc, "instinct", CFG_MAX_INSTINCTS, load_instinct, errs);
+  load_kind(r, doc, "behavior", CFG_MAX_BEHAVIORS, load_rbehavior, errs);
   /* joint_vector filters take their limits from the actuators of the same name. */
   for (int i = 0; i < r->n_filters; i++) {
     cfg_filter *f = &r->filters[i];
