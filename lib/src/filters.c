@@ -28,10 +28,14 @@ static inline uint64_t pack_rgb(const uint8_t *p) {
   return (uint64_t)p[0] | (uint64_t)p[1] << PACK_SHIFT | (uint64_t)p[2] << (2 * PACK_SHIFT);
 }
 /* Luma in Q16 of packed channel sums carrying `scale` bits of weight. */
+/* A luma sum (channels times LUMA_K*, then 2^scale of weights) in Q16, rounded. */
+static inline int32_t luma_round(uint64_t y, int scale) {
+  return (int32_t)((y + (UINT64_C(1) << (13 + scale))) >> (14 + scale));
+}
 static inline int32_t luma_packed(uint64_t acc, int scale) {
   uint64_t y = (acc & PACK_MASK) * LUMA_KR + ((acc >> PACK_SHIFT) & PACK_MASK) * LUMA_KG +
                (acc >> (2 * PACK_SHIFT)) * LUMA_KB;
-  return (int32_t)((y + (UINT64_C(1) << (13 + scale))) >> (14 + scale));
+  return luma_round(y, scale);
 }
 
 /* HSV S = (max - min) / max in Q16, with recip[v] = round(2^24 / v): the
@@ -347,7 +351,7 @@ static void rgb_pass(idra_logpolar *lp, const idra_image *img, idra_s *gray, idr
       if (gray) {
         uint64_t y = (uint64_t)t.w[0] * a[0] + (uint64_t)t.w[1] * a[2] + (uint64_t)t.w[2] * b[0] +
                      (uint64_t)t.w[3] * b[2];
-        gray[c] = from_q16((int32_t)((y + (UINT64_C(1) << 25)) >> 26));
+        gray[c] = from_q16(luma_round(y, BILINEAR_BITS));
       }
       if (sat) {
         uint32_t q = t.w[0] * a[1] + t.w[1] * a[3] + t.w[2] * b[1] + t.w[3] * b[3];

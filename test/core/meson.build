@@ -4,28 +4,20 @@ lcm_junk = executable('lcm_junk', 'lcm_junk.c', dependencies : idra_msgs_dep)
 core_test_env = ['LSAN_OPTIONS=suppressions=' + meson.project_source_root() / 'test' / 'sim' / 'lsan.supp']
 test('idra_core_config', find_program('config_test.sh'), args : [idra_core_exe, meson.project_source_root()],
   timeout : 60)
+# The scripts that drive idra-sim with idra-core (args: build root, source root), one at a time.
+#   daemon: training, saved state, hostile traffic, restarts, replay;
+#   experiment2_short (~70 s natively) is in suite exp2_e2e so that the sanitized run of
+#   scripts/test.sh can leave it out (ICA training there is 10-20x slower);
+#   realtime_loop: idra-sim --realtime (no lockstep) with idra-core, the loop keeps up and
+#   nothing is dropped (~25 s: a quick lockstep training, then 300 frames at 20 Hz).
 if get_option('sim')
-  test('idra_core_daemon', find_program('daemon_test.sh'),
-    args : [meson.project_build_root(), meson.project_source_root()],
-    depends : [idra_core_exe, idra_sim_exe, idra_report_exe, lcm_junk], timeout : 300, is_parallel : false, env : core_test_env)
-endif
-if get_option('sim')
-  test('experiment1_short', find_program('exp1_short_test.sh'),
-    args : [meson.project_build_root(), meson.project_source_root()],
-    depends : [idra_core_exe, idra_sim_exe, idra_report_exe], timeout : 300, is_parallel : false, env : core_test_env)
-endif
-# Experiment 2 end to end (~70 s natively); suite exp2_e2e so that the
-# sanitized run of scripts/test.sh can leave it out (ICA training there is 10-20x slower).
-if get_option('sim')
-  test('experiment2_short', find_program('exp2_short_test.sh'),
-    args : [meson.project_build_root(), meson.project_source_root()],
-    depends : [idra_core_exe, idra_sim_exe, idra_report_exe], timeout : 400, is_parallel : false,
-    env : core_test_env, suite : ['exp2_e2e'])
-endif
-# idra-sim --realtime (no lockstep) with idra-core: the loop keeps up and
-# nothing is dropped (~25 s: a quick lockstep training, then 300 frames at 20 Hz).
-if get_option('sim')
-  test('realtime_loop', find_program('realtime_test.sh'),
-    args : [meson.project_build_root(), meson.project_source_root()],
-    depends : [idra_core_exe, idra_sim_exe, idra_report_exe], timeout : 180, is_parallel : false, env : core_test_env)
+  foreach t : [
+      ['idra_core_daemon', 'daemon_test.sh', 300, []],
+      ['experiment1_short', 'exp1_short_test.sh', 300, []],
+      ['experiment2_short', 'exp2_short_test.sh', 400, ['exp2_e2e']],
+      ['realtime_loop', 'realtime_test.sh', 180, []]]
+    test(t[0], find_program(t[1]), args : [meson.project_build_root(), meson.project_source_root()],
+      depends : [idra_core_exe, idra_sim_exe, idra_report_exe, lcm_junk], timeout : t[2], is_parallel : false,
+      env : core_test_env, suite : t[3])
+  endforeach
 endif
