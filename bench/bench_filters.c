@@ -26,11 +26,11 @@ static volatile uint32_t sink;
   do {                                                                \
     double best = 1e30;                                               \
     for (int run = 0; run < 5; run++) {                               \
-      double t0 = (bench_seconds() * 1e9);                                           \
+      double t0 = bench_seconds();                                    \
       for (int it = 0; it < (n); it++) {                              \
         stmt;                                                         \
       }                                                               \
-      double dt = ((bench_seconds() * 1e9) - t0) / (n);                              \
+      double dt = (bench_seconds() - t0) * 1e9 / (n);                 \
       if (dt < best) best = dt;                                       \
     }                                                                 \
     results[count].name = (label);                                    \

@@ -62,9 +62,9 @@ int main(int argc, char **argv) {
   idra_ica_report rep;
   int rc = IDRA_OK;
   for (int r = 0; r < repeat; r++) {
-    double t0 = (bench_seconds() * 1e3);
+    double t0 = bench_seconds();
     rc = idra_ica_train(&m, &p, x, (uint32_t)n, &wa, &rep);
-    times[r] = (bench_seconds() * 1e3) - t0;
+    times[r] = (bench_seconds() - t0) * 1e3;
     if (rc != IDRA_OK && rc != IDRA_ENOCONV) {
       fprintf(stderr, "bench_ica: training failed: %s\n", idra_strerror(rc));
       return 1;

@@ -38,19 +38,19 @@ static volatile idra_s sink;
 
 /* Best of 250 short runs of n / 50 calls (5 n calls in all), ns per call:
  * short runs let the best one miss the preemptions of a shared machine. */
-#define BEST_NS(out, n, stmt)                          \
-  do {                                                 \
-    const int per_ = (n) / 50 > 0 ? (n) / 50 : 1;      \
-    double best_ = 1e30;                               \
-    for (int run_ = 0; run_ < 250; run_++) {           \
-      double t0_ = (bench_seconds() * 1e9);                           \
+#define BEST_NS(out, n, stmt)                                    \
+  do {                                                           \
+    const int per_ = (n) / 50 > 0 ? (n) / 50 : 1;                \
+    double best_ = 1e30;                                         \
+    for (int run_ = 0; run_ < 250; run_++) {                     \
+      double t0_ = bench_seconds();                              \
       for (int it = run_ * per_; it < (run_ + 1) * per_; it++) { \
-        stmt;                                          \
-      }                                                \
-      double dt_ = ((bench_seconds() * 1e9) - t0_) / per_;            \
-      if (dt_ < best_) best_ = dt_;                    \
-    }                                                  \
-    (out) = best_;                                     \
+        stmt;                                                    \
+      }                                                          \
+      double dt_ = (bench_seconds() - t0_) * 1e9 / per_;         \
+      if (dt_ < best_) best_ = dt_;                              \
+    }                                                            \
+    (out) = best_;                                               \
   } while (0)
 
 static void draw(uint8_t *f, idra_rng *r) {

@@ -76,6 +76,25 @@ log_complete() {
     [ "${n:-0}" -ge "$2" ] || return 1
   done
 }
+# run_seed SEED DIR "LOG..." [ARG...]: runs $out/run_seed.sh SEED DIR ARG...
+# (in the namespace) and checks that each of DIR's LOGs holds $steps steps.
+# lcm-logger can still lose a message on a loaded machine and idra-report
+# refuses gaps, so a seed with an incomplete log runs once more; returns 1
+# if it is still incomplete (the seed is left out).
+run_seed() {
+  local s=$1 dir=$2 logs=$3 try log complete
+  shift 3
+  for try in 1 2; do
+    # a failed run is final (same seed, same result): stop, as set -e would outside this function
+    "${ns[@]}" bash "$out/run_seed.sh" "$s" "$dir" "$@" || exit 1
+    complete=1
+    for log in $logs; do log_complete "$dir/$log" $steps || complete=0; done
+    [ $complete = 1 ] && return 0
+    [ $try = 1 ] && echo "seed $s: messages lost in a log, running the seed again"
+  done
+  echo "seed $s: messages lost again; the seed is left out" >&2
+  return 1
+}
 if unshare -rn true 2>/dev/null; then ns=(env IDRA_NETNS=1 unshare -rn); else ns=(); echo "experiment.sh: no network namespace; using ttl=0 on the host"; fi
 
 # plot_figures SCRIPT ARGS...: draws the figures with matplotlib (Debian's
@@ -146,13 +165,7 @@ EOF
     dir=$out/seed$s
     mkdir -p "$dir"
     ts=$(date +%s)
-    "${ns[@]}" bash "$out/run_seed.sh" "$s" "$dir"
-    if ! { log_complete "$dir/run.lcmlog" $steps && log_complete "$dir/random.lcmlog" $steps; }; then
-      echo "seed $s: messages lost in a log, running the seed again"
-      "${ns[@]}" bash "$out/run_seed.sh" "$s" "$dir"
-      { log_complete "$dir/run.lcmlog" $steps && log_complete "$dir/random.lcmlog" $steps; } ||
-        { echo "seed $s: messages lost again; the seed is left out" >&2; status=1; continue; }
-    fi
+    run_seed "$s" "$dir" "run.lcmlog random.lcmlog" || { status=1; continue; }
     echo "seed $s: training, $steps run and $steps random steps in $(( $(date +%s) - ts )) s"
     pairs+=("$s=$dir/run.lcmlog,$dir/random.lcmlog")
     kept+=("$s")
@@ -228,15 +241,7 @@ for s in $seeds; do
   dir=$out/seed$s
   mkdir -p "$dir"
   ts=$(date +%s)
-  "${ns[@]}" bash "$out/run_seed.sh" "$s" "$dir" "$first"
-  # lcm-logger can still lose a message when the machine is loaded: a log
-  # missing a status or a ground-truth message of some step is run again
-  # once (idra-report refuses gaps).
-  if ! log_complete "$dir/run.lcmlog" $steps; then
-    echo "seed $s: messages lost in the log, running it again"
-    "${ns[@]}" bash "$out/run_seed.sh" "$s" "$dir" "$first"
-    log_complete "$dir/run.lcmlog" $steps || { echo "seed $s: messages lost again; the seed is left out" >&2; status=1; continue; }
-  fi
+  run_seed "$s" "$dir" run.lcmlog "$first" || { status=1; continue; }
   echo "seed $s: $((steps)) steps in $(( $(date +%s) - ts )) s"
   pairs+=("$s=$dir/run.lcmlog")
   kept+=("$s")

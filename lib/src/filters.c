@@ -27,11 +27,11 @@
 static inline uint64_t pack_rgb(const uint8_t *p) {
   return (uint64_t)p[0] | (uint64_t)p[1] << PACK_SHIFT | (uint64_t)p[2] << (2 * PACK_SHIFT);
 }
-/* Luma in Q16 of packed channel sums carrying `scale` bits of weight. */
 /* A luma sum (channels times LUMA_K*, then 2^scale of weights) in Q16, rounded. */
 static inline int32_t luma_round(uint64_t y, int scale) {
   return (int32_t)((y + (UINT64_C(1) << (13 + scale))) >> (14 + scale));
 }
+/* Luma in Q16 of packed channel sums carrying `scale` bits of weight. */
 static inline int32_t luma_packed(uint64_t acc, int scale) {
   uint64_t y = (acc & PACK_MASK) * LUMA_KR + ((acc >> PACK_SHIFT) & PACK_MASK) * LUMA_KG +
                (acc >> (2 * PACK_SHIFT)) * LUMA_KB;

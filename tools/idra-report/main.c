@@ -349,6 +349,15 @@ static FILE *json_begin(const report_args *a, const char *experiment, char *path
   return j;
 }
 
+/* The net's first behavior of robot-behavior kind `kind`: its index in
+ * cfg->net.behaviors, or -1. Its signal_module is the module whose signals
+ * the report reads (the one driving that behavior). */
+static int first_behavior(const cfg_all *cfg, int kind) {
+  for (int b = 0; b < cfg->net.n_behaviors; b++)
+    if ((int)cfg->robot.behaviors[cfg->net.behaviors[b].robot_behavior].kind == kind) return b;
+  return -1;
+}
+
 /* One metric over the seeds, for the summary. */
 typedef struct metric {
   const char *name;  /* JSON key */
@@ -398,14 +407,10 @@ static int cmd_exp1(int argc, char **argv) {
   for (int li = 0; li < a.n_logs; li++) {
     cfg_all cfg;
     if (load_seed_config(&a, a.seeds[li], &cfg)) return 2;
-    const cfg_robot_behavior *gaze = NULL;
-    int module = 0;
-    for (int b = 0; b < cfg.net.n_behaviors; b++)
-      if (cfg.robot.behaviors[cfg.net.behaviors[b].robot_behavior].kind == CFG_BEHAVIOR_GAZE) {
-        gaze = &cfg.robot.behaviors[cfg.net.behaviors[b].robot_behavior];
-        module = cfg.net.behaviors[b].signal_module;
-      }
-    if (!gaze) return fprintf(stderr, "idra-report: %s has no gaze behavior: not an experiment-1 net\n", a.net), 2;
+    int gb = first_behavior(&cfg, CFG_BEHAVIOR_GAZE);
+    if (gb < 0) return fprintf(stderr, "idra-report: %s has no gaze behavior: not an experiment-1 net\n", a.net), 2;
+    const cfg_robot_behavior *gaze = &cfg.robot.behaviors[cfg.net.behaviors[gb].robot_behavior];
+    int module = cfg.net.behaviors[gb].signal_module;
     steps st = {0};
     if (read_log(a.logs[li][0], a.prefix, module, &st)) {
       fprintf(stderr, "idra-report: seed %ld left out\n", a.seeds[li]);
@@ -549,10 +554,8 @@ static int cmd_exp2(int argc, char **argv) {
       if (cfg.robot.sensors[k].type == CFG_SENSOR_CAMERA)
         width = cfg.robot.sensors[k].width, height = cfg.robot.sensors[k].height;
     /* the signals of the module driving the (first dynamic) behavior: im3 in exp2.ini */
-    int module = cfg.net.output;
-    for (int b = cfg.net.n_behaviors - 1; b >= 0; b--)
-      if (cfg.robot.behaviors[cfg.net.behaviors[b].robot_behavior].kind == CFG_BEHAVIOR_DYNAMIC)
-        module = cfg.net.behaviors[b].signal_module;
+    int db = first_behavior(&cfg, CFG_BEHAVIOR_DYNAMIC);
+    int module = db >= 0 ? cfg.net.behaviors[db].signal_module : cfg.net.output;
     steps st[2] = {{0}, {0}};
     if (read_log(a.logs[li][0], a.prefix, module, &st[0]) || read_log(a.logs[li][1], a.prefix, module, &st[1])) {
       fprintf(stderr, "idra-report: seed %ld left out\n", a.seeds[li]);
