@@ -37,6 +37,7 @@ idra_public_headers = files(
   'include/idra/profile.h',
   'include/idra/rng.h',
   'include/idra/scalar.h',
+  'include/idra/signal.h',
   'include/idra/status.h',
   'include/idra/vec.h',
   'include/idra/filters.h',

@@ -6,7 +6,7 @@
 # network namespace, ICA training on board A, then phases A / B / A of
 # 1,000 steps; idra-report computes R1, R2, R3 and tools/plot draws the
 # figures. About two minutes on 2 cores. Extra options go to
-# experiment.sh (e.g. --seed 0, --short, --set module:im1.gate=0.7).
+# experiment.sh (e.g. --seed 0, --short, --set module:im1.creation_gate=0.7).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . scripts/lib/common.sh

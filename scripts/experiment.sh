@@ -183,7 +183,7 @@ fi
 phase_len=1000 sets=()
 if [ $short = 1 ]; then
   phase_len=400
-  sets+=(--set module:im1.ica_samples=500)
+  sets+=(--set module:im1.train_samples=500)
 fi
 sets+=("${extra[@]}")
 steps=$((3 * phase_len))

@@ -21,7 +21,7 @@ static idra_im_params module_params(uint32_t input_dim, uint64_t seed) {
    * an IM3 category founded on a ball frame took 957 ball-less frames, its
    * centroid moved into them and the arm locked onto poses with the ball out
    * of view (relevant 0.96, phylogenetic 0). */
-  p.full = IDRA_IM_FULL_STOP;
+  p.when_full = IDRA_IM_FULL_STOP;
   return p;
 }
 

@@ -79,7 +79,7 @@ static idra_net_module_desc module_desc(feed f, uint32_t len, uint64_t seed) {
                                  f == FEED_GRAY ? IDRA_FILTER_LOGPOLAR_GRAY : IDRA_FILTER_LOGPOLAR_SPECTRUM, len, 0};
   m.params = idra_im_default_params(len);
   m.params.ica.seed = seed + 1;
-  if (getenv("IDRA_EXP1_HEBB_PHYLO")) m.params.hebbian = IDRA_IM_HEBBIAN_PHYLOGENETIC;
+  if (getenv("IDRA_EXP1_HEBB_PHYLO")) m.params.hebbian = IDRA_SIGNAL_PHYLOGENETIC;
   if (f == FEED_SPECTRUM) m.params.kmeans.width = SPECTRUM_WIDTH;
   return m;
 }

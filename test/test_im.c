@@ -41,11 +41,11 @@ static void params_are_checked(void **state) {
   assert_int_equal(idra_im_params_check(&q), IDRA_EINVAL);
   q = p, q.creation_gate = S(1.5);
   assert_int_equal(idra_im_params_check(&q), IDRA_EINVAL);
-  q = p, q.norm = (idra_im_norm)7;
+  q = p, q.normalise = (idra_im_norm)7;
   assert_int_equal(idra_im_params_check(&q), IDRA_EINVAL);
-  q = p, q.hebbian = (idra_im_hebbian)7;
+  q = p, q.hebbian = (idra_signal_source)7;
   assert_int_equal(idra_im_params_check(&q), IDRA_EINVAL);
-  q = p, q.full = (idra_im_full)2;
+  q = p, q.when_full = (idra_im_full)2;
   assert_int_equal(idra_im_params_check(&q), IDRA_EINVAL);
   q = p, q.kmeans.threshold = 0;
   assert_int_equal(idra_im_params_check(&q), IDRA_EINVAL);
@@ -64,7 +64,7 @@ static void params_are_checked(void **state) {
   assert_close(D(d.kmeans.threshold), 0.3, 1e-4);
   assert_close(D(d.ontogenetic.learning_rate), 0.1, 1e-4);
   assert_close(D(d.ontogenetic.fix_threshold), 0.8, 1e-4);
-  assert_int_equal(d.full, IDRA_IM_FULL_JOIN);
+  assert_int_equal(d.when_full, IDRA_IM_FULL_JOIN);
 }
 
 static void storage_is_sized_and_refused_when_short(void **state) {
@@ -215,7 +215,7 @@ static void hebbian_signal_option(void **state) {
     fx_source src;
     fx_source_init(&src, DIM, 9);
     idra_im_params p = fx_params(DIM, COMPS, CATS, SAMPLES);
-    p.hebbian = opt ? IDRA_IM_HEBBIAN_PHYLOGENETIC : IDRA_IM_HEBBIAN_RELEVANT;
+    p.hebbian = opt ? IDRA_SIGNAL_PHYLOGENETIC : IDRA_SIGNAL_RELEVANT;
     p.ontogenetic.fix_threshold = S(2.0); /* never fix */
     idra_im im;
     trained_module(&im, p, &src);
@@ -234,7 +234,7 @@ static void unnormalised_option(void **state) {
   fx_source src;
   fx_source_init(&src, DIM, 11);
   idra_im_params p = fx_params(DIM, COMPS, CATS, SAMPLES);
-  p.norm = IDRA_IM_NORM_NONE;
+  p.normalise = IDRA_IM_NORM_NONE;
   idra_im im;
   trained_module(&im, p, &src);
   idra_s x[DIM], w[COMPS];
@@ -254,7 +254,7 @@ static void full_module_option(void **state) {
     fx_source src;
     fx_source_init(&src, DIM, 13);
     idra_im_params p = fx_params(DIM, COMPS, 2, SAMPLES);
-    p.full = opt ? IDRA_IM_FULL_STOP : IDRA_IM_FULL_JOIN;
+    p.when_full = opt ? IDRA_IM_FULL_STOP : IDRA_IM_FULL_JOIN;
     idra_im im;
     trained_module(&im, p, &src);
     idra_s x[DIM];

@@ -12,8 +12,7 @@ static int agent_net_desc(const idra_agent_desc *d, idra_net_module_desc *mods, 
   if (!d->net.modules || d->net.n_modules == 0 || d->net.n_modules > IDRA_NET_MAX_MODULES) return IDRA_EINVAL;
   memcpy(mods, d->net.modules, sizeof(idra_net_module_desc) * d->net.n_modules);
   for (uint32_t i = 0; i < d->net.n_modules; i++)
-    mods[i].params.hebbian =
-        d->hebbian == IDRA_SIGNAL_PHYLOGENETIC ? IDRA_IM_HEBBIAN_PHYLOGENETIC : IDRA_IM_HEBBIAN_RELEVANT;
+    mods[i].params.hebbian = d->hebbian;
   *out = d->net;
   out->modules = mods;
   memset(out->filter_len, 0, sizeof out->filter_len);

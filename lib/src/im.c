@@ -13,9 +13,9 @@ idra_im_params idra_im_default_params(uint32_t input_dim) {
   p.kmeans = idra_kmeans_default_params(p.ica.max_components, 128);
   p.ontogenetic = idra_ontogenetic_default_params(128);
   p.creation_gate = IDRA_C(0.6);
-  p.norm = IDRA_IM_NORM_L2;
-  p.hebbian = IDRA_IM_HEBBIAN_RELEVANT;
-  p.full = IDRA_IM_FULL_JOIN;
+  p.normalise = IDRA_IM_NORM_L2;
+  p.hebbian = IDRA_SIGNAL_RELEVANT;
+  p.when_full = IDRA_IM_FULL_JOIN;
   return p;
 }
 
@@ -38,9 +38,9 @@ int idra_im_params_check(const idra_im_params *p) {
   if (d.ica.max_components > IDRA_KMEANS_MAX_DIM) return IDRA_ERANGE;
   if (idra_kmeans_bytes(&d.kmeans) == 0 || idra_ontogenetic_bytes(&d.ontogenetic) == 0) return IDRA_EINVAL;
   if (!(d.creation_gate >= 0 && d.creation_gate <= IDRA_ONE)) return IDRA_EINVAL;
-  if (d.norm != IDRA_IM_NORM_L2 && d.norm != IDRA_IM_NORM_NONE) return IDRA_EINVAL;
-  if (d.hebbian != IDRA_IM_HEBBIAN_RELEVANT && d.hebbian != IDRA_IM_HEBBIAN_PHYLOGENETIC) return IDRA_EINVAL;
-  if (d.full != IDRA_IM_FULL_JOIN && d.full != IDRA_IM_FULL_STOP) return IDRA_EINVAL;
+  if (d.normalise != IDRA_IM_NORM_L2 && d.normalise != IDRA_IM_NORM_NONE) return IDRA_EINVAL;
+  if (d.hebbian != IDRA_SIGNAL_RELEVANT && d.hebbian != IDRA_SIGNAL_PHYLOGENETIC) return IDRA_EINVAL;
+  if (d.when_full != IDRA_IM_FULL_JOIN && d.when_full != IDRA_IM_FULL_STOP) return IDRA_EINVAL;
   return IDRA_OK;
 }
 
@@ -163,12 +163,12 @@ int idra_im_step(idra_im *im, const idra_s *x, idra_s phylogenetic) {
   idra_s *w = im->projection;
   int rc = idra_ica_project(&im->ica, x, w); /* 1. eq. 3.1 */
   if (rc != IDRA_OK) return rc;
-  if (im->params.norm == IDRA_IM_NORM_L2) (void)idra_vec_normalize(w, w, k); /* a zero vector stays zero */
+  if (im->params.normalise == IDRA_IM_NORM_L2) (void)idra_vec_normalize(w, w, k); /* a zero vector stays zero */
   idra_s *y = im->activations;
   idra_kmeans_activations(&im->kmeans, w, y);                /* 2. eq. 3.2 */
   idra_s o = idra_ontogenetic_signal(&im->ontogenetic, y);   /* 3. eq. 3.3 */
   idra_s r = idra_max(phylogenetic, o);                      /* 4. */
-  const int full = im->params.full == IDRA_IM_FULL_STOP && im->kmeans.count >= im->kmeans.params.max_clusters;
+  const int full = im->params.when_full == IDRA_IM_FULL_STOP && im->kmeans.count >= im->kmeans.params.max_clusters;
   if (r > im->params.creation_gate && !full) {               /* 5. A.2.1 categorize() */
     rc = idra_kmeans_update(&im->kmeans, w, NULL, &im->outcome);
     if (rc != IDRA_OK) return rc;
@@ -180,7 +180,7 @@ int idra_im_step(idra_im *im, const idra_s *x, idra_s phylogenetic) {
     if (im->outcome == IDRA_KMEANS_FOUNDED || im->outcome == IDRA_KMEANS_JOINED)
       idra_kmeans_activations(&im->kmeans, w, y);
   }
-  idra_s h = im->params.hebbian == IDRA_IM_HEBBIAN_PHYLOGENETIC ? phylogenetic : r;
+  idra_s h = im->params.hebbian == IDRA_SIGNAL_PHYLOGENETIC ? phylogenetic : r;
   idra_ontogenetic_learn(&im->ontogenetic, y, h);            /* 6. eq. 3.4 */
   im->ontogenetic_signal = o;                                /* 7. */
   im->relevant = r;

@@ -19,7 +19,7 @@ report=$build/tools/idra-report/idra-report
 tmp=$(mktemp -d); trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
 cd "$src"
 robot=config/robots/nao_sim.ini net=config/nets/exp1.ini
-sets=(--set module:im1.ica_samples=150)
+sets=(--set module:im1.train_samples=150)
 url='udpm://239.255.76.67:7667?ttl=0'
 fail=0
 ok() { echo "ok: $*"; }
@@ -39,7 +39,7 @@ mkdir -p "$tmp/bad" && cp "$tmp/st/state.bin" "$tmp/bad/state.bin"
 printf '\x55' | dd of="$tmp/bad/state.bin" bs=1 seek=200 conv=notrunc 2>/dev/null
 "$core" --robot $robot --net $net "${sets[@]}" --state "$tmp/bad" --mode run --steps 1 > "$tmp/o" 2>&1
 [ $? -ne 0 ] && grep -q 'CRC-32' "$tmp/o" && ok "corrupt state refused: $(tail -1 "$tmp/o")" || { bad "corrupt state"; cat "$tmp/o"; }
-"$core" --robot $robot --net $net "${sets[@]}" --set module:im1.gate=0.7 --state "$tmp/st" --mode run --steps 1 > "$tmp/o" 2>&1
+"$core" --robot $robot --net $net "${sets[@]}" --set module:im1.creation_gate=0.7 --state "$tmp/st" --mode run --steps 1 > "$tmp/o" 2>&1
 [ $? -ne 0 ] && grep -q 'another configuration' "$tmp/o" && ok "mismatched state refused" || { bad "mismatched state"; cat "$tmp/o"; }
 
 # 3. a run with hostile traffic, a simulator restart, SIGUSR1 and SIGTERM, logged
@@ -100,7 +100,7 @@ if [ "$n" -gt 10 ] && cmp -s "$tmp/out1.lcmlog" "$tmp/out2.lcmlog"; then ok "two
 # 7. a training that cannot succeed stops idra-core (exit 1), naming the module, instead of
 #    retrying the same samples forever: experiment 2's fixed camera gives 200 near-identical frames.
 "$sim" --scene config/scenes/exp2.ini --session 7 > /dev/null 2>&1 & simpid=$!
-timeout 120 "$core" --robot $robot --net config/nets/exp2.ini --set module:im1.ica_samples=200 --state "$tmp/tf" \
+timeout 120 "$core" --robot $robot --net config/nets/exp2.ini --set module:im1.train_samples=200 --state "$tmp/tf" \
   --mode train-net > "$tmp/tf.log" 2>&1
 rc=$?; kill $simpid; wait $simpid 2>/dev/null
 [ $rc -eq 1 ] && grep -q 'training \[module im1\] failed: ' "$tmp/tf.log" && [ ! -e "$tmp/tf/state.bin" ] &&

@@ -28,8 +28,8 @@ core=$build/tools/idra-core/idra-core sim=$build/sim/idra-sim report=$build/tool
 tmp=$(mktemp -d); trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
 cd "$src"
 robot=config/robots/nao_sim.ini net=config/nets/exp2.ini scene=config/scenes/exp2.ini
-sets=(--set module:im1.ica_samples=500 --set module:im2.ica_samples=200 --set module:im3.ica_samples=200
-      --set behavior:right_arm.motor_samples=200)
+sets=(--set module:im1.train_samples=500 --set module:im2.train_samples=200 --set module:im3.train_samples=200
+      --set behavior:right_arm.train_samples=200)
 # The default socket receive buffer (~208 KB) holds about three camera
 # frames: a process descheduled for 150 ms on a loaded machine would lose
 # messages, so the receivers ask for 2 MB (NOTES.md: recv_buf_size).

@@ -244,10 +244,18 @@ static int handler(void *user, const char *section, const char *name, const char
   return 1;
 }
 
-static int load(ini_doc *doc, const char *name, FILE *fp, const char *text, ini_errors *errs) {
+/* prefix + name, kept for the document's lifetime (diagnostics point at it). */
+static const char *keep_name(ini_doc *doc, const char *prefix, const char *name) {
+  size_t n = strlen(prefix) + strlen(name) + 1;
+  char *owned = xrealloc(NULL, n);
+  snprintf(owned, n, "%s%s", prefix, name);
   doc->files = xrealloc(doc->files, (doc->n_files + 1) * sizeof *doc->files);
-  char *owned = xstrdup(name);
   doc->files[doc->n_files++] = owned;
+  return owned;
+}
+
+static int load(ini_doc *doc, const char *name, FILE *fp, const char *text, ini_errors *errs) {
+  const char *owned = keep_name(doc, "", name);
   reader_state st = {fp, text, owned, 0, doc, errs, NULL, 0, NULL, 0};
   int rc = ini_parse_stream(counting_reader, &st, handler, NULL);
   free(st.raw);
@@ -283,19 +291,70 @@ ini_section *ini_doc_nth(ini_doc *doc, const char *kind, size_t i) {
   return NULL;
 }
 
+static void remember_key(ini_section *s, const char *key) {
+  for (size_t i = 0; i < s->n_asked; i++)
+    if (!strcmp(s->asked[i], key)) return;
+  if (s->n_asked == s->cap_asked) {
+    s->cap_asked = s->cap_asked ? 2 * s->cap_asked : 16;
+    s->asked = xrealloc(s->asked, s->cap_asked * sizeof *s->asked);
+  }
+  s->asked[s->n_asked++] = xstrdup(key);
+}
+
 ini_entry *ini_section_take(ini_section *s, const char *key) {
+  remember_key(s, key);
+  return ini_section_take_old(s, key);
+}
+
+ini_entry *ini_section_take_old(ini_section *s, const char *key) {
   s->used = 1;
   ini_entry *e = find_entry(s, key);
   if (e) e->used = 1;
   return e;
 }
 
+size_t ini_edit_distance(const char *a, const char *b, size_t limit) {
+  size_t la = strlen(a), lb = strlen(b);
+  if (la > lb + limit || lb > la + limit) return limit + 1;
+  if (lb >= 128) return limit + 1; /* keys are short; longer words are never close */
+  size_t row[129];
+  for (size_t j = 0; j <= lb; j++) row[j] = j;
+  for (size_t i = 1; i <= la; i++) {
+    size_t diag = row[0], best = row[0] = i;
+    for (size_t j = 1; j <= lb; j++) {
+      size_t up = row[j];
+      size_t v = diag + (a[i - 1] != b[j - 1]);
+      if (up + 1 < v) v = up + 1;
+      if (row[j - 1] + 1 < v) v = row[j - 1] + 1;
+      row[j] = v, diag = up;
+      if (v < best) best = v;
+    }
+    if (best > limit) return limit + 1;
+  }
+  return row[lb] > limit ? limit + 1 : row[lb];
+}
+
+const char *ini_suggest(const char *word, const char *const *candidates, size_t n) {
+  const char *found = NULL;
+  for (size_t i = 0; i < n; i++) {
+    if (ini_edit_distance(word, candidates[i], 2) > 2) continue;
+    if (found && strcmp(found, candidates[i])) return NULL;
+    found = candidates[i];
+  }
+  return found;
+}
+
 int ini_doc_override(ini_doc *doc, const char *assignment, ini_errors *errs) {
-  const char *src = "<command line>";
+  return ini_doc_override_as(doc, assignment, assignment, errs);
+}
+
+int ini_doc_override_as(ini_doc *doc, const char *assignment, const char *given, ini_errors *errs) {
+  char src[300];
+  snprintf(src, sizeof src, "--set %s", given);
   const char *eq = strchr(assignment, '=');
   const char *dot = eq ? memchr(assignment, '.', (size_t)(eq - assignment)) : NULL;
   if (!eq || !dot) {
-    ini_errorf(errs, src, 0, NULL, NULL, "--set %s: expected section.key=value", assignment);
+    ini_errorf(errs, src, 0, NULL, NULL, "expected section.key=value");
     return -1;
   }
   /* The key is after the last '.' before '=' (section names may hold dots). */
@@ -305,7 +364,7 @@ int ini_doc_override(ini_doc *doc, const char *assignment, ini_errors *errs) {
   char sect[256], key[256];
   size_t sl = (size_t)(last_dot - assignment), kl = (size_t)(eq - last_dot - 1);
   if (sl == 0 || kl == 0 || sl >= sizeof sect || kl >= sizeof key) {
-    ini_errorf(errs, src, 0, NULL, NULL, "--set %s: expected section.key=value", assignment);
+    ini_errorf(errs, src, 0, NULL, NULL, "expected section.key=value");
     return -1;
   }
   memcpy(sect, assignment, sl);
@@ -320,17 +379,18 @@ int ini_doc_override(ini_doc *doc, const char *assignment, ini_errors *errs) {
   }
   ini_section *s = ini_doc_find(doc, sect, name);
   if (!s) {
-    ini_errorf(errs, src, 0, NULL, NULL, "--set %s: no section [%s%s%s]", assignment, sect, *name ? " " : "", name);
+    ini_errorf(errs, src, 0, NULL, NULL, "no section [%s%s%s] in the file", sect, *name ? " " : "", name);
     return -1;
   }
+  const char *from = keep_name(doc, "--set ", given);
   ini_entry *e = find_entry(s, key);
   if (e) {
     free(e->value);
     e->value = xstrdup(eq + 1);
-    e->file = src;
+    e->file = from;
     e->line = 0;
   } else {
-    add_entry(s, key, eq + 1, src, 0);
+    add_entry(s, key, eq + 1, from, 0);
   }
   return 0;
 }
@@ -342,8 +402,13 @@ void ini_doc_report_unused(const ini_doc *doc, ini_errors *errs) {
       ini_errorf(errs, s->file, s->line, s, NULL, "unknown section");
       continue;
     }
-    for (size_t j = 0; j < s->n_entries; j++)
-      if (!s->entries[j].used) ini_errorf(errs, s->entries[j].file, s->entries[j].line, s, s->entries[j].key, "unknown key");
+    for (size_t j = 0; j < s->n_entries; j++) {
+      const ini_entry *e = &s->entries[j];
+      if (e->used) continue;
+      const char *near = ini_suggest(e->key, (const char *const *)s->asked, s->n_asked);
+      if (near) ini_errorf(errs, e->file, e->line, s, e->key, "unknown key; did you mean '%s'?", near);
+      else ini_errorf(errs, e->file, e->line, s, e->key, "unknown key");
+    }
   }
 }
 
@@ -359,6 +424,8 @@ void ini_doc_free(ini_doc *doc) {
       free(s->entries[j].value);
     }
     free(s->entries);
+    for (size_t j = 0; j < s->n_asked; j++) free(s->asked[j]);
+    free(s->asked);
     free(s->kind);
     free(s->name);
   }

@@ -21,7 +21,7 @@
 typedef struct ini_entry {
   char *key;
   char *value;
-  const char *file; /* file name (owned by the document) or "<command line>" */
+  const char *file; /* file name, or for an override the `--set ARG` it came from (owned by the document) */
   int line;         /* 1-based; 0 for command-line overrides */
   int used;         /* set by ini_doc_take*: unused keys are reported as unknown */
 } ini_entry;
@@ -35,6 +35,8 @@ typedef struct ini_section {
   int used; /* set when a caller claims the section */
   ini_entry *entries;
   size_t n_entries, cap_entries;
+  char **asked; /* every key a caller looked for (present or not): the "did you mean" candidates */
+  size_t n_asked, cap_asked;
 } ini_section;
 
 /* The diagnostics collected while reading and validating. */
@@ -65,9 +67,14 @@ int ini_doc_load_string(ini_doc *doc, const char *name, const char *text, ini_er
 
 /* Applies `section.key=value` (section as "kind" or "kind name" written
  * "kind:name", e.g. "module:im1.gate=0.5"): replaces the key's value or adds
- * it. Returns 0, or -1 with an error recorded when the text is malformed or
- * the section does not exist. */
+ * it. The entry's file becomes "--set ARG", so a later diagnostic about the
+ * value names the argument it came from. Returns 0, or -1 with an error
+ * recorded when the text is malformed or the section does not exist. */
 int ini_doc_override(ini_doc *doc, const char *assignment, ini_errors *errs);
+
+/* The same, with the diagnostics naming `--set GIVEN` (the argument as the
+ * user wrote it, when assignment is a rewritten form of it). */
+int ini_doc_override_as(ini_doc *doc, const char *assignment, const char *given, ini_errors *errs);
 
 /* Sections of a kind, in order: iterate with i from 0 while the result is non-NULL. */
 ini_section *ini_doc_nth(ini_doc *doc, const char *kind, size_t i);
@@ -75,15 +82,27 @@ ini_section *ini_doc_nth(ini_doc *doc, const char *kind, size_t i);
 /* The section [kind name] (name "" for [kind]), or NULL. */
 ini_section *ini_doc_find(ini_doc *doc, const char *kind, const char *name);
 
-/* The entry for key in a section (marking it used), or NULL. */
+/* The entry for key in a section (marking it used), or NULL. The key is
+ * remembered as one the section knows, present or not. */
 ini_entry *ini_section_take(ini_section *s, const char *key);
 
+/* The same for a key's deprecated old name: taken, but never suggested. */
+ini_entry *ini_section_take_old(ini_section *s, const char *key);
+
 /* Reports every section not marked used and every entry not taken, as
- * "unknown section" / "unknown key". Call after all takes. */
+ * "unknown section" / "unknown key"; an unknown key gets "did you mean 'K'?"
+ * when exactly one key the section was asked for is within edit distance 2.
+ * Call after all takes. */
 void ini_doc_report_unused(const ini_doc *doc, ini_errors *errs);
 
 /* Prints every diagnostic, one per line, to the stream (a FILE *). */
 void ini_errors_print(const ini_errors *errs, void *stream);
+
+/* Levenshtein distance of a and b, stopping early above limit (returns limit + 1). */
+size_t ini_edit_distance(const char *a, const char *b, size_t limit);
+
+/* The one candidate within edit distance 2 of word, or NULL when none or several are. */
+const char *ini_suggest(const char *word, const char *const *candidates, size_t n);
 
 void ini_doc_free(ini_doc *doc);
 void ini_errors_free(ini_errors *errs);

@@ -4,62 +4,240 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "ini_values.h"
+#include "keys.h"
 
-/* NAO H25 V5 head limits (NOTES.md), the gaze box's default. */
-#define NAO_YAW_LIMIT 2.0857
-#define NAO_PITCH_MIN -0.6720
-#define NAO_PITCH_MAX 0.5149
+const key_name cfg_sensor_type_names[] = {
+    {"camera", CFG_SENSOR_CAMERA}, {"joint_state", CFG_SENSOR_JOINT_STATE}, {NULL, 0}};
 
-static const char *const FILTER_KINDS[] = {"logpolar_gray", "logpolar_saturation", "logpolar_spectrum",
-                                           "cartesian_rgb", "joint_vector", NULL};
-static const char *const SENSOR_TYPES[] = {"camera", "joint_state", NULL};
-static const char *const INSTINCT_KINDS[] = {"saturation_fraction", "fraction_above", "mean", NULL};
-static const char *const BEHAVIOR_KINDS[] = {"gaze", "dynamic", NULL};
-static const char *const COMBINE[] = {"max", "mean", "probsum", NULL};
-static const char *const SIGNALS[] = {"relevant", "phylogenetic", NULL};
-static const char *const PRESETS[] = {"thesis", "faithful", "best", NULL};
-static const char *const EXPLORE[] = {"thesis", "appendix_d", "capped", "epsilon", NULL};
-static const char *const UNTRIED[] = {"first", "random", NULL};
-static const char *const CELLS[] = {"latest", "mean", NULL};
-static const char *const NORMALISE[] = {"none", "l2", NULL};
-static const char *const WHEN_FULL[] = {"join", "stop", NULL};
-static const char *const METRICS[] = {"euclidean", "rms", NULL};
-static const char *const ACTIVATIONS[] = {"gaussian", "linear", NULL};
-static const char *const CONTRAST[] = {"none", "minmax", NULL};
-static const char *const ICA_METHODS[] = {"symmetric", "deflation", NULL};
+#define BIT(k) (1u << (k))
 
-const char *cfg_filter_kind_name(cfg_filter_kind k) { return k < CFG_FILTER_KINDS ? FILTER_KINDS[k] : "?"; }
+/* ---- the host-only key tables (names, links, channels, limits) ---- */
+
+static void robot_defaults(void *p) {
+  cfg_robot *r = p;
+  strcpy(r->name, "robot");
+  strcpy(r->lcm_url, "udpm://239.255.76.67:7667?ttl=0");
+  strcpy(r->prefix, "IDRA_");
+  r->sensor_timeout_ms = 1000;
+}
+#define RB(f) KEY_FIELD(cfg_robot, f)
+static const key_def robot_rows[] = {
+    {"name", RB(name), KEY_CHARS, 0, 0, NULL, 0, 0, NULL, "the robot's name", NULL},
+    {"lcm_url", RB(lcm_url), KEY_CHARS, 0, 0, NULL, 0, 0, NULL, "LCM provider URL (ttl=0 keeps traffic on the host)", NULL},
+    {"prefix", RB(prefix), KEY_CHARS, 0, 0, NULL, 0, 0, NULL, "channel prefix", NULL},
+    {"sensor_timeout_ms", RB(sensor_timeout_ms), KEY_INT, 1, 600000, NULL, 0, 0, NULL,
+     "an incomplete set of sensor messages is dropped after this, ms", NULL},
+};
+static const key_table robot_keys = KEY_TABLE("robot", "the robot", robot_rows, cfg_robot, robot_defaults, NULL, 0);
+
+static void sensor_defaults(void *p) {
+  cfg_sensor *x = p;
+  x->width = 160, x->height = 120;
+}
+#define SN(f) KEY_FIELD(cfg_sensor, f)
+static const key_def sensor_rows[] = {
+    {"type", SN(type), KEY_ENUM, 0, 0, cfg_sensor_type_names, 0, KEY_REQUIRED | KEY_EARLY, NULL, "what it publishes", NULL},
+    {"channel", SN(channel), KEY_CHARS, 0, 0, NULL, 0, 0, NULL, "LCM channel without the prefix", "CAMERA or JOINT_STATE"},
+    {"width", SN(width), KEY_INT, 2, IDRA_IMAGE_MAX_SIDE, NULL, BIT(CFG_SENSOR_CAMERA), 0, NULL, "frame width, px", NULL},
+    {"height", SN(height), KEY_INT, 2, IDRA_IMAGE_MAX_SIDE, NULL, BIT(CFG_SENSOR_CAMERA), 0, NULL, "frame height, px", NULL},
+    {"joints", SN(joints_text), KEY_TEXT, 0, 0, NULL, BIT(CFG_SENSOR_JOINT_STATE), KEY_REQUIRED, NULL,
+     "names of the joints it reports", NULL},
+};
+static const key_table sensor_keys =
+    KEY_TABLE("sensor", "a sensor of the robot", sensor_rows, cfg_sensor, sensor_defaults, cfg_sensor_type_names, 0);
+
+#define FL(f) KEY_FIELD(cfg_filter, f)
+static const key_def filter_rows[] = {
+    {"kind", FL(kind), KEY_ENUM, 0, 0, idra_filter_kind_names, 0, KEY_REQUIRED | KEY_EARLY, NULL, "what it computes", NULL},
+    {"sensor", FL(sensor_text), KEY_TEXT, 0, 0, NULL, 0, KEY_REQUIRED | KEY_EARLY, NULL, "the sensor it reads", NULL},
+    {"joints", FL(joints_text), KEY_TEXT, 0, 0, NULL, BIT(IDRA_FILTER_JOINT_VECTOR), KEY_REQUIRED, NULL,
+     "joints of the sensor, each with an [actuator] of the same name for the limits", NULL},
+};
+static const key_table filter_keys =
+    KEY_TABLE("filter", "a filter of the robot", filter_rows, cfg_filter, NULL, idra_filter_kind_names, 0);
+
+#define IN(f) KEY_FIELD(cfg_instinct, f)
+static const key_def instinct_rows[] = {
+    {"filter", IN(filter_text), KEY_TEXT, 0, 0, NULL, 0, KEY_REQUIRED, NULL,
+     "the filter it reads (saturation_fraction: a logpolar_saturation filter)", NULL},
+};
+static const key_table instinct_keys = KEY_TABLE("instinct", "an instinct's input", instinct_rows, cfg_instinct, NULL, NULL, 0);
+
+#define AC(f) KEY_FIELD(cfg_actuator, f)
+static const key_def actuator_rows[] = {
+    {"min", AC(min), KEY_REAL, -10, 10, NULL, 0, KEY_REQUIRED, NULL, "lower joint limit, rad", NULL},
+    {"max", AC(max), KEY_REAL, -10, 10, NULL, 0, KEY_REQUIRED, NULL, "upper joint limit, rad", NULL},
+    {"vmax", AC(vmax), KEY_REAL, 1e-3, 100, NULL, 0, KEY_REQUIRED, NULL, "top speed, rad/s", NULL},
+};
+static const key_table actuator_keys = KEY_TABLE("actuator", "a joint the robot moves", actuator_rows, cfg_actuator, NULL, NULL, 0);
+
+#define RBH(f) KEY_FIELD(cfg_robot_behavior, f)
+static const key_def rbehavior_rows[] = {
+    {"kind", RBH(kind), KEY_ENUM, 0, 0, param_behavior_kind_names, 0, KEY_REQUIRED | KEY_EARLY, NULL,
+     "gaze walk (experiment 1) or dynamic behavior (§3.2)", NULL},
+    {"actuators", RBH(actuators_text), KEY_TEXT, 0, 0, NULL, 0, KEY_REQUIRED, NULL,
+     "actuators it drives (gaze: yaw then pitch)", NULL},
+    {"channel", RBH(channel), KEY_CHARS, 0, 0, NULL, 0, 0, NULL, "command channel without the prefix",
+     "JOINT_COMMAND or MOTOR_COMMAND"},
+    {"max_speed", RBH(max_speed), KEY_REAL, 0, 100, NULL, BIT(PARAM_BEHAVIOR_GAZE), 0, NULL,
+     "speed of the joint command, rad/s; 0 = the joints' vmax", NULL},
+    {"joints_filter", RBH(joints_filter_text), KEY_TEXT, 0, 0, NULL, BIT(PARAM_BEHAVIOR_DYNAMIC), 0, NULL,
+     "joint_vector filter of its joints (state, still-movement rule)", NULL},
+};
+static const key_table rbehavior_keys = KEY_TABLE("behavior", "a behavior of the robot", rbehavior_rows,
+                                                  cfg_robot_behavior, NULL, param_behavior_kind_names, 0);
+
+static void net_defaults(void *p) {
+  cfg_net *n = p;
+  strcpy(n->name, "net");
+  n->seed = 1, n->arena_mb = 512;
+}
+#define NT(f) KEY_FIELD(cfg_net, f)
+static const key_def net_rows[] = {
+    {"name", NT(name), KEY_CHARS, 0, 0, NULL, 0, 0, NULL, "the net's name", NULL},
+    {"seed", NT(seed), KEY_U64, 0, 2147483647.0, NULL, 0, 0, NULL, "seeds the ICA, k-means, gaze and movement draws", NULL},
+    {"output", NT(output_text), KEY_TEXT, 0, 0, NULL, 0, 0, NULL, "the module whose output is the network's",
+     "the highest layer's module"},
+    {"save_every", NT(save_every), KEY_U32, 0, UINT32_MAX, NULL, 0, 0, NULL, "steps between periodic saves; 0 = off", NULL},
+    {"arena_mb", NT(arena_mb), KEY_REAL, 0.001, 65536, NULL, 0, 0, NULL, "most memory the agent may take, MB", NULL},
+};
+static const key_table net_keys = KEY_TABLE("net", "the net", net_rows, cfg_net, net_defaults, NULL, 0);
+
+static const key_def phylo_rows[] = {
+    {"instincts", NT(instincts_text), KEY_TEXT, 0, 0, NULL, 0, 0, NULL, "the robot's instincts it combines", NULL},
+};
+static const key_table phylo_keys = KEY_TABLE("phylogenetic", "the instincts used", phylo_rows, cfg_net, NULL, NULL, 0);
+
+static void module_defaults(void *p) { ((cfg_module *)p)->layer = 1; }
+#define MD(f) KEY_FIELD(cfg_module, f)
+static const key_def module_rows[] = {
+    {"layer", MD(layer), KEY_INT, 1, CFG_MAX_LAYERS, NULL, 0, 0, NULL, "layer of the network", NULL},
+    {"inputs", MD(inputs_text), KEY_TEXT, 0, 0, NULL, 0, KEY_REQUIRED, NULL,
+     "robot filters and/or lower-layer modules, concatenated", NULL},
+    {"feedback", MD(feedback_text), KEY_TEXT, 0, 0, NULL, 0, 0, NULL, "modules read at the previous step", NULL},
+    {"signals", MD(signals_text), KEY_TEXT, 0, 0, NULL, 0, 0, NULL,
+     "modules whose relevant signal joins the phylogenetic input", NULL},
+    {"feedback_signals", MD(feedback_signals_text), KEY_TEXT, 0, 0, NULL, 0, 0, NULL, "the same, previous step's", NULL},
+};
+static const key_table module_keys =
+    KEY_TABLE("module", "an Intentional Module's links", module_rows, cfg_module, module_defaults, NULL, 0);
+
+#define NB(f) KEY_FIELD(cfg_net_behavior, f)
+static const key_def nbehavior_rows[] = {
+    {"signal", NB(signal_text), KEY_TEXT, 0, 0, NULL, 0, 0, NULL, "module whose relevant signal drives it",
+     "the output module"},
+    {"preset", NB(preset), KEY_ENUM, 0, 0, idra_motor_preset_names, BIT(PARAM_BEHAVIOR_DYNAMIC), KEY_EARLY, NULL,
+     "the library's motor preset (idra_motor_preset_get); keys below override it", NULL},
+    {"state", NB(state_text), KEY_TEXT, 0, 0, NULL, BIT(PARAM_BEHAVIOR_DYNAMIC), 0, NULL,
+     "what the motor clusters see: network, joints or a module", "the preset's"},
+};
+static const key_table nbehavior_keys = KEY_TABLE("behavior", "a robot behavior the net uses", nbehavior_rows,
+                                                  cfg_net_behavior, NULL, param_behavior_kind_names, 0);
+
+static const cfg_section_tables SECTIONS[] = {
+    {"robot", 1, {&robot_keys}, 1},
+    {"sensor", 1, {&sensor_keys}, 1},
+    {"filter", 1, {&filter_keys, &param_logpolar_keys}, 2},
+    {"instinct", 1, {&instinct_keys, &param_instinct_keys}, 2},
+    {"actuator", 1, {&actuator_keys}, 1},
+    {"behavior", 1, {&rbehavior_keys, &param_gaze_keys, &param_motor_robot_keys, &param_primitives_keys}, 4},
+    {"net", 0, {&net_keys, &param_agent_keys}, 2},
+    {"phylogenetic", 0, {&phylo_keys, &param_phylogenetic_keys}, 2},
+    {"module", 0, {&module_keys, &param_im_keys}, 2},
+    {"behavior", 0, {&nbehavior_keys, &param_motor_net_keys, &param_motor_training_keys}, 3},
+};
+#define N_SECTIONS (sizeof SECTIONS / sizeof SECTIONS[0])
+
+const cfg_section_tables *cfg_sections(size_t *n) {
+  *n = N_SECTIONS;
+  return SECTIONS;
+}
+
+const key_table *const *cfg_all_tables(size_t *n) {
+  static const key_table *all[32];
+  static size_t count;
+  if (!count)
+    for (size_t i = 0; i < N_SECTIONS; i++)
+      for (size_t j = 0; j < SECTIONS[i].n; j++) all[count++] = SECTIONS[i].tables[j];
+  *n = count;
+  return all;
+}
+
+static const cfg_section_tables *section_tables(const char *kind, int robot) {
+  for (size_t i = 0; i < N_SECTIONS; i++)
+    if (SECTIONS[i].robot == robot && !strcmp(SECTIONS[i].kind, kind)) return &SECTIONS[i];
+  return NULL;
+}
+
+void *cfg_table_base(cfg_all *cfg, const key_table *t, int i) {
+  cfg_robot *r = &cfg->robot;
+  cfg_net *n = &cfg->net;
+  if (t == &robot_keys) return r;
+  if (t == &sensor_keys) return &r->sensors[i];
+  if (t == &filter_keys) return &r->filters[i];
+  if (t == &param_logpolar_keys) return &r->filters[i].lp;
+  if (t == &instinct_keys) return &r->instincts[i];
+  if (t == &param_instinct_keys) return &r->instincts[i].p;
+  if (t == &actuator_keys) return &r->actuators[i];
+  if (t == &rbehavior_keys) return &r->behaviors[i];
+  if (t == &param_gaze_keys) return &r->behaviors[i].gaze;
+  if (t == &param_motor_robot_keys) return &r->behaviors[i].motor;
+  if (t == &param_primitives_keys) return &r->behaviors[i].primitives;
+  if (t == &net_keys || t == &phylo_keys) return n;
+  if (t == &param_agent_keys) return &n->agent;
+  if (t == &param_phylogenetic_keys) return &n->phylogenetic;
+  if (t == &module_keys) return &n->modules[i];
+  if (t == &param_im_keys) return &n->modules[i].p;
+  if (t == &nbehavior_keys) return &n->behaviors[i];
+  if (t == &param_motor_net_keys) return &n->behaviors[i].motor;
+  if (t == &param_motor_training_keys) return &n->behaviors[i].training;
+  return NULL;
+}
+
+/* Reads the keys of every table of section s (section i of its kind, of
+ * kind `kind`) but the KEY_EARLY ones. */
+static void apply_tables(cfg_all *cfg, int robot, ini_section *s, int i, int kind, ini_errors *errs) {
+  const cfg_section_tables *st = section_tables(s->kind, robot);
+  for (size_t j = 0; st && j < st->n; j++)
+    keys_apply(st->tables[j], s, cfg_table_base(cfg, st->tables[j], i), kind, errs, &cfg->notes);
+}
+
+const char *cfg_filter_kind_name(int k) { return key_value_name(idra_filter_kind_names, k); }
 
 size_t cfg_filter_len(const cfg_filter *f, const cfg_sensor *s) {
   switch (f->kind) {
-  case CFG_FILTER_LOGPOLAR_GRAY:
-  case CFG_FILTER_LOGPOLAR_SATURATION: return (size_t)f->rings * (size_t)f->wedges;
-  case CFG_FILTER_LOGPOLAR_SPECTRUM: return (size_t)f->rings * (size_t)f->harmonics;
-  case CFG_FILTER_CARTESIAN_RGB: return s ? (size_t)s->width * (size_t)s->height * 3 : 0;
-  case CFG_FILTER_JOINT_VECTOR: return (size_t)f->n_joints;
+  case IDRA_FILTER_LOGPOLAR_GRAY:
+  case IDRA_FILTER_LOGPOLAR_SATURATION: return (size_t)f->lp.geometry.rings * (size_t)f->lp.geometry.wedges;
+  case IDRA_FILTER_LOGPOLAR_SPECTRUM: return (size_t)f->lp.geometry.rings * (size_t)f->lp.harmonics;
+  case IDRA_FILTER_CARTESIAN_RGB: return s ? (size_t)s->width * (size_t)s->height * 3 : 0;
+  case IDRA_FILTER_JOINT_VECTOR: return (size_t)f->n_joints;
   default: return 0;
   }
 }
 
 /* ---- small helpers ---- */
 
-/* Splits a list "a b, c" into at most max names; returns the count, or -1
- * (error recorded) when there are too many or one is too long. */
-static int name_list(ini_section *s, ini_entry *e, char names[][CFG_NAME_MAX], int max, ini_errors *errs) {
+/* The entry a text row read (for file:line of a later check). */
+static ini_entry *entry_of(ini_section *s, const char *key) { return ini_section_take(s, key); }
+
+/* Splits a list "a b, c" (the value of key in s) into at most max names;
+ * returns the count, or -1 (error recorded) when there are too many or one
+ * is too long. */
+static int name_list(ini_section *s, const char *key, const char *text, char names[][CFG_NAME_MAX], int max,
+                     ini_errors *errs) {
+  ini_entry *e = entry_of(s, key);
   int n = 0;
-  const char *c = e->value;
+  const char *c = text ? text : "";
   while (*c) {
     while (*c == ' ' || *c == '\t' || *c == ',') c++;
     if (!*c) break;
     size_t len = strcspn(c, " \t,");
     if (n == max) {
-      ini_errorf(errs, e->file, e->line, s, e->key, "more than %d names", max);
+      ini_errorf(errs, e->file, e->line, s, key, "more than %d names", max);
       return -1;
     }
     if (len >= CFG_NAME_MAX) {
-      ini_errorf(errs, e->file, e->line, s, e->key, "name '%.*s' longer than %d characters", (int)len, c,
-                 CFG_NAME_MAX - 1);
+      ini_errorf(errs, e->file, e->line, s, key, "name '%.*s' longer than %d characters", (int)len, c, CFG_NAME_MAX - 1);
       return -1;
     }
     memcpy(names[n], c, len);
@@ -81,28 +259,6 @@ static int copy_name(char *dst, size_t cap, const char *src, ini_section *s, ini
   }
   strcpy(dst, src);
   return 0;
-}
-
-static int copy_string(ini_section *s, const char *key, char *dst, size_t cap, ini_errors *errs) {
-  ini_entry *e = ini_section_take(s, key);
-  if (!e) return 0;
-  if (strlen(e->value) >= cap || !*e->value) {
-    ini_errorf(errs, e->file, e->line, s, key, "must be 1..%zu characters", cap - 1);
-    return -1;
-  }
-  strcpy(dst, e->value);
-  return 0;
-}
-
-static int get_enum(ini_section *s, const char *key, const char *const *choices, int *out, ini_errors *errs) {
-  return ini_get_enum(s, key, INI_OPTIONAL, choices, out, errs);
-}
-
-static int get_int(ini_section *s, const char *key, long lo, long hi, int *out, ini_errors *errs) {
-  long v = *out;
-  int rc = ini_get_int(s, key, INI_OPTIONAL, lo, hi, &v, errs);
-  *out = (int)v;
-  return rc;
 }
 
 /* Index of the element called nm in an array of structs whose first member
@@ -134,26 +290,18 @@ static int count_kind(ini_doc *doc, const char *kind, int max, ini_errors *errs)
 
 /* ---- robot ---- */
 
-static void load_sensor(cfg_robot *r, ini_section *s, ini_errors *errs) {
+static void load_sensor(cfg_all *cfg, ini_section *s, ini_errors *errs) {
+  cfg_robot *r = &cfg->robot;
   cfg_sensor *x = &r->sensors[r->n_sensors];
   memset(x, 0, sizeof *x);
   if (copy_name(x->name, sizeof x->name, s->name, s, errs)) return;
-  int type = 0;
-  if (ini_get_enum(s, "type", INI_REQUIRED, SENSOR_TYPES, &type, errs)) return;
-  x->type = (cfg_sensor_type)type;
-  strcpy(x->channel, type == CFG_SENSOR_CAMERA ? "CAMERA" : "JOINT_STATE");
-  copy_string(s, "channel", x->channel, sizeof x->channel, errs);
-  if (x->type == CFG_SENSOR_CAMERA) {
-    x->width = 160, x->height = 120;
-    get_int(s, "width", 2, 4096, &x->width, errs);
-    get_int(s, "height", 2, 4096, &x->height, errs);
-  } else {
-    ini_entry *e = ini_section_take(s, "joints");
-    if (!e) {
-      ini_errorf(errs, s->file, s->line, s, "joints", "missing (required)");
-      return;
-    }
-    int n = name_list(s, e, x->joints, CFG_MAX_JOINTS, errs);
+  sensor_defaults(x);
+  if (keys_read(&sensor_keys, "type", s, x, errs) != 1) return;
+  strcpy(x->channel, x->type == CFG_SENSOR_CAMERA ? "CAMERA" : "JOINT_STATE");
+  apply_tables(cfg, 1, s, r->n_sensors, x->type, errs);
+  if (x->type == CFG_SENSOR_JOINT_STATE && x->joints_text) {
+    int n = name_list(s, "joints", x->joints_text, x->joints, CFG_MAX_JOINTS, errs);
+    ini_entry *e = entry_of(s, "joints");
     if (n == 0) ini_errorf(errs, e->file, e->line, s, "joints", "empty list");
     for (int i = 0; i < n; i++)
       for (int j = 0; j < i; j++)
@@ -164,67 +312,57 @@ static void load_sensor(cfg_robot *r, ini_section *s, ini_errors *errs) {
   r->n_sensors++;
 }
 
-static void load_filter(cfg_robot *r, ini_section *s, ini_errors *errs) {
+static void load_filter(cfg_all *cfg, ini_section *s, ini_errors *errs) {
+  cfg_robot *r = &cfg->robot;
   cfg_filter *f = &r->filters[r->n_filters];
   memset(f, 0, sizeof *f);
   f->sensor = -1;
-  f->rings = 32, f->wedges = 32, f->r_inner = 1, f->r_outer = 0, f->contrast_floor = 0.1;
-  f->sigma = 3, f->harmonics = 9, f->gain = 10;
   if (copy_name(f->name, sizeof f->name, s->name, s, errs)) return;
-  int kind = 0, bad = 0;
-  if (ini_get_enum(s, "kind", INI_REQUIRED, FILTER_KINDS, &kind, errs)) bad = 1;
-  f->kind = (cfg_filter_kind)kind;
-  const char *sensor = NULL;
-  if (ini_get_string(s, "sensor", INI_REQUIRED, &sensor, errs) == 0 && sensor) {
-    f->sensor = find_sensor(r, sensor);
-    ini_entry *e = ini_section_take(s, "sensor");
+  int bad = keys_read(&filter_keys, "kind", s, f, errs) != 1;
+  int kind = f->kind;
+  if (keys_read(&filter_keys, "sensor", s, f, errs) == 1) {
+    f->sensor = find_sensor(r, f->sensor_text);
     if (f->sensor < 0) {
-      ini_errorf(errs, e ? e->file : s->file, e ? e->line : s->line, s, "sensor", "no [sensor %s] in the robot", sensor);
+      ini_entry *e = entry_of(s, "sensor");
+      ini_errorf(errs, e->file, e->line, s, "sensor", "no [sensor %s] in the robot", f->sensor_text);
       bad = 1;
     }
   } else {
     bad = 1;
   }
   const cfg_sensor *sn = f->sensor >= 0 ? &r->sensors[f->sensor] : NULL;
-  int logpolar = kind <= CFG_FILTER_LOGPOLAR_SPECTRUM;
-  if (!bad && logpolar != (sn->type == CFG_SENSOR_CAMERA) && kind != CFG_FILTER_CARTESIAN_RGB) {
+  int logpolar = kind <= IDRA_FILTER_LOGPOLAR_SPECTRUM;
+  if (!bad && logpolar != (sn->type == CFG_SENSOR_CAMERA) && kind != IDRA_FILTER_CARTESIAN_RGB) {
     ini_errorf(errs, s->file, s->line, s, "sensor", "a %s filter needs a %s sensor, [sensor %s] is %s",
-               FILTER_KINDS[kind], logpolar ? "camera" : "joint_state", sn->name, SENSOR_TYPES[sn->type]);
+               cfg_filter_kind_name(kind), logpolar ? "camera" : "joint_state", sn->name,
+               key_value_name(cfg_sensor_type_names, sn->type));
     bad = 1;
   }
-  if (!bad && kind == CFG_FILTER_CARTESIAN_RGB && sn->type != CFG_SENSOR_CAMERA) {
+  if (!bad && kind == IDRA_FILTER_CARTESIAN_RGB && sn->type != CFG_SENSOR_CAMERA) {
     ini_errorf(errs, s->file, s->line, s, "sensor", "cartesian_rgb needs a camera sensor");
     bad = 1;
   }
+  /* the library's map for this camera, then the keys */
+  f->lp = idra_lpspectrum_default_params((uint16_t)(sn && sn->type == CFG_SENSOR_CAMERA ? sn->width : 160),
+                                         (uint16_t)(sn && sn->type == CFG_SENSOR_CAMERA ? sn->height : 120));
+  apply_tables(cfg, 1, s, r->n_filters, bad ? -1 : kind, errs);
+  const idra_logpolar_params *g = &f->lp.geometry;
   if (logpolar) {
-    get_int(s, "rings", 1, 1024, &f->rings, errs);
-    get_int(s, "wedges", 1, 1024, &f->wedges, errs);
-    ini_get_real(s, "r_inner", INI_OPTIONAL, 0.01, 4096, &f->r_inner, errs);
-    ini_get_real(s, "r_outer", INI_OPTIONAL, 0, 4096, &f->r_outer, errs);
-    if (f->rings * f->wedges > 16384)
-      ini_errorf(errs, s->file, s->line, s, "rings", "rings x wedges = %d exceeds 16384", f->rings * f->wedges);
-    if (sn && f->r_outer == 0) f->r_outer = sn->height / 2.0;
-    if (f->r_outer > 0 && f->r_outer < f->r_inner)
-      ini_errorf(errs, s->file, s->line, s, "r_outer", "%g is below r_inner %g", f->r_outer, f->r_inner);
+    if ((unsigned)g->rings * g->wedges > IDRA_LOGPOLAR_MAX_CELLS)
+      ini_errorf(errs, s->file, s->line, s, "rings", "rings x wedges = %u exceeds %u", (unsigned)g->rings * g->wedges,
+                 (unsigned)IDRA_LOGPOLAR_MAX_CELLS);
+    if (g->r_outer < g->r_inner)
+      ini_errorf(errs, s->file, s->line, s, "r_outer", "%g is below r_inner %g", idra_to_double(g->r_outer),
+                 idra_to_double(g->r_inner));
   }
-  if (kind == CFG_FILTER_LOGPOLAR_GRAY) {
-    get_enum(s, "contrast", CONTRAST, &f->contrast_minmax, errs);
-    ini_get_real(s, "contrast_floor", INI_OPTIONAL, 1e-6, 1, &f->contrast_floor, errs);
-  }
-  if (kind == CFG_FILTER_LOGPOLAR_SPECTRUM) {
-    ini_get_real(s, "sigma", INI_OPTIONAL, 1.5, 6, &f->sigma, errs);
-    get_int(s, "harmonics", 1, 64, &f->harmonics, errs);
-    ini_get_real(s, "gain", INI_OPTIONAL, 1e-6, 1e6, &f->gain, errs);
-    if (f->harmonics > f->wedges / 2 + 1)
-      ini_errorf(errs, s->file, s->line, s, "harmonics", "%d exceeds wedges / 2 + 1 = %d", f->harmonics,
-                 f->wedges / 2 + 1);
-  }
-  if (kind == CFG_FILTER_JOINT_VECTOR) {
-    ini_entry *e = ini_section_take(s, "joints");
+  if (kind == IDRA_FILTER_LOGPOLAR_SPECTRUM && f->lp.harmonics > g->wedges / 2 + 1)
+    ini_errorf(errs, s->file, s->line, s, "harmonics", "%u exceeds wedges / 2 + 1 = %u", (unsigned)f->lp.harmonics,
+               (unsigned)(g->wedges / 2 + 1));
+  if (kind == IDRA_FILTER_JOINT_VECTOR && f->joints_text) {
+    ini_entry *e = entry_of(s, "joints");
     char names[CFG_MAX_JOINTS][CFG_NAME_MAX];
-    int n = e ? name_list(s, e, names, CFG_MAX_JOINTS, errs) : -1;
-    if (!e) ini_errorf(errs, s->file, s->line, s, "joints", "missing (required)");
-    else if (n == 0) ini_errorf(errs, e->file, e->line, s, "joints", "empty list");
+    int n = name_list(s, "joints", f->joints_text, names, CFG_MAX_JOINTS, errs);
+    if (n == 0) ini_errorf(errs, e->file, e->line, s, "joints", "empty list");
     for (int i = 0; i < n; i++) {
       int j = -1;
       if (sn)
@@ -240,62 +378,60 @@ static void load_filter(cfg_robot *r, ini_section *s, ini_errors *errs) {
   r->n_filters++;
 }
 
-static void load_instinct(cfg_robot *r, ini_section *s, ini_errors *errs) {
+static void load_instinct(cfg_all *cfg, ini_section *s, ini_errors *errs) {
+  cfg_robot *r = &cfg->robot;
   cfg_instinct *x = &r->instincts[r->n_instincts];
   memset(x, 0, sizeof *x);
-  x->threshold = 0.5, x->gain = 16; /* DESIGN §7; see idra/phylogenetic.h */
   if (copy_name(x->name, sizeof x->name, s->name, s, errs)) return;
-  int kind = 0;
-  ini_get_enum(s, "kind", INI_REQUIRED, INSTINCT_KINDS, &kind, errs);
-  x->kind = (cfg_instinct_kind)kind;
+  x->p = idra_instinct_saturation_fraction();
   x->filter = -1;
-  ini_entry *e = ini_section_take(s, "filter");
-  if (!e) {
-    ini_errorf(errs, s->file, s->line, s, "filter", "missing (required)");
-  } else {
-    x->filter = find_filter(r, e->value);
+  apply_tables(cfg, 1, s, r->n_instincts, -1, errs);
+  if (x->filter_text) {
+    ini_entry *e = entry_of(s, "filter");
+    x->filter = find_filter(r, x->filter_text);
     if (x->filter < 0) {
-      ini_errorf(errs, e->file, e->line, s, "filter", "no [filter %s] in the robot", e->value);
+      ini_errorf(errs, e->file, e->line, s, "filter", "no [filter %s] in the robot", x->filter_text);
     } else {
       const cfg_filter *f = &r->filters[x->filter];
-      if (f->kind == CFG_FILTER_CARTESIAN_RGB)
+      if (f->kind == IDRA_FILTER_CARTESIAN_RGB)
         ini_errorf(errs, e->file, e->line, s, "filter", "[filter %s] is cartesian_rgb (bytes for viewers, no values)", f->name);
-      else if (kind == CFG_INSTINCT_SATURATION_FRACTION && f->kind != CFG_FILTER_LOGPOLAR_SATURATION)
+      else if (x->p.kind == IDRA_INSTINCT_SATURATION_FRACTION && f->kind != IDRA_FILTER_LOGPOLAR_SATURATION)
         ini_errorf(errs, e->file, e->line, s, "filter", "saturation_fraction reads a logpolar_saturation filter, [filter %s] is %s",
-                   f->name, FILTER_KINDS[f->kind]);
+                   f->name, cfg_filter_kind_name(f->kind));
+      x->p.filter = (idra_filter_kind)f->kind;
+      x->p.expected_len = f->len;
     }
   }
-  ini_get_real(s, "threshold", INI_OPTIONAL, -1e6, 1e6, &x->threshold, errs);
-  ini_get_real(s, "gain", INI_OPTIONAL, 0, 1e6, &x->gain, errs);
   r->n_instincts++;
 }
 
-static void load_actuator(cfg_robot *r, ini_section *s, ini_errors *errs) {
+static void load_actuator(cfg_all *cfg, ini_section *s, ini_errors *errs) {
+  cfg_robot *r = &cfg->robot;
   cfg_actuator *a = &r->actuators[r->n_actuators];
   memset(a, 0, sizeof *a);
   if (copy_name(a->name, sizeof a->name, s->name, s, errs)) return;
-  int ok = ini_get_real(s, "min", INI_REQUIRED, -10, 10, &a->lo, errs) == 0;
-  ok &= ini_get_real(s, "max", INI_REQUIRED, -10, 10, &a->hi, errs) == 0;
   a->vmax = 1;
-  ini_get_real(s, "vmax", INI_REQUIRED, 1e-3, 100, &a->vmax, errs);
-  if (ok && a->lo >= a->hi) ini_errorf(errs, s->file, s->line, s, "max", "%g is not above min %g", a->hi, a->lo);
+  if (apply_tables(cfg, 1, s, r->n_actuators, -1, errs), a->min >= a->max && entry_of(s, "min") && entry_of(s, "max"))
+    ini_errorf(errs, s->file, s->line, s, "max", "%g is not above min %g", a->max, a->min);
   r->n_actuators++;
 }
 
-static void load_rbehavior(cfg_robot *r, ini_section *s, ini_errors *errs) {
+static void load_rbehavior(cfg_all *cfg, ini_section *s, ini_errors *errs) {
+  cfg_robot *r = &cfg->robot;
   cfg_robot_behavior *b = &r->behaviors[r->n_behaviors];
   memset(b, 0, sizeof *b);
   if (copy_name(b->name, sizeof b->name, s->name, s, errs)) return;
-  int kind = 0;
-  ini_get_enum(s, "kind", INI_REQUIRED, BEHAVIOR_KINDS, &kind, errs);
-  b->kind = (cfg_behavior_kind)kind;
-  strcpy(b->channel, kind == CFG_BEHAVIOR_GAZE ? "JOINT_COMMAND" : "MOTOR_COMMAND");
-  copy_string(s, "channel", b->channel, sizeof b->channel, errs);
-  ini_entry *e = ini_section_take(s, "actuators");
+  int kind_ok = keys_read(&rbehavior_keys, "kind", s, b, errs) == 1;
+  strcpy(b->channel, b->kind == PARAM_BEHAVIOR_GAZE ? "JOINT_COMMAND" : "MOTOR_COMMAND");
+  b->gaze = idra_gaze_default_params();
+  b->joints_filter = -1;
+  b->motor = param_motor_behavior_defaults(1);
+  b->primitives = idra_primitives_default_params(IDRA_PRIMITIVES_DEFAULT_SAMPLES);
+  apply_tables(cfg, 1, s, r->n_behaviors, kind_ok ? b->kind : -1, errs);
   char names[CFG_MAX_ACTUATORS][CFG_NAME_MAX];
-  int n = e ? name_list(s, e, names, CFG_MAX_ACTUATORS, errs) : -1;
-  if (!e) ini_errorf(errs, s->file, s->line, s, "actuators", "missing (required)");
-  else if (n == 0) ini_errorf(errs, e->file, e->line, s, "actuators", "empty list");
+  ini_entry *e = entry_of(s, "actuators");
+  int n = b->actuators_text ? name_list(s, "actuators", b->actuators_text, names, CFG_MAX_ACTUATORS, errs) : -1;
+  if (n == 0) ini_errorf(errs, e->file, e->line, s, "actuators", "empty list");
   for (int i = 0; i < n; i++) {
     b->actuators[i] = find_actuator(r, names[i]);
     if (b->actuators[i] < 0) ini_errorf(errs, e->file, e->line, s, "actuators", "no [actuator %s] in the robot", names[i]);
@@ -303,85 +439,62 @@ static void load_rbehavior(cfg_robot *r, ini_section *s, ini_errors *errs) {
       if (!strcmp(names[i], names[j])) ini_errorf(errs, e->file, e->line, s, "actuators", "'%s' listed twice", names[i]);
   }
   b->n_actuators = n < 0 ? 0 : n;
-  /* gaze: thesis constants (§5.1.3 code), the head's joint limits as the box */
-  b->c1 = 0.05, b->c2 = 15, b->c3 = 0.5;
-  b->yaw_min = -NAO_YAW_LIMIT, b->yaw_max = NAO_YAW_LIMIT, b->pitch_min = NAO_PITCH_MIN, b->pitch_max = NAO_PITCH_MAX;
-  /* dynamic: §5.2.2 primitives, DESIGN §2 stroke */
-  b->joints_filter = -1, b->primitives = 5, b->sigma = 6.7, b->samples = 20, b->duration = 1.0, b->stroke = 1.0;
-  if (kind == CFG_BEHAVIOR_GAZE) {
+  if (b->kind == PARAM_BEHAVIOR_GAZE) {
+    const idra_gaze_params *g = &b->gaze;
     if (n >= 0 && n != 2 && e)
       ini_errorf(errs, e->file, e->line, s, "actuators", "a gaze behavior drives 2 actuators (yaw, pitch), not %d", n);
-    ini_get_real(s, "c1", INI_OPTIONAL, 0, 0.999, &b->c1, errs);
-    ini_get_real(s, "c2", INI_OPTIONAL, 0, 1e3, &b->c2, errs);
-    ini_get_real(s, "c3", INI_OPTIONAL, 0, 10, &b->c3, errs);
-    ini_get_real(s, "yaw_min", INI_OPTIONAL, -10, 10, &b->yaw_min, errs);
-    ini_get_real(s, "yaw_max", INI_OPTIONAL, -10, 10, &b->yaw_max, errs);
-    ini_get_real(s, "pitch_min", INI_OPTIONAL, -10, 10, &b->pitch_min, errs);
-    ini_get_real(s, "pitch_max", INI_OPTIONAL, -10, 10, &b->pitch_max, errs);
-    ini_get_real(s, "max_speed", INI_OPTIONAL, 0, 100, &b->max_speed, errs);
-    if (b->yaw_min > b->yaw_max) ini_errorf(errs, s->file, s->line, s, "yaw_max", "below yaw_min");
-    if (b->pitch_min > b->pitch_max) ini_errorf(errs, s->file, s->line, s, "pitch_max", "below pitch_min");
+    if (g->yaw_min > g->yaw_max) ini_errorf(errs, s->file, s->line, s, "yaw_max", "below yaw_min");
+    if (g->pitch_min > g->pitch_max) ini_errorf(errs, s->file, s->line, s, "pitch_max", "below pitch_min");
     for (int i = 0; i < b->n_actuators && i < 2; i++) {
       if (b->actuators[i] < 0) continue;
       const cfg_actuator *a = &r->actuators[b->actuators[i]];
-      double lo = i ? b->pitch_min : b->yaw_min, hi = i ? b->pitch_max : b->yaw_max;
-      if (lo < a->lo - 1e-9 || hi > a->hi + 1e-9)
+      double lo = idra_to_double(i ? g->pitch_min : g->yaw_min), hi = idra_to_double(i ? g->pitch_max : g->yaw_max);
+      if (lo < a->min - 1e-4 || hi > a->max + 1e-4)
         ini_errorf(errs, s->file, s->line, s, i ? "pitch_min" : "yaw_min",
-                   "box [%g, %g] leaves [actuator %s]'s limits [%g, %g]", lo, hi, a->name, a->lo, a->hi);
+                   "box [%g, %g] leaves [actuator %s]'s limits [%g, %g]", lo, hi, a->name, a->min, a->max);
     }
-  } else {
-    ini_entry *jf = ini_section_take(s, "joints_filter");
-    if (jf) {
-      b->joints_filter = find_filter(r, jf->value);
-      if (b->joints_filter < 0) ini_errorf(errs, jf->file, jf->line, s, "joints_filter", "no [filter %s] in the robot", jf->value);
-      else if (r->filters[b->joints_filter].kind != CFG_FILTER_JOINT_VECTOR)
-        ini_errorf(errs, jf->file, jf->line, s, "joints_filter", "[filter %s] is not a joint_vector", jf->value);
-    }
-    get_int(s, "primitives", 1, 32, &b->primitives, errs);
-    ini_get_real(s, "sigma", INI_OPTIONAL, 0.1, 100, &b->sigma, errs);
-    get_int(s, "samples", 1, 1024, &b->samples, errs);
-    ini_get_real(s, "duration", INI_OPTIONAL, 0.01, 60, &b->duration, errs);
-    ini_get_real(s, "stroke", INI_OPTIONAL, 0, 10, &b->stroke, errs);
+  } else if (b->joints_filter_text) {
+    ini_entry *jf = entry_of(s, "joints_filter");
+    b->joints_filter = find_filter(r, b->joints_filter_text);
+    if (b->joints_filter < 0)
+      ini_errorf(errs, jf->file, jf->line, s, "joints_filter", "no [filter %s] in the robot", b->joints_filter_text);
+    else if (r->filters[b->joints_filter].kind != IDRA_FILTER_JOINT_VECTOR)
+      ini_errorf(errs, jf->file, jf->line, s, "joints_filter", "[filter %s] is not a joint_vector", b->joints_filter_text);
   }
   r->n_behaviors++;
 }
 
 /* Loads every [KIND NAME] section of doc, in file order, with load. */
-static void load_kind(cfg_robot *r, ini_doc *doc, const char *kind, int max,
-                      void (*load)(cfg_robot *, ini_section *, ini_errors *), ini_errors *errs) {
+static void load_kind(cfg_all *cfg, ini_doc *doc, const char *kind, int max,
+                      void (*load)(cfg_all *, ini_section *, ini_errors *), ini_errors *errs) {
   int n = count_kind(doc, kind, max, errs);
   for (int i = 0; i < n; i++) {
     ini_section *x = ini_doc_nth(doc, kind, (size_t)i);
     x->used = 1;
-    load(r, x, errs);
+    load(cfg, x, errs);
   }
 }
 
-static void load_robot(cfg_robot *r, ini_doc *doc, ini_errors *errs) {
+static void load_robot(cfg_all *cfg, ini_doc *doc, ini_errors *errs) {
+  cfg_robot *r = &cfg->robot;
   ini_section *s = ini_doc_find(doc, "robot", "");
-  strcpy(r->name, "robot");
-  strcpy(r->lcm_url, "udpm://239.255.76.67:7667?ttl=0");
-  strcpy(r->prefix, "IDRA_");
-  r->sensor_timeout_ms = 1000;
+  robot_defaults(r);
   if (!s) {
     ini_errorf(errs, r->file, 0, NULL, NULL, "no [robot] section (is this a robot file?)");
   } else {
     s->used = 1;
-    copy_string(s, "name", r->name, sizeof r->name, errs);
-    copy_string(s, "lcm_url", r->lcm_url, sizeof r->lcm_url, errs);
-    copy_string(s, "prefix", r->prefix, sizeof r->prefix, errs);
-    get_int(s, "sensor_timeout_ms", 1, 600000, &r->sensor_timeout_ms, errs);
+    apply_tables(cfg, 1, s, 0, -1, errs);
   }
   /* Kinds in dependency order: sensors, filters, actuators, instincts, behaviors. */
-  load_kind(r, doc, "sensor", CFG_MAX_SENSORS, load_sensor, errs);
-  load_kind(r, doc, "filter", CFG_MAX_FILTERS, load_filter, errs);
-  load_kind(r, doc, "actuator", CFG_MAX_ACTUATORS, load_actuator, errs);
-  load_kind(r, doc, "instinct", CFG_MAX_INSTINCTS, load_instinct, errs);
-  load_kind(r, doc, "behavior", CFG_MAX_BEHAVIORS, load_rbehavior, errs);
+  load_kind(cfg, doc, "sensor", CFG_MAX_SENSORS, load_sensor, errs);
+  load_kind(cfg, doc, "filter", CFG_MAX_FILTERS, load_filter, errs);
+  load_kind(cfg, doc, "actuator", CFG_MAX_ACTUATORS, load_actuator, errs);
+  load_kind(cfg, doc, "instinct", CFG_MAX_INSTINCTS, load_instinct, errs);
+  load_kind(cfg, doc, "behavior", CFG_MAX_BEHAVIORS, load_rbehavior, errs);
   /* joint_vector filters take their limits from the actuators of the same name. */
   for (int i = 0; i < r->n_filters; i++) {
     cfg_filter *f = &r->filters[i];
-    if (f->kind != CFG_FILTER_JOINT_VECTOR || f->sensor < 0) continue;
+    if (f->kind != IDRA_FILTER_JOINT_VECTOR || f->sensor < 0) continue;
     for (int j = 0; j < f->n_joints; j++) {
       if (f->joints[j] < 0) continue;
       const char *jn = r->sensors[f->sensor].joints[f->joints[j]];
@@ -398,19 +511,19 @@ static void load_robot(cfg_robot *r, ini_doc *doc, ini_errors *errs) {
 
 /* Inputs of a module: filters of the robot or modules of the net (names of
  * every module are known before any module is parsed). */
-static void parse_inputs(const cfg_net *net, const cfg_robot *r, ini_section *s, const char *key, int feedback,
-                         cfg_module *m, ini_errors *errs) {
-  ini_entry *e = ini_section_take(s, key);
-  if (!e) return;
+static void parse_inputs(const cfg_net *net, const cfg_robot *r, ini_section *s, const char *key, const char *text,
+                         int feedback, cfg_module *m, ini_errors *errs) {
+  if (!text) return;
+  ini_entry *e = entry_of(s, key);
   char names[CFG_MAX_INPUTS][CFG_NAME_MAX];
-  int n = name_list(s, e, names, CFG_MAX_INPUTS - m->n_inputs, errs);
+  int n = name_list(s, key, text, names, CFG_MAX_INPUTS - m->n_inputs, errs);
   for (int i = 0; i < n; i++) {
     cfg_input in = {0, -1, feedback, 0};
     int f = find_filter(r, names[i]), mod = find_module(net, names[i]);
     if (f >= 0) {
       in.index = f;
       in.len = r->filters[f].len;
-      if (r->filters[f].kind == CFG_FILTER_CARTESIAN_RGB) {
+      if (r->filters[f].kind == IDRA_FILTER_CARTESIAN_RGB) {
         ini_errorf(errs, e->file, e->line, s, key, "[filter %s] is cartesian_rgb (bytes for viewers, not a module input)",
                    names[i]);
         continue;
@@ -439,12 +552,12 @@ static void parse_inputs(const cfg_net *net, const cfg_robot *r, ini_section *s,
 }
 
 /* Signal links (A.2 linkSigList): other modules' relevant signals. */
-static void parse_signals(const cfg_net *net, ini_section *s, const char *key, int feedback, cfg_module *m,
-                          ini_errors *errs) {
-  ini_entry *e = ini_section_take(s, key);
-  if (!e) return;
-  char names[CFG_MAX_INPUTS][CFG_NAME_MAX];
-  int n = name_list(s, e, names, CFG_MAX_INPUTS - m->n_signals, errs);
+static void parse_signals(const cfg_net *net, ini_section *s, const char *key, const char *text, int feedback,
+                          cfg_module *m, ini_errors *errs) {
+  if (!text) return;
+  ini_entry *e = entry_of(s, key);
+  char names[CFG_MAX_SIGNALS][CFG_NAME_MAX];
+  int n = name_list(s, key, text, names, CFG_MAX_SIGNALS - m->n_signals, errs);
   for (int i = 0; i < n; i++) {
     int mod = find_module(net, names[i]);
     if (mod < 0) {
@@ -460,45 +573,44 @@ static void parse_signals(const cfg_net *net, ini_section *s, const char *key, i
   }
 }
 
-static void load_module(cfg_net *net, const cfg_robot *r, ini_section *s, cfg_module *m, ini_errors *errs) {
-  m->file = s->file, m->line = s->line;
-  /* Thesis values (§5.1.2, §5.1.3): ICA list, 0.6 thresholds, 128 categories, 0.8 / 0.1 Hebbian. */
-  m->layer = 1;
-  m->ica_samples = 2000, m->ica_components = 32, m->ica_max_iter = 200, m->ica_tol = 1e-5, m->ica_eig_threshold = 1e-4;
-  m->normalise_l2 = 0, m->full_stop = 0, m->max_categories = 128, m->join_threshold = 0.6, m->width = 0.5, m->gate = 0.6;
-  m->learning_rate = 0.1, m->fix_threshold = 0.8, m->hebbian = CFG_SIGNAL_RELEVANT;
-  get_int(s, "layer", 1, CFG_MAX_LAYERS, &m->layer, errs);
-  parse_inputs(net, r, s, "inputs", 0, m, errs);
-  parse_inputs(net, r, s, "feedback", 1, m, errs);
-  parse_signals(net, s, "signals", 0, m, errs);
-  parse_signals(net, s, "feedback_signals", 1, m, errs);
-  if (m->n_inputs == 0 && !ini_section_take(s, "inputs"))
-    ini_errorf(errs, s->file, s->line, s, "inputs", "missing (required)");
-  ini_get_uint32(s, "ica_samples", INI_OPTIONAL, 2, 1u << 24, &m->ica_samples, errs);
-  ini_get_uint32(s, "ica_components", INI_OPTIONAL, 1, 256, &m->ica_components, errs);
-  ini_get_uint32(s, "ica_max_iter", INI_OPTIONAL, 1, 100000, &m->ica_max_iter, errs);
-  ini_get_real(s, "ica_tol", INI_OPTIONAL, 1e-9, 0.5, &m->ica_tol, errs);
-  ini_get_real(s, "ica_eig_threshold", INI_OPTIONAL, 0, 0.5, &m->ica_eig_threshold, errs);
-  get_enum(s, "ica_method", ICA_METHODS, &m->ica_deflation, errs);
-  get_enum(s, "normalise", NORMALISE, &m->normalise_l2, errs);
-  ini_get_uint32(s, "max_categories", INI_OPTIONAL, 1, 4096, &m->max_categories, errs);
-  ini_get_real(s, "join_threshold", INI_OPTIONAL, 1e-6, 1e3, &m->join_threshold, errs);
-  ini_get_real(s, "min_centroid_distance", INI_OPTIONAL, 0, 1e3, &m->min_centroid_distance, errs);
-  ini_get_uint32(s, "max_points", INI_OPTIONAL, 0, UINT32_MAX / 2, &m->max_points, errs);
-  get_enum(s, "metric", METRICS, &m->metric_rms, errs);
-  get_enum(s, "activation", ACTIVATIONS, &m->activation_linear, errs);
-  ini_get_real(s, "width", INI_OPTIONAL, 1e-6, 1e3, &m->width, errs);
-  ini_get_real(s, "gate", INI_OPTIONAL, 0, 1, &m->gate, errs);
-  get_enum(s, "when_full", WHEN_FULL, &m->full_stop, errs);
-  ini_get_real(s, "learning_rate", INI_OPTIONAL, 1e-6, 1, &m->learning_rate, errs);
-  ini_get_real(s, "fix_threshold", INI_OPTIONAL, 1e-6, 2, &m->fix_threshold, errs);
-  int h = (int)m->hebbian;
-  for (size_t k = 0; k < s->n_entries; k++)
-    if (!strcmp(s->entries[k].key, "hebbian")) m->hebbian_set = 1;
-  if (get_enum(s, "hebbian", SIGNALS, &h, errs) == 0) m->hebbian = (cfg_signal)h;
+/* A key that moved to another section: refused with where it went. */
+static void moved_key(ini_section *s, const char *key, const char *where, ini_errors *errs) {
+  ini_entry *e = ini_section_take(s, key);
+  if (e) ini_errorf(errs, e->file, e->line, s, key, "set once for every module, in %s", where);
 }
 
-static void load_nbehavior(cfg_net *net, const cfg_robot *r, ini_section *s, ini_errors *errs) {
+static void load_module(cfg_all *cfg, ini_section *s, int index, ini_errors *errs) {
+  cfg_net *net = &cfg->net;
+  const cfg_robot *r = &cfg->robot;
+  cfg_module *m = &net->modules[index];
+  m->file = s->file, m->line = s->line;
+  module_defaults(m);
+  m->p = idra_im_default_params(1);
+  apply_tables(cfg, 0, s, index, -1, errs);
+  parse_inputs(net, r, s, "inputs", m->inputs_text, 0, m, errs);
+  parse_inputs(net, r, s, "feedback", m->feedback_text, 1, m, errs);
+  parse_signals(net, s, "signals", m->signals_text, 0, m, errs);
+  parse_signals(net, s, "feedback_signals", m->feedback_signals_text, 1, m, errs);
+  moved_key(s, "hebbian", "[net] hebbian", errs);
+}
+
+/* Bytes of an idra_motor_behavior_params that applying a preset writes:
+ * what a preset decides (the same fields for every preset). */
+static int preset_sets(size_t offset, size_t size) {
+  idra_motor_behavior_params a, b;
+  memset(&a, 0, sizeof a);
+  memset(&b, 0xff, sizeof b);
+  const idra_motor_preset *p = idra_motor_preset_get(IDRA_PRESET_THESIS);
+  idra_motor_apply_preset(&a, p);
+  idra_motor_apply_preset(&b, p);
+  return offset + size <= sizeof a && !memcmp((char *)&a + offset, (char *)&b + offset, size);
+}
+
+int cfg_key_from_preset(const key_table *t, const key_def *k) { return t == &param_motor_net_keys && preset_sets(k->offset, k->size); }
+
+static void load_nbehavior(cfg_all *cfg, ini_section *s, ini_errors *errs) {
+  cfg_net *net = &cfg->net;
+  const cfg_robot *r = &cfg->robot;
   cfg_net_behavior *b = &net->behaviors[net->n_behaviors];
   memset(b, 0, sizeof *b);
   if (copy_name(b->name, sizeof b->name, s->name, s, errs)) return;
@@ -509,58 +621,35 @@ static void load_nbehavior(cfg_net *net, const cfg_robot *r, ini_section *s, ini
   }
   const cfg_robot_behavior *rb = &r->behaviors[b->robot_behavior];
   b->signal_module = net->output, b->state_module = -1;
-  ini_entry *e = ini_section_take(s, "signal");
-  if (e) {
-    b->signal_module = find_module(net, e->value);
-    if (b->signal_module < 0) ini_errorf(errs, e->file, e->line, s, "signal", "no [module %s] in the net", e->value);
+  /* the robot's movement execution, the library's preset, then this section's keys */
+  b->motor = rb->motor;
+  b->training = idra_motor_default_params(NULL, 1, 0);
+  if (rb->kind == PARAM_BEHAVIOR_DYNAMIC) {
+    keys_read(&nbehavior_keys, "preset", s, b, errs);
+    idra_motor_apply_preset(&b->motor, idra_motor_preset_get((idra_motor_preset_id)b->preset));
+  } else {
+    ini_entry *e = ini_section_take(s, "preset");
+    if (e) ini_errorf(errs, e->file, e->line, s, "preset", "only for dynamic behavior sections");
   }
-  if (rb->kind == CFG_BEHAVIOR_DYNAMIC) {
-    int preset = 0;
-    get_enum(s, "preset", PRESETS, &preset, errs);
-    b->preset = preset;
-    /* Preset values (idra/behavior.h idra_motor_preset_get), overridable key by key. */
-    static const struct {
-      int state, clusters, reward, hebbian, cell_mean, explore, untried_random;
-      double select, capped_thr, eps;
-      int k;
-    } P[3] = {
-      {CFG_STATE_NETWORK, 100, CFG_SIGNAL_RELEVANT, CFG_SIGNAL_RELEVANT, 0, 0, 0, 0.8, 0.3, 0.1, 5},
-      {CFG_STATE_NETWORK, 25, CFG_SIGNAL_RELEVANT, CFG_SIGNAL_PHYLOGENETIC, 0, 3, 1, 0.8, 0.3, 0.1, 5},
-      {CFG_STATE_JOINTS, 25, CFG_SIGNAL_PHYLOGENETIC, CFG_SIGNAL_RELEVANT, 1, 2, 1, 0.8, 0.3, 0.1, 5},
-    };
-    b->state = (cfg_state_source)P[preset].state;
-    b->clusters = (uint32_t)P[preset].clusters;
-    b->reward = (cfg_signal)P[preset].reward, b->hebbian = (cfg_signal)P[preset].hebbian;
-    b->cell_mean = P[preset].cell_mean, b->explore = P[preset].explore, b->untried_random = P[preset].untried_random;
-    b->select_threshold = P[preset].select, b->capped_threshold = P[preset].capped_thr, b->epsilon = P[preset].eps;
-    b->capped_k = (uint32_t)P[preset].k;
-    b->motor_samples = 2000, b->kmeans_max_iter = 100, b->max_movements = 256;
-    ini_entry *st = ini_section_take(s, "state");
-    if (st) {
-      if (!strcmp(st->value, "network")) b->state = CFG_STATE_NETWORK;
-      else if (!strcmp(st->value, "joints")) b->state = CFG_STATE_JOINTS;
-      else if ((b->state_module = find_module(net, st->value)) >= 0) b->state = CFG_STATE_MODULE;
-      else ini_errorf(errs, st->file, st->line, s, "state", "'%s' is not network, joints or a module of the net", st->value);
+  apply_tables(cfg, 0, s, net->n_behaviors, rb->kind, errs);
+  if (b->signal_text) {
+    ini_entry *e = entry_of(s, "signal");
+    b->signal_module = find_module(net, b->signal_text);
+    if (b->signal_module < 0) ini_errorf(errs, e->file, e->line, s, "signal", "no [module %s] in the net", b->signal_text);
+  }
+  moved_key(s, "hebbian", "[net] hebbian (a preset sets it when [net] does not)", errs);
+  if (rb->kind == PARAM_BEHAVIOR_DYNAMIC) {
+    if (b->state_text) {
+      ini_entry *st = entry_of(s, "state");
+      if (!strcmp(b->state_text, "network")) b->motor.state_source = IDRA_STATE_IA;
+      else if (!strcmp(b->state_text, "joints")) b->motor.state_source = IDRA_STATE_JOINTS;
+      else if ((b->state_module = find_module(net, b->state_text)) >= 0) b->motor.state_source = IDRA_STATE_MODULE;
+      else ini_errorf(errs, st->file, st->line, s, "state", "'%s' is not network, joints or a module of the net", b->state_text);
     }
-    ini_get_uint32(s, "clusters", INI_OPTIONAL, 1, 1024, &b->clusters, errs);
-    ini_get_uint32(s, "motor_samples", INI_OPTIONAL, 1, 1u << 20, &b->motor_samples, errs);
-    ini_get_uint32(s, "kmeans_max_iter", INI_OPTIONAL, 1, 100000, &b->kmeans_max_iter, errs);
-    ini_get_uint32(s, "max_movements", INI_OPTIONAL, 1, 1024, &b->max_movements, errs);
-    int v = (int)b->reward;
-    if (get_enum(s, "reward", SIGNALS, &v, errs) == 0) b->reward = (cfg_signal)v;
-    v = (int)b->hebbian;
-    if (get_enum(s, "hebbian", SIGNALS, &v, errs) == 0) b->hebbian = (cfg_signal)v;
-    get_enum(s, "cells", CELLS, &b->cell_mean, errs);
-    get_enum(s, "explore", EXPLORE, &b->explore, errs);
-    get_enum(s, "untried", UNTRIED, &b->untried_random, errs);
-    ini_get_real(s, "select_threshold", INI_OPTIONAL, 0, 1, &b->select_threshold, errs);
-    ini_get_real(s, "capped_threshold", INI_OPTIONAL, 0, 1, &b->capped_threshold, errs);
-    ini_get_real(s, "epsilon", INI_OPTIONAL, 0, 1, &b->epsilon, errs);
-    ini_get_uint32(s, "capped_k", INI_OPTIONAL, 1, 1024, &b->capped_k, errs);
-    if (b->clusters >= b->motor_samples)
-      ini_errorf(errs, s->file, s->line, s, "clusters", "%u clusters need more than %u motor_samples", b->clusters,
-                 b->motor_samples);
-    if (b->state == CFG_STATE_JOINTS && rb->joints_filter < 0)
+    if (b->motor.n_clusters >= b->training.train_samples)
+      ini_errorf(errs, s->file, s->line, s, "n_clusters", "%u clusters need more than %u train_samples",
+                 b->motor.n_clusters, b->training.train_samples);
+    if (b->motor.state_source == IDRA_STATE_JOINTS && rb->joints_filter < 0)
       ini_errorf(errs, s->file, s->line, s, "state", "joints needs the robot's [behavior %s] to name a joints_filter", b->name);
   }
   net->n_behaviors++;
@@ -592,36 +681,34 @@ static void order_modules(cfg_net *net, ini_errors *errs) {
   }
 }
 
-static void load_net(cfg_net *net, const cfg_robot *r, ini_doc *doc, ini_errors *errs) {
-  strcpy(net->name, "net");
-  net->seed = 1, net->output = -1, net->arena_mb = 512, net->combine = 0;
+static void load_net(cfg_all *cfg, ini_doc *doc, ini_errors *errs) {
+  cfg_net *net = &cfg->net;
+  const cfg_robot *r = &cfg->robot;
+  net_defaults(net);
+  net->output = -1;
+  param_agent_keys.defaults(&net->agent);
+  net->phylogenetic = idra_phylogenetic_default_params();
   ini_section *s = ini_doc_find(doc, "net", "");
-  const char *output = NULL;
-  ini_entry *oe = NULL;
+  int hebbian_given = 0;
   if (!s) {
     ini_errorf(errs, net->file, 0, NULL, NULL, "no [net] section (is this a net file?)");
   } else {
     s->used = 1;
-    copy_string(s, "name", net->name, sizeof net->name, errs);
-    long seed = 1;
-    if (ini_get_int(s, "seed", INI_OPTIONAL, 0, 0x7fffffffL, &seed, errs) == 0) net->seed = (uint64_t)seed;
-    ini_get_uint32(s, "save_every", INI_OPTIONAL, 0, UINT32_MAX, &net->save_every, errs);
-    ini_get_real(s, "arena_mb", INI_OPTIONAL, 0.001, 65536, &net->arena_mb, errs);
-    oe = ini_section_take(s, "output");
-    output = oe ? oe->value : NULL;
+    apply_tables(cfg, 0, s, 0, -1, errs);
+    hebbian_given = entry_of(s, "hebbian") != NULL;
   }
   ini_section *ph = ini_doc_find(doc, "phylogenetic", "");
   if (ph) {
     ph->used = 1;
-    ini_entry *e = ini_section_take(ph, "instincts");
+    apply_tables(cfg, 0, ph, 0, -1, errs);
     char names[CFG_MAX_INSTINCTS][CFG_NAME_MAX];
-    int n = e ? name_list(ph, e, names, CFG_MAX_INSTINCTS, errs) : 0;
+    int n = net->instincts_text ? name_list(ph, "instincts", net->instincts_text, names, CFG_MAX_INSTINCTS, errs) : 0;
+    ini_entry *e = entry_of(ph, "instincts");
     for (int i = 0; i < n; i++) {
       int k = find_instinct(r, names[i]);
       if (k < 0) ini_errorf(errs, e->file, e->line, ph, "instincts", "no [instinct %s] in the robot (%s)", names[i], r->file);
       else net->instincts[net->n_instincts++] = k;
     }
-    get_enum(ph, "combine", COMBINE, &net->combine, errs);
   }
   /* Module names first, so inputs may name any module. */
   int n = count_kind(doc, "module", CFG_MAX_MODULES, errs);
@@ -636,7 +723,7 @@ static void load_net(cfg_net *net, const cfg_robot *r, ini_doc *doc, ini_errors 
   int k = 0;
   for (int i = 0; i < n; i++) {
     ini_section *x = ini_doc_nth(doc, "module", (size_t)i);
-    if (k < net->n_modules && !strcmp(net->modules[k].name, x->name)) load_module(net, r, x, &net->modules[k++], errs);
+    if (k < net->n_modules && !strcmp(net->modules[k].name, x->name)) load_module(cfg, x, k++, errs);
   }
   if (net->n_modules == 0) ini_errorf(errs, net->file, 0, NULL, NULL, "no [module NAME] section: the net has no Intentional Module");
   for (int i = 0; i < net->n_modules; i++) {
@@ -645,7 +732,7 @@ static void load_net(cfg_net *net, const cfg_robot *r, ini_doc *doc, ini_errors 
       cfg_input *in = &m->inputs[j];
       if (!in->is_module) continue;
       const cfg_module *src = &net->modules[in->index];
-      in->len = src->max_categories;
+      in->len = src->p.kmeans.max_clusters;
       if (!in->feedback && src->layer >= m->layer)
         ini_errorf(errs, m->file, m->line, NULL, NULL,
                    "[module %s] inputs: '%s' is in layer %d, not below layer %d (a forward link goes up; mark it feedback)",
@@ -653,13 +740,16 @@ static void load_net(cfg_net *net, const cfg_robot *r, ini_doc *doc, ini_errors 
     }
     m->dim = 0;
     for (int j = 0; j < m->n_inputs; j++) m->dim += m->inputs[j].len;
-    if (m->dim > 65536)
-      ini_errorf(errs, m->file, m->line, NULL, NULL, "[module %s] inputs: dimension %zu exceeds 65536", m->name, m->dim);
+    if (m->dim > IDRA_ICA_MAX_DIM)
+      ini_errorf(errs, m->file, m->line, NULL, NULL, "[module %s] inputs: dimension %zu exceeds %u", m->name, m->dim,
+                 (unsigned)IDRA_ICA_MAX_DIM);
+    m->p.input_dim = (uint32_t)m->dim;
   }
   if (net->n_modules) {
-    if (output) {
-      net->output = find_module(net, output);
-      if (net->output < 0) ini_errorf(errs, oe->file, oe->line, s, "output", "no [module %s] in the net", output);
+    if (net->output_text) {
+      ini_entry *oe = entry_of(s, "output");
+      net->output = find_module(net, net->output_text);
+      if (net->output < 0) ini_errorf(errs, oe->file, oe->line, s, "output", "no [module %s] in the net", net->output_text);
     } else {
       int top = 0;
       for (int i = 0; i < net->n_modules; i++)
@@ -674,25 +764,29 @@ static void load_net(cfg_net *net, const cfg_robot *r, ini_doc *doc, ini_errors 
   for (int i = 0; i < n; i++) {
     ini_section *x = ini_doc_nth(doc, "behavior", (size_t)i);
     x->used = 1;
-    load_nbehavior(net, r, x, errs);
+    load_nbehavior(cfg, x, errs);
   }
-  /* Hebbian signal: a module without its own takes the dynamic behavior's preset. */
+  /* The Hebbian source: [net] hebbian, else the first dynamic behavior's preset. */
   for (int i = 0; i < net->n_behaviors; i++) {
     cfg_net_behavior *b = &net->behaviors[i];
     const cfg_robot_behavior *rb = &r->behaviors[b->robot_behavior];
-    if (rb->kind != CFG_BEHAVIOR_DYNAMIC) continue;
-    for (int j = 0; j < net->n_modules; j++)
-      if (!net->modules[j].hebbian_set) net->modules[j].hebbian = b->hebbian;
-    switch (b->state) {
-    case CFG_STATE_NETWORK: b->state_dim = net->output >= 0 ? net->modules[net->output].max_categories : 0; break;
-    case CFG_STATE_MODULE: b->state_dim = net->modules[b->state_module].max_categories; break;
-    case CFG_STATE_JOINTS: b->state_dim = rb->joints_filter >= 0 ? r->filters[rb->joints_filter].len : 0; break;
+    if (rb->kind != PARAM_BEHAVIOR_DYNAMIC) continue;
+    if (!hebbian_given && !net->hebbian_from) {
+      net->agent.hebbian = idra_motor_preset_get((idra_motor_preset_id)b->preset)->hebbian;
+      net->hebbian_from = key_value_name(idra_motor_preset_names, b->preset);
     }
-    if (b->state_dim > 1024) {
+    switch (b->motor.state_source) {
+    case IDRA_STATE_IA: b->state_dim = net->output >= 0 ? net->modules[net->output].p.kmeans.max_clusters : 0; break;
+    case IDRA_STATE_MODULE: b->state_dim = net->modules[b->state_module].p.kmeans.max_clusters; break;
+    case IDRA_STATE_JOINTS: b->state_dim = rb->joints_filter >= 0 ? r->filters[rb->joints_filter].len : 0; break;
+    }
+    if (b->state_dim > IDRA_MOTOR_MAX_STATE_DIM) {
       ini_section *x = ini_doc_find(doc, "behavior", b->name);
-      ini_errorf(errs, x->file, x->line, x, "state", "motor state dimension %zu exceeds 1024", b->state_dim);
+      ini_errorf(errs, x->file, x->line, x, "state", "motor state dimension %zu exceeds %u", b->state_dim,
+                 (unsigned)IDRA_MOTOR_MAX_STATE_DIM);
     }
   }
+  for (int i = 0; i < net->n_modules; i++) net->modules[i].p.hebbian = net->agent.hebbian;
 }
 
 /* ---- the effective configuration, its hash ---- */
@@ -725,25 +819,44 @@ static void canonical_doc(const ini_doc *doc, const char *title, char **buf, siz
   }
 }
 
+/* The new name of key in a section of this kind when key is a deprecated alias, else NULL. */
+static const char *alias_target(const char *kind, int robot, const char *key) {
+  const cfg_section_tables *st = section_tables(kind, robot);
+  for (size_t t = 0; st && t < st->n; t++)
+    for (size_t k = 0; k < st->tables[t]->n_keys; k++) {
+      const key_def *row = &st->tables[t]->keys[k];
+      if (row->alias && !strcmp(row->alias, key)) return row->name;
+    }
+  return NULL;
+}
+
+/* Applies one --set to the net file's section, else the robot file's; an
+ * old key name is applied under its new name (and noted as deprecated). */
 static int apply_set(cfg_all *cfg, const char *set, ini_errors *errs) {
   const char *eq = strchr(set, '=');
   const char *last_dot = NULL;
   for (const char *p = set; eq && p < eq; p++)
     if (*p == '.') last_dot = p;
-  if (last_dot) {
-    char sect[256];
-    size_t sl = (size_t)(last_dot - set);
-    if (sl < sizeof sect) {
-      memcpy(sect, set, sl);
-      sect[sl] = '\0';
-      char *colon = strchr(sect, ':');
-      const char *name = "";
-      if (colon) *colon = '\0', name = colon + 1;
-      if (!ini_doc_find(&cfg->net_doc, sect, name) && ini_doc_find(&cfg->robot_doc, sect, name))
-        return ini_doc_override(&cfg->robot_doc, set, errs);
-    }
+  ini_doc *doc = &cfg->net_doc;
+  int robot = 0;
+  char sect[256] = "", key[128] = "";
+  const char *name = "";
+  if (last_dot && (size_t)(last_dot - set) < sizeof sect && (size_t)(eq - last_dot - 1) < sizeof key) {
+    memcpy(sect, set, (size_t)(last_dot - set));
+    sect[last_dot - set] = '\0';
+    memcpy(key, last_dot + 1, (size_t)(eq - last_dot - 1));
+    key[eq - last_dot - 1] = '\0';
+    char *colon = strchr(sect, ':');
+    if (colon) *colon = '\0', name = colon + 1;
+    if (!ini_doc_find(&cfg->net_doc, sect, name) && ini_doc_find(&cfg->robot_doc, sect, name))
+      doc = &cfg->robot_doc, robot = 1;
   }
-  return ini_doc_override(&cfg->net_doc, set, errs);
+  const char *to = key[0] ? alias_target(sect, robot, key) : NULL;
+  if (!to) return ini_doc_override(doc, set, errs);
+  char renamed[512];
+  snprintf(renamed, sizeof renamed, "%.*s%s%s", (int)(last_dot + 1 - set), set, to, eq);
+  ini_errorf(&cfg->notes, "--set", 0, NULL, key, "deprecated name in --set %s: use %s", set, to);
+  return ini_doc_override_as(doc, renamed, set, errs);
 }
 
 int cfg_load(cfg_all *cfg, const char *robot_path, const char *net_path, const char *const *sets, int n_sets,
@@ -758,8 +871,8 @@ int cfg_load(cfg_all *cfg, const char *robot_path, const char *net_path, const c
   if (rn != 0) ini_errorf(errs, net_path, 0, NULL, NULL, "cannot read the net file");
   if (rr != 0 || rn != 0) return (int)(errs->count - before);
   for (int i = 0; i < n_sets; i++) apply_set(cfg, sets[i], errs);
-  load_robot(&cfg->robot, &cfg->robot_doc, errs);
-  load_net(&cfg->net, &cfg->robot, &cfg->net_doc, errs);
+  load_robot(cfg, &cfg->robot_doc, errs);
+  load_net(cfg, &cfg->net_doc, errs);
   ini_doc_report_unused(&cfg->robot_doc, errs);
   ini_doc_report_unused(&cfg->net_doc, errs);
   size_t len = 0, cap = 0;
@@ -775,5 +888,6 @@ void cfg_free(cfg_all *cfg) {
   free(cfg->canonical);
   ini_doc_free(&cfg->robot_doc);
   ini_doc_free(&cfg->net_doc);
+  ini_errors_free(&cfg->notes);
   memset(cfg, 0, sizeof *cfg);
 }

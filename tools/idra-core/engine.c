@@ -20,16 +20,11 @@ static int fail(char *why, size_t n, const char *fmt, ...) {
   return -1;
 }
 
-/* ---- configuration -> core parameters ---- */
-
-static idra_logpolar_params lp_params(const cfg_filter *f, const cfg_sensor *s) {
-  idra_logpolar_params p = idra_logpolar_default_params((uint16_t)s->width, (uint16_t)s->height);
-  p.rings = (uint16_t)f->rings, p.wedges = (uint16_t)f->wedges;
-  p.r_inner = idra_from_double(f->r_inner), p.r_outer = idra_from_double(f->r_outer);
-  p.contrast = f->contrast_minmax ? IDRA_CONTRAST_MINMAX : IDRA_CONTRAST_NONE;
-  p.contrast_floor = idra_from_double(f->contrast_floor);
-  return p;
-}
+/* ---- configuration -> core parameters ----
+ * The configuration holds the library's parameter structs already (the key
+ * tables parse into them); this adds what spans sections: which filter
+ * serves each kind, the module descriptions with their links and seeds, the
+ * actuators' limits and the motor seeds. */
 
 /* Which robot filter provides each filter kind the agent computes. */
 static int pick_filters(const cfg_all *cfg, int of_kind[IDRA_FILTER_KIND_COUNT], char *why, size_t n) {
@@ -44,21 +39,22 @@ static int pick_filters(const cfg_all *cfg, int of_kind[IDRA_FILTER_KIND_COUNT],
   for (int b = 0; b < net->n_behaviors; b++) {
     const cfg_robot_behavior *rb = &r->behaviors[net->behaviors[b].robot_behavior];
     /* a dynamic behavior's joints: its state (JOINTS) and the still-movement rule (motor.h) */
-    if (rb->kind == CFG_BEHAVIOR_DYNAMIC && rb->joints_filter >= 0) used[rb->joints_filter] = 1;
+    if (rb->kind == PARAM_BEHAVIOR_DYNAMIC && rb->joints_filter >= 0) used[rb->joints_filter] = 1;
   }
   for (int i = 0; i < r->n_filters; i++) {
     if (!used[i]) continue;
-    int k = (int)r->filters[i].kind;
+    int k = r->filters[i].kind;
     if (of_kind[k] >= 0)
       return fail(why, n, "the net uses [filter %s] and [filter %s], both %s: one filter per kind", r->filters[of_kind[k]].name,
-                  r->filters[i].name, cfg_filter_kind_name((cfg_filter_kind)k));
+                  r->filters[i].name, cfg_filter_kind_name(k));
     of_kind[k] = i;
   }
   int g = of_kind[IDRA_FILTER_LOGPOLAR_GRAY], s = of_kind[IDRA_FILTER_LOGPOLAR_SATURATION];
   if (g >= 0 && s >= 0) {
     const cfg_filter *a = &r->filters[g], *b = &r->filters[s];
-    if (a->sensor != b->sensor || a->rings != b->rings || a->wedges != b->wedges || a->r_inner != b->r_inner ||
-        a->r_outer != b->r_outer)
+    const idra_logpolar_params *ga = &a->lp.geometry, *gb = &b->lp.geometry;
+    if (a->sensor != b->sensor || ga->rings != gb->rings || ga->wedges != gb->wedges || ga->r_inner != gb->r_inner ||
+        ga->r_outer != gb->r_outer)
       return fail(why, n, "[filter %s] and [filter %s] must share sensor and geometry (one log-polar map)", a->name, b->name);
   }
   return 0;
@@ -83,28 +79,9 @@ static void module_desc(const cfg_all *cfg, int i, idra_net_module_desc *d) {
     d->signals[j].module = (uint32_t)m->signals[j];
     d->signals[j].feedback = (uint8_t)m->signal_feedback[j];
   }
-  idra_im_params p = idra_im_default_params((uint32_t)m->dim);
-  p.train_samples = m->ica_samples;
-  p.ica.max_components = m->ica_components;
-  p.ica.max_iter = m->ica_max_iter;
-  p.ica.tol = IDRA_ICA_FRAC(m->ica_tol);
-  p.ica.eig_threshold = IDRA_ICA_FRAC(m->ica_eig_threshold);
-  p.ica.method = m->ica_deflation ? IDRA_ICA_DEFLATION : IDRA_ICA_SYMMETRIC;
-  p.ica.seed = cfg->net.seed * 1000u + (uint64_t)i + 1;
-  p.kmeans.max_clusters = m->max_categories;
-  p.kmeans.threshold = idra_from_double(m->join_threshold);
-  p.kmeans.min_centroid_distance = idra_from_double(m->min_centroid_distance);
-  p.kmeans.max_points = m->max_points;
-  p.kmeans.metric = m->metric_rms ? IDRA_KMEANS_RMS : IDRA_KMEANS_EUCLIDEAN;
-  p.kmeans.activation = m->activation_linear ? IDRA_KMEANS_LINEAR : IDRA_KMEANS_GAUSSIAN;
-  p.kmeans.width = idra_from_double(m->width);
-  p.ontogenetic.learning_rate = idra_from_double(m->learning_rate);
-  p.ontogenetic.fix_threshold = idra_from_double(m->fix_threshold);
-  p.creation_gate = idra_from_double(m->gate);
-  p.norm = m->normalise_l2 ? IDRA_IM_NORM_L2 : IDRA_IM_NORM_NONE;
-  p.full = m->full_stop ? IDRA_IM_FULL_STOP : IDRA_IM_FULL_JOIN;
-  p.hebbian = m->hebbian == CFG_SIGNAL_PHYLOGENETIC ? IDRA_IM_HEBBIAN_PHYLOGENETIC : IDRA_IM_HEBBIAN_RELEVANT;
-  d->params = p;
+  d->params = m->p;
+  d->params.input_dim = (uint32_t)m->dim;
+  d->params.ica.seed = cfg->net.seed * 1000u + (uint64_t)i + 1;
 }
 
 static const char *NET_ERRORS[] = {"none", "module count", "layer", "duplicate name", "input count", "unknown filter",
@@ -119,14 +96,6 @@ static int net_error(const cfg_all *cfg, const idra_net_error *err, int rc, char
               err->kind <= IDRA_NET_ERR_OUTPUT ? NET_ERRORS[err->kind] : "?", mod, idra_strerror(rc));
 }
 
-
-static idra_lpspectrum_params sp_params(const cfg_filter *f, const cfg_sensor *s) {
-  idra_lpspectrum_params p = idra_lpspectrum_default_params((uint16_t)s->width, (uint16_t)s->height);
-  p.geometry = lp_params(f, s);
-  p.sigma = idra_from_double(f->sigma), p.harmonics = (uint16_t)f->harmonics, p.gain = idra_from_double(f->gain);
-  return p;
-}
-
 /* Position of robot actuator `act` in the joint_vector filter, -1. */
 static int joint_index(const cfg_filter *f, int act) {
   for (int j = 0; j < f->n_joints; j++)
@@ -134,8 +103,7 @@ static int joint_index(const cfg_filter *f, int act) {
   return -1;
 }
 
-/* cfg -> idra_agent_desc (md receives the modules desc->net points to). */
-static int build_desc(const cfg_all *cfg, idra_net_module_desc *md, idra_agent_desc *d, int of_kind[IDRA_FILTER_KIND_COUNT],
+int engine_desc_build(const cfg_all *cfg, idra_net_module_desc *md, idra_agent_desc *d, int of_kind[IDRA_FILTER_KIND_COUNT],
                       int net_behavior[IDRA_MOTOR_MAX_BEHAVIORS], int *n_dynamic, char *why, size_t n) {
   const cfg_robot *r = &cfg->robot;
   const cfg_net *net = &cfg->net;
@@ -144,35 +112,24 @@ static int build_desc(const cfg_all *cfg, idra_net_module_desc *md, idra_agent_d
   for (int k = 0; k < IDRA_FILTER_KIND_COUNT; k++) {
     if (of_kind[k] < 0 || k == IDRA_FILTER_CARTESIAN_RGB) continue;
     const cfg_filter *f = &r->filters[of_kind[k]];
-    const cfg_sensor *s = &r->sensors[f->sensor];
     d->filters |= 1u << k;
-    if (k == IDRA_FILTER_LOGPOLAR_SPECTRUM) d->spectrum = sp_params(f, s);
+    if (k == IDRA_FILTER_LOGPOLAR_SPECTRUM) d->spectrum = f->lp;
     else if (k == IDRA_FILTER_LOGPOLAR_GRAY || (k == IDRA_FILTER_LOGPOLAR_SATURATION && of_kind[IDRA_FILTER_LOGPOLAR_GRAY] < 0))
-      d->logpolar = lp_params(f, s);
+      d->logpolar = f->lp.geometry;
     else if (k == IDRA_FILTER_JOINT_VECTOR) {
-      if (f->n_joints > IDRA_JOINTS_MAX) return fail(why, n, "[filter %s]: more than %d joints", f->name, IDRA_JOINTS_MAX);
       d->n_joints = (uint32_t)f->n_joints;
       for (int j = 0; j < f->n_joints; j++) {
-        d->joint_lo[j] = idra_from_double(r->actuators[f->joint_actuator[j]].lo);
-        d->joint_hi[j] = idra_from_double(r->actuators[f->joint_actuator[j]].hi);
+        d->joint_lo[j] = idra_from_double(r->actuators[f->joint_actuator[j]].min);
+        d->joint_hi[j] = idra_from_double(r->actuators[f->joint_actuator[j]].max);
       }
     }
   }
   if (!(d->filters & ((1u << IDRA_FILTER_LOGPOLAR_GRAY) | (1u << IDRA_FILTER_LOGPOLAR_SATURATION))))
     d->logpolar = idra_logpolar_default_params(160, 120);
   /* the phylogenetic module */
-  idra_phylogenetic_params *pp = &d->phylogenetic;
-  pp->count = (uint32_t)net->n_instincts;
-  pp->combine = (idra_phylo_combine)net->combine;
-  for (int i = 0; i < net->n_instincts; i++) {
-    const cfg_instinct *in = &r->instincts[net->instincts[i]];
-    idra_instinct_params *ip = &pp->instincts[i];
-    ip->kind = (idra_instinct_kind)in->kind;
-    ip->filter = (idra_filter_kind)r->filters[in->filter].kind;
-    ip->threshold = idra_from_double(in->threshold);
-    ip->gain = idra_from_double(in->gain);
-    ip->expected_len = r->filters[in->filter].len;
-  }
+  d->phylogenetic = net->phylogenetic;
+  d->phylogenetic.count = (uint32_t)net->n_instincts;
+  for (int i = 0; i < net->n_instincts; i++) d->phylogenetic.instincts[i] = r->instincts[net->instincts[i]].p;
   /* the network; the agent has one Hebbian source for every module */
   for (int i = 0; i < net->n_modules; i++) module_desc(cfg, i, &md[i]);
   d->net.n_modules = (uint32_t)net->n_modules;
@@ -180,19 +137,12 @@ static int build_desc(const cfg_all *cfg, idra_net_module_desc *md, idra_agent_d
   d->net.output = (uint32_t)net->output;
   for (int i = 0; i < r->n_filters; i++) {
     const cfg_filter *f = &r->filters[i];
-    if (f->kind != CFG_FILTER_CARTESIAN_RGB) d->net.filter_len[f->kind] = (uint32_t)f->len;
+    if (f->kind != IDRA_FILTER_CARTESIAN_RGB) d->net.filter_len[f->kind] = (uint32_t)f->len;
   }
-  cfg_signal heb = net->modules[0].hebbian;
-  for (int i = 1; i < net->n_modules; i++)
-    if (net->modules[i].hebbian != heb)
-      return fail(why, n, "[module %s] hebbian differs from [module %s]: the agent has one Hebbian source",
-                  net->modules[i].name, net->modules[0].name);
-  d->hebbian = heb == CFG_SIGNAL_PHYLOGENETIC ? IDRA_SIGNAL_PHYLOGENETIC : IDRA_SIGNAL_RELEVANT;
+  d->hebbian = net->agent.hebbian;
   /* the Motor System */
   idra_motor_params *mp = &d->motor;
-  mp->primitives = idra_primitives_default_params(20);
-  mp->train_samples = 2000, mp->kmeans_max_iter = 100;
-  mp->seed = net->seed * 7919u + 17u;
+  *mp = idra_motor_default_params(NULL, IDRA_PRIMITIVES_DEFAULT_SAMPLES, net->seed * 7919u + 17u);
   int first_dyn = -1, gaze_slot = -1;
   *n_dynamic = 0;
   if (net->n_behaviors > IDRA_MOTOR_MAX_BEHAVIORS) return fail(why, n, "more than %d behaviors", IDRA_MOTOR_MAX_BEHAVIORS);
@@ -201,7 +151,7 @@ static int build_desc(const cfg_all *cfg, idra_net_module_desc *md, idra_agent_d
     const cfg_robot_behavior *rb = &r->behaviors[nb->robot_behavior];
     idra_motor_behavior_params *mb = &mp->behaviors[mp->n_behaviors];
     net_behavior[mp->n_behaviors] = b;
-    if (rb->kind == CFG_BEHAVIOR_GAZE) {
+    if (rb->kind == PARAM_BEHAVIOR_GAZE) {
       if (nb->signal_module != net->output)
         return fail(why, n, "[behavior %s] signal: the gaze walks on the network output's relevant signal; set it to the output module",
                     nb->name);
@@ -210,61 +160,41 @@ static int build_desc(const cfg_all *cfg, idra_net_module_desc *md, idra_agent_d
       if (gaze_slot < 0) gaze_slot = (int)mp->n_behaviors;
       mb->n_actuators = 2, mb->actuators[0] = 0, mb->actuators[1] = 1;
       for (int a = 0; a < 2; a++) {
-        mb->lo[a] = idra_from_double(r->actuators[rb->actuators[a]].lo);
-        mb->hi[a] = idra_from_double(r->actuators[rb->actuators[a]].hi);
+        mb->lo[a] = idra_from_double(r->actuators[rb->actuators[a]].min);
+        mb->hi[a] = idra_from_double(r->actuators[rb->actuators[a]].max);
       }
-      idra_gaze_params gp = idra_gaze_default_params();
-      gp.c1 = idra_from_double(rb->c1), gp.c2 = idra_from_double(rb->c2), gp.c3 = idra_from_double(rb->c3);
-      gp.yaw_min = idra_from_double(rb->yaw_min), gp.yaw_max = idra_from_double(rb->yaw_max);
-      gp.pitch_min = idra_from_double(rb->pitch_min), gp.pitch_max = idra_from_double(rb->pitch_max);
-      mb->gaze = gp;
+      mb->gaze = rb->gaze;
     } else {
       if (rb->joints_filter < 0)
         return fail(why, n, "[behavior %s] needs a joints_filter (the arm state and the still-movement rule)", rb->name);
       const cfg_filter *jf = &r->filters[rb->joints_filter];
       if (first_dyn < 0) {
         first_dyn = b;
-        mp->primitives = idra_primitives_default_params((uint32_t)rb->samples);
-        mp->primitives.count = (uint32_t)rb->primitives;
-        mp->primitives.sigma = idra_from_double(rb->sigma);
-        mp->train_samples = nb->motor_samples, mp->kmeans_max_iter = nb->kmeans_max_iter;
+        mp->primitives = rb->primitives;
+        mp->train_samples = nb->training.train_samples, mp->kmeans_max_iter = nb->training.kmeans_max_iter;
       } else {
         const cfg_robot_behavior *r0 = &r->behaviors[net->behaviors[first_dyn].robot_behavior];
         const cfg_net_behavior *n0 = &net->behaviors[first_dyn];
-        if (r0->samples != rb->samples || r0->primitives != rb->primitives || r0->sigma != rb->sigma ||
-            n0->motor_samples != nb->motor_samples || n0->kmeans_max_iter != nb->kmeans_max_iter)
+        if (memcmp(&r0->primitives, &rb->primitives, sizeof rb->primitives) ||
+            n0->training.train_samples != nb->training.train_samples ||
+            n0->training.kmeans_max_iter != nb->training.kmeans_max_iter)
           return fail(why, n, "[behavior %s] and [behavior %s]: dynamic behaviors share one primitive bank and motor training "
-                      "(primitives, sigma, samples, motor_samples, kmeans_max_iter must agree)", rb->name, r0->name);
+                      "(primitives_*, train_samples, kmeans_max_iter must agree)", rb->name, r0->name);
       }
-      idra_s lo[IDRA_BEHAVIOR_MAX_ACTUATORS], hi[IDRA_BEHAVIOR_MAX_ACTUATORS];
-      for (int a = 0; a < rb->n_actuators; a++) {
-        lo[a] = idra_from_double(r->actuators[rb->actuators[a]].lo);
-        hi[a] = idra_from_double(r->actuators[rb->actuators[a]].hi);
-      }
-      *mb = idra_motor_dynamic_params((uint32_t)rb->n_actuators, lo, hi, (uint32_t)nb->state_dim, nb->clusters,
-                                      nb->max_movements);
+      *mb = nb->motor;
+      mb->kind = IDRA_MOTOR_DYNAMIC;
+      mb->n_actuators = (uint32_t)rb->n_actuators;
       for (int a = 0; a < rb->n_actuators; a++) {
         int j = joint_index(jf, rb->actuators[a]);
         if (j < 0)
           return fail(why, n, "[behavior %s]: actuator %s is not in its joints_filter %s", rb->name,
                       r->actuators[rb->actuators[a]].name, jf->name);
         mb->actuators[a] = (uint32_t)j; /* the agent indexes the joint vector */
+        mb->lo[a] = idra_from_double(r->actuators[rb->actuators[a]].min);
+        mb->hi[a] = idra_from_double(r->actuators[rb->actuators[a]].max);
       }
-      mb->state_source = nb->state == CFG_STATE_JOINTS   ? IDRA_STATE_JOINTS
-                         : nb->state == CFG_STATE_MODULE ? IDRA_STATE_MODULE
-                                                         : IDRA_STATE_IA;
-      mb->state_module = nb->state == CFG_STATE_MODULE ? (uint32_t)nb->state_module : 0;
-      mb->reward = nb->reward == CFG_SIGNAL_PHYLOGENETIC ? IDRA_SIGNAL_PHYLOGENETIC : IDRA_SIGNAL_RELEVANT;
-      idra_behavior_params *pol = &mb->policy;
-      pol->cell_rule = nb->cell_mean ? IDRA_CELL_MEAN : IDRA_CELL_LATEST;
-      pol->explore = (idra_explore_rule)nb->explore;
-      pol->untried_order = nb->untried_random ? IDRA_UNTRIED_RANDOM : IDRA_UNTRIED_FIRST;
-      pol->select_threshold = idra_from_double(nb->select_threshold);
-      pol->capped_k = nb->capped_k;
-      pol->capped_threshold = idra_from_double(nb->capped_threshold);
-      pol->epsilon = idra_from_double(nb->epsilon);
-      pol->stroke = idra_from_double(rb->stroke);
-      mb->duration = idra_from_double(rb->duration);
+      mb->state_dim = (uint32_t)nb->state_dim;
+      mb->state_module = mb->state_source == IDRA_STATE_MODULE ? (uint32_t)nb->state_module : 0;
       (*n_dynamic)++;
     }
     mp->n_behaviors++;
@@ -282,7 +212,7 @@ int engine_sizes_get(const cfg_all *cfg, engine_sizes *sz, char *why, size_t n) 
   static idra_net_module_desc md[IDRA_NET_MAX_MODULES];
   idra_agent_desc d;
   int of_kind[IDRA_FILTER_KIND_COUNT], nb[IDRA_MOTOR_MAX_BEHAVIORS], ndyn;
-  if (build_desc(cfg, md, &d, of_kind, nb, &ndyn, why, n)) return -1;
+  if (engine_desc_build(cfg, md, &d, of_kind, nb, &ndyn, why, n)) return -1;
   idra_net_desc nd = d.net;
   idra_net_error err;
   int rc = idra_net_validate(&nd, &err);
@@ -307,7 +237,7 @@ int engine_init(engine *e, const cfg_all *cfg, char *why, size_t n) {
   if (engine_sizes_get(cfg, &sz, why, n)) return -1;
   if (sz.total > (size_t)(net->arena_mb * 1048576.0))
     return fail(why, n, "needs %.1f MB, more than [net] arena_mb = %g", (double)sz.total / 1048576.0, net->arena_mb);
-  if (build_desc(cfg, e->mdesc, &e->desc, e->filter_of_kind, e->net_behavior, &e->n_dynamic, why, n)) return -1;
+  if (engine_desc_build(cfg, e->mdesc, &e->desc, e->filter_of_kind, e->net_behavior, &e->n_dynamic, why, n)) return -1;
   e->buf = malloc(sz.total);
   if (!e->buf) return fail(why, n, "cannot allocate %zu bytes", sz.total);
   e->buf_size = sz.total;

@@ -67,6 +67,13 @@ typedef struct engine {
   idra_motor_output out;                     /* the last step's commands */
 } engine;
 
+/* The agent description cfg builds (md receives the modules d->net points
+ * to; of_kind the robot filter serving each filter kind, -1; net_behavior
+ * the net behavior of each motor behavior): what engine_init passes to
+ * idra_agent_init. 0, or -1 with a reason. */
+int engine_desc_build(const cfg_all *cfg, idra_net_module_desc *md, idra_agent_desc *d, int of_kind[IDRA_FILTER_KIND_COUNT],
+                      int net_behavior[IDRA_MOTOR_MAX_BEHAVIORS], int *n_dynamic, char *why, size_t why_size);
+
 /* Sizes for cfg (0 on success, -1 with a reason). */
 int engine_sizes_get(const cfg_all *cfg, engine_sizes *sz, char *why, size_t why_size);
 

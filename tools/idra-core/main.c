@@ -556,7 +556,7 @@ int main(int argc, char **argv) {
   /* The gaze needs the head joints only as the robot reports them; it runs on the camera's steps. */
   snprintf(a.chan_status, sizeof a.chan_status, "%sSTATUS", r->prefix);
   for (int b = 0; b < r->n_behaviors; b++)
-    snprintf(r->behaviors[b].kind == CFG_BEHAVIOR_GAZE ? a.chan_joint_cmd : a.chan_motor_cmd, 96, "%s%s", r->prefix,
+    snprintf(r->behaviors[b].kind == PARAM_BEHAVIOR_GAZE ? a.chan_joint_cmd : a.chan_motor_cmd, 96, "%s%s", r->prefix,
              r->behaviors[b].channel);
   if (a.need_image) lcm_subscribe(a.lcm, a.chan_camera, on_camera, &a);
   if (a.need_joints) lcm_subscribe(a.lcm, a.chan_joints, on_joints, &a);

@@ -1,15 +1,81 @@
 #include "report_net.h"
 
-static const char *const SIGNAL_NAMES[] = {"relevant", "phylogenetic"};
-static const char *const PRESET_NAMES[] = {"thesis", "faithful", "best"};
+#include <stdlib.h>
+#include <string.h>
+
+#include "keys.h"
+
 static const char *const STATE_NAMES[] = {"network", "module", "joints"};
-static const char *const EXPLORE_NAMES[] = {"thesis", "appendix_d", "capped", "epsilon"};
+
+static const char *signal_name(int v) { return key_value_name(idra_signal_source_names, v); }
+/* A parameter as the decimal it was written as (the shortest that gives the stored value), for %g. */
+static double sd(idra_s v) {
+  char b[40];
+  keys_format_scalar(v, b, sizeof b);
+  return strtod(b, NULL);
+}
+static double frac(uint32_t v) {
+  for (int p = 1; p <= 9; p++) {
+    char b[40];
+    snprintf(b, sizeof b, "%.*g", p, (double)v / 4294967296.0);
+    if (IDRA_ICA_FRAC(strtod(b, NULL)) == v) return strtod(b, NULL);
+  }
+  return (double)v / 4294967296.0;
+}
 
 static double mb(size_t b) { return (double)b / 1048576.0; }
 
 static void input_name(const cfg_all *cfg, const cfg_input *in, char *buf, size_t n) {
   if (in->is_module) snprintf(buf, n, "%s%s", cfg->net.modules[in->index].name, in->feedback ? " (feedback)" : "");
   else snprintf(buf, n, "%s", cfg->robot.filters[in->index].name);
+}
+
+/* The kind of section i of this kind (the bit its tables' rows test), -1 for kinds without. */
+static int section_kind(const cfg_all *cfg, const char *kind, int robot, int i) {
+  if (robot && !strcmp(kind, "sensor")) return cfg->robot.sensors[i].type;
+  if (robot && !strcmp(kind, "filter")) return cfg->robot.filters[i].kind;
+  if (robot && !strcmp(kind, "behavior")) return cfg->robot.behaviors[i].kind;
+  if (!robot && !strcmp(kind, "behavior")) return cfg->robot.behaviors[cfg->net.behaviors[i].robot_behavior].kind;
+  return -1;
+}
+
+/* Every key of every section of doc with its value and where it came from:
+ * the file's line, a --set, the preset, or the library's default. */
+static void print_keys(cfg_all *cfg, ini_doc *doc, int robot, FILE *out) {
+  size_t n_st;
+  const cfg_section_tables *sts = cfg_sections(&n_st);
+  for (size_t i = 0; i < doc->n_sections; i++) {
+    ini_section *s = &doc->sections[i];
+    const cfg_section_tables *st = NULL;
+    for (size_t j = 0; j < n_st; j++)
+      if (sts[j].robot == robot && !strcmp(sts[j].kind, s->kind)) st = &sts[j];
+    if (!st) continue;
+    int index = 0;
+    for (size_t j = 0; j < i; j++) index += !strcmp(doc->sections[j].kind, s->kind);
+    int kind = section_kind(cfg, s->kind, robot, index);
+    const char *preset = NULL;
+    if (!robot && !strcmp(s->kind, "behavior") && kind == PARAM_BEHAVIOR_DYNAMIC)
+      preset = key_value_name(idra_motor_preset_names, cfg->net.behaviors[index].preset);
+    for (size_t t = 0; t < st->n; t++) {
+      const key_table *tab = st->tables[t];
+      const void *base = cfg_table_base(cfg, tab, index);
+      for (size_t k = 0; k < tab->n_keys; k++) {
+        const key_def *row = &tab->keys[k];
+        if (!keys_applies(tab, row, kind)) continue;
+        const ini_entry *e = keys_find(row, s);
+        char value[160], from[200];
+        keys_format(row, base, value, sizeof value);
+        if (e && e->line > 0) snprintf(from, sizeof from, "%s:%d", e->file, e->line);
+        else if (e) snprintf(from, sizeof from, "%s", e->file);
+        else if (preset && cfg_key_from_preset(tab, row)) snprintf(from, sizeof from, "preset %s", preset);
+        else if (tab == &param_agent_keys && cfg->net.hebbian_from)
+          snprintf(from, sizeof from, "preset %s", cfg->net.hebbian_from);
+        else if (row->type == KEY_TEXT && !value[0]) continue;
+        else snprintf(from, sizeof from, "default");
+        fprintf(out, "  [%s%s%s] %s = %s  (%s)\n", s->kind, s->name[0] ? " " : "", s->name, row->name, value, from);
+      }
+    }
+  }
 }
 
 int report_net_check(const cfg_all *cfg, const engine_sizes *sz, FILE *out, FILE *err) {
@@ -20,10 +86,11 @@ int report_net_check(const cfg_all *cfg, const engine_sizes *sz, FILE *out, FILE
   fprintf(out, "net %s (%s): %d modules in %d layer(s), output %s, seed %llu, config hash %016llx\n", net->name,
           net->file, net->n_modules, net->n_layers, net->output >= 0 ? net->modules[net->output].name : "-",
           (unsigned long long)net->seed, (unsigned long long)cfg->hash);
-  fprintf(out, "phylogenetic (%s):", net->combine == 0 ? "max" : net->combine == 1 ? "mean" : "probsum");
+  fprintf(out, "phylogenetic (%s):", key_value_name(idra_phylo_combine_names, net->phylogenetic.combine));
   for (int i = 0; i < net->n_instincts; i++) {
     const cfg_instinct *in = &r->instincts[net->instincts[i]];
-    fprintf(out, " %s(%s, threshold %g, gain %g)", in->name, r->filters[in->filter].name, in->threshold, in->gain);
+    fprintf(out, " %s(%s, threshold %g, gain %g)", in->name, r->filters[in->filter].name, sd(in->p.threshold),
+            sd(in->p.gain));
   }
   fprintf(out, "%s\n", net->n_instincts ? "" : " none (the signal is always 0)");
   for (int layer = 1; layer <= net->n_layers; layer++) {
@@ -44,40 +111,51 @@ int report_net_check(const cfg_all *cfg, const engine_sizes *sz, FILE *out, FILE
           fprintf(out, " %s%s", net->modules[m->signals[j]].name, m->signal_feedback[j] ? " (feedback)" : "");
         fputc('\n', out);
       }
-      unsigned kept = m->ica_components < m->dim ? m->ica_components : (unsigned)m->dim;
+      const idra_im_params *p = &m->p;
+      unsigned kept = p->ica.max_components < m->dim ? p->ica.max_components : (unsigned)m->dim;
       fprintf(out, "    ICA: %u samples, at most %u components (%u usable from %zu inputs), %u iterations, tol %g, eig %g, %s\n",
-              m->ica_samples, m->ica_components, kept, m->dim, m->ica_max_iter, m->ica_tol, m->ica_eig_threshold,
-              m->ica_deflation ? "deflation" : "symmetric");
+              p->train_samples, p->ica.max_components, kept, m->dim, p->ica.max_iter, frac(p->ica.tol),
+              frac(p->ica.eig_threshold), key_value_name(idra_ica_method_names, p->ica.method));
       fprintf(out, "    categories: at most %u, %s projections, %s join %g, %s width %g, gate %g, min distance %g, max points %u\n",
-              m->max_categories, m->normalise_l2 ? "L2-normalised" : "raw", m->metric_rms ? "RMS" : "Euclidean",
-              m->join_threshold, m->activation_linear ? "linear" : "Gaussian", m->width, m->gate,
-              m->min_centroid_distance, m->max_points);
-      fprintf(out, "    Hebbian: eta %g, fix at %g, h = %s; output %u values\n", m->learning_rate, m->fix_threshold,
-              SIGNAL_NAMES[m->hebbian], m->max_categories);
+              p->kmeans.max_clusters, p->normalise == IDRA_IM_NORM_L2 ? "L2-normalised" : "raw",
+              p->kmeans.metric == IDRA_KMEANS_RMS ? "RMS" : "Euclidean", sd(p->kmeans.threshold),
+              p->kmeans.activation == IDRA_KMEANS_LINEAR ? "linear" : "Gaussian", sd(p->kmeans.width), sd(p->creation_gate),
+              sd(p->kmeans.min_centroid_distance), p->kmeans.max_points);
+      fprintf(out, "    Hebbian: eta %g, fix at %g, h = %s; output %u values\n", sd(p->ontogenetic.learning_rate),
+              sd(p->ontogenetic.fix_threshold), signal_name(p->hebbian), p->kmeans.max_clusters);
     }
   }
   for (int i = 0; i < net->n_behaviors; i++) {
     const cfg_net_behavior *b = &net->behaviors[i];
     const cfg_robot_behavior *rb = &r->behaviors[b->robot_behavior];
-    fprintf(out, "behavior %s (%s):", b->name, rb->kind == CFG_BEHAVIOR_GAZE ? "gaze" : "dynamic");
+    fprintf(out, "behavior %s (%s):", b->name, key_value_name(param_behavior_kind_names, rb->kind));
     for (int k = 0; k < rb->n_actuators; k++) fprintf(out, " %s", r->actuators[rb->actuators[k]].name);
     fprintf(out, " on %s%s\n", r->prefix, rb->channel);
-    if (rb->kind == CFG_BEHAVIOR_GAZE) {
+    if (rb->kind == PARAM_BEHAVIOR_GAZE) {
+      const idra_gaze_params *g = &rb->gaze;
       fprintf(out, "  driven by %s's relevant signal; c1 %g c2 %g c3 %g; box yaw [%g, %g] pitch [%g, %g] rad\n",
-              net->modules[b->signal_module].name, rb->c1, rb->c2, rb->c3, rb->yaw_min, rb->yaw_max, rb->pitch_min,
-              rb->pitch_max);
+              net->modules[b->signal_module].name, sd(g->c1), sd(g->c2), sd(g->c3), sd(g->yaw_min), sd(g->yaw_max),
+              sd(g->pitch_min), sd(g->pitch_max));
     } else {
+      const idra_motor_behavior_params *mb = &b->motor;
+      const idra_behavior_params *pol = &mb->policy;
+      int st = mb->state_source == IDRA_STATE_MODULE ? 1 : mb->state_source == IDRA_STATE_JOINTS ? 2 : 0;
       fprintf(out, "  preset %s: state %s%s%s (%zu values) in %u clusters from %u samples, reward %s, Hebbian %s,\n",
-              PRESET_NAMES[b->preset], STATE_NAMES[b->state], b->state == CFG_STATE_MODULE ? " " : "",
-              b->state == CFG_STATE_MODULE ? net->modules[b->state_module].name : "", b->state_dim, b->clusters,
-              b->motor_samples, SIGNAL_NAMES[b->reward], SIGNAL_NAMES[b->hebbian]);
+              key_value_name(idra_motor_preset_names, b->preset), STATE_NAMES[st], st == 1 ? " " : "",
+              st == 1 ? net->modules[b->state_module].name : "", b->state_dim, mb->n_clusters, b->training.train_samples,
+              signal_name(mb->reward), signal_name(net->agent.hebbian));
       fprintf(out, "  cells %s, explore %s (%s untried), select > %g, K %u / %g, epsilon %g, %u movements at most;\n",
-              b->cell_mean ? "mean" : "latest", EXPLORE_NAMES[b->explore], b->untried_random ? "random" : "first",
-              b->select_threshold, b->capped_k, b->capped_threshold, b->epsilon, b->max_movements);
-      fprintf(out, "  %d primitives sigma %g, %d samples over %g s, stroke %g rad\n", rb->primitives, rb->sigma,
-              rb->samples, rb->duration, rb->stroke);
+              key_value_name(idra_cell_rule_names, pol->cell_rule), key_value_name(idra_explore_rule_names, pol->explore),
+              key_value_name(idra_untried_order_names, pol->untried_order), sd(pol->select_threshold), pol->capped_k,
+              sd(pol->capped_threshold), sd(pol->epsilon), pol->max_movements);
+      fprintf(out, "  %u primitives sigma %g, %u samples over %g s, stroke %g rad\n", rb->primitives.count,
+              sd(rb->primitives.sigma), rb->primitives.samples, sd(rb->motor.duration), sd(rb->motor.policy.stroke));
     }
   }
+  fprintf(out, "keys (value, where it came from):\n");
+  print_keys((cfg_all *)cfg, (ini_doc *)&cfg->robot_doc, 1, out);
+  print_keys((cfg_all *)cfg, (ini_doc *)&cfg->net_doc, 0, out);
+  for (size_t i = 0; i < cfg->notes.count; i++) fprintf(out, "note: %s\n", cfg->notes.lines[i]);
   fprintf(out, "memory: filters %.2f MB, network %.2f MB running / %.2f MB training, training workspace %.2f MB; "
                "largest arena %.2f MB of %g MB allowed\n",
           mb(sz->filters), mb(sz->net_run), mb(sz->net_train), mb(sz->workspace), mb(sz->total), net->arena_mb);
@@ -113,7 +191,7 @@ int report_net_dot(const cfg_all *cfg, FILE *out) {
     for (int m = 0; m < net->n_modules; m++)
       if (net->modules[m].layer == layer)
         fprintf(out, "    \"m_%s\" [shape=ellipse, label=\"%s\\n%zu -> %u\"%s];\n", net->modules[m].name,
-                net->modules[m].name, net->modules[m].dim, net->modules[m].max_categories,
+                net->modules[m].name, net->modules[m].dim, net->modules[m].p.kmeans.max_clusters,
                 m == net->output ? ", peripheries=2" : "");
     fprintf(out, "  }\n");
   }
@@ -136,11 +214,11 @@ int report_net_dot(const cfg_all *cfg, FILE *out) {
     const cfg_net_behavior *b = &net->behaviors[i];
     const cfg_robot_behavior *rb = &r->behaviors[b->robot_behavior];
     fprintf(out, "  \"b_%s\" [shape=hexagon, label=\"%s\\n%s\"];\n", b->name, b->name,
-            rb->kind == CFG_BEHAVIOR_GAZE ? "gaze" : PRESET_NAMES[b->preset]);
+            rb->kind == PARAM_BEHAVIOR_GAZE ? "gaze" : key_value_name(idra_motor_preset_names, b->preset));
     fprintf(out, "  \"m_%s\" -> \"b_%s\" [color=blue, label=\"relevant\"];\n", net->modules[b->signal_module].name, b->name);
-    if (rb->kind == CFG_BEHAVIOR_DYNAMIC && b->state != CFG_STATE_JOINTS)
+    if (rb->kind == PARAM_BEHAVIOR_DYNAMIC && b->motor.state_source != IDRA_STATE_JOINTS)
       fprintf(out, "  \"m_%s\" -> \"b_%s\" [label=\"state\"];\n",
-              net->modules[b->state == CFG_STATE_MODULE ? b->state_module : net->output].name, b->name);
+              net->modules[b->motor.state_source == IDRA_STATE_MODULE ? b->state_module : net->output].name, b->name);
   }
   fprintf(out, "}\n");
   return 0;

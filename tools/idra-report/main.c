@@ -235,11 +235,7 @@ static exp1_fovea fovea_of(const sim_scene *sc, int board, double yaw, double pi
  * the gaze behaviour and the view geometry alone (no rendering). */
 static double baseline_share(const sim_scene *sc, int board, const cfg_robot_behavior *rb, uint64_t seed) {
   idra_gaze g;
-  idra_gaze_params p = idra_gaze_default_params();
-  p.c1 = idra_from_double(rb->c1), p.c2 = idra_from_double(rb->c2), p.c3 = idra_from_double(rb->c3);
-  p.yaw_min = idra_from_double(rb->yaw_min), p.yaw_max = idra_from_double(rb->yaw_max);
-  p.pitch_min = idra_from_double(rb->pitch_min), p.pitch_max = idra_from_double(rb->pitch_max);
-  if (idra_gaze_init(&g, &p, seed) != IDRA_OK) return 0;
+  if (idra_gaze_init(&g, &rb->gaze, seed) != IDRA_OK) return 0;
   long hits = 0;
   for (long t = 0; t < BASELINE_STEPS; t++) {
     idra_s yaw, pitch;
@@ -407,7 +403,7 @@ static int cmd_exp1(int argc, char **argv) {
   for (int li = 0; li < a.n_logs; li++) {
     cfg_all cfg;
     if (load_seed_config(&a, a.seeds[li], &cfg)) return 2;
-    int gb = first_behavior(&cfg, CFG_BEHAVIOR_GAZE);
+    int gb = first_behavior(&cfg, PARAM_BEHAVIOR_GAZE);
     if (gb < 0) return fprintf(stderr, "idra-report: %s has no gaze behavior: not an experiment-1 net\n", a.net), 2;
     const cfg_robot_behavior *gaze = &cfg.robot.behaviors[cfg.net.behaviors[gb].robot_behavior];
     int module = cfg.net.behaviors[gb].signal_module;
@@ -554,7 +550,7 @@ static int cmd_exp2(int argc, char **argv) {
       if (cfg.robot.sensors[k].type == CFG_SENSOR_CAMERA)
         width = cfg.robot.sensors[k].width, height = cfg.robot.sensors[k].height;
     /* the signals of the module driving the (first dynamic) behavior: im3 in exp2.ini */
-    int db = first_behavior(&cfg, CFG_BEHAVIOR_DYNAMIC);
+    int db = first_behavior(&cfg, PARAM_BEHAVIOR_DYNAMIC);
     int module = db >= 0 ? cfg.net.behaviors[db].signal_module : cfg.net.output;
     steps st[2] = {{0}, {0}};
     if (read_log(a.logs[li][0], a.prefix, module, &st[0]) || read_log(a.logs[li][1], a.prefix, module, &st[1])) {

@@ -54,6 +54,7 @@
 #include "idra/primitives.h"
 #include "idra/rng.h"
 #include "idra/scalar.h"
+#include "idra/signal.h"
 #include "idra/status.h"
 
 #ifdef __cplusplus
@@ -68,6 +69,11 @@ extern "C" {
 #endif
 #ifndef IDRA_BEHAVIOR_MAX_MOVEMENTS
 #define IDRA_BEHAVIOR_MAX_MOVEMENTS 1024
+#endif
+
+/* Columns (movements) a table keeps when a caller has no reason to choose. */
+#ifndef IDRA_BEHAVIOR_DEFAULT_MAX_MOVEMENTS
+#define IDRA_BEHAVIOR_DEFAULT_MAX_MOVEMENTS 256
 #endif
 
 /* What a cell keeps of the rewards observed. */
@@ -176,11 +182,7 @@ typedef enum idra_state_source {
   IDRA_STATE_JOINTS = 2, /* the behavior's own joint vector */
 } idra_state_source;
 
-/* Which signal rewards a movement, and which drives Hebbian learning. */
-typedef enum idra_signal_source {
-  IDRA_SIGNAL_RELEVANT = 0,     /* thesis */
-  IDRA_SIGNAL_PHYLOGENETIC = 1,
-} idra_signal_source;
+/* Which signal rewards a movement, and which drives Hebbian learning: idra/signal.h. */
 
 /* Named presets: what experiments and tests say they ran. */
 typedef enum idra_motor_preset_id {

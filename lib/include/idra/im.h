@@ -16,7 +16,7 @@
  *      within the threshold, else found one); a founded category gets a
  *      Hebbian weight 0 (idra_ontogenetic_grow); y is recomputed. The gate
  *      covers all categorisation, as Appendix A.2.1 categorize() does. With
- *      full = IDRA_IM_FULL_STOP the gate also has A.2.1's other condition,
+ *      when_full = IDRA_IM_FULL_STOP the gate also has A.2.1's other condition,
  *      `catMemory.Count < maxNumOfCluster`: once every category exists the
  *      module stops categorising (centroids no longer move);
  *   6. Hebbian update (eq. 3.4) with h = r (default) or h = phylogenetic;
@@ -52,6 +52,7 @@
 #include "idra/kmeans.h"
 #include "idra/ontogenetic.h"
 #include "idra/scalar.h"
+#include "idra/signal.h"
 #include "idra/status.h"
 
 #ifdef __cplusplus
@@ -64,11 +65,6 @@ typedef enum idra_im_norm {
   IDRA_IM_NORM_NONE = 1, /* raw unit-variance components (the literal thesis reading) */
 } idra_im_norm;
 
-/* What drives the Hebbian learning (step 6, §3.1.3 "it could be the relevant signal itself"). */
-typedef enum idra_im_hebbian {
-  IDRA_IM_HEBBIAN_RELEVANT = 0,     /* h = r (default) */
-  IDRA_IM_HEBBIAN_PHYLOGENETIC = 1, /* h = phylogenetic input */
-} idra_im_hebbian;
 
 /* What categorisation does once all max_clusters categories exist (step 5). */
 typedef enum idra_im_full {
@@ -105,9 +101,10 @@ typedef struct idra_im_params {
   idra_kmeans_params kmeans;           /* categories: max_clusters (thesis 128), threshold, activation */
   idra_ontogenetic_params ontogenetic; /* learning rate, fixing threshold (thesis 0.1 / 0.8) */
   idra_s creation_gate;                /* categorise only when r > this, [0, 1] (thesis 0.6) */
-  idra_im_norm norm;                   /* projection normalisation (default L2) */
-  idra_im_hebbian hebbian;             /* Hebbian signal (default relevant) */
-  idra_im_full full;                   /* categorisation once every category exists (default join) */
+  idra_im_norm normalise;              /* projection normalisation (default L2) */
+  idra_signal_source hebbian;          /* Hebbian signal h (step 6, §3.1.3 "it could be the relevant
+                                        * signal itself"): relevant (default) or phylogenetic */
+  idra_im_full when_full;              /* categorisation once every category exists (default join) */
 } idra_im_params;
 
 /* A module. Caller-owned; arrays point into the arena given to init. Fields

@@ -32,6 +32,11 @@ extern "C" {
 #define IDRA_PRIMITIVES_MAX_SAMPLES 1024 /* time samples per movement */
 #endif
 
+/* Samples S of a movement's activation profile when a caller has no reason to choose (20: a 1 s movement at 20 Hz). */
+#ifndef IDRA_PRIMITIVES_DEFAULT_SAMPLES
+#define IDRA_PRIMITIVES_DEFAULT_SAMPLES 20
+#endif
+
 /* The time axis of a movement: primitives live on 0..100. */
 #define IDRA_PRIMITIVES_T_END IDRA_C(100.0)
 
