@@ -41,13 +41,13 @@ inputs = gray" "/unknown_section.ini:9: [modul im2] unknown section"
 check unknown_key "$base
 colour = red" "unknown_key.ini:9: [behavior gaze] colour: unknown key"
 check bad_type "${base/inputs = gray/inputs = gray
-gate = high}" "bad_type.ini:7: [module im1] gate: 'high' is not a number"
+creation_gate = high}" "bad_type.ini:7: [module im1] creation_gate: 'high' is not a number"
 check bad_range "${base/inputs = gray/inputs = gray
-gate = 1.5}" "bad_range.ini:7: [module im1] gate: 1.5 is out of range [0, 1]"
+creation_gate = 1.5}" "bad_range.ini:7: [module im1] creation_gate: 1.5 is out of range [0, 1]"
 check not_a_number "${base/inputs = gray/inputs = gray
-max_categories = many}" "not_a_number.ini:7: [module im1] max_categories: 'many' is not an integer"
+kmeans_max_clusters = many}" "not_a_number.ini:7: [module im1] kmeans_max_clusters: 'many' is not an integer"
 check bad_enum "${base/inputs = gray/inputs = gray
-normalise = l3}" "bad_enum.ini:7: [module im1] normalise: 'l3' is not one of: none, l2"
+normalise = l3}" "bad_enum.ini:7: [module im1] normalise: 'l3' is not one of: l2, none"
 check bad_when_full "${base/inputs = gray/inputs = gray
 when_full = always}" "bad_when_full.ini:7: [module im1] when_full: 'always' is not one of: join, stop"
 printf '%s\n' "${base/inputs = gray/inputs = gray
@@ -79,16 +79,52 @@ layer = 2
 inputs = a" "is in a cycle of forward links"
 check feedback_filter "${base/inputs = gray/inputs = gray
 feedback = saturation}" "'saturation' is a filter: only modules make feedback links"
-check set_range "$base" "<command line>: [module im1] gate: 2 is out of range [0, 1]" "module:im1.gate=2"
-check set_no_section "$base" "--set module:im9.gate=0.5: no section [module im9]" "module:im9.gate=0.5"
+check set_range "$base" "--set module:im1.creation_gate=2: [module im1] creation_gate: 2 is out of range [0, 1]" "module:im1.creation_gate=2"
+check set_alias_range "$base" "--set module:im1.gate=2: [module im1] creation_gate: 2 is out of range [0, 1]" "module:im1.gate=2"
+check set_no_section "$base" "--set module:im9.creation_gate=0.5: no section [module im9]" "module:im9.creation_gate=0.5"
+check set_did_you_mean "$base" "--set module:im1.kmeans_widht=1: [module im1] kmeans_widht: unknown key; did you mean 'kmeans_width'?" "module:im1.kmeans_widht=1"
+check did_you_mean "${base/inputs = gray/inputs = gray
+creaton_gate = 0.5}" "did_you_mean.ini:7: [module im1] creaton_gate: unknown key; did you mean 'creation_gate'?"
+check no_suggestion "${base/inputs = gray/inputs = gray
+zzz = 0.5}" "no_suggestion.ini:7: [module im1] zzz: unknown key"
+grep -q "did you mean" "$tmp/out" && { echo "FAIL: a suggestion for zzz"; fail=1; }
+check alias_and_name "${base/inputs = gray/inputs = gray
+gate = 0.5
+creation_gate = 0.5}" "alias_and_name.ini:7: [module im1] gate: given with its new name creation_gate (line 8): keep one"
+check hebbian_moved "${base/inputs = gray/inputs = gray
+hebbian = relevant}" "hebbian_moved.ini:7: [module im1] hebbian: set once for every module, in [net] hebbian"
+check kind_only "$base
+preset = best" "kind_only.ini:9: [behavior gaze] preset: only for dynamic behavior sections"
+check kind_only_table "$base
+epsilon = 0.2" "kind_only_table.ini:9: [behavior gaze] epsilon: only for dynamic behavior sections"
+# A deprecated name still works, and --check says so.
+printf '%s\n' "${base/inputs = gray/inputs = gray
+gate = 0.5}" > "$tmp/alias.ini"
+"$core" --check --robot "$robot" --net "$tmp/alias.ini" > "$tmp/out" 2>&1 && grep -q "alias.ini:7: \[module im1\] gate: deprecated name: use creation_gate" "$tmp/out" &&
+  grep -q "\[module im1\] creation_gate = 0.5  (.*alias.ini:7)" "$tmp/out" && echo "ok: deprecated alias read and reported" ||
+  { echo "FAIL: deprecated alias:"; cat "$tmp/out"; fail=1; }
+# Presets come from the library's table; an override of one key wins and --check says where each value came from.
+"$core" --check --robot "$robot" --net "$src/config/nets/exp2.ini" --set behavior:right_arm.preset=faithful \
+  --set behavior:right_arm.epsilon=0.25 > "$tmp/out" 2>&1
+grep -q "\[behavior right_arm\] epsilon = 0.25  (--set behavior:right_arm.epsilon=0.25)" "$tmp/out" &&
+  grep -q "\[behavior right_arm\] explore = epsilon  (preset faithful)" "$tmp/out" &&
+  grep -q "\[behavior right_arm\] n_clusters = 25  (preset faithful)" "$tmp/out" &&
+  grep -q "\[net\] hebbian = phylogenetic  (preset faithful)" "$tmp/out" &&
+  grep -q "explore epsilon (random untried), select > 0.8, K 5 / 0.3, epsilon 0.25" "$tmp/out" &&
+  echo "ok: preset values and an override, with their sources" || { echo "FAIL: preset override:"; cat "$tmp/out"; fail=1; }
+# The README's configuration reference is the key tables' (idra-core --reference).
+"$core" --reference > "$tmp/ref.md"
+awk '/<!-- keys:begin/{f=1;next} /<!-- keys:end/{f=0} f' "$src/README.md" > "$tmp/readme.md"
+if cmp -s "$tmp/ref.md" "$tmp/readme.md"; then echo "ok: README reference matches the key tables"
+else echo "FAIL: README reference differs from idra-core --reference (regenerate it):"; diff "$tmp/readme.md" "$tmp/ref.md" | head -20; fail=1; fi
 check arena "${base/name = t/name = t
 arena_mb = 1}" "[net] arena_mb: the agent needs"
 check no_net "[module im1]
 inputs = gray" "no [net] section"
 # Every problem is reported: three independent errors, three lines.
 printf '%s\n' "${base/inputs = gray/inputs = gray
-gate = 7
-width = -1
+creation_gate = 7
+kmeans_width = -1
 bogus = 1}" > "$tmp/many.ini"
 "$core" --check --robot "$robot" --net "$tmp/many.ini" > "$tmp/out" 2>&1
 n=$(grep -c 'many.ini:' "$tmp/out")

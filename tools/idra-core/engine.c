@@ -11,6 +11,10 @@
 
 #define SLACK 64 /* alignment slack per allocation */
 
+const key_name engine_mode_names[] = {{"auto", ENGINE_AUTO},   {"train-net", ENGINE_TRAIN_NET},
+                                      {"train-motor", ENGINE_TRAIN_MOTOR}, {"run", ENGINE_RUN},
+                                      {"random", ENGINE_RANDOM}, {NULL, 0}};
+
 static int fail(char *why, size_t n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 static int fail(char *why, size_t n, const char *fmt, ...) {
   va_list ap;

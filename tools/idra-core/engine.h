@@ -28,7 +28,16 @@
 #include "idra/agent.h"
 #include "idra/rng.h"
 
-typedef enum engine_mode { ENGINE_TRAIN_NET = 1, ENGINE_TRAIN_MOTOR = 2, ENGINE_RUN = 3 } engine_mode;
+/* The daemon's one mode enum: what --mode asks for (AUTO, RANDOM too) and
+ * where the agent is (engine_mode_get: TRAIN_NET, TRAIN_MOTOR, RUN). */
+typedef enum engine_mode {
+  ENGINE_AUTO = 0,        /* train what is missing, then run */
+  ENGINE_TRAIN_NET = 1,
+  ENGINE_TRAIN_MOTOR = 2,
+  ENGINE_RUN = 3,
+  ENGINE_RANDOM = 4,      /* the random-movement baseline */
+} engine_mode;
+extern const key_name engine_mode_names[]; /* --mode's names */
 
 /* Memory of one configuration. */
 typedef struct engine_sizes {

@@ -21,6 +21,16 @@
 #include "lcm_url.h"
 #include "report_net.h"
 
+/* malloc that never returns NULL: the daemon cannot answer without the buffer. */
+static void *xmalloc(size_t n) {
+  void *p = malloc(n ? n : 1);
+  if (!p) {
+    fprintf(stderr, "idra-core: out of memory (%zu bytes)\n", n);
+    exit(1);
+  }
+  return p;
+}
+
 static const char usage[] =
     "usage: idra-core --robot R.ini --net N.ini [options]\n"
     "  --robot FILE        robot configuration (config/robots/*.ini)\n"
@@ -29,6 +39,7 @@ static const char usage[] =
     "                      e.g. module:im1.gate=0.5), checked like the file\n"
     "  --check             bind robot and net, print the network and its memory, exit 0 (or 2)\n"
     "  --dot               print the network as Graphviz DOT and exit\n"
+    "  --reference         print every configuration key (Markdown, the README's reference) and exit\n"
     "  --state DIR         saved state folder (DIR/state.bin, DIR/state.bin.prev); loaded when present\n"
     "  --mode M            auto (default: train what is missing, save, run), train-net (stop once the net is\n"
     "                      trained), train-motor (stop once the motor clusters are built), run, or random\n"
@@ -50,11 +61,10 @@ typedef struct options {
   int n_sets;
   char seed_set[64];
   int check, dot, allow_network, quiet;
-  int mode; /* 0 auto, else engine_mode, or MODE_RANDOM */
+  engine_mode mode; /* what --mode asks for */
   long long steps;
 } options;
 
-#define MODE_RANDOM 4
 
 static volatile sig_atomic_t stop_flag, save_flag;
 static void on_stop(int sig) {
@@ -112,7 +122,7 @@ static void pending_clear(pending *p) {
 }
 
 static int save_state(app *a, const char *when) {
-  if (!a->opt.state || a->opt.mode == MODE_RANDOM) return 0;
+  if (!a->opt.state || a->opt.mode == ENGINE_RANDOM) return 0;
   void *data;
   size_t size;
   if (engine_save(&a->eng, &data, &size)) {
@@ -183,7 +193,7 @@ static void publish_status(app *a, const engine_output *out, int64_t utime, int6
     mods[i].ontogenetic = (float)idra_to_double(t.ontogenetic);
     mods[i].relevant = (float)idra_to_double(t.relevant);
     mods[i].num_categories = (int32_t)t.categories;
-    acts[i] = malloc(sizeof(float) * (t.categories + 1));
+    acts[i] = xmalloc(sizeof(float) * (t.categories + 1));
     for (uint32_t k = 0; k < t.categories; k++) acts[i][k] = (float)idra_to_double(t.activations[k]);
     mods[i].activation = acts[i];
   }
@@ -204,7 +214,7 @@ static void publish_status(app *a, const engine_output *out, int64_t utime, int6
   st.dropped_messages = (int64_t)a->counters.dropped;
   st.stale_messages = a->stale + a->incomplete;
   int len = idra_status_t_encoded_size(&st);
-  uint8_t *buf = malloc((size_t)len);
+  uint8_t *buf = xmalloc((size_t)len);
   idra_status_t_encode(buf, 0, len, &st);
   publish(a, a->chan_status, buf, len, utime);
   free(buf);
@@ -266,7 +276,7 @@ static void run_step(app *a) {
     mc.num_joints = (int32_t)c->n_actuators, mc.name = names, mc.samples = (int32_t)c->samples, mc.profile = rows;
     mc.duration = idra_to_double(c->duration), mc.stroke = idra_to_double(c->stroke);
     a->cached_len = idra_motor_command_t_encoded_size(&mc);
-    a->cached_cmd = malloc((size_t)a->cached_len);
+    a->cached_cmd = xmalloc((size_t)a->cached_len);
     idra_motor_command_t_encode(a->cached_cmd, 0, a->cached_len, &mc);
     a->cached_chan = a->chan_motor_cmd;
     publish(a, a->cached_chan, a->cached_cmd, a->cached_len, p->utime);
@@ -280,7 +290,7 @@ static void run_step(app *a) {
     jc.utime = p->utime, jc.seq = p->seq, jc.session = p->session;
     jc.num_joints = 2, jc.name = names, jc.target = target, jc.max_speed = speed;
     a->cached_len = idra_joint_command_t_encoded_size(&jc);
-    a->cached_cmd = malloc((size_t)a->cached_len);
+    a->cached_cmd = xmalloc((size_t)a->cached_len);
     idra_joint_command_t_encode(a->cached_cmd, 0, a->cached_len, &jc);
     a->cached_chan = a->chan_joint_cmd;
     publish(a, a->cached_chan, a->cached_cmd, a->cached_len, p->utime);
@@ -296,7 +306,7 @@ static void run_step(app *a) {
       a->mode = now;
       save_state(a, was == ENGINE_TRAIN_NET ? "after training" : "after motor training");
       if (!a->opt.quiet && now == ENGINE_TRAIN_MOTOR) fprintf(stderr, "idra-core: motor training (collecting states)\n");
-      if (a->opt.mode == was) stop_flag = 1;
+      if ((int)a->opt.mode == was) stop_flag = 1;
     }
   }
   publish_status(a, &out, p->utime, p->seq, p->session);
@@ -392,7 +402,8 @@ static int parse_args(int argc, char **argv, options *o) {
       {"allow-network", no_argument, 0, 'A'}, {"steps", required_argument, 0, 'N'},
       {"seed", required_argument, 0, 'e'},   {"replay", required_argument, 0, 'R'},
       {"out", required_argument, 0, 'o'},    {"quiet", no_argument, 0, 'q'},
-      {"help", no_argument, 0, 'h'},         {0, 0, 0, 0}};
+      {"reference", no_argument, 0, 'K'},    {"help", no_argument, 0, 'h'},
+      {0, 0, 0, 0}};
   int c;
   while ((c = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
     char *end;
@@ -406,14 +417,12 @@ static int parse_args(int argc, char **argv, options *o) {
     case 'c': o->check = 1; break;
     case 'd': o->dot = 1; break;
     case 's': o->state = optarg; break;
-    case 'm':
-      if (!strcmp(optarg, "auto")) o->mode = 0;
-      else if (!strcmp(optarg, "train-net")) o->mode = ENGINE_TRAIN_NET;
-      else if (!strcmp(optarg, "train-motor")) o->mode = ENGINE_TRAIN_MOTOR;
-      else if (!strcmp(optarg, "run")) o->mode = ENGINE_RUN;
-      else if (!strcmp(optarg, "random")) o->mode = MODE_RANDOM;
+    case 'm': {
+      int m;
+      if (key_name_value(engine_mode_names, optarg, &m) == 0) o->mode = (engine_mode)m;
       else return fprintf(stderr, "idra-core: --mode '%s': auto, train-net, train-motor, run or random\n", optarg), -1;
       break;
+    }
     case 'u': o->lcm_url = optarg; break;
     case 'A': o->allow_network = 1; break;
     case 'N':
@@ -434,6 +443,12 @@ static int parse_args(int argc, char **argv, options *o) {
     case 'o': o->out = optarg; break;
     case 'q': o->quiet = 1; break;
     case 'h': fputs(usage, stdout); exit(0);
+    case 'K': { /* the configuration reference, from the key tables (README) */
+      size_t n;
+      const key_table *const *t = cfg_all_tables(&n);
+      keys_markdown(stdout, t, n);
+      exit(0);
+    }
     default: return -1;
     }
   }
@@ -507,13 +522,13 @@ int main(int argc, char **argv) {
     free(saved);
     if (!a.opt.quiet)
       fprintf(stderr, "idra-core: loaded %s (%llu steps learned)\n", a.state_path, (unsigned long long)engine_steps(&a.eng));
-  } else if (a.opt.mode == ENGINE_RUN || a.opt.mode == ENGINE_TRAIN_MOTOR || a.opt.mode == MODE_RANDOM) {
+  } else if (a.opt.mode == ENGINE_RUN || a.opt.mode == ENGINE_TRAIN_MOTOR || a.opt.mode == ENGINE_RANDOM) {
     fprintf(stderr, "idra-core: --mode %s needs a saved state (--state DIR with DIR/state.bin)\n",
-            a.opt.mode == ENGINE_RUN ? "run" : a.opt.mode == MODE_RANDOM ? "random" : "train-motor");
+            a.opt.mode == ENGINE_RUN ? "run" : a.opt.mode == ENGINE_RANDOM ? "random" : "train-motor");
     return 2;
   }
   int have = engine_mode_get(&a.eng);
-  if ((a.opt.mode == ENGINE_RUN || a.opt.mode == MODE_RANDOM) && !engine_net_trained(&a.eng)) {
+  if ((a.opt.mode == ENGINE_RUN || a.opt.mode == ENGINE_RANDOM) && !engine_net_trained(&a.eng)) {
     fprintf(stderr, "idra-core: %s holds an untrained network; run --mode train-net first\n", a.state_path);
     return 1;
   }
@@ -526,7 +541,7 @@ int main(int argc, char **argv) {
             have == ENGINE_TRAIN_NET ? "the network is untrained: run --mode train-net first" : "the motor is trained");
     return 1;
   }
-  if (a.opt.mode == MODE_RANDOM && engine_set_random(&a.eng, why, sizeof why))
+  if (a.opt.mode == ENGINE_RANDOM && engine_set_random(&a.eng, why, sizeof why))
     return fprintf(stderr, "idra-core: %s\n", why), 1;
   a.mode = engine_mode_get(&a.eng);
 
@@ -571,7 +586,7 @@ int main(int argc, char **argv) {
   signal(SIGPIPE, SIG_IGN);
   if (!a.opt.quiet)
     fprintf(stderr, "idra-core: %s on %s, mode %s, listening on %s\n", a.cfg.net.name, a.cfg.robot.name,
-            a.opt.mode == MODE_RANDOM ? "random (baseline)" : a.mode == ENGINE_TRAIN_NET ? "train-net"
+            a.opt.mode == ENGINE_RANDOM ? "random (baseline)" : a.mode == ENGINE_TRAIN_NET ? "train-net"
                                      : a.mode == ENGINE_TRAIN_MOTOR ? "train-motor" : "run", url);
   a.last_pct = -10;
   while (!stop_flag && !a.fatal) {
