@@ -175,10 +175,26 @@ static void overrides_replace_or_add_and_are_checked_like_the_file(void **state)
   assert_true(gate == 0.5);
   assert_int_equal(ini_get_real(m, "threshold", INI_REQUIRED, 0, 1, &thr, &e), -1);
   dump(&e);
-  assert_true(has_error(&e, "<command line>: [module im1] threshold:", "out of range"));
+  assert_true(has_error(&e, "--set module:im1.threshold=2: [module im1] threshold:", "out of range"));
   assert_true(has_error(&e, "nosuch.key=1", "no section"));
   assert_true(has_error(&e, "garbage", "expected section.key=value"));
   assert_int_equal(e.count, 4);
+  /* an unknown key: "did you mean" when exactly one asked-for key is within edit distance 2 */
+  ini_errors u = {0};
+  assert_int_equal(ini_doc_override(&d, "module:im1.thresold=1", &u), 0);
+  assert_int_equal(ini_doc_override(&d, "module:im1.zzzzzz=1", &u), 0);
+  ini_doc_report_unused(&d, &u);
+  dump(&u);
+  assert_true(has_error(&u, "--set module:im1.thresold=1: [module im1] thresold:", "unknown key; did you mean 'threshold'?"));
+  assert_true(has_error(&u, "--set module:im1.zzzzzz=1: [module im1] zzzzzz:", "unknown key"));
+  assert_false(has_error(&u, "zzzzzz", "did you mean"));
+  ini_errors_free(&u);
+  assert_int_equal(ini_edit_distance("gate", "gaet", 2), 2);
+  assert_int_equal(ini_edit_distance("gate", "gate", 2), 0);
+  assert_int_equal(ini_edit_distance("gate", "creation_gate", 2), 3);
+  const char *two[] = {"width", "widths"};
+  assert_null(ini_suggest("widt", two, 2)); /* two candidates: no suggestion */
+  assert_string_equal(ini_suggest("widht", two, 1), "width");
   ini_doc_free(&d);
   ini_errors_free(&e);
 }

@@ -4,6 +4,13 @@ lcm_junk = executable('lcm_junk', 'lcm_junk.c', dependencies : idra_msgs_dep)
 core_test_env = ['LSAN_OPTIONS=suppressions=' + meson.project_source_root() / 'test' / 'sim' / 'lsan.supp']
 test('idra_core_config', find_program('config_test.sh'), args : [idra_core_exe, meson.project_source_root()],
   timeout : 60)
+# Every key of every table reaches the agent's parameter structs, both scalar builds.
+cmocka_dep_core = dependency('cmocka')
+foreach variant : ['fixed', 'float']
+  test('config_keys_' + variant, executable('test_config_keys_' + variant, 'test_config_keys.c',
+      dependencies : [idra_core_host_deps[variant], cmocka_dep_core]),
+    args : [meson.project_source_root()], timeout : 300)
+endforeach
 # The scripts that drive idra-sim with idra-core (args: build root, source root), one at a time.
 #   daemon: training, saved state, hostile traffic, restarts, replay;
 #   experiment2_short (~70 s natively) is in suite exp2_e2e so that the sanitized run of

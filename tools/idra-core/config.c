@@ -830,8 +830,21 @@ static const char *alias_target(const char *kind, int robot, const char *key) {
   return NULL;
 }
 
-/* Applies one --set to the net file's section, else the robot file's; an
- * old key name is applied under its new name (and noted as deprecated). */
+/* 1 when key (or an old name of it) is a key of [kind] sections of that file. */
+static int is_key_of(const char *kind, int robot, const char *key) {
+  const cfg_section_tables *st = section_tables(kind, robot);
+  for (size_t t = 0; st && t < st->n; t++)
+    for (size_t k = 0; k < st->tables[t]->n_keys; k++) {
+      const key_def *row = &st->tables[t]->keys[k];
+      if (!strcmp(row->name, key) || (row->alias && !strcmp(row->alias, key))) return 1;
+    }
+  return 0;
+}
+
+/* Applies one --set to the net file's section, else the robot file's (a
+ * section both files have, e.g. [behavior gaze], takes the key in the file
+ * whose tables know it); an old key name is applied under its new name
+ * (and noted as deprecated). */
 static int apply_set(cfg_all *cfg, const char *set, ini_errors *errs) {
   const char *eq = strchr(set, '=');
   const char *last_dot = NULL;
@@ -848,8 +861,9 @@ static int apply_set(cfg_all *cfg, const char *set, ini_errors *errs) {
     key[eq - last_dot - 1] = '\0';
     char *colon = strchr(sect, ':');
     if (colon) *colon = '\0', name = colon + 1;
-    if (!ini_doc_find(&cfg->net_doc, sect, name) && ini_doc_find(&cfg->robot_doc, sect, name))
-      doc = &cfg->robot_doc, robot = 1;
+    int in_net = ini_doc_find(&cfg->net_doc, sect, name) != NULL;
+    int in_robot = ini_doc_find(&cfg->robot_doc, sect, name) != NULL;
+    if (in_robot && (!in_net || (!is_key_of(sect, 0, key) && is_key_of(sect, 1, key)))) doc = &cfg->robot_doc, robot = 1;
   }
   const char *to = key[0] ? alias_target(sect, robot, key) : NULL;
   if (!to) return ini_doc_override(doc, set, errs);
