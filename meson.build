@@ -24,13 +24,17 @@ subdir('lib')
 add_test_setup('default', exclude_suites : ['experiments'], is_default : true)
 add_test_setup('experiments')
 
-# LCM message types (need liblcm): host programs only.
+# LCM message types (need liblcm) and the host glue of tools/common (INI
+# documents, needs inih): host programs only. tools/common comes before sim/
+# because sim/'s scene library reads INI files through it.
 if get_option('tools')
   subdir('lcmtypes')
+  subdir('tools/common')
 endif
 # sim/: the pure geometry library (sim_geometry_dep, for the simulator and for
-# test toy worlds) whenever host code or the full tests build; the simulator
-# itself only with -Dtools=true -Dsim=true.
+# test toy worlds) whenever host code or the full tests build; the scene
+# library (scene_dep) with -Dtools=true; the simulator itself only with
+# -Dtools=true -Dsim=true.
 if get_option('tools') or get_option('tests') == 'full'
   subdir('sim')
 endif

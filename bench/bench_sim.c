@@ -15,6 +15,7 @@
 #include "idra/primitives.h"
 #include "idra/profile.h"
 #include "idra/rng.h"
+#include "scene_images.h"
 #include "sim.h"
 
 enum { S = 50, P = 5 };
@@ -35,7 +36,7 @@ static void random_move(sim *s, idra_rng *rng) {
 int main(int argc, char **argv) {
   const char *scene_path = argc > 1 ? argv[1] : "config/scenes/exp2.ini";
   static sim_scene sc;
-  if (sim_scene_load(scene_path, &sc, stderr)) return 2;
+  if (sim_scene_load(scene_path, &sc, stderr) || sim_scene_load_images(&sc, stderr)) return 2;
   static _Alignas(16) unsigned char mem[16384];
   idra_arena arena;
   idra_primitives_params pp = idra_primitives_default_params(S);

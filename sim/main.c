@@ -17,6 +17,7 @@
 #include "idra_msgs.h"
 #include "image_io.h"
 #include "lcm_url.h"
+#include "scene_images.h"
 #include "sim.h"
 #include "sim_lcm.h"
 
@@ -414,7 +415,7 @@ int main(int argc, char **argv) {
     fprintf(stderr, "idra-sim: --lcm-url: %s\n", err);
     return 2;
   }
-  if (sim_scene_load(a.opt.scene, &a.scene, stderr)) return 2;
+  if (sim_scene_load(a.opt.scene, &a.scene, stderr) || sim_scene_load_images(&a.scene, stderr)) return 2;
   if (a.opt.snapshot && make_dirs(a.opt.snapshot)) {
     fprintf(stderr, "idra-sim: cannot create %s: %s\n", a.opt.snapshot, strerror(errno));
     sim_scene_free(&a.scene);

@@ -1,8 +1,14 @@
 /* Scenes of idra-sim (the .ini files of config/scenes): the wall, its boards of shapes
  * or images, the ball in the right hand, the initial pose, the physics
  * settings and the phase schedule. The file format is documented in
- * config/scenes/README.md; sim_scene_load() reports every error as
- * "file:line: key: reason", one per line. */
+ * config/scenes/README.md; sim_scene_load() reads it through tools/common's
+ * ini_doc / ini_values and reports every error as "file:line: [section]
+ * key: what is wrong", one per line.
+ *
+ * This is the scene library (idra_scene: C11, libm, inih; no ODE, OSMesa or
+ * OpenCV), linked by idra-sim and by idra-report. It records the file of an
+ * image board but does not decode it: the simulator does, with
+ * sim_scene_load_images() (scene_images.h). */
 #ifndef IDRA_SIM_SCENE_H
 #define IDRA_SIM_SCENE_H
 
@@ -17,6 +23,7 @@
 #define SIM_SCENE_MAX_SHAPES 64 /* per board */
 #define SIM_SCENE_MAX_PHASES 64
 #define SIM_SCENE_NAME_MAX 64
+#define SIM_SCENE_PATH_MAX 1024
 
 /* A board: a rectangle on the wall, with shapes on it or an image over it. */
 typedef struct sim_board {
@@ -26,7 +33,9 @@ typedef struct sim_board {
   uint8_t rgb[3];        /* colour where no shape is */
   int n_shapes;
   sim_shape shapes[SIM_SCENE_MAX_SHAPES]; /* centres relative to the board centre (m) */
-  uint8_t *image;        /* RGB8 rows top-down covering the board, or NULL (owned) */
+  char image_path[SIM_SCENE_PATH_MAX]; /* image file (relative paths resolved against the scene's folder), "" = none */
+  int image_line;        /* line of the image key in the scene file (for diagnostics) */
+  uint8_t *image;        /* RGB8 rows top-down covering the board, or NULL (owned; set by sim_scene_load_images) */
   int image_width, image_height;
 } sim_board;
 
@@ -66,8 +75,9 @@ typedef struct sim_scene {
 } sim_scene;
 
 /* Loads path into *scene (zeroed first). Every problem goes to errors (if
- * not NULL) as one "path:line: key: reason" line. Returns the number of
- * errors (0 = loaded; otherwise the scene is freed already). */
+ * not NULL) as one "path:line: [section] key: what is wrong" line, unknown
+ * sections and keys included. Returns the number of errors (0 = loaded;
+ * otherwise the scene is freed already). Board images are not read. */
 int sim_scene_load(const char *path, sim_scene *scene, FILE *errors);
 
 /* Frees what a loaded scene owns (board images). */

@@ -19,6 +19,7 @@
 #include "idra_msgs.h"
 #include "image_io.h"
 #include "nao_kinematics.h"
+#include "scene_images.h"
 #include "sim.h"
 #include "sim_lcm.h"
 
@@ -275,6 +276,9 @@ static void test_image_board(void **state) {
   fclose(f);
   sim_scene sc;
   assert_int_equal(sim_scene_load(ini, &sc, stderr), 0);
+  assert_string_equal(sc.boards[0].image_path, png);
+  assert_null(sc.boards[0].image); /* the scene library records the file only */
+  assert_int_equal(sim_scene_load_images(&sc, stderr), 0);
   remove(ini);
   remove(png);
   assert_non_null(sc.boards[0].image);
