@@ -8,6 +8,10 @@ foreach suite_name : ['shapes', 'nao_kinematics']
 endforeach
 
 if get_option('tools')
+  # The scene library alone (no simulator): scene files through tools/common's INI front end.
+  test('scene', executable('test_scene', 'test_scene.c', dependencies : [scene_dep, sim_cmocka_dep],
+      c_args : ['-DSCENE_DIR="' + meson.project_source_root() / 'config' / 'scenes' + '"']),
+    suite : 'sim')
   test('lcm_msgs', executable('test_msgs', 'test_msgs.c', dependencies : [idra_msgs_dep, sim_cmocka_dep]),
     suite : 'sim')
 endif
