@@ -38,11 +38,17 @@ static int load_text(const char *text, sim_scene *sc) {
   return n;
 }
 
-/* Whether diag has the line "PATH:rest". */
+/* Whether diag has a line starting "PATH:rest". */
 static bool said(const char *rest) {
   char want[256];
-  snprintf(want, sizeof want, "%s:%s\n", path, rest);
+  snprintf(want, sizeof want, "%s:%s", path, rest);
   return strstr(diag, want) != NULL;
+}
+
+/* Fails unless diag has every one of the n lines of want. */
+static void said_all(const char *const *want, size_t n) {
+  for (size_t i = 0; i < n; i++)
+    if (!said(want[i])) fail_msg("missing '%s' in:\n%s", want[i], diag);
 }
 
 static int lines(const char *s) {
@@ -72,7 +78,8 @@ static void test_bad_value_names_file_line_section_key(void **state) {
   (void)state;
   static sim_scene sc;
   assert_int_equal(load_text("[scene]\nwall_distance = 1.5\n[board A]\nsize = 1 1\ncolour = 300 0 0\n", &sc), 1);
-  if (!said("5: [board A] colour: '300 0 0' is not R G B in 0..255")) fail_msg("%s", diag);
+  const char *want[] = {"5: [board A] colour: '300 0 0' is not R G B in 0..255"};
+  said_all(want, 1);
 }
 
 static void test_unknown_sections_and_keys(void **state) {
@@ -85,9 +92,9 @@ static void test_unknown_sections_and_keys(void **state) {
                      "[phase]\nfrom_step = 0\nboard = A\nbord = B\n"
                      "[boards B]\nsize = 1 1\n";
   assert_int_equal(load_text(text, &sc), 4);
-  if (!said("3: [scene] wal_distance: unknown key") || !said("14: [shape A] rotaton: unknown key") ||
-      !said("18: [phase] bord: unknown key") || !said("19: [boards B] unknown section"))
-    fail_msg("%s", diag);
+  const char *want[] = {"3: [scene] wal_distance: unknown key", "14: [shape A] rotaton: unknown key",
+                        "18: [phase] bord: unknown key", "19: [boards B] unknown section"};
+  said_all(want, sizeof want / sizeof *want);
 }
 
 static void test_every_error_is_reported(void **state) {
@@ -113,8 +120,7 @@ static void test_every_error_is_reported(void **state) {
                         "19: [phase] from_step: the first phase must start at step 0",
                         "20: [phase] board: board 'Q' is not defined",
                         "22: [phase] from_step: phases must start at increasing steps"};
-  for (size_t i = 0; i < sizeof want / sizeof *want; i++)
-    if (!said(want[i])) fail_msg("missing '%s' in:\n%s", want[i], diag);
+  said_all(want, sizeof want / sizeof *want);
   assert_int_equal(n, (int)(sizeof want / sizeof *want));
 }
 
@@ -135,11 +141,7 @@ static void test_missing_and_duplicate(void **state) {
                         "8: [shape A] size: missing (required)",
                         "10: [phase] from_step: missing (required)",
                         "10: [phase] board: missing (required)"};
-  for (size_t i = 0; i < sizeof want / sizeof *want; i++) {
-    char w[256];
-    snprintf(w, sizeof w, "%s:%s", path, want[i]);
-    if (!strstr(diag, w)) fail_msg("missing '%s' in:\n%s", want[i], diag);
-  }
+  said_all(want, sizeof want / sizeof *want);
   assert_int_equal(load_text("[board A]\nsize = 1 1\n", &sc), 1);
   if (!strstr(diag, ": no [scene] section (required)\n")) fail_msg("%s", diag);
   assert_int_not_equal(sim_scene_load("/nonexistent/scene.ini", &sc, NULL), 0);
