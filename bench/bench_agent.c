@@ -79,7 +79,7 @@ static int bench_preset(idra_motor_preset_id preset, double ref) {
   /* the same agent in run storage, loaded from a save: what gets timed */
   size_t cap = idra_agent_save_bytes(&ag), len;
   uint8_t *blob = malloc(cap);
-  if (!blob || idra_agent_save(&ag, blob, cap, &len) ||
+  if (!blob || idra_agent_save(&ag, &(idra_persist_origin){0}, blob, cap, &len) ||
       idra_agent_init(&run, &d.agent, IDRA_IM_STORAGE_RUN, &run_arena, NULL, NULL) || idra_agent_load(&run, blob, len))
     return 4;
   enum { steps = 3000 };

@@ -88,9 +88,13 @@ static int idra_motor_probe(void) {
   idra_agent_progress_get(&probe_agent, &pr);
   idra_s phy, rel;
   idra_agent_signals(&probe_agent, &phy, &rel);
+  const idra_persist_origin origin = {.config_hash = 1, .tag = "probe"};
+  idra_persist_info info = {0};
   if (idra_agent_save_bytes(&probe_agent) <= sizeof save_buf &&
-      idra_agent_save(&probe_agent, save_buf, sizeof save_buf, &len) == IDRA_OK)
+      idra_agent_save(&probe_agent, &origin, save_buf, sizeof save_buf, &len) == IDRA_OK &&
+      idra_persist_peek(save_buf, len, &info) == IDRA_OK)
     (void)idra_agent_load(&probe_agent, save_buf, len);
+  sink = (idra_s)idra_persist_fault_name(info.fault)[0];
   sink = phy + rel + (idra_s)pr.collected;
   return 0;
 }
@@ -196,6 +200,7 @@ static int idra_net_probe(void) {
   }
   idra_persist_writer w;
   if (idra_persist_writer_init(&w, blob_buf, sizeof blob_buf)) return 7;
+  idra_persist_put_origin(&w, &(idra_persist_origin){0});
   idra_persist_chunk_begin(&w, 1, 0);
   idra_persist_put_bytes(&w, "x", 1);
   idra_persist_chunk_end(&w);

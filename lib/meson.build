@@ -58,10 +58,16 @@ pkg = import('pkgconfig')
 # idra_dep[variant] is what tests and tools use; idra_dep_selected follows -Dscalar.
 idra_dep = {}
 idra_lib = {}
+# major, minor, patch of the project version (idra/config.h's IDRA_VERSION_*)
+idra_version = meson.project_version().split('.')
 foreach variant : ['fixed', 'float']
   variant_conf = configuration_data()
   variant_conf.set10('IDRA_SCALAR_FIXED', variant == 'fixed')
   variant_conf.set_quoted('IDRA_SCALAR_NAME', variant)
+  variant_conf.set('IDRA_VERSION_MAJOR', idra_version[0])
+  variant_conf.set('IDRA_VERSION_MINOR', idra_version[1])
+  variant_conf.set('IDRA_VERSION_PATCH', idra_version[2])
+  variant_conf.set_quoted('IDRA_VERSION_STRING', meson.project_version())
   subdir(variant / 'idra')          # sets variant_config_h
 
   lib_name = variant == 'fixed' ? 'idra' : 'idra_float'

@@ -125,6 +125,8 @@ static void modes_and_progress(void **state) {
 static void save_load_continues(void **state) {
   (void)state;
   const idra_motor_preset_id presets[2] = {IDRA_PRESET_BEST, IDRA_PRESET_THESIS};
+  const idra_persist_origin origin = {0x9e3779b97f4a7c15ull, "test_agent"};
+  const uint64_t other_config_hash = 0x9e3779b97f4a7c16ull;
   for (int pi = 0; pi < 2; pi++) {
     idra_rng wr;
     idra_rng_seed(&wr, 3, 2);
@@ -137,10 +139,27 @@ static void save_load_continues(void **state) {
     for (int k = 0; k < 30; k++) world_step(&a.ag, &arm, &out);
     size_t cap = idra_agent_save_bytes(&a.ag), len;
     uint8_t *blob = malloc(cap);
-    assert_int_equal(idra_agent_save(&a.ag, blob, cap, &len), IDRA_OK);
+    assert_int_equal(idra_agent_save(&a.ag, &origin, blob, cap, &len), IDRA_OK);
     assert_int_equal(len, cap);
-    assert_int_equal(idra_agent_save(&a.ag, blob, cap - 1, &len), IDRA_ENOMEM);
-    assert_int_equal(idra_agent_save(&a.ag, blob, cap, &len), IDRA_OK);
+    assert_int_equal(idra_agent_save(&a.ag, &origin, blob, cap - 1, &len), IDRA_ENOMEM);
+    assert_int_equal(idra_agent_save(&a.ag, NULL, blob, cap, &len), IDRA_EINVAL);
+    assert_int_equal(idra_agent_save(&a.ag, &origin, blob, cap, &len), IDRA_OK);
+    /* the origin comes back from the blob; a caller with another hash sees it */
+    idra_persist_info info;
+    assert_int_equal(idra_persist_peek(blob, len, &info), IDRA_OK);
+    assert_true(info.has_origin && info.origin.config_hash == origin.config_hash);
+    assert_string_equal(info.origin.tag, origin.tag);
+    assert_int_equal(info.lib_version, IDRA_VERSION);
+    /* with another hash: the same bytes but the hash's and the CRC's */
+    idra_persist_origin other = origin;
+    other.config_hash = other_config_hash;
+    uint8_t *other_blob = malloc(len);
+    assert_int_equal(idra_agent_save(&a.ag, &other, other_blob, len, NULL), IDRA_OK);
+    const size_t hash_at = IDRA_PERSIST_HEADER_BYTES + IDRA_PERSIST_CHUNK_HEADER_BYTES;
+    for (size_t i = 0; i < len; i++)
+      if ((i < 16 || i >= 20) && (i < hash_at || i >= hash_at + 8)) assert_int_equal(blob[i], other_blob[i]);
+    assert_int_equal(idra_persist_peek(other_blob, len, &info), IDRA_OK);
+    assert_true(info.origin.config_hash == other_config_hash);
     toy_arm arm2 = arm;
     uint32_t ha[60], hb[60];
     for (int k = 0; k < 60; k++) ha[k] = world_step(&a.ag, &arm, &out);
@@ -150,19 +169,23 @@ static void save_load_continues(void **state) {
     /* a damaged blob changes nothing */
     size_t before_len = idra_agent_save_bytes(&b.ag);
     uint8_t *before = malloc(before_len), *after = malloc(before_len);
-    assert_int_equal(idra_agent_save(&b.ag, before, before_len, NULL), IDRA_OK);
+    assert_int_equal(idra_agent_save(&b.ag, &origin, before, before_len, NULL), IDRA_OK);
     blob[len / 2] ^= 0x40;
     assert_int_equal(idra_agent_load(&b.ag, blob, len), IDRA_ECORRUPT);
     blob[len / 2] ^= 0x40;
     assert_int_equal(idra_agent_load(&b.ag, blob, len - 4), IDRA_ECORRUPT);
-    assert_int_equal(idra_agent_save(&b.ag, after, before_len, NULL), IDRA_OK);
+    assert_int_equal(idra_agent_save(&b.ag, &origin, after, before_len, NULL), IDRA_OK);
     assert_memory_equal(before, after, before_len);
+    /* the library records the origin, it does not judge it: another
+     * configuration's hash loads too (refusing it is the caller's call) */
+    assert_int_equal(idra_agent_load(&b.ag, other_blob, len), IDRA_OK);
     assert_int_equal(idra_agent_load(&b.ag, blob, len), IDRA_OK);
     assert_int_equal(b.ag.mode, IDRA_AGENT_RUN);
     for (int k = 0; k < 60; k++) hb[k] = world_step(&b.ag, &arm2, &out);
     assert_memory_equal(ha, hb, sizeof ha);
     assert_memory_equal(arm.q, arm2.q, sizeof arm.q);
     free(blob);
+    free(other_blob);
     free(before);
     free(after);
     rig_free(&a);

@@ -1,7 +1,8 @@
 /* Saved state: CRC-32, the chunk writer and reader, network save -> load ->
  * identical behaviour, refusal of every single-bit flip and truncation of a
  * small blob and of 10,000 seeded flips of an experiment-1-sized blob, shape
- * and scalar-kind mismatches, all-or-nothing loading. */
+ * and scalar-kind mismatches, all-or-nothing loading; the origin record and
+ * idra_persist_peek's account of good and damaged blobs. */
 #include "im_fixture.h"
 
 #include <stdlib.h>
@@ -255,6 +256,163 @@ static void mismatches_are_named(void **state) {
   assert_int_equal(idra_net_load_blob(NULL, blob, len), IDRA_EINVAL);
 }
 
+/* A blob of net a with this origin (put first, as idra_agent_save does). */
+static size_t snapshot_with_origin(const idra_net *net, const idra_persist_origin *o, uint8_t *buf) {
+  idra_persist_writer w;
+  size_t len;
+  assert_int_equal(idra_persist_writer_init(&w, buf, sizeof blob2), IDRA_OK);
+  idra_persist_put_origin(&w, o);
+  assert_int_equal(idra_net_save(net, &w), IDRA_OK);
+  assert_int_equal(idra_persist_writer_finish(&w, &len), IDRA_OK);
+  assert_int_equal(len, idra_net_blob_bytes(net) + IDRA_PERSIST_ORIGIN_BYTES);
+  return len;
+}
+
+/* Peeks buf[0..n): the result, and the fault it names. */
+static void peek_is(const uint8_t *buf, size_t n, int rc, idra_persist_fault fault, idra_persist_info *info) {
+  assert_int_equal(idra_persist_peek(buf, n, info), rc);
+  assert_int_equal(info->fault, fault);
+  idra_persist_reader r; /* the reader refuses what peek refuses, with the same code */
+  assert_int_equal(idra_persist_reader_init(&r, buf, n), rc);
+}
+
+static void origin_round_trips_through_peek(void **state) {
+  (void)state;
+  idra_im_params p = fx_params(DIM, COMPS, CATS, SAMPLES);
+  idra_net a, b;
+  make_net(&a, arena_a, sizeof arena_a, p, IDRA_IM_STORAGE_TRAINING);
+  fx_source s;
+  fx_source_init(&s, DIM, 10);
+  train_and_learn(&a, &s, 60);
+  const idra_persist_origin o = {0x0123456789abcdefull, "tool 1.2"};
+  size_t len = snapshot_with_origin(&a, &o, blob);
+  size_t ln = snapshot(&a, blob2); /* the same state without an origin */
+  idra_persist_info info;
+  peek_is(blob, len, IDRA_OK, IDRA_PERSIST_FAULT_NONE, &info);
+  assert_true(info.has_header && info.has_origin);
+  assert_int_equal(info.version, IDRA_PERSIST_VERSION);
+  assert_int_equal(info.scalar_kind, IDRA_PERSIST_SCALAR_KIND);
+  assert_int_equal(info.scalar_kind, IDRA_SCALAR_FIXED ? IDRA_PERSIST_SCALAR_FIXED : IDRA_PERSIST_SCALAR_FLOAT);
+  assert_int_equal(info.len, len);
+  assert_int_equal(info.chunks, 1 + 1 + 1); /* origin, shape, one module */
+  assert_int_equal(info.lib_version, IDRA_VERSION);
+  assert_true(info.origin.config_hash == o.config_hash);
+  assert_memory_equal(info.origin.tag, o.tag, IDRA_PERSIST_TAG_BYTES);
+  /* the network loads from it (the origin chunk is skipped) and behaves the same */
+  make_net(&b, arena_b, sizeof arena_b, p, IDRA_IM_STORAGE_RUN);
+  assert_int_equal(idra_net_load_blob(&b, blob, len), IDRA_OK);
+  same_behaviour(&a, &b, 5, DIM, 20);
+  /* trailing bytes after the blob are not its own: peek reports its length */
+  peek_is(blob, len + 8, IDRA_OK, IDRA_PERSIST_FAULT_NONE, &info);
+  assert_int_equal(info.len, len);
+  /* a tag of all 16 bytes, no NUL, round-trips */
+  idra_persist_origin full = {~0ull, {0}};
+  memcpy(full.tag, "0123456789abcdef", IDRA_PERSIST_TAG_BYTES);
+  size_t lf = snapshot_with_origin(&a, &full, copy);
+  peek_is(copy, lf, IDRA_OK, IDRA_PERSIST_FAULT_NONE, &info);
+  assert_true(info.origin.config_hash == ~0ull);
+  assert_memory_equal(info.origin.tag, full.tag, IDRA_PERSIST_TAG_BYTES);
+  /* a network blob has no origin: still a good blob */
+  peek_is(blob2, ln, IDRA_OK, IDRA_PERSIST_FAULT_NONE, &info);
+  assert_true(info.has_header && !info.has_origin);
+  /* only the origin's bytes (and the header's length, count and CRC) differ
+   * from the plain network blob: the network's chunks are the same bytes */
+  assert_int_equal(len - ln, IDRA_PERSIST_ORIGIN_BYTES);
+  assert_memory_equal(blob + IDRA_PERSIST_HEADER_BYTES + IDRA_PERSIST_ORIGIN_BYTES, blob2 + IDRA_PERSIST_HEADER_BYTES,
+                      ln - IDRA_PERSIST_HEADER_BYTES);
+  /* writer misuse: NULL origin, origin inside an open chunk */
+  idra_persist_writer w;
+  assert_int_equal(idra_persist_writer_init(&w, copy, sizeof copy), IDRA_OK);
+  idra_persist_put_origin(&w, NULL);
+  assert_int_equal(idra_persist_writer_finish(&w, &ln), IDRA_EINVAL);
+  assert_int_equal(idra_persist_writer_init(&w, copy, sizeof copy), IDRA_OK);
+  idra_persist_chunk_begin(&w, 1, 0);
+  idra_persist_put_origin(&w, &o);
+  idra_persist_chunk_end(&w);
+  assert_int_equal(idra_persist_writer_finish(&w, &ln), IDRA_ESTATE);
+  assert_int_equal(idra_persist_peek(NULL, len, &info), IDRA_EINVAL);
+  assert_int_equal(idra_persist_peek(blob, len, NULL), IDRA_EINVAL);
+}
+
+/* Peek on damaged blobs: each fault named, the info filled as far as the
+ * blob could be read. */
+static void peek_names_each_fault(void **state) {
+  (void)state;
+  idra_im_params p = fx_params(DIM, COMPS, CATS, SAMPLES);
+  idra_net a;
+  make_net(&a, arena_a, sizeof arena_a, p, IDRA_IM_STORAGE_TRAINING);
+  fx_source s;
+  fx_source_init(&s, DIM, 11);
+  train_and_learn(&a, &s, 30);
+  const idra_persist_origin o = {0xfeedfacecafebeefull, "peek"};
+  size_t len = snapshot_with_origin(&a, &o, blob);
+  idra_persist_info info;
+  /* every truncation: bad magic below 4 bytes, truncated after */
+  for (size_t n = 0; n < len; n++) {
+    peek_is(blob, n, IDRA_ECORRUPT, n < 4 ? IDRA_PERSIST_FAULT_MAGIC : IDRA_PERSIST_FAULT_TRUNCATED, &info);
+    assert_int_equal(info.has_header, n >= IDRA_PERSIST_HEADER_BYTES);
+    assert_false(info.has_origin);
+    if (info.has_header) assert_int_equal(info.len, len);
+  }
+  /* another magic */
+  memcpy(copy, blob, len);
+  copy[1] = 'X';
+  peek_is(copy, len, IDRA_ECORRUPT, IDRA_PERSIST_FAULT_MAGIC, &info);
+  assert_false(info.has_header);
+  /* a flipped bit in the origin's hash: the CRC catches it, the header was read */
+  memcpy(copy, blob, len);
+  copy[IDRA_PERSIST_HEADER_BYTES + IDRA_PERSIST_CHUNK_HEADER_BYTES] ^= 0x10;
+  peek_is(copy, len, IDRA_ECORRUPT, IDRA_PERSIST_FAULT_CRC, &info);
+  assert_true(info.has_header && !info.has_origin);
+  /* a malformed header: reserved byte, length not a multiple of 4 (resealed) */
+  memcpy(copy, blob, len);
+  copy[7] = 1;
+  reseal(copy, len);
+  peek_is(copy, len, IDRA_ECORRUPT, IDRA_PERSIST_FAULT_HEADER, &info);
+  memcpy(copy, blob, len);
+  copy[8] ^= 1;
+  peek_is(copy, len, IDRA_ECORRUPT, IDRA_PERSIST_FAULT_HEADER, &info);
+  /* another format version: refused before the chunks, whose layout it may change */
+  memcpy(copy, blob, len);
+  copy[4] = (uint8_t)(IDRA_PERSIST_VERSION + 1);
+  reseal(copy, len);
+  peek_is(copy, len, IDRA_EMISMATCH, IDRA_PERSIST_FAULT_VERSION, &info);
+  assert_int_equal(info.version, IDRA_PERSIST_VERSION + 1);
+  assert_false(info.has_origin);
+  /* the other scalar build's blob: refused, and still says where it is from */
+  memcpy(copy, blob, len);
+  copy[6] ^= 1;
+  reseal(copy, len);
+  peek_is(copy, len, IDRA_EMISMATCH, IDRA_PERSIST_FAULT_SCALAR, &info);
+  assert_int_equal(info.scalar_kind, IDRA_PERSIST_SCALAR_KIND ^ 1u);
+  assert_true(info.has_origin && info.origin.config_hash == o.config_hash);
+  /* one chunk more than there are */
+  memcpy(copy, blob, len);
+  copy[12]++;
+  reseal(copy, len);
+  peek_is(copy, len, IDRA_ECORRUPT, IDRA_PERSIST_FAULT_CHUNKS, &info);
+  /* an origin chunk of the wrong length */
+  idra_persist_writer w;
+  assert_int_equal(idra_persist_writer_init(&w, copy, sizeof copy), IDRA_OK);
+  idra_persist_chunk_begin(&w, IDRA_PERSIST_ORIGIN, 0);
+  idra_persist_put_u64(&w, o.config_hash);
+  idra_persist_chunk_end(&w);
+  size_t l2;
+  assert_int_equal(idra_persist_writer_finish(&w, &l2), IDRA_OK);
+  peek_is(copy, l2, IDRA_ECORRUPT, IDRA_PERSIST_FAULT_ORIGIN, &info);
+  /* each fault has its own name */
+  const idra_persist_fault faults[] = {
+      IDRA_PERSIST_FAULT_NONE,    IDRA_PERSIST_FAULT_MAGIC,  IDRA_PERSIST_FAULT_TRUNCATED,
+      IDRA_PERSIST_FAULT_HEADER,  IDRA_PERSIST_FAULT_CRC,    IDRA_PERSIST_FAULT_VERSION,
+      IDRA_PERSIST_FAULT_CHUNKS,  IDRA_PERSIST_FAULT_ORIGIN, IDRA_PERSIST_FAULT_SCALAR,
+  };
+  for (size_t i = 0; i < sizeof faults / sizeof faults[0]; i++)
+    for (size_t j = 0; j < i; j++)
+      assert_string_not_equal(idra_persist_fault_name(faults[i]), idra_persist_fault_name(faults[j]));
+  assert_non_null(strstr(idra_persist_fault_name(IDRA_PERSIST_FAULT_CRC), "CRC-32"));
+  assert_string_equal(idra_persist_fault_name((idra_persist_fault)99), "unknown fault");
+}
+
 static void experiment1_blob_refuses_seeded_flips(void **state) {
   (void)state;
   /* The experiment-1 shape: 1,024 inputs, 32 components, 128 categories
@@ -307,6 +465,8 @@ int main(void) {
     cmocka_unit_test(save_load_then_identical_behaviour),
     cmocka_unit_test(every_flip_and_truncation_is_refused),
     cmocka_unit_test(mismatches_are_named),
+    cmocka_unit_test(origin_round_trips_through_peek),
+    cmocka_unit_test(peek_names_each_fault),
     cmocka_unit_test(experiment1_blob_refuses_seeded_flips),
   };
   return cmocka_run_group_tests_name("persist_" IDRA_SCALAR_NAME, tests, NULL, NULL);

@@ -329,16 +329,17 @@ static void write_agent(const idra_agent *ag, idra_persist_writer *w) {
 size_t idra_agent_save_bytes(const idra_agent *ag) {
   if (!ag) return 0;
   size_t motor = idra_motor_save_bytes(&ag->motor);
-  /* header + agent chunk (header, 4 + 8 + 4 + 4 + 4 + 4) + net + motor chunk (header, padded payload) */
-  return IDRA_PERSIST_HEADER_BYTES + IDRA_PERSIST_CHUNK_HEADER_BYTES + 28 + idra_net_save_bytes(&ag->net) +
-         IDRA_PERSIST_CHUNK_HEADER_BYTES + 4 + ((motor + 3) & ~(size_t)3);
+  /* header + origin + agent chunk (header, 4 + 8 + 4 + 4 + 4 + 4) + net + motor chunk (header, padded payload) */
+  return IDRA_PERSIST_HEADER_BYTES + IDRA_PERSIST_ORIGIN_BYTES + IDRA_PERSIST_CHUNK_HEADER_BYTES + 28 +
+         idra_net_save_bytes(&ag->net) + IDRA_PERSIST_CHUNK_HEADER_BYTES + 4 + ((motor + 3) & ~(size_t)3);
 }
 
-int idra_agent_save(const idra_agent *ag, void *buf, size_t cap, size_t *len) {
-  if (!ag || !buf) return IDRA_EINVAL;
+int idra_agent_save(const idra_agent *ag, const idra_persist_origin *origin, void *buf, size_t cap, size_t *len) {
+  if (!ag || !origin || !buf) return IDRA_EINVAL;
   idra_persist_writer w;
   int rc = idra_persist_writer_init(&w, buf, cap);
   if (rc != IDRA_OK) return rc;
+  idra_persist_put_origin(&w, origin);
   write_agent(ag, &w);
   rc = idra_net_save(&ag->net, &w);
   if (rc != IDRA_OK) return rc;

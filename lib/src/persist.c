@@ -5,7 +5,7 @@
 #include "idra/crc32.h"
 
 #define MAGIC IDRA_PERSIST_FOURCC('I', 'D', 'R', 'S')
-#define SCALAR_KIND (IDRA_SCALAR_FIXED ? 0u : 1u)
+#define ORIGIN_PAYLOAD (IDRA_PERSIST_ORIGIN_BYTES - IDRA_PERSIST_CHUNK_HEADER_BYTES)
 
 /* ---- little-endian encoding ---------------------------------------------- */
 
@@ -141,6 +141,19 @@ void idra_persist_chunk_end(idra_persist_writer *w) {
   w->chunks++;
 }
 
+void idra_persist_put_origin(idra_persist_writer *w, const idra_persist_origin *origin) {
+  if (!w || w->err) return;
+  if (!origin) {
+    w->err = IDRA_EINVAL;
+    return;
+  }
+  idra_persist_chunk_begin(w, IDRA_PERSIST_ORIGIN, 0);
+  idra_persist_put_u64(w, origin->config_hash);
+  idra_persist_put_u32(w, IDRA_VERSION);
+  idra_persist_put_bytes(w, origin->tag, IDRA_PERSIST_TAG_BYTES);
+  idra_persist_chunk_end(w);
+}
+
 static uint32_t blob_crc(const uint8_t *b, size_t len) {
   return idra_crc32(idra_crc32(0, b, 16), b + IDRA_PERSIST_HEADER_BYTES, len - IDRA_PERSIST_HEADER_BYTES);
 }
@@ -153,7 +166,7 @@ int idra_persist_writer_finish(idra_persist_writer *w, size_t *len) {
   uint8_t *b = w->buf;
   put_le(b, MAGIC, 4);
   put_le(b + 4, IDRA_PERSIST_VERSION, 2);
-  b[6] = (uint8_t)SCALAR_KIND;
+  b[6] = (uint8_t)IDRA_PERSIST_SCALAR_KIND;
   b[7] = 0;
   put_le(b + 8, w->len, 4);
   put_le(b + 12, w->chunks, 4);
@@ -180,23 +193,83 @@ static int walk_chunks(const uint8_t *b, size_t len, uint32_t count, uint32_t wa
   return pos == len ? IDRA_OK : IDRA_ECORRUPT;
 }
 
+/* The first chunk of this type and index in framing already checked by
+ * walk_chunks; *at receives its offset. 0 when there is none. */
+static int find_chunk(const uint8_t *b, uint32_t count, uint32_t type, uint32_t index, size_t *at) {
+  size_t pos = IDRA_PERSIST_HEADER_BYTES;
+  for (uint32_t i = 0; i < count; i++) {
+    size_t payload = (size_t)get_le(b + pos + 8, 4);
+    if (get_le(b + pos, 4) == type && get_le(b + pos + 4, 4) == index) {
+      *at = pos;
+      return 1;
+    }
+    pos += IDRA_PERSIST_CHUNK_HEADER_BYTES + payload + (4 - payload % 4) % 4;
+  }
+  return 0;
+}
+
+static int peek_fault(idra_persist_info *info, idra_persist_fault fault) {
+  info->fault = fault;
+  return fault == IDRA_PERSIST_FAULT_VERSION || fault == IDRA_PERSIST_FAULT_SCALAR ? IDRA_EMISMATCH : IDRA_ECORRUPT;
+}
+
+int idra_persist_peek(const void *buf, size_t buf_len, idra_persist_info *info) {
+  if (!info) return IDRA_EINVAL;
+  memset(info, 0, sizeof *info);
+  if (!buf) return IDRA_EINVAL;
+  const uint8_t *b = buf;
+  if (buf_len < 4 || get_le(b, 4) != MAGIC) return peek_fault(info, IDRA_PERSIST_FAULT_MAGIC);
+  if (buf_len < IDRA_PERSIST_HEADER_BYTES) return peek_fault(info, IDRA_PERSIST_FAULT_TRUNCATED);
+  info->has_header = 1;
+  info->version = (uint32_t)get_le(b + 4, 2);
+  info->scalar_kind = b[6];
+  info->len = (uint32_t)get_le(b + 8, 4);
+  info->chunks = (uint32_t)get_le(b + 12, 4);
+  const size_t len = info->len;
+  if (len < IDRA_PERSIST_HEADER_BYTES || len % 4 || b[7] != 0) return peek_fault(info, IDRA_PERSIST_FAULT_HEADER);
+  if (len > buf_len) return peek_fault(info, IDRA_PERSIST_FAULT_TRUNCATED);
+#ifndef IDRA_PERSIST_NO_CRC
+  if (get_le(b + 16, 4) != blob_crc(b, len)) return peek_fault(info, IDRA_PERSIST_FAULT_CRC);
+#endif
+  if (info->version != IDRA_PERSIST_VERSION) return peek_fault(info, IDRA_PERSIST_FAULT_VERSION);
+  if (walk_chunks(b, len, info->chunks, UINT32_MAX, NULL) != IDRA_OK) return peek_fault(info, IDRA_PERSIST_FAULT_CHUNKS);
+  size_t at = 0;
+  if (find_chunk(b, info->chunks, IDRA_PERSIST_ORIGIN, 0, &at)) {
+    const uint8_t *p = b + at + IDRA_PERSIST_CHUNK_HEADER_BYTES;
+    if (get_le(b + at + 8, 4) != ORIGIN_PAYLOAD) return peek_fault(info, IDRA_PERSIST_FAULT_ORIGIN);
+    info->has_origin = 1;
+    info->origin.config_hash = get_le(p, 8);
+    info->lib_version = (uint32_t)get_le(p + 8, 4);
+    memcpy(info->origin.tag, p + 12, IDRA_PERSIST_TAG_BYTES);
+  }
+  if (info->scalar_kind != IDRA_PERSIST_SCALAR_KIND) return peek_fault(info, IDRA_PERSIST_FAULT_SCALAR);
+  return IDRA_OK;
+}
+
+const char *idra_persist_fault_name(idra_persist_fault fault) {
+  switch (fault) {
+    case IDRA_PERSIST_FAULT_NONE: return "no fault";
+    case IDRA_PERSIST_FAULT_MAGIC: return "bad magic";
+    case IDRA_PERSIST_FAULT_TRUNCATED: return "truncated";
+    case IDRA_PERSIST_FAULT_HEADER: return "malformed header";
+    case IDRA_PERSIST_FAULT_CRC: return "CRC-32 mismatch";
+    case IDRA_PERSIST_FAULT_VERSION: return "other format version";
+    case IDRA_PERSIST_FAULT_CHUNKS: return "malformed chunk framing";
+    case IDRA_PERSIST_FAULT_ORIGIN: return "malformed origin chunk";
+    case IDRA_PERSIST_FAULT_SCALAR: return "other scalar build";
+  }
+  return "unknown fault";
+}
+
 int idra_persist_reader_init(idra_persist_reader *r, const void *buf, size_t buf_len) {
   if (!r || !buf) return IDRA_EINVAL;
   memset(r, 0, sizeof *r);
-  const uint8_t *b = buf;
-  if (buf_len < IDRA_PERSIST_HEADER_BYTES || get_le(b, 4) != MAGIC) return IDRA_ECORRUPT;
-  uint64_t len = get_le(b + 8, 4);
-  if (len < IDRA_PERSIST_HEADER_BYTES || len > buf_len || len % 4 || b[7] != 0) return IDRA_ECORRUPT;
-#ifndef IDRA_PERSIST_NO_CRC
-  if (get_le(b + 16, 4) != blob_crc(b, (size_t)len)) return IDRA_ECORRUPT;
-#endif
-  if (get_le(b + 4, 2) != IDRA_PERSIST_VERSION || b[6] != SCALAR_KIND) return IDRA_EMISMATCH;
-  uint32_t count = (uint32_t)get_le(b + 12, 4);
-  int rc = walk_chunks(b, (size_t)len, count, UINT32_MAX, NULL);
+  idra_persist_info info;
+  int rc = idra_persist_peek(buf, buf_len, &info);
   if (rc != IDRA_OK) return rc;
-  r->buf = b;
-  r->len = (size_t)len;
-  r->chunks = count;
+  r->buf = buf;
+  r->len = info.len;
+  r->chunks = info.chunks;
   return IDRA_OK;
 }
 
@@ -217,22 +290,15 @@ int idra_persist_chunk_at(const idra_persist_reader *r, uint32_t i, idra_persist
 
 int idra_persist_find(const idra_persist_reader *r, uint32_t type, uint32_t index, idra_persist_chunk *c) {
   if (!r || !c || !r->buf) return IDRA_EINVAL;
-  size_t pos = IDRA_PERSIST_HEADER_BYTES;
-  for (uint32_t i = 0; i < r->chunks; i++) { /* framing was checked by reader_init */
-    const uint8_t *h = r->buf + pos;
-    size_t payload = (size_t)get_le(h + 8, 4);
-    if (get_le(h, 4) == type && get_le(h + 4, 4) == index) {
-      c->type = type;
-      c->index = index;
-      c->len = payload;
-      c->data = h + IDRA_PERSIST_CHUNK_HEADER_BYTES;
-      c->pos = 0;
-      c->err = IDRA_OK;
-      return IDRA_OK;
-    }
-    pos += IDRA_PERSIST_CHUNK_HEADER_BYTES + payload + (4 - payload % 4) % 4;
-  }
-  return IDRA_ECORRUPT;
+  size_t at = 0; /* framing was checked by reader_init */
+  if (!find_chunk(r->buf, r->chunks, type, index, &at)) return IDRA_ECORRUPT;
+  c->type = type;
+  c->index = index;
+  c->len = (size_t)get_le(r->buf + at + 8, 4);
+  c->data = r->buf + at + IDRA_PERSIST_CHUNK_HEADER_BYTES;
+  c->pos = 0;
+  c->err = IDRA_OK;
+  return IDRA_OK;
 }
 
 static const uint8_t *take(idra_persist_chunk *c, size_t n) {

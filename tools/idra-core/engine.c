@@ -428,55 +428,57 @@ double engine_progress(const engine *e) {
 
 /* ---- saved state ---- */
 
-#define MAGIC "IDRACORE"
-#define FORMAT_VERSION 2u
-#define HEADER (8 + 4 + 4 + 8 + 8)
-
-static void put_le(uint8_t *p, uint64_t v, int bytes) {
-  for (int i = 0; i < bytes; i++) p[i] = (uint8_t)(v >> (8 * i));
-}
-static uint64_t get_le(const uint8_t *p, int bytes) {
-  uint64_t v = 0;
-  for (int i = 0; i < bytes; i++) v |= (uint64_t)p[i] << (8 * i);
-  return v;
-}
+/* The state file is the library's agent blob as it is (idra/persist.h):
+ * its header and origin chunk carry the format version, the scalar kind,
+ * the configuration hash and the CRC, so there is no framing of our own. */
+#define TAG "idra-core"
+/* The magic and version of the framed files idra-core wrote before. */
+#define LEGACY_MAGIC "IDRACORE"
 
 int engine_save(const engine *e, void **data, size_t *size) {
-  size_t blob = idra_agent_save_bytes(&e->ag);
-  uint8_t *p = malloc(HEADER + blob + 4);
+  idra_persist_origin origin = {.config_hash = e->cfg->hash};
+  memcpy(origin.tag, TAG, sizeof TAG - 1);
+  size_t cap = idra_agent_save_bytes(&e->ag), len = 0;
+  uint8_t *p = malloc(cap);
   if (!p) return -1;
-  memcpy(p, MAGIC, 8);
-  put_le(p + 8, FORMAT_VERSION, 4);
-  put_le(p + 12, IDRA_SCALAR_FIXED ? 1u : 2u, 4);
-  put_le(p + 16, e->cfg->hash, 8);
-  size_t len = 0;
-  if (idra_agent_save(&e->ag, p + HEADER, blob, &len) != IDRA_OK) {
+  if (idra_agent_save(&e->ag, &origin, p, cap, &len) != IDRA_OK) {
     free(p);
     return -1;
   }
-  put_le(p + 24, len, 8);
-  put_le(p + HEADER + len, idra_crc32(0, p, HEADER + len), 4);
   *data = p;
-  *size = HEADER + len + 4;
+  *size = len;
   return 0;
+}
+
+static const char *scalar_name(uint32_t kind) {
+  return kind == IDRA_PERSIST_SCALAR_FIXED ? "fixed" : kind == IDRA_PERSIST_SCALAR_FLOAT ? "float" : "unknown";
 }
 
 int engine_load(engine *e, const void *data, size_t size, char *why, size_t n) {
   const uint8_t *b = data;
-  if (size < HEADER + 4 || memcmp(b, MAGIC, 8)) return fail(why, n, "not an idra-core state file (bad magic)");
-  if (idra_crc32(0, b, size - 4) != (uint32_t)get_le(b + size - 4, 4)) return fail(why, n, "corrupt: CRC-32 mismatch");
-  uint32_t ver = (uint32_t)get_le(b + 8, 4), scalar = (uint32_t)get_le(b + 12, 4);
-  if (ver != FORMAT_VERSION) return fail(why, n, "format version %u, this program reads %u", ver, FORMAT_VERSION);
-  if (scalar != (IDRA_SCALAR_FIXED ? 1u : 2u))
-    return fail(why, n, "saved by the %s build, this is the %s build", scalar == 1 ? "fixed" : "float",
-                IDRA_SCALAR_FIXED ? "fixed" : "float");
-  uint64_t hash = get_le(b + 16, 8), len = get_le(b + 24, 8);
-  if (hash != e->cfg->hash)
-    return fail(why, n, "saved with another configuration (hash %016llx, now %016llx)", (unsigned long long)hash,
-                (unsigned long long)e->cfg->hash);
-  if (len != size - HEADER - 4) return fail(why, n, "corrupt: the agent blob is %llu bytes, the file holds %zu",
-                                            (unsigned long long)len, size - HEADER - 4);
-  int rc = idra_agent_load(&e->ag, b + HEADER, (size_t)len);
+  if (size >= 12 && !memcmp(b, LEGACY_MAGIC, 8))
+    return fail(why, n, "an idra-core state file of the old framed format (version %u): this program reads "
+                "the library's saved state (persist format version %u); train again",
+                b[8] | b[9] << 8 | (unsigned)b[10] << 16 | (unsigned)b[11] << 24, IDRA_PERSIST_VERSION);
+  idra_persist_info info;
+  int rc = idra_persist_peek(data, size, &info);
+  switch (info.fault) {
+    case IDRA_PERSIST_FAULT_NONE: break;
+    case IDRA_PERSIST_FAULT_MAGIC: return fail(why, n, "not an idra-core state file (bad magic)");
+    case IDRA_PERSIST_FAULT_VERSION:
+      return fail(why, n, "format version %u, this program reads %u", info.version, IDRA_PERSIST_VERSION);
+    case IDRA_PERSIST_FAULT_SCALAR:
+      return fail(why, n, "saved by the %s build, this is the %s build", scalar_name(info.scalar_kind),
+                  scalar_name(IDRA_PERSIST_SCALAR_KIND));
+    default: return fail(why, n, "corrupt: %s (%s)", idra_persist_fault_name(info.fault), idra_strerror(rc));
+  }
+  if (info.len != size)
+    return fail(why, n, "corrupt: the state is %lu bytes, the file holds %zu", (unsigned long)info.len, size);
+  if (!info.has_origin) return fail(why, n, "not an idra-core state file (no origin record)");
+  if (info.origin.config_hash != e->cfg->hash)
+    return fail(why, n, "saved with another configuration (hash %016llx, now %016llx)",
+                (unsigned long long)info.origin.config_hash, (unsigned long long)e->cfg->hash);
+  rc = idra_agent_load(&e->ag, data, size);
   if (rc == IDRA_ECORRUPT) return fail(why, n, "corrupt: the agent refuses its state (%s)", idra_strerror(rc));
   if (rc == IDRA_EMISMATCH) return fail(why, n, "mismatch: the state is of another agent shape (%s)", idra_strerror(rc));
   if (rc != IDRA_OK) return fail(why, n, "the agent refuses its state: %s", idra_strerror(rc));

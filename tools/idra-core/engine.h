@@ -12,11 +12,13 @@
  *   - an agent whose net is trained but that has no dynamic behavior has
  *     nothing to train in TRAIN_MOTOR: the engine reports it as RUN.
  *
- * Saved state (engine_save / engine_load): magic "IDRACORE", format
- * version 2, scalar kind, configuration hash, blob length, the agent's blob
- * (idra_agent_save: idra/persist.h chunks with their own CRC), and a
- * CRC-32 over everything. Loading validates all of it and refuses a file
- * from another configuration or scalar build, or one the agent refuses
+ * Saved state (engine_save / engine_load): the agent's blob as
+ * idra_agent_save writes it (idra/persist.h: header with format version,
+ * scalar kind and CRC-32; an origin chunk with the configuration hash and
+ * the tag "idra-core"; the agent's chunks), nothing around it. Loading reads
+ * header and origin first (idra_persist_peek) and refuses a file that is not
+ * a blob, is corrupt or truncated, has another format version, comes from
+ * the other scalar build or another configuration, or one the agent refuses
  * (IDRA_ECORRUPT / IDRA_EMISMATCH), with the reason. */
 #ifndef IDRA_CORE_ENGINE_H
 #define IDRA_CORE_ENGINE_H

@@ -149,7 +149,8 @@ int idra_agent_step(idra_agent *ag, const idra_agent_input *in, idra_motor_outpu
 /* Training progress. */
 void idra_agent_progress_get(const idra_agent *ag, idra_agent_progress *p);
 
-/* Saved state (idra/persist.h): chunk IDRA_PERSIST_AGENT (mode, steps,
+/* Saved state (idra/persist.h): the caller's origin (IDRA_PERSIST_ORIGIN:
+ * configuration hash, tag, library version), chunk IDRA_PERSIST_AGENT (mode, steps,
  * signals, training status), the network's chunks (idra_net_save) and chunk
  * IDRA_PERSIST_MOTOR (idra_motor_save's bytes: clusters, tables, movements,
  * generator, gaze walk, collected vectors). Not saved: the net's collected
@@ -161,12 +162,16 @@ void idra_agent_progress_get(const idra_agent *ag, idra_agent_progress *p);
 /* Bytes of the whole blob idra_agent_save writes now. */
 size_t idra_agent_save_bytes(const idra_agent *ag);
 
-/* Writes the whole agent state as one blob into buf[0..cap). IDRA_ENOMEM if short. */
-int idra_agent_save(const idra_agent *ag, void *buf, size_t cap, size_t *len) IDRA_MUST_CHECK;
+/* Writes the whole agent state as one blob into buf[0..cap), with the
+ * caller's origin (required; idra_persist_peek reads it back); *len (may be
+ * NULL) receives its length. IDRA_ENOMEM if short. */
+int idra_agent_save(const idra_agent *ag, const idra_persist_origin *origin, void *buf, size_t cap, size_t *len)
+    IDRA_MUST_CHECK;
 
 /* Loads a blob into an agent built from the same description (either
  * storage), all or nothing: IDRA_ECORRUPT / IDRA_EMISMATCH leave the agent
- * exactly as it was. */
+ * exactly as it was. It does not judge the origin: a caller that cares
+ * (another configuration's state) checks it with idra_persist_peek first. */
 int idra_agent_load(idra_agent *ag, const void *buf, size_t len) IDRA_MUST_CHECK;
 
 /* This step's phylogenetic and network relevant signals (either may be NULL). */
