@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # idra-core as a daemon, with idra-sim, in a private network namespace:
-# training saves; a corrupt state is refused with the reason; hostile LCM
+# training saves; a corrupt, truncated, foreign, old-format or
+# other-configuration state is refused with the reason; hostile LCM
 # traffic while running is dropped and counted; the simulator disappearing
 # and coming back (a new session) is survived; SIGUSR1 saves; SIGTERM saves
 # and exits 0; a restart continues from the saved state; kill -9 during
@@ -35,12 +36,21 @@ rc=$?; kill $simpid; wait $simpid 2>/dev/null
   { bad "training (rc $rc)"; cat "$tmp/train.log"; exit 1; }
 
 # 2. corrupt and mismatched states are refused with the reason
+# refused WHAT DIR REASON [ARGS...]: a run from DIR's state fails, naming REASON
+refused() {
+  "$core" --robot $robot --net $net "${sets[@]}" "${@:4}" --state "$2" --mode run --steps 1 > "$tmp/o" 2>&1
+  [ $? -ne 0 ] && grep -q "$3" "$tmp/o" && ok "$1 refused: $(tail -1 "$tmp/o")" || { bad "$1"; cat "$tmp/o"; }
+}
 mkdir -p "$tmp/bad" && cp "$tmp/st/state.bin" "$tmp/bad/state.bin"
 printf '\x55' | dd of="$tmp/bad/state.bin" bs=1 seek=200 conv=notrunc 2>/dev/null
-"$core" --robot $robot --net $net "${sets[@]}" --state "$tmp/bad" --mode run --steps 1 > "$tmp/o" 2>&1
-[ $? -ne 0 ] && grep -q 'CRC-32' "$tmp/o" && ok "corrupt state refused: $(tail -1 "$tmp/o")" || { bad "corrupt state"; cat "$tmp/o"; }
-"$core" --robot $robot --net $net "${sets[@]}" --set module:im1.gate=0.7 --state "$tmp/st" --mode run --steps 1 > "$tmp/o" 2>&1
-[ $? -ne 0 ] && grep -q 'another configuration' "$tmp/o" && ok "mismatched state refused" || { bad "mismatched state"; cat "$tmp/o"; }
+refused "corrupt state" "$tmp/bad" 'corrupt: CRC-32 mismatch'
+head -c 1000 "$tmp/st/state.bin" > "$tmp/bad/state.bin"
+refused "truncated state" "$tmp/bad" 'corrupt: truncated'
+printf 'not a state file' > "$tmp/bad/state.bin"
+refused "foreign file" "$tmp/bad" 'bad magic'
+printf 'IDRACORE\x02\x00\x00\x00' > "$tmp/bad/state.bin"
+refused "old framed state" "$tmp/bad" 'old framed format (version 2)'
+refused "mismatched state" "$tmp/st" 'another configuration (hash [0-9a-f]\{16\}, now [0-9a-f]\{16\})' --set module:im1.gate=0.7
 
 # 3. a run with hostile traffic, a simulator restart, SIGUSR1 and SIGTERM, logged
 lcm-logger --lcm-url="$url" -q -f "$tmp/live.lcmlog" > /dev/null 2>&1 & logpid=$!

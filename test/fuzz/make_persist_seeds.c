@@ -1,5 +1,6 @@
 /* Writes the saved-state fuzzer's seed corpus: real blobs of the fuzz
- * network (untrained, layer 1 trained, both layers trained with categories).
+ * network (untrained, layer 1 trained, both layers trained with categories,
+ * the last also with an origin chunk).
  * Usage: make_persist_seeds DIR */
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,9 +13,13 @@
 
 static _Alignas(16) uint8_t arena_buf[8 << 20], ws_buf[8 << 20], blob[1 << 20];
 
-static int write_blob(const char *dir, const char *name, const idra_net *net) {
+/* Writes net's blob, with an origin chunk first when origin is not NULL. */
+static int write_blob(const char *dir, const char *name, const idra_net *net, const idra_persist_origin *origin) {
   size_t len;
-  if (idra_net_save_blob(net, blob, sizeof blob, &len) != IDRA_OK) return 1;
+  idra_persist_writer w;
+  if (idra_persist_writer_init(&w, blob, sizeof blob) != IDRA_OK) return 1;
+  if (origin) idra_persist_put_origin(&w, origin);
+  if (idra_net_save(net, &w) != IDRA_OK || idra_persist_writer_finish(&w, &len) != IDRA_OK) return 1;
   char path[4096];
   snprintf(path, sizeof path, "%s/%s", dir, name);
   FILE *f = fopen(path, "wb");
@@ -36,7 +41,7 @@ int main(int argc, char **argv) {
   if (idra_arena_init(&a, arena_buf, sizeof arena_buf) || idra_arena_init(&ws, ws_buf, sizeof ws_buf) ||
       idra_net_init(&net, &d, IDRA_IM_STORAGE_TRAINING, &a, NULL))
     return 1;
-  int bad = write_blob(argv[1], "untrained", &net);
+  int bad = write_blob(argv[1], "untrained", &net, NULL);
   idra_rng r;
   idra_rng_seed(&r, 1, 1);
   static idra_s protos[4][FZ_DIM], x[FZ_DIM];
@@ -51,8 +56,10 @@ int main(int argc, char **argv) {
     if (idra_net_step(&net, v, idra_from_double(t % 3 ? 0.1 : 0.9)) != IDRA_OK) return 1;
     uint32_t trained = 0;
     if (idra_net_train(&net, &ws, &trained) != IDRA_OK) return 1;
-    if (trained && net.modules[1].phase != IDRA_IM_TRAINED) bad |= write_blob(argv[1], "layer1", &net);
+    if (trained && net.modules[1].phase != IDRA_IM_TRAINED) bad |= write_blob(argv[1], "layer1", &net, NULL);
   }
-  bad |= write_blob(argv[1], "trained", &net);
+  bad |= write_blob(argv[1], "trained", &net, NULL);
+  const idra_persist_origin origin = {0x0123456789abcdefull, "fuzz seed"};
+  bad |= write_blob(argv[1], "trained_origin", &net, &origin);
   return bad;
 }

@@ -436,8 +436,7 @@ double engine_progress(const engine *e) {
 #define LEGACY_MAGIC "IDRACORE"
 
 int engine_save(const engine *e, void **data, size_t *size) {
-  idra_persist_origin origin = {.config_hash = e->cfg->hash};
-  memcpy(origin.tag, TAG, sizeof TAG - 1);
+  const idra_persist_origin origin = {.config_hash = e->cfg->hash, .tag = TAG};
   size_t cap = idra_agent_save_bytes(&e->ag), len = 0;
   uint8_t *p = malloc(cap);
   if (!p) return -1;
@@ -461,16 +460,14 @@ int engine_load(engine *e, const void *data, size_t size, char *why, size_t n) {
                 "the library's saved state (persist format version %u); train again",
                 b[8] | b[9] << 8 | (unsigned)b[10] << 16 | (unsigned)b[11] << 24, IDRA_PERSIST_VERSION);
   idra_persist_info info;
-  int rc = idra_persist_peek(data, size, &info);
-  switch (info.fault) {
-    case IDRA_PERSIST_FAULT_NONE: break;
-    case IDRA_PERSIST_FAULT_MAGIC: return fail(why, n, "not an idra-core state file (bad magic)");
-    case IDRA_PERSIST_FAULT_VERSION:
+  if (idra_persist_peek(data, size, &info) != IDRA_OK) {
+    if (info.fault == IDRA_PERSIST_FAULT_MAGIC) return fail(why, n, "not an idra-core state file (bad magic)");
+    if (info.fault == IDRA_PERSIST_FAULT_VERSION)
       return fail(why, n, "format version %u, this program reads %u", info.version, IDRA_PERSIST_VERSION);
-    case IDRA_PERSIST_FAULT_SCALAR:
+    if (info.fault == IDRA_PERSIST_FAULT_SCALAR)
       return fail(why, n, "saved by the %s build, this is the %s build", scalar_name(info.scalar_kind),
                   scalar_name(IDRA_PERSIST_SCALAR_KIND));
-    default: return fail(why, n, "corrupt: %s (%s)", idra_persist_fault_name(info.fault), idra_strerror(rc));
+    return fail(why, n, "corrupt: %s", idra_persist_fault_name(info.fault));
   }
   if (info.len != size)
     return fail(why, n, "corrupt: the state is %lu bytes, the file holds %zu", (unsigned long)info.len, size);
@@ -478,7 +475,7 @@ int engine_load(engine *e, const void *data, size_t size, char *why, size_t n) {
   if (info.origin.config_hash != e->cfg->hash)
     return fail(why, n, "saved with another configuration (hash %016llx, now %016llx)",
                 (unsigned long long)info.origin.config_hash, (unsigned long long)e->cfg->hash);
-  rc = idra_agent_load(&e->ag, data, size);
+  int rc = idra_agent_load(&e->ag, data, size);
   if (rc == IDRA_ECORRUPT) return fail(why, n, "corrupt: the agent refuses its state (%s)", idra_strerror(rc));
   if (rc == IDRA_EMISMATCH) return fail(why, n, "mismatch: the state is of another agent shape (%s)", idra_strerror(rc));
   if (rc != IDRA_OK) return fail(why, n, "the agent refuses its state: %s", idra_strerror(rc));
