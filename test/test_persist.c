@@ -51,6 +51,15 @@ static void train_and_learn(idra_net *net, fx_source *s, int steps) {
   for (int t = 0; t < steps; t++) step(net, s, (t % 4 == 0) ? S(0.9) : S(0.2));
 }
 
+/* The tests' small network (training storage, in arena_a), trained on the
+ * fixture source of this seed and run for `steps` steps. */
+static void trained_net(idra_net *net, uint64_t seed, int steps) {
+  make_net(net, arena_a, sizeof arena_a, fx_params(DIM, COMPS, CATS, SAMPLES), IDRA_IM_STORAGE_TRAINING);
+  fx_source s;
+  fx_source_init(&s, DIM, seed);
+  train_and_learn(net, &s, steps);
+}
+
 static uint8_t blob[256 << 10], blob2[256 << 10], copy[256 << 10];
 
 static void writer_and_reader(void **state) {
@@ -134,11 +143,8 @@ static void save_load_then_identical_behaviour(void **state) {
   (void)state;
   idra_im_params p = fx_params(DIM, COMPS, CATS, SAMPLES);
   idra_net a, b;
-  make_net(&a, arena_a, sizeof arena_a, p, IDRA_IM_STORAGE_TRAINING);
+  trained_net(&a, 5, 300);
   make_net(&b, arena_b, sizeof arena_b, p, IDRA_IM_STORAGE_RUN); /* run storage: model only */
-  fx_source s;
-  fx_source_init(&s, DIM, 5);
-  train_and_learn(&a, &s, 300);
   assert_true(a.modules[0].kmeans.count >= 2);
   size_t len;
   assert_int_equal(idra_net_save_blob(&a, blob, sizeof blob, &len), IDRA_OK);
@@ -210,10 +216,7 @@ static void mismatches_are_named(void **state) {
   (void)state;
   idra_im_params p = fx_params(DIM, COMPS, CATS, SAMPLES);
   idra_net a, b;
-  make_net(&a, arena_a, sizeof arena_a, p, IDRA_IM_STORAGE_TRAINING);
-  fx_source s;
-  fx_source_init(&s, DIM, 10);
-  train_and_learn(&a, &s, 100);
+  trained_net(&a, 10, 100);
   size_t len = snapshot(&a, blob);
   /* another shape: more categories */
   idra_im_params q = p;
@@ -280,10 +283,7 @@ static void origin_round_trips_through_peek(void **state) {
   (void)state;
   idra_im_params p = fx_params(DIM, COMPS, CATS, SAMPLES);
   idra_net a, b;
-  make_net(&a, arena_a, sizeof arena_a, p, IDRA_IM_STORAGE_TRAINING);
-  fx_source s;
-  fx_source_init(&s, DIM, 10);
-  train_and_learn(&a, &s, 60);
+  trained_net(&a, 10, 60);
   const idra_persist_origin o = {0x0123456789abcdefull, "tool 1.2"};
   size_t len = snapshot_with_origin(&a, &o, blob);
   size_t ln = snapshot(&a, blob2); /* the same state without an origin */
@@ -338,12 +338,8 @@ static void origin_round_trips_through_peek(void **state) {
  * blob could be read. */
 static void peek_names_each_fault(void **state) {
   (void)state;
-  idra_im_params p = fx_params(DIM, COMPS, CATS, SAMPLES);
   idra_net a;
-  make_net(&a, arena_a, sizeof arena_a, p, IDRA_IM_STORAGE_TRAINING);
-  fx_source s;
-  fx_source_init(&s, DIM, 11);
-  train_and_learn(&a, &s, 30);
+  trained_net(&a, 11, 30);
   const idra_persist_origin o = {0xfeedfacecafebeefull, "peek"};
   size_t len = snapshot_with_origin(&a, &o, blob);
   idra_persist_info info;
