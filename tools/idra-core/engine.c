@@ -6,7 +6,6 @@
 #include <string.h>
 
 #include "idra/arena.h"
-#include "idra/crc32.h"
 #include "idra/status.h"
 
 #define SLACK 64 /* alignment slack per allocation */
