@@ -181,6 +181,8 @@ static void motor_defaults(void *p) { *(idra_motor_behavior_params *)p = param_m
 static const key_def motor_robot_rows[] = {
     {"duration", MB(duration), KEY_SCALAR, 0.01, 60, NULL, 0, 0, NULL, "movement duration T, s", NULL},
     {"stroke", MB(policy.stroke), KEY_SCALAR, 0, 10, NULL, 0, 0, NULL, "v_max * T: a profile's full swing, rad", NULL},
+    {"still_tolerance", MB(still_tolerance), KEY_SCALAR, 0, 1, NULL, 0, 0, NULL,
+     "a movement after which no joint moved more than this (rad) is credited reward 0", NULL},
 };
 const key_table param_motor_robot_keys =
     KEY_TABLE("behavior", "movement execution of a dynamic robot behavior (idra_motor_behavior_params)",

@@ -44,6 +44,7 @@
 #define CFG_MAX_SIGNALS IDRA_NET_MAX_SIGNALS
 #define CFG_MAX_JOINTS IDRA_JOINTS_MAX
 #define CFG_MAX_LAYERS IDRA_NET_MAX_LAYERS
+#define CFG_MAX_SETS 64 /* --set arguments one command line may give */
 
 typedef enum cfg_sensor_type { CFG_SENSOR_CAMERA = 0, CFG_SENSOR_JOINT_STATE = 1 } cfg_sensor_type;
 extern const key_name cfg_sensor_type_names[];

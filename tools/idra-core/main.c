@@ -57,7 +57,7 @@ static const char usage[] =
 
 typedef struct options {
   const char *robot, *net, *state, *lcm_url, *replay, *out;
-  const char *sets[64];
+  const char *sets[CFG_MAX_SETS];
   int n_sets;
   char seed_set[64];
   int check, dot, allow_network, quiet;
@@ -411,7 +411,7 @@ static int parse_args(int argc, char **argv, options *o) {
     case 'r': o->robot = optarg; break;
     case 'n': o->net = optarg; break;
     case 'S':
-      if (o->n_sets == 63) return fprintf(stderr, "idra-core: too many --set\n"), -1;
+      if (o->n_sets == CFG_MAX_SETS - 1) return fprintf(stderr, "idra-core: more than %d --set\n", CFG_MAX_SETS - 1), -1;
       o->sets[o->n_sets++] = optarg;
       break;
     case 'c': o->check = 1; break;
@@ -435,7 +435,7 @@ static int parse_args(int argc, char **argv, options *o) {
       long v = strtol(optarg, &end, 10);
       if (!*optarg || *end || errno || v < 0) return fprintf(stderr, "idra-core: --seed '%s' is not a number >= 0\n", optarg), -1;
       snprintf(o->seed_set, sizeof o->seed_set, "net.seed=%ld", v);
-      if (o->n_sets == 63) return -1;
+      if (o->n_sets == CFG_MAX_SETS - 1) return fprintf(stderr, "idra-core: more than %d --set\n", CFG_MAX_SETS - 1), -1;
       o->sets[o->n_sets++] = o->seed_set;
       break;
     }

@@ -259,7 +259,7 @@ typedef struct seed_result {
 /* The arguments of `idra-report exp1|exp2`. */
 typedef struct report_args {
   const char *robot, *net, *scene, *outdir, *commit, *prefix;
-  const char *sets[64];
+  const char *sets[CFG_MAX_SETS];
   int n_sets;
   long last; /* exp2: iterations measured at the end of each run */
   int n_logs;
@@ -288,7 +288,7 @@ static int parse_report_args(int argc, char **argv, int exp, report_args *a) {
       char *end;
       a->last = strtol(v, &end, 10), i++;
       if (*end || a->last < 1) return fprintf(stderr, "idra-report: --last '%s': a positive integer\n", v), 2;
-    } else if (!strcmp(o, "--set") && v && a->n_sets < 62) a->sets[a->n_sets++] = v, i++;
+    } else if (!strcmp(o, "--set") && v && a->n_sets < CFG_MAX_SETS - 2) a->sets[a->n_sets++] = v, i++; /* one slot for net.seed */
     else if (strchr(o, '=') && o[0] != '-' && a->n_logs < MAX_SEEDS) {
       char *end;
       int k = a->n_logs;
