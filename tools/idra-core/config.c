@@ -411,7 +411,9 @@ static void load_actuator(cfg_all *cfg, ini_section *s, ini_errors *errs) {
   memset(a, 0, sizeof *a);
   if (copy_name(a->name, sizeof a->name, s->name, s, errs)) return;
   a->vmax = 1;
-  if (apply_tables(cfg, 1, s, r->n_actuators, -1, errs), a->min >= a->max && entry_of(s, "min") && entry_of(s, "max"))
+  size_t before = errs->count;
+  apply_tables(cfg, 1, s, r->n_actuators, -1, errs);
+  if (errs->count == before && a->min >= a->max)
     ini_errorf(errs, s->file, s->line, s, "max", "%g is not above min %g", a->max, a->min);
   r->n_actuators++;
 }
