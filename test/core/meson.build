@@ -4,6 +4,9 @@ lcm_junk = executable('lcm_junk', 'lcm_junk.c', dependencies : idra_msgs_dep)
 core_test_env = ['LSAN_OPTIONS=suppressions=' + meson.project_source_root() / 'test' / 'sim' / 'lsan.supp']
 test('idra_core_config', find_program('config_test.sh'), args : [idra_core_exe, meson.project_source_root()],
   timeout : 60)
+# Experiment files: the shipped ones load, broken ones get file:line errors.
+test('experiment_files', find_program('experiment_file_test.sh'), args : [idra_report_exe, meson.project_source_root()],
+  timeout : 60)
 # Every key of every table reaches the agent's parameter structs, both scalar builds.
 cmocka_dep_core = dependency('cmocka')
 foreach variant : ['fixed', 'float']

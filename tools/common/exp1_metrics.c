@@ -53,6 +53,16 @@ static int cmp_double(const void *a, const void *b) {
   return (x > y) - (x < y);
 }
 
+void exp1_metrics_r4(exp1_metrics *m, int n_other) {
+  uint32_t n3 = m->p3_star + m->p3_other + m->p3_none;
+  if (n_other <= 0 || n3 == 0) {
+    m->r4 = 0;
+    return;
+  }
+  double other = (double)m->p3_other / n3 / n_other;
+  m->r4 = m->star_share / (other > EXP1_SHARE_FLOOR ? other : EXP1_SHARE_FLOOR);
+}
+
 double exp1_median(const double *v, size_t n) {
   if (n == 0) return 0;
   double *c = malloc(n * sizeof *c);

@@ -9,7 +9,13 @@
  *      share over a no-learning baseline walk (relevant = 0), given by the
  *      caller because it depends on the gaze behaviour and the view geometry;
  *   R3 shape selectivity: phase-3 mean ontogenetic signal with the star at
- *      the fovea / with any other black shape at the fovea (floored at 0.01).
+ *      the fovea / with any other black shape at the fovea (floored at 0.01);
+ *   R4 no credit for staring (issue 13): phase-3 share of steps with the
+ *      target at the fovea / the mean share of each other shape of the
+ *      board (their summed share / their number, floored at 1/1000): a gaze
+ *      that dwells on every shape alike scores 1, however long it dwells.
+ * "The star" is the experiment's target: the shape kind of the instinct
+ * board (the thesis's star by default).
  * "At the fovea" (a shape's centre within 1/6 of the view width of the view
  * centre) is decided by the caller, who knows the geometry. */
 #ifndef IDRA_TOOLS_EXP1_METRICS_H
@@ -47,11 +53,19 @@ typedef struct exp1_metrics {
   double star_share;     /* phase-3 share of steps with the star at the fovea */
   double baseline_share; /* the caller's baseline share */
   double r1, r2, r3;
+  double r4;             /* set by exp1_metrics_r4 (0 until then) */
 } exp1_metrics;
+
+/* Denominator floor of R4 (a share of steps). */
+#define EXP1_SHARE_FLOOR 0.001
 
 /* Computes the metrics of n steps (in step order). baseline_share <= 0 makes
  * r2 zero. */
 void exp1_metrics_compute(const exp1_step *steps, size_t n, double baseline_share, exp1_metrics *out);
+
+/* R4 of computed metrics for a phase-3 board with n_other shapes besides
+ * the target (0 when the board has none). */
+void exp1_metrics_r4(exp1_metrics *m, int n_other);
 
 /* Median of n values (sorts a copy; 0 for n == 0). */
 double exp1_median(const double *v, size_t n);

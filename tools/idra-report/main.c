@@ -35,6 +35,7 @@
 
 #include "config.h"
 #include "exp1_metrics.h"
+#include "experiment.h"
 #include "idra/gaze.h"
 #include "idra/rng.h"
 #include "idra_msgs.h"
@@ -46,8 +47,9 @@
 
 static const char usage[] =
     "usage: idra-report count LOG CHANNEL\n"
+    "       idra-report experiment FILE [--get KEY]   (check an experiment file; print it or one value)\n"
     "       idra-report exp1 --robot R --net N [--set S.K=V ...] --scene SCENE --out DIR\n"
-    "                        [--commit C] [--prefix P] SEED=LOG ...\n"
+    "                        [--experiment FILE] [--commit C] [--prefix P] SEED=LOG ...\n"
     "       idra-report exp2 --robot R --net N [--set S.K=V ...] --out DIR [--commit C] [--prefix P]\n"
     "                        [--last N] SEED=RUNLOG,RANDOMLOG ...\n";
 
@@ -210,7 +212,7 @@ static int read_log(const char *path, const char *prefix, int module, steps *out
 /* What is at the fovea (DESIGN §6): a shape centre within 1/6 of the view
  * width of the image centre, by projecting the shape centres of the board
  * through the camera at these head angles (geometry only). */
-static exp1_fovea fovea_of(const sim_scene *sc, int board, double yaw, double pitch, int *shape) {
+static exp1_fovea fovea_of(const sim_scene *sc, int board, int target, double yaw, double pitch, int *shape) {
   *shape = -1;
   if (board < 0) return EXP1_FOVEA_NONE;
   sim_camera_model cam = sim_camera_nao(sc->camera_width, sc->camera_height);
@@ -224,7 +226,7 @@ static exp1_fovea fovea_of(const sim_scene *sc, int board, double yaw, double pi
     if (!sim_camera_project(&cam, &pose, p, uv, NULL)) continue;
     if (hypot(uv[0] - cu, uv[1] - cv) < r) {
       *shape = k;
-      return b->shapes[k].kind == SIM_SHAPE_STAR ? EXP1_FOVEA_STAR : EXP1_FOVEA_OTHER;
+      return (int)b->shapes[k].kind == target ? EXP1_FOVEA_STAR : EXP1_FOVEA_OTHER;
     }
   }
   return EXP1_FOVEA_NONE;
@@ -233,7 +235,7 @@ static exp1_fovea fovea_of(const sim_scene *sc, int board, double yaw, double pi
 /* R2's denominator: the share of steps with the star at the fovea over a
  * walk of BASELINE_STEPS with relevant = 0, on the board of phase 3, from
  * the gaze behaviour and the view geometry alone (no rendering). */
-static double baseline_share(const sim_scene *sc, int board, const cfg_robot_behavior *rb, uint64_t seed) {
+static double baseline_share(const sim_scene *sc, int board, int target, const cfg_robot_behavior *rb, uint64_t seed) {
   idra_gaze g;
   if (idra_gaze_init(&g, &rb->gaze, seed) != IDRA_OK) return 0;
   long hits = 0;
@@ -241,7 +243,7 @@ static double baseline_share(const sim_scene *sc, int board, const cfg_robot_beh
     idra_s yaw, pitch;
     if (idra_gaze_step(&g, 0, &yaw, &pitch) != IDRA_OK) return 0;
     int shape;
-    hits += fovea_of(sc, board, idra_to_double(yaw), idra_to_double(pitch), &shape) == EXP1_FOVEA_STAR;
+    hits += fovea_of(sc, board, target, idra_to_double(yaw), idra_to_double(pitch), &shape) == EXP1_FOVEA_STAR;
   }
   return (double)hits / BASELINE_STEPS;
 }
@@ -258,7 +260,7 @@ typedef struct seed_result {
 
 /* The arguments of `idra-report exp1|exp2`. */
 typedef struct report_args {
-  const char *robot, *net, *scene, *outdir, *commit, *prefix;
+  const char *robot, *net, *scene, *outdir, *commit, *prefix, *experiment;
   const char *sets[CFG_MAX_SETS];
   int n_sets;
   long last; /* exp2: iterations measured at the end of each run */
@@ -281,6 +283,7 @@ static int parse_report_args(int argc, char **argv, int exp, report_args *a) {
     if (!strcmp(o, "--robot") && v) a->robot = v, i++;
     else if (!strcmp(o, "--net") && v) a->net = v, i++;
     else if (!strcmp(o, "--scene") && v && exp == 1) a->scene = v, i++;
+    else if (!strcmp(o, "--experiment") && v) a->experiment = v, i++;
     else if (!strcmp(o, "--out") && v) a->outdir = v, i++;
     else if (!strcmp(o, "--commit") && v) a->commit = v, i++;
     else if (!strcmp(o, "--prefix") && v) a->prefix = v, i++;
@@ -314,7 +317,7 @@ static int parse_report_args(int argc, char **argv, int exp, report_args *a) {
 /* The configuration of one seed's run: the files with the --set values
  * and net.seed=SEED. Returns 0, or 2 with the errors printed. */
 static int load_seed_config(const report_args *a, long seed, cfg_all *cfg) {
-  const char *sets[65];
+  const char *sets[CFG_MAX_SETS];
   char seed_set[64];
   memcpy(sets, a->sets, sizeof(const char *) * (size_t)a->n_sets);
   snprintf(seed_set, sizeof seed_set, "net.seed=%ld", seed);
@@ -331,13 +334,13 @@ static int load_seed_config(const report_args *a, long seed, cfg_all *cfg) {
 /* Opens DIR/metrics.json and writes its head up to the provenance's list of
  * --set values; the caller adds its own provenance fields and the seeds.
  * Returns the file (path in path), or NULL with a message. */
-static FILE *json_begin(const report_args *a, const char *experiment, char *path, size_t cap) {
+static FILE *json_begin(const report_args *a, const char *exp_name, char *path, size_t cap) {
   snprintf(path, cap, "%s/metrics.json", a->outdir);
   FILE *j = fopen(path, "w");
   if (!j) return fprintf(stderr, "idra-report: cannot write %s\n", path), NULL;
   fprintf(j, "{\n  \"experiment\": \"%s\",\n  \"provenance\": {\"commit\": \"%s\", \"variant\": \"%s\", \"robot\": \"%s\", "
              "\"net\": \"%s\", ",
-          experiment, a->commit, IDRA_SCALAR_FIXED ? "fixed" : "float", a->robot, a->net);
+          exp_name, a->commit, IDRA_SCALAR_FIXED ? "fixed" : "float", a->robot, a->net);
   if (a->scene) fprintf(j, "\"scene\": \"%s\", ", a->scene);
   fputs("\"sets\": [", j);
   for (int i = 0; i < a->n_sets; i++) fprintf(j, "%s\"%s\"", i ? ", " : "", a->sets[i]);
@@ -395,9 +398,23 @@ static void summary_end(FILE *j, const char *path, const metric *m, int n_metric
 static int cmd_exp1(int argc, char **argv) {
   static report_args a;
   if (parse_report_args(argc, argv, 1, &a)) return 2;
+  /* The target and the scored board: the experiment file's, else the thesis's (the star on board A). */
+  static experiment x;
+  int target = SIM_SHAPE_STAR;
+  const char *test_board = "A";
+  if (a.experiment) {
+    ini_errors errs = {0};
+    if (experiment_load(a.experiment, &x, &errs)) return ini_errors_print(&errs, stderr), ini_errors_free(&errs), 2;
+    ini_errors_free(&errs);
+    if (x.kind != EXPERIMENT_NEW_GOALS) return fprintf(stderr, "idra-report: %s is not a new-goals experiment\n", a.experiment), 2;
+    target = x.target, test_board = x.phases[x.test_phase - 1];
+  }
   static sim_scene sc;
   if (sim_scene_load(a.scene, &sc, stderr)) return 2;
-  int board_a = sim_scene_board(&sc, "A");
+  int board_a = sim_scene_board(&sc, test_board);
+  if (board_a < 0) return fprintf(stderr, "idra-report: %s has no board %s\n", a.scene, test_board), 2;
+  int n_other = 0;
+  for (int k = 0; k < sc.boards[board_a].n_shapes; k++) n_other += (int)sc.boards[board_a].shapes[k].kind != target;
   seed_result res[MAX_SEEDS];
   int n_res = 0, refused = 0;
   for (int li = 0; li < a.n_logs; li++) {
@@ -424,7 +441,7 @@ static int cmd_exp1(int argc, char **argv) {
     for (int64_t i = 0; i < st.n; i++) {
       const step_rec *r = &st.v[i];
       int board = sim_scene_board(&sc, r->board), shape;
-      exp1_fovea fv = fovea_of(&sc, board, r->yaw, r->pitch, &shape);
+      exp1_fovea fv = fovea_of(&sc, board, target, r->yaw, r->pitch, &shape);
       rec[i].phase = r->phase + 1;
       rec[i].fovea = fv;
       rec[i].phylogenetic = r->phylo;
@@ -435,16 +452,17 @@ static int cmd_exp1(int argc, char **argv) {
               r->phylo, r->onto, r->relevant, r->categories);
     }
     fclose(f);
-    double base = baseline_share(&sc, board_a, gaze, (uint64_t)a.seeds[li] * 7919u + 1000003u);
+    double base = baseline_share(&sc, board_a, target, gaze, (uint64_t)a.seeds[li] * 7919u + 1000003u);
     seed_result *sr = &res[n_res++];
     sr->seed = a.seeds[li], sr->hash = cfg.hash, sr->steps = (long)st.n;
     exp1_metrics_compute(rec, (size_t)st.n, base, &sr->m);
+    exp1_metrics_r4(&sr->m, n_other);
     const exp1_metrics *m = &sr->m;
     printf("seed %ld: %ld steps; categories per phase %u %u %u; mean phylogenetic %.3f %.3f %.3f; "
-           "R1 %.2f  R2 %.2f (star share %.4f / baseline %.4f)  R3 %.2f\n",
+           "R1 %.2f  R2 %.2f (%s share %.4f / baseline %.4f)  R3 %.2f  R4 %.2f\n",
            sr->seed, sr->steps, m->categories_created[0], m->categories_created[1], m->categories_created[2],
-           m->mean_phylogenetic[0], m->mean_phylogenetic[1], m->mean_phylogenetic[2], m->r1, m->r2, m->star_share,
-           m->baseline_share, m->r3);
+           m->mean_phylogenetic[0], m->mean_phylogenetic[1], m->mean_phylogenetic[2], m->r1, m->r2,
+           sim_shape_kind_name((sim_shape_kind)target), m->star_share, m->baseline_share, m->r3, m->r4);
     free(rec);
     free(st.v);
     cfg_free(&cfg);
@@ -452,7 +470,9 @@ static int cmd_exp1(int argc, char **argv) {
   char path[1024];
   FILE *j = json_begin(&a, "exp1", path, sizeof path);
   if (!j) return 1;
-  fprintf(j, ", \"baseline_steps\": %d},\n  \"seeds\": [\n", BASELINE_STEPS);
+  fprintf(j, ", \"baseline_steps\": %d, \"target\": \"%s\", \"test_board\": \"%s\"%s%s%s},\n  \"seeds\": [\n",
+          BASELINE_STEPS, sim_shape_kind_name((sim_shape_kind)target), test_board, a.experiment ? ", \"experiment_file\": \"" : "",
+          a.experiment ? a.experiment : "", a.experiment ? "\"" : "");
   for (int i = 0; i < n_res; i++) {
     const exp1_metrics *m = &res[i].m;
     fprintf(j,
@@ -460,21 +480,21 @@ static int cmd_exp1(int argc, char **argv) {
             "\"mean_phylogenetic\": [%.5f, %.5f, %.5f], \"mean_ontogenetic\": [%.5f, %.5f, %.5f], "
             "\"phase3_fovea\": {\"star\": %u, \"other\": %u, \"none\": %u}, "
             "\"phase3_ontogenetic\": {\"star\": %.5f, \"other\": %.5f, \"none\": %.5f}, "
-            "\"star_share\": %.5f, \"baseline_share\": %.5f, \"r1\": %.4f, \"r2\": %.4f, \"r3\": %.4f}%s\n",
+            "\"star_share\": %.5f, \"baseline_share\": %.5f, \"r1\": %.4f, \"r2\": %.4f, \"r3\": %.4f, \"r4\": %.4f}%s\n",
             res[i].seed, (unsigned long long)res[i].hash, res[i].steps, m->categories_created[0],
             m->categories_created[1], m->categories_created[2], m->mean_phylogenetic[0], m->mean_phylogenetic[1],
             m->mean_phylogenetic[2], m->mean_ontogenetic[0], m->mean_ontogenetic[1], m->mean_ontogenetic[2],
             m->p3_star, m->p3_other, m->p3_none, m->p3_onto_star, m->p3_onto_other, m->p3_onto_none, m->star_share,
-            m->baseline_share, m->r1, m->r2, m->r3, i + 1 < n_res ? "," : "");
+            m->baseline_share, m->r1, m->r2, m->r3, m->r4, i + 1 < n_res ? "," : "");
   }
-  metric m[6] = {{.name = "categories_phase1"}, {.name = "categories_phase2"}, {.name = "categories_phase3"},
+  metric m[7] = {{.name = "categories_phase1"}, {.name = "categories_phase2"}, {.name = "categories_phase3"},
                  {.name = "r1", .label = "R1", .unit = ""}, {.name = "r2", .label = "R2", .unit = ""},
-                 {.name = "r3", .label = "R3", .unit = ""}};
+                 {.name = "r3", .label = "R3", .unit = ""}, {.name = "r4", .label = "R4", .unit = ""}};
   for (int i = 0; i < n_res; i++) {
     for (int k = 0; k < 3; k++) m[k].v[i] = res[i].m.categories_created[k];
-    m[3].v[i] = res[i].m.r1, m[4].v[i] = res[i].m.r2, m[5].v[i] = res[i].m.r3;
+    m[3].v[i] = res[i].m.r1, m[4].v[i] = res[i].m.r2, m[5].v[i] = res[i].m.r3, m[6].v[i] = res[i].m.r4;
   }
-  summary_end(j, path, m, 6, n_res, refused, "log(s)");
+  summary_end(j, path, m, 7, n_res, refused, "log(s)");
   sim_scene_free(&sc);
   return refused ? 1 : 0;
 }
@@ -625,8 +645,30 @@ static int cmd_exp2(int argc, char **argv) {
   return refused ? 1 : 0;
 }
 
+/* `idra-report experiment FILE [--get KEY]`: checks the file (exit 2 with
+ * file:line errors), prints its resolved keys or the one asked for. */
+static int cmd_experiment(int argc, char **argv) {
+  if (argc != 1 && !(argc == 3 && !strcmp(argv[1], "--get"))) return fputs(usage, stderr), 2;
+  static experiment x;
+  ini_errors errs = {0};
+  if (experiment_load(argv[0], &x, &errs)) {
+    ini_errors_print(&errs, stderr);
+    fprintf(stderr, "idra-report: %zu problem(s) in %s\n", errs.count, argv[0]);
+    ini_errors_free(&errs);
+    return 2;
+  }
+  ini_errors_free(&errs);
+  if (argc == 1) return experiment_print(&x, stdout), 0;
+  char buf[EXPERIMENT_PATH_MAX];
+  const char *v = experiment_get(&x, argv[2], buf, sizeof buf);
+  if (!v) return fprintf(stderr, "idra-report: experiment: no key '%s'\n", argv[2]), 2;
+  printf("%s\n", v);
+  return 0;
+}
+
 int main(int argc, char **argv) {
   if (argc >= 4 && !strcmp(argv[1], "count")) return cmd_count(argv[2], argv[3]);
+  if (argc >= 3 && !strcmp(argv[1], "experiment")) return cmd_experiment(argc - 2, argv + 2);
   if (argc >= 2 && !strcmp(argv[1], "exp1")) return cmd_exp1(argc - 2, argv + 2);
   if (argc >= 2 && !strcmp(argv[1], "exp2")) return cmd_exp2(argc - 2, argv + 2);
   fputs(usage, stderr);
