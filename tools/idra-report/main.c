@@ -36,6 +36,7 @@
 #include "config.h"
 #include "exp1_metrics.h"
 #include "experiment.h"
+#include "suite.h"
 #include "idra/gaze.h"
 #include "idra/rng.h"
 #include "idra_msgs.h"
@@ -48,6 +49,7 @@
 static const char usage[] =
     "usage: idra-report count LOG CHANNEL\n"
     "       idra-report experiment FILE [--get KEY]   (check an experiment file; print it or one value)\n"
+    "       idra-report suite DIR                     (the R1-R4 table of every experiment run in DIR)\n"
     "       idra-report exp1 --robot R --net N [--set S.K=V ...] --scene SCENE --out DIR\n"
     "                        [--experiment FILE] [--commit C] [--prefix P] SEED=LOG ...\n"
     "       idra-report exp2 --robot R --net N [--set S.K=V ...] --out DIR [--commit C] [--prefix P]\n"
@@ -385,6 +387,18 @@ static void summary_end(FILE *j, const char *path, const metric *m, int n_metric
   }
   fprintf(j, "  }\n}\n");
   fclose(j);
+  /* the same summary as a table, for `idra-report suite` */
+  char tsv[1100];
+  snprintf(tsv, sizeof tsv, "%.*s/summary.tsv", (int)(strrchr(path, '/') ? strrchr(path, '/') - path : 1), path);
+  FILE *t = fopen(tsv, "w");
+  if (t) {
+    fprintf(t, "metric\tmedian\tmin\tmax\tseeds\n");
+    for (int k = 0; k < n_metrics; k++) {
+      stats(m[k].v, n, &med, &lo, &hi);
+      fprintf(t, "%s\t%.6g\t%.6g\t%.6g\t%d\n", m[k].name, med, lo, hi, n);
+    }
+    fclose(t);
+  }
   printf("median over %d seed(s):", n);
   for (int k = 0, shown = 0; k < n_metrics; k++) {
     if (!m[k].label) continue;
@@ -669,6 +683,7 @@ static int cmd_experiment(int argc, char **argv) {
 int main(int argc, char **argv) {
   if (argc >= 4 && !strcmp(argv[1], "count")) return cmd_count(argv[2], argv[3]);
   if (argc >= 3 && !strcmp(argv[1], "experiment")) return cmd_experiment(argc - 2, argv + 2);
+  if (argc == 3 && !strcmp(argv[1], "suite")) return suite_report(argv[2]);
   if (argc >= 2 && !strcmp(argv[1], "exp1")) return cmd_exp1(argc - 2, argv + 2);
   if (argc >= 2 && !strcmp(argv[1], "exp2")) return cmd_exp2(argc - 2, argv + 2);
   fputs(usage, stderr);
