@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Runs one of the thesis's experiments end to end on the simulated NAO:
-#   scripts/experiment.sh exp1|exp1_spectrum|exp2 [--short] [--out DIR] [--seed S] [--build DIR]
+# Runs one experiment end to end on the simulated NAO:
+#   scripts/experiment.sh FILE|exp1|exp1_spectrum|exp2 [--short] [--out DIR] [--seed "S ..."] [--build DIR]
 #                         [--set S.K=V ...] [--preset best|faithful|thesis]
-# For each seed (0-4, or the one given) it starts idra-sim (lockstep),
+# FILE is an experiment file (config/experiments/*.ini: robot, net, scene,
+# protocol, target, seeds); a bare name is config/experiments/NAME.ini.
+# For each seed (the file's, or the ones given) it starts idra-sim (lockstep),
 # idra-core and lcm-logger over LCM in a private network namespace
 # (unshare -rn: nothing can leave the machine; ttl=0 otherwise), runs the
 # thesis protocol, stops everything cleanly (after the last step is in the
@@ -28,7 +30,7 @@ root=$(pwd)
 
 exp=${1:-}
 shift || true
-short=0 out="" seeds="0 1 2 3 4" build=build extra=() preset=""
+short=0 out="" seeds="" build=build extra=() preset=""
 while [ $# -gt 0 ]; do
   case $1 in
     --short) short=1 ;;
@@ -42,25 +44,31 @@ while [ $# -gt 0 ]; do
   shift
 done
 case $exp in
-  exp1|exp1_spectrum) net=config/nets/$exp.ini ;;
-  exp2) net=config/nets/exp2.ini ;;
-  *) echo "usage: scripts/experiment.sh exp1|exp1_spectrum|exp2 [--short] [--out DIR] [--seed S] [--preset P]" >&2; exit 2 ;;
+  */*|*.ini) file=$exp ;;
+  "") echo "usage: scripts/experiment.sh FILE|NAME [--short] [--out DIR] [--seed \"S ...\"] [--preset P]" >&2; exit 2 ;;
+  *) file=config/experiments/$exp.ini ;;
 esac
-robot=config/robots/nao_sim.ini
-if [ -n "$preset" ]; then
-  case $preset in best|faithful|thesis) ;; *) echo "experiment.sh: --preset best|faithful|thesis" >&2; exit 2 ;; esac
-  [ $exp = exp2 ] || { echo "experiment.sh: --preset is for exp2" >&2; exit 2; }
-  extra+=(--set "behavior:right_arm.preset=$preset")
-fi
-out=${out:-$build/experiments/$exp${preset:+-$preset}$([ $short = 1 ] && echo -short || true)}
-mkdir -p "$out"
-out=$(cd "$out" && pwd)
 core=$root/$build/tools/idra-core/idra-core
 sim=$root/$build/sim/idra-sim
 report=$root/$build/tools/idra-report/idra-report
 for p in "$core" "$sim" "$report"; do
   [ -x "$p" ] || { echo "experiment.sh: $p is not built (ninja -C $build)" >&2; exit 2; }
 done
+# Everything about the experiment comes from its file (idra-report checks it: file:line errors, exit 2).
+"$report" experiment "$file" > /dev/null || exit 2
+get() { "$report" experiment "$file" --get "$1"; }
+exp=$(get name) kind=$(get kind) robot=$(get robot) net=$(get net) scene=$(get scene)
+seeds=${seeds:-$(get seeds)}
+if [ -n "$preset" ]; then
+  case $preset in best|faithful|thesis) ;; *) echo "experiment.sh: --preset best|faithful|thesis" >&2; exit 2 ;; esac
+  [ $kind = new_movements ] || { echo "experiment.sh: --preset is for new-movements experiments" >&2; exit 2; }
+  extra+=(--set "behavior:right_arm.preset=$preset")
+fi
+out=${out:-$build/experiments/$exp${preset:+-$preset}$([ $short = 1 ] && echo -short || true)}
+mkdir -p "$out"
+out=$(cd "$out" && pwd)
+# the experiment as run (paths absolute, target resolved): idra-report suite reads it
+"$report" experiment "$file" > "$out/experiment.ini"
 command -v lcm-logger >/dev/null || { echo "experiment.sh: lcm-logger missing (liblcm-bin)" >&2; exit 2; }
 
 url='udpm://239.255.76.67:7667?ttl=0'
@@ -109,11 +117,11 @@ plot_figures() {
   fi
 }
 
-if [ $exp = exp2 ]; then
-  steps=5000
-  [ $short = 1 ] && steps=2000
+if [ $kind = new_movements ]; then
+  steps=$(get run_steps) last=$(get last)
+  [ $short = 1 ] && steps=$(get short_run_steps)
   sets=(${extra[@]+"${extra[@]}"})
-  cp config/scenes/exp2.ini "$out/scene.ini"
+  cp "$scene" "$out/scene.ini"
   "$core" --check --robot $robot --net $net ${sets[@]+"${sets[@]}"} > "$out/check.txt"
   # One seed inside the namespace: $1 seed, $2 seed dir.
   cat > "$out/run_seed.sh" <<EOF
@@ -172,26 +180,26 @@ EOF
   done
   commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
   "$report" exp2 --robot $robot --net $net ${sets[@]+"${sets[@]}"} --out "$out" --commit "$commit" \
-    --last 1000 "${pairs[@]}" | tee "$out/metrics.txt" || status=1
+    --last $last "${pairs[@]}" | tee "$out/metrics.txt" || status=1
   [ ${#kept[@]} -gt 0 ] &&
-    plot_figures tools/plot/exp2.py --out "$out" --last 1000 $(for s in "${kept[@]}"; do echo "$out/seed${s}_steps.csv"; done)
+    plot_figures tools/plot/exp2.py --out "$out" --last $last $(for s in "${kept[@]}"; do echo "$out/seed${s}_steps.csv"; done)
   echo "experiment $exp: $(( $(date +%s) - t0 )) s; metrics $out/metrics.json, per-step CSV $out/seed*_steps.csv," \
     "figures $out/*.png"
   exit $status
 fi
 
-phase_len=1000 sets=()
+phase_len=$(get phase_steps) sets=() short_args=()
 if [ $short = 1 ]; then
-  phase_len=400
-  sets+=(--set module:im1.train_samples=500)
+  phase_len=$(get short_phase_steps) short_args=(--short)
+  sets+=(--set module:im1.train_samples=$(get short_train_samples))
 fi
-sets+=("${extra[@]}")
-steps=$((3 * phase_len))
-# The scenes of this run: the training scene shows board A only; the run
-# scene has the phase schedule, rescaled to phase_len.
-awk 'BEGIN{p=0} /^\[phase\]/{p++} p<=1{print}' config/scenes/exp1.ini > "$out/scene_train.ini"
-awk -v L=$phase_len '/^from_step *=/ { split($0, a, "="); n = a[2] + 0; if (n > 0) { print "from_step = " (n / 1000) * L; next } } {print}' \
-  config/scenes/exp1.ini > "$out/scene_run.ini"
+sets+=(${extra[@]+"${extra[@]}"})
+n_phases=$(get phases | wc -w)
+steps=$((n_phases * phase_len))
+# The scenes of this run (written by idra-report from the experiment file):
+# the training scene shows the training board only; the run scene has the
+# experiment's phases, phase_len steps each.
+"$report" experiment "$file" --scenes "$out" ${short_args[@]+"${short_args[@]}"}
 "$core" --check --robot $robot --net $net "${sets[@]}" > "$out/check.txt"
 
 # One seed inside the namespace: $1 seed, $2 seed dir.
@@ -248,7 +256,8 @@ for s in $seeds; do
   first=0
 done
 commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
-"$report" exp1 --robot $robot --net $net "${sets[@]}" --scene "$out/scene_run.ini" --out "$out" --commit "$commit" \
+"$report" exp1 --robot $robot --net $net "${sets[@]}" --scene "$out/scene_run.ini" --experiment "$out/experiment.ini" \
+  --out "$out" --commit "$commit" \
   "${pairs[@]}" | tee "$out/metrics.txt" || status=1
 [ ${#kept[@]} -gt 0 ] &&
   plot_figures tools/plot/exp1.py --scene "$out/scene_run.ini" --out "$out" $(for s in "${kept[@]}"; do echo "$out/seed${s}_steps.csv"; done)

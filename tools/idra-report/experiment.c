@@ -1,5 +1,7 @@
+#define _XOPEN_SOURCE 700 /* realpath */
 #include "experiment.h"
 
+#include <limits.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -218,16 +220,60 @@ const char *experiment_get(const experiment *x, const char *key, char *buf, size
 }
 
 void experiment_print(const experiment *x, FILE *out) {
-  static const char *const keys[] = {"name", "kind", "robot", "net", "scene", "seeds", "target", "split", "class",
+  /* a loadable experiment file: paths made absolute, the target resolved */
+  static const char *const keys[] = {"name", "kind", "robot", "net", "scene", "seeds", "target", "split", "class", NULL,
                                      "train_board", "phases", "instinct_phase", "test_phase", "phase_steps",
                                      "short_phase_steps", "short_train_samples", "run_steps", "short_run_steps", "last"};
+  fprintf(out, "; %s, resolved by idra-report experiment\n[experiment]\n", x->file);
   for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
+    if (!keys[i]) {
+      fprintf(out, "[protocol]\n");
+      continue;
+    }
     const key_def *k = keys_row(&protocol_keys, keys[i]);
     const key_table *t = &protocol_keys;
     if (!k) k = keys_row(&experiment_keys, keys[i]), t = &experiment_keys;
     if (k && !keys_applies(t, k, x->kind)) continue; /* a key of the other kind */
     char buf[EXPERIMENT_PATH_MAX];
     const char *v = experiment_get(x, keys[i], buf, sizeof buf);
-    if (v) fprintf(out, "%s = %s\n", keys[i], v);
+    if (!v || !v[0]) continue;
+    char abs[PATH_MAX];
+    if ((!strcmp(keys[i], "robot") || !strcmp(keys[i], "net") || !strcmp(keys[i], "scene")) && realpath(v, abs)) v = abs;
+    fprintf(out, "%s = %s\n", keys[i], v);
   }
+}
+
+/* Copies the scene without its [phase] sections, then appends the given
+ * schedule: board boards[i] from step i * len on. */
+static int write_scene(const experiment *x, const char *path, char (*boards)[32], int n, long len) {
+  FILE *in = fopen(x->scene, "r"), *out = fopen(path, "w");
+  if (!in || !out) {
+    if (in) fclose(in);
+    if (out) fclose(out);
+    return -1;
+  }
+  fprintf(out, "; written by idra-report experiment from %s (scene %s): its phases are the experiment's\n", x->file,
+          x->scene);
+  char line[1024];
+  int in_phase = 0;
+  while (fgets(line, sizeof line, in)) {
+    const char *c = line + strspn(line, " \t");
+    if (*c == '[') in_phase = !strncmp(c, "[phase]", 7);
+    if (!in_phase) fputs(line, out);
+  }
+  for (int i = 0; i < n; i++) fprintf(out, "\n[phase]\nfrom_step = %ld\nboard = %s\n", (long)i * len, boards[i]);
+  fclose(in);
+  return fclose(out) == 0 ? 0 : -1;
+}
+
+int experiment_write_scenes(const experiment *x, const char *dir, int short_run) {
+  char path[EXPERIMENT_PATH_MAX + 32];
+  char train[1][32];
+  snprintf(train[0], sizeof train[0], "%s", x->train_board);
+  snprintf(path, sizeof path, "%s/scene_train.ini", dir);
+  if (write_scene(x, path, train, 1, 0)) return -1;
+  snprintf(path, sizeof path, "%s/scene_run.ini", dir);
+  char phases[EXPERIMENT_MAX_PHASES][32];
+  memcpy(phases, x->phases, sizeof phases);
+  return write_scene(x, path, phases, x->n_phases, short_run ? x->short_phase_steps : x->phase_steps);
 }

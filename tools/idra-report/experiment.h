@@ -59,6 +59,12 @@ void experiment_print(const experiment *x, FILE *out);
 /* One resolved value by key (the names experiment_print uses); NULL if unknown. */
 const char *experiment_get(const experiment *x, const char *key, char *buf, size_t n);
 
+/* New goals: writes DIR/scene_train.ini (the scene showing train_board
+ * only) and DIR/scene_run.ini (the scene with the experiment's phases,
+ * short_phase_steps each when short_run). 0, or -1 when a file cannot be
+ * read or written. */
+int experiment_write_scenes(const experiment *x, const char *dir, int short_run);
+
 /* The key tables of experiment files, for the reference. */
 const key_table *const *experiment_tables(size_t *n);
 

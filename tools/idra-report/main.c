@@ -48,7 +48,8 @@
 
 static const char usage[] =
     "usage: idra-report count LOG CHANNEL\n"
-    "       idra-report experiment FILE [--get KEY]   (check an experiment file; print it or one value)\n"
+    "       idra-report experiment FILE [--get KEY | --scenes DIR [--short]]\n"
+    "                        (check an experiment file; print it, one value, or write its two scenes)\n"
     "       idra-report suite DIR                     (the R1-R4 table of every experiment run in DIR)\n"
     "       idra-report exp1 --robot R --net N [--set S.K=V ...] --scene SCENE --out DIR\n"
     "                        [--experiment FILE] [--commit C] [--prefix P] SEED=LOG ...\n"
@@ -662,7 +663,9 @@ static int cmd_exp2(int argc, char **argv) {
 /* `idra-report experiment FILE [--get KEY]`: checks the file (exit 2 with
  * file:line errors), prints its resolved keys or the one asked for. */
 static int cmd_experiment(int argc, char **argv) {
-  if (argc != 1 && !(argc == 3 && !strcmp(argv[1], "--get"))) return fputs(usage, stderr), 2;
+  int scenes = argc >= 3 && !strcmp(argv[1], "--scenes"), short_run = argc == 4 && !strcmp(argv[3], "--short");
+  if (argc != 1 && !(argc == 3 && !strcmp(argv[1], "--get")) && !(scenes && (argc == 3 || short_run)))
+    return fputs(usage, stderr), 2;
   static experiment x;
   ini_errors errs = {0};
   if (experiment_load(argv[0], &x, &errs)) {
@@ -673,6 +676,11 @@ static int cmd_experiment(int argc, char **argv) {
   }
   ini_errors_free(&errs);
   if (argc == 1) return experiment_print(&x, stdout), 0;
+  if (scenes) {
+    if (x.kind != EXPERIMENT_NEW_GOALS) return fprintf(stderr, "idra-report: %s: --scenes is for new-goals experiments\n", argv[0]), 2;
+    if (experiment_write_scenes(&x, argv[2], short_run)) return fprintf(stderr, "idra-report: cannot write the scenes in %s\n", argv[2]), 1;
+    return 0;
+  }
   char buf[EXPERIMENT_PATH_MAX];
   const char *v = experiment_get(&x, argv[2], buf, sizeof buf);
   if (!v) return fprintf(stderr, "idra-report: experiment: no key '%s'\n", argv[2]), 2;
