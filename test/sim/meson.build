@@ -32,3 +32,13 @@ if get_option('tools') and get_option('sim')
     args : [idra_sim_exe, meson.project_source_root() / 'config' / 'scenes'],
     suite : 'sim', timeout : 60, env : sim_test_env)
 endif
+
+# The experiment-1 variant suite: its scenes load, split.ini matches the folder, and the
+# generator reproduces the committed files from the committed seed.
+variants_python = find_program('python3', required : false)
+if get_option('tools') and get_option('sim') and variants_python.found()
+  test('sim_variants', find_program('variants_test.sh'),
+    args : [idra_sim_exe, meson.project_source_root() / 'config' / 'scenes' / 'variants',
+      meson.project_source_root() / 'scripts' / 'make_exp1_variants.py', variants_python.full_path()],
+    suite : 'sim', timeout : 120, env : sim_test_env)
+endif

@@ -1,0 +1,85 @@
+#!/bin/sh
+# The experiment-1 variant suite (config/scenes/variants, issue 13): every
+# scene split.ini lists loads in idra-sim with no diagnostics, split.ini
+# lists every scene of the folder, every variant's target kind is what board
+# B shows and appears on board A as often as split.ini says (target_on_a),
+# the phases and boards are exp1.ini's, and the generator run with the
+# committed seed reproduces the committed files byte for byte.
+# Usage: variants_test.sh IDRA_SIM VARIANT_DIR GENERATOR PYTHON3
+set -u
+sim=$1 dir=$2 gen=$3 python=$4
+split=$dir/split.ini
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+[ -f "$split" ] || { echo "FAIL no $split"; exit 1; }
+
+# split.ini as "name scene split target target_on_a class" lines (target_on_a default 1).
+awk '
+  function flush() { if (name != "") print name, scene, spl, target, on_a, cls }
+  { sub(/[;#].*/, ""); gsub(/^[ \t]+|[ \t]+$/, "") }
+  /^\[variant / { flush(); name = $2; sub(/\]$/, "", name); scene = spl = target = cls = "-"; on_a = 1; next }
+  /^\[/ { flush(); name = ""; next }
+  name != "" && /=/ { k = $0; sub(/[ \t]*=.*/, "", k); v = $0; sub(/^[^=]*=[ \t]*/, "", v)
+    if (k == "scene") scene = v; else if (k == "split") spl = v; else if (k == "target") target = v
+    else if (k == "target_on_a") on_a = v; else if (k == "class") cls = v }
+  END { flush() }' "$split" >"$tmp/list"
+seed=$(awk '/^\[generator\]/{g=1; next} /^\[/{g=0} g && /^seed *=/{sub(/^seed *= */, ""); print; exit}' "$split")
+n=$(wc -l <"$tmp/list")
+[ "$n" -ge 12 ] || { echo "FAIL split.ini lists $n variants, wanted at least 12"; fail=1; }
+[ -n "$seed" ] || { echo "FAIL split.ini has no [generator] seed"; fail=1; }
+
+while read -r name scene sp target on_a cls; do
+  f=$dir/$scene
+  [ -f "$f" ] || { echo "FAIL $name: no scene file $scene"; fail=1; continue; }
+  case $sp in development|held-out) ;; *) echo "FAIL $name: split '$sp'"; fail=1 ;; esac
+  out=$("$sim" --scene "$f" --check 2>&1) && [ -z "$out" ] || { echo "FAIL $scene does not load cleanly: $out"; fail=1; }
+  # board A / B shape kinds, board sizes and the phase schedule of the scene
+  summary=$(awk -v T="$target" '
+    { sub(/[;#].*/, ""); gsub(/^[ \t]+|[ \t]+$/, "") }
+    /^\[/ { sec = $0; if (sec == "[phase]") np++; next }
+    /=/ { k = $0; sub(/[ \t]*=.*/, "", k); v = $0; sub(/^[^=]*=[ \t]*/, "", v); gsub(/[ \t,]+/, " ", v)
+      if (sec == "[shape A]" && k == "kind") { na++; ta += (v == T) }
+      if (sec == "[shape B]" && k == "kind") { nb++; tb += (v == T) }
+      if (sec == "[shape A]" && k == "colour" && v != "0 0 0") nonblack++
+      if ((sec == "[board A]" || sec == "[board B]") && k == "size" && v != "7.06 4.90") badsize++
+      if (sec == "[phase]") ph[np, k] = v }
+    END { sched = ""; for (i = 1; i <= np; i++) sched = sched ph[i, "from_step"] ":" ph[i, "board"] " "
+      printf "%d %d %d %d %d %d %s\n", na, ta, nb, tb, nonblack, badsize, sched }' "$f")
+  set -- $summary
+  na=$1 ta=$2 nb=$3 tb=$4 nonblack=$5 badsize=$6
+  shift 6
+  sched=$*
+  [ "$nb" -ge 1 ] && [ "$tb" -eq "$nb" ] || { echo "FAIL $name: board B has $tb of $nb shapes of the target $target"; fail=1; }
+  [ "$ta" -eq "$on_a" ] || { echo "FAIL $name: board A has $ta shapes of the target $target, split.ini says $on_a"; fail=1; }
+  [ "$na" -ge 4 ] && [ "$na" -le 7 ] || { echo "FAIL $name: board A has $na shapes"; fail=1; }
+  [ "$nonblack" -eq 0 ] || { echo "FAIL $name: board A has $nonblack shapes that are not black"; fail=1; }
+  [ "$badsize" -eq 0 ] || { echo "FAIL $name: a board is not 7.06 x 4.90 m"; fail=1; }
+  [ "$sched" = "0:A 1000:B 2000:A" ] || { echo "FAIL $name: phases '$sched', wanted 0:A 1000:B 2000:A"; fail=1; }
+done <"$tmp/list"
+
+# split.ini lists every scene of the folder (once), and nothing else
+for f in "$dir"/*.ini; do
+  b=$(basename "$f")
+  [ "$b" = split.ini ] && continue
+  c=$(awk -v S="$b" '$2 == S' "$tmp/list" | wc -l)
+  [ "$c" -eq 1 ] || { echo "FAIL $b is listed $c times in split.ini"; fail=1; }
+done
+# every shape kind of sim/shapes.h is a target; the failing classes are held out; the thesis is in development
+for k in star triangle square circle cross hexagon; do
+  awk -v K=$k '$4 == K' "$tmp/list" | grep -q . || { echo "FAIL no variant has the target $k"; fail=1; }
+done
+for c in other_target moved_colours moved_thesis_colours; do
+  awk -v C=$c '$6 == C && $3 == "held-out"' "$tmp/list" | grep -q . || { echo "FAIL no held-out variant of class $c"; fail=1; }
+done
+awk '$6 == "thesis" && $3 == "development"' "$tmp/list" | grep -q . || { echo "FAIL no thesis variant in development"; fail=1; }
+
+# the generator reproduces the committed files
+if "$python" "$gen" --seed "$seed" --out "$tmp/gen" >"$tmp/gen.log" 2>&1; then
+  diff -r "$dir" "$tmp/gen" >"$tmp/diff" || { echo "FAIL the generator (seed $seed) does not reproduce $dir:"; head -20 "$tmp/diff"; fail=1; }
+else
+  echo "FAIL the generator failed:"; cat "$tmp/gen.log"; fail=1
+fi
+
+[ $fail -eq 0 ] && echo "variants: $n scenes load, targets and split consistent, regenerated byte for byte (seed $seed)"
+exit $fail
