@@ -29,7 +29,7 @@ if get_option('tools') and get_option('sim')
 
   # idra_sim_core: everything of idra-sim but main(), for the tests and benchmarks.
   sim_core_lib = static_library('idra_sim_core', 'scene_images.c', 'model.c', 'contact.c', 'render.c', 'sim.c',
-    'sim_lcm.c', 'image_io.cpp',
+    'sim_lcm.c', 'sim_app.c', 'image_io.cpp',
     dependencies : [scene_dep, idra_dep_selected, idra_msgs_dep, ode_dep, ccd_dep, osmesa_dep, opencv_dep, m_dep])
   sim_core_dep = declare_dependency(link_with : sim_core_lib,
     dependencies : [scene_dep, idra_dep_selected, idra_msgs_dep, ode_dep, ccd_dep, osmesa_dep, opencv_dep, m_dep])

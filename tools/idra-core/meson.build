@@ -9,6 +9,11 @@ foreach variant : ['fixed', 'float']
     dependencies : [host_keys_dep[variant], m_dep])}
 endforeach
 idra_core_host_dep = idra_core_host_deps[get_option('scalar')]
+# core_app: the daemon as a step function (idra-core's loop, idra-run's).
+idra_core_app_lib = static_library('idra_core_app', 'core_app.c',
+  dependencies : [idra_core_host_dep, idra_msgs_dep])
+idra_core_app_dep = declare_dependency(link_with : idra_core_app_lib, include_directories : include_directories('.'),
+  dependencies : [idra_core_host_dep, idra_msgs_dep])
 idra_core_exe = executable('idra-core', 'main.c',
-  dependencies : [idra_core_host_dep, idra_msgs_dep],
+  dependencies : idra_core_app_dep,
   install : true)

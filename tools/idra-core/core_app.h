@@ -1,0 +1,101 @@
+/* The IDRA daemon as a step function on an LCM handle: the state and the
+ * per-message logic of idra-core (sensor set assembly by seq and session,
+ * the engine step, the command and status messages, the training-mode
+ * transitions and the saved state), without a loop of its own. idra-core
+ * drives it from its lcm_handle loop; idra-run drives it together with the
+ * simulator (sim_app.h) on one memq:// handle. */
+#ifndef IDRA_CORE_APP_H
+#define IDRA_CORE_APP_H
+
+#include <getopt.h>
+#include <lcm/eventlog.h>
+#include <lcm/lcm.h>
+#include <stdint.h>
+#include <time.h>
+
+#include "config.h"
+#include "engine.h"
+#include "idra_msgs.h"
+
+/* What the caller asks of the daemon (the command-line options both
+ * idra-core and idra-run take, plus idra-core's own). */
+typedef struct core_options {
+  const char *robot, *net, *state, *lcm_url, *replay, *out;
+  const char *sets[CFG_MAX_SETS]; /* --set arguments (borrowed), --seed's among them */
+  int n_sets;
+  char seed_set[64];              /* storage of --seed's "net.seed=S" */
+  int check, dot, allow_network, quiet;
+  engine_mode mode;               /* what --mode asks for */
+  long long steps;                /* stop after this many agent steps (0: never) */
+} core_options;
+
+/* The option rows core_options_parse understands (getopt_long codes
+ * 'r' 'n' 'S' 's' 'm' 'N' 'e' 'q'); a program lists them in its table. */
+#define CORE_OPTION_ROWS                                                                                         \
+  {"robot", required_argument, 0, 'r'}, {"net", required_argument, 0, 'n'}, {"set", required_argument, 0, 'S'},  \
+      {"state", required_argument, 0, 's'}, {"mode", required_argument, 0, 'm'},                                 \
+      {"steps", required_argument, 0, 'N'}, {"seed", required_argument, 0, 'e'}, {"quiet", no_argument, 0, 'q'}
+
+/* Applies one of CORE_OPTION_ROWS's options. Returns 1 if it took the code,
+ * 0 if the code is not one of them, -1 on a bad value (printed). */
+int core_options_parse(core_options *o, int code, const char *arg);
+
+/* The step being assembled: one message per sensor with the same seq and session. */
+typedef struct core_pending {
+  int active;
+  int64_t seq, session, utime;
+  int have_image, have_joints;
+  idra_image_t image;
+  double joints[CFG_MAX_JOINTS];
+  struct timespec started; /* CLOCK_MONOTONIC when the set's first message came */
+} core_pending;
+
+/* The daemon's state; zero it, fill opt, then core_app_load, _prepare, _attach. */
+typedef struct core_app {
+  core_options opt;
+  cfg_all cfg;
+  engine eng;
+  lcm_t *lcm;                /* borrowed */
+  lcm_eventlog_t *outlog;    /* borrowed: when set, messages go there instead of lcm */
+  lcm_subscription_t *subs[2];
+  char chan_camera[96], chan_joints[96], chan_status[96], chan_joint_cmd[96], chan_motor_cmd[96];
+  int need_image, need_joints, joint_sensor, camera_sensor;
+  idra_msg_limits limits;
+  idra_msg_counters counters;
+  int64_t stale, incomplete;
+  core_pending cur;
+  int64_t last_session, last_seq; /* the step answered last */
+  int answered;
+  uint8_t *cached_cmd;            /* encoded command of that step */
+  int cached_len;
+  const char *cached_chan;
+  long long steps_done;
+  int mode;                       /* engine mode now */
+  char state_path[600];
+  int last_pct;
+  int stop;                       /* set by a step: training done, --steps reached, or a fatal step */
+  int fatal;
+} core_app;
+
+/* Reads the robot and net files with the --set overrides and sizes the
+ * engine into *sz. Returns 0, or 2 (printed). */
+int core_app_load(core_app *a, engine_sizes *sz);
+/* Loads the saved state, starts the engine and checks that --mode can run
+ * on it. Returns 0, 1 (runtime failure) or 2 (bad configuration); printed. */
+int core_app_prepare(core_app *a);
+/* Resolves the channels and subscribes the sensors on lcm; outlog may be
+ * NULL. */
+void core_app_attach(core_app *a, lcm_t *lcm, lcm_eventlog_t *outlog);
+/* Unsubscribes the sensors (later messages are not seen). */
+void core_app_detach(core_app *a);
+/* Drops a sensor set that stayed incomplete past the robot's sensor_timeout_ms. */
+void core_app_poll(core_app *a);
+/* Saves the state (when --state and not random); when says why. 0 or -1. */
+int core_app_save(core_app *a, const char *when);
+/* The saving at exit and the summary; interrupted: stopped by a signal or
+ * a step rather than by the end of a replay. Returns the exit status. */
+int core_app_finish(core_app *a, int interrupted);
+/* Frees what the app owns (not the LCM handle or the log). */
+void core_app_free(core_app *a);
+
+#endif
