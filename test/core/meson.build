@@ -1,5 +1,7 @@
 # idra-core and the experiments, end to end (scripts; udpm tests in their own network namespace).
 lcm_junk = executable('lcm_junk', 'lcm_junk.c', dependencies : idra_msgs_dep)
+# The command messages of a log, one hex line each (runner_test.sh compares two logs with it).
+lcm_commands = executable('lcm_commands', 'lcm_commands.c', dependencies : idra_msgs_dep)
 # Under LeakSanitizer idra-sim's exit would report Mesa's per-context leftovers (not ours).
 core_test_env = ['LSAN_OPTIONS=suppressions=' + meson.project_source_root() / 'test' / 'sim' / 'lsan.supp']
 test('idra_core_config', find_program('config_test.sh'), args : [idra_core_exe, meson.project_source_root()],
@@ -16,15 +18,18 @@ endforeach
 #   experiment2_short (~70 s natively) is in suite exp2_e2e so that the sanitized run of
 #   scripts/test.sh can leave it out (ICA training there is 10-20x slower);
 #   realtime_loop: idra-sim --realtime (no lockstep) with idra-core, the loop keeps up and
-#   nothing is dropped (~25 s: a quick lockstep training, then 300 frames at 20 Hz).
+#   nothing is dropped (~25 s: a quick lockstep training, then 300 frames at 20 Hz);
+#   runner_same_results: idra-run and the three processes over udpm give byte-identical
+#   trained states and commands on short seeds of experiments 1 and 2.
 if get_option('sim')
   foreach t : [
+      ['runner_same_results', 'runner_test.sh', 300, []],
       ['idra_core_daemon', 'daemon_test.sh', 300, []],
       ['experiment1_short', 'exp1_short_test.sh', 300, []],
       ['experiment2_short', 'exp2_short_test.sh', 400, ['exp2_e2e']],
       ['realtime_loop', 'realtime_test.sh', 180, []]]
     test(t[0], find_program(t[1]), args : [meson.project_build_root(), meson.project_source_root()],
-      depends : [idra_core_exe, idra_sim_exe, idra_report_exe, lcm_junk], timeout : t[2], is_parallel : false,
+      depends : [idra_core_exe, idra_sim_exe, idra_report_exe, idra_run_exe, lcm_junk, lcm_commands], timeout : t[2], is_parallel : false,
       env : core_test_env, suite : t[3])
   endforeach
 endif

@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# Runs one session the three-process way: idra-sim --lockstep, idra-core and
+# (with --log) lcm-logger over udpm (ttl=0), with the arguments idra-run
+# takes, so that one session can run through either path:
+#   scripts/multicast_session.sh BUILD --scene S --robot R --net N [--set K=V]... [--seed S]
+#       [--state DIR] [--mode M] [--steps N] [--session ID] [--log OUT.lcmlog]
+#       [--log-channels REGEX] [--snapshot DIR --snapshot-every K] [--quiet]
+# Run it inside a private network namespace (env IDRA_NETNS=1 unshare -rn ...:
+# it then brings up lo with a multicast route); outside one, ttl=0 keeps the
+# packets on this host. Exit status is idra-core's.
+# lcm-logger can lose messages on a loaded machine and at SIGINT (NOTES.md):
+# the script stops it only once the last step's status is in the log.
+set -eu
+build=$1
+shift
+sim_args=() core_args=() log="" chan='.*' steps=""
+while [ $# -gt 0 ]; do
+  case $1 in
+    --scene | --session | --snapshot | --snapshot-every) sim_args+=("$1" "$2"); shift ;;
+    --robot | --net | --set | --seed | --state | --mode) core_args+=("$1" "$2"); shift ;;
+    --steps) steps=$2; core_args+=("$1" "$2"); shift ;;
+    --quiet) core_args+=("$1") ;;
+    --log) log=$2; shift ;;
+    --log-channels) chan=$2; shift ;;
+    *) echo "multicast_session.sh: unknown option $1" >&2; exit 2 ;;
+  esac
+  shift
+done
+url='udpm://239.255.76.67:7667?ttl=0'
+if [ "${IDRA_NETNS:-}" = 1 ]; then ip link set lo up; ip route add 224.0.0.0/4 dev lo; fi
+logpid=""
+if [ -n "$log" ]; then
+  # a bigger socket buffer for the logger (four camera frames overflowed the default)
+  lcm-logger --lcm-url="$url&recv_buf_size=4194304" -q -c "$chan" -f "$log" > "$log.logger.txt" 2>&1 &
+  logpid=$!
+  sleep 0.5 # lcm-logger says nowhere that it listens
+fi
+"$build/tools/idra-core/idra-core" "${core_args[@]}" --lcm-url "$url" &
+corepid=$!
+# idra-sim republishes step 0 until idra-core answers; with --steps it publishes the step after the last one too
+"$build/sim/idra-sim" --lockstep --lcm-url "$url" ${steps:+--steps $((steps + 1))} "${sim_args[@]}" &
+simpid=$!
+rc=0
+wait $corepid || rc=$?
+kill $simpid 2>/dev/null || true
+wait $simpid 2>/dev/null || true
+if [ -n "$logpid" ]; then
+  if [ -n "$steps" ]; then
+    for _ in $(seq 1 100); do
+      last=$("$build/tools/idra-report/idra-report" count "$log" IDRA_STATUS 2>/dev/null | awk '{print $2}')
+      [ "${last:--1}" -ge $((steps - 1)) ] && break
+      sleep 0.1
+    done
+  fi
+  sleep 0.3
+  kill -INT $logpid
+  wait $logpid 2>/dev/null || true
+fi
+exit $rc
