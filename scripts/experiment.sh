@@ -1,13 +1,17 @@
 #!/usr/bin/env bash
 # Runs one of the thesis's experiments end to end on the simulated NAO:
 #   scripts/experiment.sh exp1|exp1_spectrum|exp2 [--short] [--out DIR] [--seed S] [--build DIR]
-#                         [--set S.K=V ...] [--preset best|faithful|thesis]
+#                         [--set S.K=V ...] [--preset best|faithful|thesis] [--fast]
 # For each seed (0-4, or the one given) it starts idra-sim (lockstep),
 # idra-core and lcm-logger over LCM in a private network namespace
 # (unshare -rn: nothing can leave the machine; ttl=0 otherwise), runs the
 # thesis protocol, stops everything cleanly (after the last step is in the
 # log), then idra-report computes the metrics and tools/plot draws the
-# figures into DIR.
+# figures into DIR. With --fast each session runs in one process instead,
+# idra-run (the simulator and idra-core on one in-process memq:// handle,
+# the log written by idra-run itself: same commands, nothing lost, several
+# times faster); the three-process path stays the default because it is
+# the one the robot uses.
 #
 # exp1 (§5.1): train-net session (ICA on views of the black board A at
 # uniformly random gazes), then the three phases of the scene
@@ -28,7 +32,7 @@ root=$(pwd)
 
 exp=${1:-}
 shift || true
-short=0 out="" seeds="0 1 2 3 4" build=build extra=() preset=""
+short=0 out="" seeds="0 1 2 3 4" build=build extra=() preset="" fast=0
 while [ $# -gt 0 ]; do
   case $1 in
     --short) short=1 ;;
@@ -37,6 +41,7 @@ while [ $# -gt 0 ]; do
     --build) build=$2; shift ;;
     --set) extra+=(--set "$2"); shift ;;
     --preset) preset=$2; shift ;;
+    --fast) fast=1 ;;
     *) echo "experiment.sh: unknown option $1" >&2; exit 2 ;;
   esac
   shift
@@ -44,7 +49,7 @@ done
 case $exp in
   exp1|exp1_spectrum) net=config/nets/$exp.ini ;;
   exp2) net=config/nets/exp2.ini ;;
-  *) echo "usage: scripts/experiment.sh exp1|exp1_spectrum|exp2 [--short] [--out DIR] [--seed S] [--preset P]" >&2; exit 2 ;;
+  *) echo "usage: scripts/experiment.sh exp1|exp1_spectrum|exp2 [--short] [--out DIR] [--seed S] [--preset P] [--fast]" >&2; exit 2 ;;
 esac
 robot=config/robots/nao_sim.ini
 if [ -n "$preset" ]; then
@@ -58,10 +63,11 @@ out=$(cd "$out" && pwd)
 core=$root/$build/tools/idra-core/idra-core
 sim=$root/$build/sim/idra-sim
 report=$root/$build/tools/idra-report/idra-report
-for p in "$core" "$sim" "$report"; do
+runner=$root/$build/tools/idra-run/idra-run
+for p in "$core" "$sim" "$report" $([ $fast = 1 ] && echo "$runner" || true); do
   [ -x "$p" ] || { echo "experiment.sh: $p is not built (ninja -C $build)" >&2; exit 2; }
 done
-command -v lcm-logger >/dev/null || { echo "experiment.sh: lcm-logger missing (liblcm-bin)" >&2; exit 2; }
+[ $fast = 1 ] || command -v lcm-logger >/dev/null || { echo "experiment.sh: lcm-logger missing (liblcm-bin)" >&2; exit 2; }
 
 url='udpm://239.255.76.67:7667?ttl=0'
 # The logger gets a bigger socket buffer (the kernel caps it at
@@ -158,6 +164,23 @@ run() { # name mode state
 run run run "\$dir/state"
 run random random "\$dir/trained"
 EOF
+  # --fast: one seed through idra-run, the sessions of run_seed.sh in the same order
+  fast_seed_exp2() { # seed dir
+    local s=$1 dir=$2 m
+    local args=(--scene "$out/scene.ini" --robot $robot --net $net ${sets[@]+"${sets[@]}"} --seed "$s")
+    rm -rf "$dir/state" "$dir/trained" "$dir/run.lcmlog" "$dir/random.lcmlog" "$dir/frames"
+    for m in train-net train-motor; do
+      "$runner" "${args[@]}" --session $((1000 + s)) --state "$dir/state" --mode $m > "$dir/run_$m.log" 2>&1 ||
+        { cat "$dir/run_$m.log" >&2; return 1; }
+    done
+    cp -r "$dir/state" "$dir/trained"
+    local chan='IDRA_(JOINT_STATE|SIM_TRUTH|STATUS|MOTOR_COMMAND)'
+    "$runner" "${args[@]}" --session $((2000 + s)) --state "$dir/state" --mode run --steps $steps --log "$dir/run.lcmlog" \
+      --log-channels "$chan" --snapshot "$dir/frames" --snapshot-every 10 > "$dir/run_run.log" 2>&1 ||
+      { cat "$dir/run_run.log" >&2; return 1; }
+    "$runner" "${args[@]}" --session $((2000 + s)) --state "$dir/trained" --mode random --steps $steps \
+      --log "$dir/random.lcmlog" --log-channels "$chan" > "$dir/run_random.log" 2>&1 || { cat "$dir/run_random.log" >&2; return 1; }
+  }
   status=0
   t0=$(date +%s)
   pairs=() kept=()
@@ -165,7 +188,8 @@ EOF
     dir=$out/seed$s
     mkdir -p "$dir"
     ts=$(date +%s)
-    run_seed "$s" "$dir" "run.lcmlog random.lcmlog" || { status=1; continue; }
+    if [ $fast = 1 ]; then fast_seed_exp2 "$s" "$dir" || exit 1
+    else run_seed "$s" "$dir" "run.lcmlog random.lcmlog" || { status=1; continue; }; fi
     echo "seed $s: training, $steps run and $steps random steps in $(( $(date +%s) - ts )) s"
     pairs+=("$s=$dir/run.lcmlog,$dir/random.lcmlog")
     kept+=("$s")
@@ -232,6 +256,18 @@ sleep 0.3
 kill -INT \$logpid; wait \$logpid 2>/dev/null || true
 EOF
 
+# --fast: one seed through idra-run (seed dir, log the camera too: 1 or 0)
+fast_seed_exp1() {
+  local s=$1 dir=$2 chan='.*'
+  [ "$3" = 1 ] || chan='IDRA_(JOINT_STATE|SIM_TRUTH|STATUS|JOINT_COMMAND|MOTOR_COMMAND)'
+  local args=(--robot $robot --net $net "${sets[@]}" --seed "$s" --state "$dir/state")
+  rm -rf "$dir/state" "$dir/run.lcmlog"
+  "$runner" --scene "$out/scene_train.ini" --session $((1000 + s)) "${args[@]}" --mode train-net > "$dir/run_train.log" 2>&1 ||
+    { cat "$dir/run_train.log" >&2; return 1; }
+  "$runner" --scene "$out/scene_run.ini" --session $((2000 + s)) "${args[@]}" --mode run --steps $steps --quiet \
+    --log "$dir/run.lcmlog" --log-channels "$chan" > "$dir/run_run.log" 2>&1 || { cat "$dir/run_run.log" >&2; return 1; }
+}
+
 pairs=()
 first=1
 kept=()
@@ -241,7 +277,8 @@ for s in $seeds; do
   dir=$out/seed$s
   mkdir -p "$dir"
   ts=$(date +%s)
-  run_seed "$s" "$dir" run.lcmlog "$first" || { status=1; continue; }
+  if [ $fast = 1 ]; then fast_seed_exp1 "$s" "$dir" "$first" || exit 1
+  else run_seed "$s" "$dir" run.lcmlog "$first" || { status=1; continue; }; fi
   echo "seed $s: $((steps)) steps in $(( $(date +%s) - ts )) s"
   pairs+=("$s=$dir/run.lcmlog")
   kept+=("$s")
