@@ -4,9 +4,9 @@
 # seed of experiment 1 (train-net, then 300 run steps over the three
 # phases) and one of experiment 2 (train-net, train-motor, 300 run steps),
 # small trainings (200-600 samples). Asserts that the two paths' trained states and the
-# command payloads of their logs are byte-identical. args: BUILD SRC
+# command payloads of their logs are byte-identical. args: BUILD SRC [exp1|exp2] (default both)
 set -eu
-build=$(cd "$1" && pwd) src=$(cd "$2" && pwd)
+build=$(cd "$1" && pwd) src=$(cd "$2" && pwd) which=${3:-both}
 out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
 cd "$src"
 run=$build/tools/idra-run/idra-run cmds=$build/test/core/lcm_commands
@@ -41,6 +41,7 @@ same_state() { # EXP STAGE: the states saved by the trainings
     { echo "FAIL: $1: states after $2 differ"; fail=1; }
 }
 
+if [ $which != exp2 ]; then
 # Experiment 1: the training scene shows board A only; the run scene has the
 # three phases, 100 steps each (as scripts/experiment.sh rescales them).
 awk 'BEGIN{p=0} /^\[phase\]/{p++} p<=1{print}' config/scenes/exp1.ini > "$out/exp1_train.ini"
@@ -57,6 +58,8 @@ for p in fast multicast; do
 done
 same_state exp1 trained
 same_commands exp1
+fi
+[ $which != exp1 ] || exit $fail
 
 # Experiment 2: net training, motor training, the run.
 net=(--robot $robot --net config/nets/exp2.ini --seed 0 --set behavior:right_arm.train_samples=200)

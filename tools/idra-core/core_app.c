@@ -4,6 +4,7 @@
 #include "core_app.h"
 
 #include <errno.h>
+#include <signal.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -479,4 +480,25 @@ void core_app_free(core_app *a) {
   a->cached_cmd = NULL;
   engine_free(&a->eng);
   cfg_free(&a->cfg);
+}
+
+volatile sig_atomic_t core_stop_signal, core_save_signal;
+static void on_stop(int sig) {
+  (void)sig;
+  core_stop_signal = 1;
+}
+static void on_usr1(int sig) {
+  (void)sig;
+  core_save_signal = 1;
+}
+
+void core_signals_install(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_stop;
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  sa.sa_handler = on_usr1;
+  sigaction(SIGUSR1, &sa, NULL);
+  signal(SIGPIPE, SIG_IGN);
 }

@@ -10,6 +10,7 @@
 #include <getopt.h>
 #include <lcm/eventlog.h>
 #include <lcm/lcm.h>
+#include <signal.h>
 #include <stdint.h>
 #include <time.h>
 
@@ -95,6 +96,11 @@ int core_app_save(core_app *a, const char *when);
 /* The saving at exit and the summary; interrupted: stopped by a signal or
  * a step rather than by the end of a replay. Returns the exit status. */
 int core_app_finish(core_app *a, int interrupted);
+/* Set by SIGINT/SIGTERM (stop, saving) and SIGUSR1 (save now) once
+ * core_signals_install has run; the loop reads and clears them. */
+extern volatile sig_atomic_t core_stop_signal, core_save_signal;
+/* Installs those handlers and ignores SIGPIPE. */
+void core_signals_install(void);
 /* Frees what the app owns (not the LCM handle or the log). */
 void core_app_free(core_app *a);
 

@@ -5,7 +5,6 @@
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <getopt.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -38,16 +37,6 @@ static const char usage[] =
     "  --help              this text\n"
     "Signals: SIGUSR1 saves now; SIGINT/SIGTERM save and exit.\n"
     "Exit status: 0 done, 1 runtime failure, 2 bad arguments or configuration (nothing started).\n";
-
-static volatile sig_atomic_t stop_flag, save_flag;
-static void on_stop(int sig) {
-  (void)sig;
-  stop_flag = 1;
-}
-static void on_usr1(int sig) {
-  (void)sig;
-  save_flag = 1;
-}
 
 static int parse_args(int argc, char **argv, core_options *o) {
   static const struct option longopts[] = {
@@ -121,19 +110,12 @@ int main(int argc, char **argv) {
   }
   core_app_attach(&a, lcm, outlog);
 
-  struct sigaction sa;
-  memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_stop;
-  sigaction(SIGINT, &sa, NULL);
-  sigaction(SIGTERM, &sa, NULL);
-  sa.sa_handler = on_usr1;
-  sigaction(SIGUSR1, &sa, NULL);
-  signal(SIGPIPE, SIG_IGN);
+  core_signals_install();
   if (!a.opt.quiet)
     fprintf(stderr, "idra-core: %s on %s, mode %s, listening on %s\n", a.cfg.net.name, a.cfg.robot.name,
             a.opt.mode == ENGINE_RANDOM ? "random (baseline)" : a.mode == ENGINE_TRAIN_NET ? "train-net"
                                      : a.mode == ENGINE_TRAIN_MOTOR ? "train-motor" : "run", url);
-  while (!stop_flag && !a.stop && !a.fatal) {
+  while (!core_stop_signal && !a.stop && !a.fatal) {
     rc = lcm_handle_timeout(lcm, 100);
     if (rc < 0) {
       if (a.opt.replay) break; /* end of the log */
@@ -143,12 +125,12 @@ int main(int argc, char **argv) {
       break;
     }
     if (!a.opt.replay) core_app_poll(&a);
-    if (save_flag) {
-      save_flag = 0;
+    if (core_save_signal) {
+      core_save_signal = 0;
       core_app_save(&a, "SIGUSR1");
     }
   }
-  rc = core_app_finish(&a, stop_flag || a.stop);
+  rc = core_app_finish(&a, core_stop_signal || a.stop);
   core_app_free(&a);
   if (outlog) lcm_eventlog_destroy(outlog);
   lcm_destroy(lcm);

@@ -10,7 +10,6 @@
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <getopt.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -59,16 +58,6 @@ typedef struct run_log {
   int failed;
   long long events;
 } run_log;
-
-static volatile sig_atomic_t stop_flag, save_flag;
-static void on_stop(int sig) {
-  (void)sig;
-  stop_flag = 1;
-}
-static void on_usr1(int sig) {
-  (void)sig;
-  save_flag = 1;
-}
 
 /* Every message on the logged channels, in the order the handle delivers
  * them (memq:// is first in, first out: the order they were published). */
@@ -128,13 +117,13 @@ static int drain(lcm_t *lcm) {
 static int run_session(sim_app *s, core_app *c, lcm_t *lcm) {
   int repeats = 0;
   if (sim_app_publish(s, true)) return 1;
-  while (!stop_flag && !c->stop && !c->fatal) {
+  while (!core_stop_signal && !c->stop && !c->fatal) {
     int got = lcm_handle_timeout(lcm, 0);
     if (got < 0 && errno != EINTR) return fprintf(stderr, "idra-run: lcm_handle failed\n"), 1;
     if (got != 0) continue;
     /* Nothing queued: the daemon has answered step k (or will not). */
-    if (save_flag) {
-      save_flag = 0;
+    if (core_save_signal) {
+      core_save_signal = 0;
       core_app_save(c, "SIGUSR1");
     }
     if (s->cmd.kind != SIM_CMD_NONE) {
@@ -191,19 +180,13 @@ int main(int argc, char **argv) {
   core_app_attach(&c, lcm, NULL);
   sim_app_attach(&s, lcm);
 
-  struct sigaction sa;
-  memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_stop;
-  sigaction(SIGINT, &sa, NULL);
-  sigaction(SIGTERM, &sa, NULL);
-  sa.sa_handler = on_usr1;
-  sigaction(SIGUSR1, &sa, NULL);
+  core_signals_install();
   if (!o.core.quiet)
     fprintf(stderr, "idra-run: %s on %s in %s, session %lld, in one process (memq://)\n", c.cfg.net.name,
             c.cfg.robot.name, s.opt.scene, (long long)s.session);
 
   rc = run_session(&s, &c, lcm);
-  int core_rc = core_app_finish(&c, stop_flag || c.stop);
+  int core_rc = core_app_finish(&c, core_stop_signal || c.stop);
   sim_app_summary(&s, 0);
   if (log.log) {
     lcm_eventlog_destroy(log.log);
