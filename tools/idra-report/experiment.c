@@ -252,8 +252,8 @@ static int write_scene(const experiment *x, const char *path, char (*boards)[32]
     if (out) fclose(out);
     return -1;
   }
-  fprintf(out, "; written by idra-report experiment from %s (scene %s): its phases are the experiment's\n", x->file,
-          x->scene);
+  /* (short lines: the scene reader refuses lines over ~200 characters) */
+  fprintf(out, "; written by idra-report experiment: the scene with the experiment's phases\n");
   char line[1024];
   int in_phase = 0;
   while (fgets(line, sizeof line, in)) {
