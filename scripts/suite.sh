@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # The variant suite of experiment 1 (issue 13): every experiment file of
 # config/experiments/variants (a variant scene x a feed), through
-# scripts/experiment.sh, JOBS at a time, then `idra-report suite` prints and
+# scripts/experiment.sh --fast (idra-run: one process, nothing lost;
+# --multicast for the three-process path), JOBS at a time, then `idra-report suite` prints and
 # writes the R1-R4 table (OUT/suite.tsv, suite.json) and tools/plot/suite.py
 # draws OUT/suite.png.
-#   scripts/suite.sh [--short] [--split development|held-out] [--feed gray|spectrum] [--jobs N]
+#   scripts/suite.sh [--short] [--split development|held-out] [--feed gray|spectrum] [--jobs N] [--multicast]
 #                    [--out DIR] [--seed "S ..."] [--set S.K=V ...] [--build DIR]
 # One configuration for every variant: --set applies to all of them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-short=() split="" feed="" jobs=2 out=build/suite seeds=() sets=() build=build
+short=() split="" feed="" jobs=2 path=(--fast) out=build/suite seeds=() sets=() build=build
 while [ $# -gt 0 ]; do
   case $1 in
     --short) short=(--short) ;;
@@ -20,6 +21,7 @@ while [ $# -gt 0 ]; do
     --seed) seeds=(--seed "$2"); shift ;;
     --set) sets+=(--set "$2"); shift ;;
     --build) build=$2; shift ;;
+    --multicast) path=() ;;
     *) echo "suite.sh: unknown option $1" >&2; exit 2 ;;
   esac
   shift
@@ -49,7 +51,7 @@ run_one() {
 }
 export -f run_one
 printf '%s\n' "${files[@]}" |
-  xargs -P "$jobs" -I{} bash -c 'run_one "$@"' _ {} ${short[@]+"${short[@]}"} ${seeds[@]+"${seeds[@]}"} ${sets[@]+"${sets[@]}"}
+  xargs -P "$jobs" -I{} bash -c 'run_one "$@"' _ {} ${path[@]+"${path[@]}"} ${short[@]+"${short[@]}"} ${seeds[@]+"${seeds[@]}"} ${sets[@]+"${sets[@]}"}
 echo "suite: $(( $(date +%s) - t0 )) s for ${#files[@]} experiments"
 status=0
 "$report" suite "$out" || status=1

@@ -15,7 +15,7 @@ static const char *const METRICS[SUITE_METRICS] = {"r1", "r2", "r3", "r4"};
 /* One experiment run of the suite: DIR/NAME/ with experiment.ini and summary.tsv. */
 typedef struct suite_run {
   char dir[512];
-  char name[64], split[32], class_name[64], target[32], feed[64];
+  char name[64], variant[64], split[32], class_name[64], target[32], feed[64];
   double med[SUITE_METRICS], lo[SUITE_METRICS], hi[SUITE_METRICS];
   int seeds;
 } suite_run;
@@ -40,7 +40,7 @@ static int read_summary(const char *dir, suite_run *r) {
   return found == (1 << SUITE_METRICS) - 1 ? 0 : -1;
 }
 
-/* The feed a net file gives: its [module] input filter, named by the file's base name. */
+/* The net a run used, by its file's base name (exp1: the gray feed, exp1_spectrum: the spectrum feed). */
 static void feed_of(const char *net, char *out, size_t n) {
   const char *b = strrchr(net, '/');
   b = b ? b + 1 : net;
@@ -86,6 +86,7 @@ int suite_report(const char *dir) {
     snprintf(r->class_name, sizeof r->class_name, "%s", x.class_name[0] ? x.class_name : "-");
     snprintf(r->target, sizeof r->target, "%s", x.target >= 0 ? sim_shape_kind_name((sim_shape_kind)x.target) : "?");
     feed_of(x.net, r->feed, sizeof r->feed);
+    feed_of(x.scene, r->variant, sizeof r->variant); /* the variant: its scene, whatever the net */
     n++;
   }
   closedir(d);
@@ -97,18 +98,18 @@ int suite_report(const char *dir) {
   snprintf(path, sizeof path, "%s/suite.json", dir);
   FILE *j = fopen(path, "w");
   if (!t || !j) return fprintf(stderr, "idra-report: suite: cannot write in %s\n", dir), 1;
-  fprintf(t, "name\tsplit\tclass\ttarget\tfeed\tseeds");
+  fprintf(t, "name\tvariant\tsplit\tclass\ttarget\tnet\tseeds");
   for (int k = 0; k < SUITE_METRICS; k++) fprintf(t, "\t%s\t%s_min\t%s_max", METRICS[k], METRICS[k], METRICS[k]);
   fputc('\n', t);
   fprintf(j, "{\n  \"runs\": [\n");
-  printf("%-24s %-11s %-10s %-9s %-14s %5s  %-20s %-20s %-20s %-20s\n", "variant", "split", "class", "target", "feed",
+  printf("%-30s %-11s %-20s %-9s %-14s %5s  %-20s %-20s %-20s %-20s\n", "run", "split", "class", "target", "net",
          "seeds", "R1 median [min,max]", "R2", "R3", "R4");
   for (int i = 0; i < n; i++) {
     const suite_run *r = &runs[i];
-    fprintf(t, "%s\t%s\t%s\t%s\t%s\t%d", r->name, r->split, r->class_name, r->target, r->feed, r->seeds);
-    fprintf(j, "    {\"name\": \"%s\", \"split\": \"%s\", \"class\": \"%s\", \"target\": \"%s\", \"feed\": \"%s\", \"seeds\": %d",
-            r->name, r->split, r->class_name, r->target, r->feed, r->seeds);
-    printf("%-24s %-11s %-10s %-9s %-14s %5d ", r->name, r->split, r->class_name, r->target, r->feed, r->seeds);
+    fprintf(t, "%s\t%s\t%s\t%s\t%s\t%s\t%d", r->name, r->variant, r->split, r->class_name, r->target, r->feed, r->seeds);
+    fprintf(j, "    {\"name\": \"%s\", \"variant\": \"%s\", \"split\": \"%s\", \"class\": \"%s\", \"target\": \"%s\", \"net\": \"%s\", \"seeds\": %d",
+            r->name, r->variant, r->split, r->class_name, r->target, r->feed, r->seeds);
+    printf("%-30s %-11s %-20s %-9s %-14s %5d ", r->name, r->split, r->class_name, r->target, r->feed, r->seeds);
     for (int k = 0; k < SUITE_METRICS; k++) {
       fprintf(t, "\t%.6g\t%.6g\t%.6g", r->med[k], r->lo[k], r->hi[k]);
       fprintf(j, ", \"%s\": {\"median\": %.6g, \"min\": %.6g, \"max\": %.6g}", METRICS[k], r->med[k], r->lo[k], r->hi[k]);
@@ -117,6 +118,7 @@ int suite_report(const char *dir) {
       printf(" %-20s", cell);
     }
     fprintf(j, "}%s\n", i + 1 < n ? "," : "");
+    fputc('\n', t);
     putchar('\n');
   }
   fprintf(j, "  ]\n}\n");

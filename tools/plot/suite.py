@@ -24,16 +24,16 @@ def main():
         rows = list(csv.DictReader(f, delimiter="\t"))
     if not rows:
         sys.exit(f"{folder}/suite.tsv: no runs")
-    variants = sorted({(r["split"], r["name"]) for r in rows})
-    feeds = sorted({r["feed"] for r in rows})
+    variants = sorted({(r["split"], r["variant"]) for r in rows})
+    feeds = sorted({r["net"] for r in rows})
     x_of = {v: i for i, v in enumerate(variants)}
     fig, axes = plt.subplots(len(METRICS), 1, figsize=(max(6, 0.55 * len(variants) + 2), 2.2 * len(METRICS)),
                              sharex=True)
     width = 0.8 / len(feeds)
     for ax, (key, title, target) in zip(axes, METRICS):
         for fi, feed in enumerate(feeds):
-            pts = [r for r in rows if r["feed"] == feed]
-            xs = [x_of[(r["split"], r["name"])] - 0.4 + width * (fi + 0.5) for r in pts]
+            pts = [r for r in rows if r["net"] == feed]
+            xs = [x_of[(r["split"], r["variant"])] - 0.4 + width * (fi + 0.5) for r in pts]
             med = [float(r[key]) for r in pts]
             lo = [float(r[key]) - float(r[key + "_min"]) for r in pts]
             hi = [float(r[key + "_max"]) - float(r[key]) for r in pts]
@@ -41,6 +41,8 @@ def main():
         ax.axhline(target, color="0.4", ls="--", lw=0.8)
         ax.axhline(1.0, color="0.7", lw=0.6)
         ax.set_yscale("symlog", linthresh=1.0)
+        ax.set_yticks([0, 0.5, 1, 2, 5, 10, 20, 50])
+        ax.set_yticklabels(["0", "0.5", "1", "2", "5", "10", "20", "50"])
         ax.set_title(title, loc="left")
         held = [i for (split, _), i in x_of.items() if split == "held-out"]
         for i in held:
