@@ -49,4 +49,9 @@ check seeds "$head
 seeds = 0 x" "[experiment] seeds: '0 x' is not a list of seeds >= 0"
 check wrong_kind "${head/new_goals/new_movements}
 target = star" "wrong_kind.ini:6: [experiment] target: only for new_goals experiment sections"
+# The README's reference of experiment-file keys is the key tables' (idra-report reference).
+"$report" reference > "$tmp/ref.md"
+awk '/<!-- experiment-keys:begin/{f=1;next} /<!-- experiment-keys:end/{f=0} f' "$src/README.md" > "$tmp/readme.md"
+cmp -s "$tmp/ref.md" "$tmp/readme.md" && echo "ok: README experiment keys match the key tables" ||
+  { echo "FAIL: README experiment keys differ from idra-report reference:"; diff "$tmp/readme.md" "$tmp/ref.md" | head; fail=1; }
 exit $fail

@@ -22,6 +22,8 @@ endforeach
 #   scripts/test.sh can leave it out (ICA training there is 10-20x slower);
 #   realtime_loop: idra-sim --realtime (no lockstep) with idra-core, the loop keeps up and
 #   nothing is dropped (~25 s: a quick lockstep training, then 300 frames at 20 Hz);
+#   variants_short: two suite variants (development and held-out, targets circle and
+#   hexagon) through experiment.sh FILE --fast --short, then idra-report suite (~15 s);
 #   runner_same_exp1/exp2: idra-run and the three processes over udpm give byte-identical
 #   trained states and commands on a short seed (~15 s / ~25 s natively; exp2's trainings
 #   are in suite exp2_e2e, too slow sanitized).
@@ -32,7 +34,8 @@ if get_option('sim')
       ['idra_core_daemon', 'daemon_test.sh', 300, [], []],
       ['experiment1_short', 'exp1_short_test.sh', 300, [], []],
       ['experiment2_short', 'exp2_short_test.sh', 400, ['exp2_e2e'], []],
-      ['realtime_loop', 'realtime_test.sh', 180, [], []]]
+      ['realtime_loop', 'realtime_test.sh', 180, [], []],
+      ['variants_short', 'variants_short_test.sh', 300, [], []]]
     test(t[0], find_program(t[1]), args : [meson.project_build_root(), meson.project_source_root()] + t[4],
       depends : [idra_core_exe, idra_sim_exe, idra_report_exe, idra_run_exe, lcm_junk, lcm_commands], timeout : t[2], is_parallel : false,
       env : core_test_env, suite : t[3])

@@ -51,6 +51,7 @@ static const char usage[] =
     "       idra-report experiment FILE [--get KEY | --scenes DIR [--short]]\n"
     "                        (check an experiment file; print it, one value, or write its two scenes)\n"
     "       idra-report suite DIR                     (the R1-R4 table of every experiment run in DIR)\n"
+    "       idra-report reference                     (the keys of experiment files, Markdown)\n"
     "       idra-report exp1 --robot R --net N [--set S.K=V ...] --scene SCENE --out DIR\n"
     "                        [--experiment FILE] [--commit C] [--prefix P] SEED=LOG ...\n"
     "       idra-report exp2 --robot R --net N [--set S.K=V ...] --out DIR [--commit C] [--prefix P]\n"
@@ -692,6 +693,12 @@ int main(int argc, char **argv) {
   if (argc >= 4 && !strcmp(argv[1], "count")) return cmd_count(argv[2], argv[3]);
   if (argc >= 3 && !strcmp(argv[1], "experiment")) return cmd_experiment(argc - 2, argv + 2);
   if (argc == 3 && !strcmp(argv[1], "suite")) return suite_report(argv[2]);
+  if (argc == 2 && !strcmp(argv[1], "reference")) { /* the experiment files' keys (README) */
+    size_t n;
+    const key_table *const *t = experiment_tables(&n);
+    keys_markdown(stdout, t, n);
+    return 0;
+  }
   if (argc >= 2 && !strcmp(argv[1], "exp1")) return cmd_exp1(argc - 2, argv + 2);
   if (argc >= 2 && !strcmp(argv[1], "exp2")) return cmd_exp2(argc - 2, argv + 2);
   fputs(usage, stderr);
