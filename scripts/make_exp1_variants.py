@@ -159,13 +159,17 @@ def shape_contains(s, x, y):
     if kind == "cross":
         t = r / 3
         return (abs(lx) < r and abs(ly) < t) or (abs(lx) < t and abs(ly) < r)
-    poly = local_polygon(kind, r)
+    return point_in_polygon(local_polygon(kind, r), lx, ly)
+
+
+def point_in_polygon(poly, x, y):
+    """Even-odd rule: is (x, y) inside the polygon (a list of vertices)?"""
     inside = False
     j = len(poly) - 1
     for i in range(len(poly)):
         xi, yi = poly[i]
         xj, yj = poly[j]
-        if (yi > ly) != (yj > ly) and lx < (xj - xi) * (ly - yi) / (yj - yi) + xi:
+        if (yi > y) != (yj > y) and x < (xj - xi) * (y - yi) / (yj - yi) + xi:
             inside = not inside
         j = i
     return inside
@@ -198,15 +202,7 @@ REACH = reach_polygon()
 
 
 def reachable(x, y):
-    inside = False
-    j = len(REACH) - 1
-    for i in range(len(REACH)):
-        xi, yi = REACH[i]
-        xj, yj = REACH[j]
-        if (yi > y) != (yj > y) and x < (xj - xi) * (y - yi) / (yj - yi) + xi:
-            inside = not inside
-        j = i
-    return inside
+    return point_in_polygon(REACH, x, y)
 
 
 # ---- the saturation instinct with a shape at the view centre ------------
