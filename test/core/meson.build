@@ -35,7 +35,7 @@ if get_option('sim')
       ['experiment1_short', 'exp1_short_test.sh', 300, [], []],
       ['experiment2_short', 'exp2_short_test.sh', 400, ['exp2_e2e'], []],
       ['realtime_loop', 'realtime_test.sh', 180, [], []],
-      ['variants_short', 'variants_short_test.sh', 300, [], []]]
+      ['variants_short', 'variants_short_test.sh', 300, ['variants_e2e'], []]]
     test(t[0], find_program(t[1]), args : [meson.project_build_root(), meson.project_source_root()] + t[4],
       depends : [idra_core_exe, idra_sim_exe, idra_report_exe, idra_run_exe, lcm_junk, lcm_commands], timeout : t[2], is_parallel : false,
       env : core_test_env, suite : t[3])
