@@ -168,6 +168,19 @@ int report_net_check(const cfg_all *cfg, const engine_sizes *sz, FILE *out, FILE
   return 0;
 }
 
+/* A DOT tooltip listing every key of table t (for sections of this kind) with its value in base. */
+static void dot_tooltip(FILE *out, const key_table *t, const void *base, int kind) {
+  fputs(", tooltip=\"", out);
+  for (size_t k = 0, first = 1; k < t->n_keys; k++) {
+    if (!keys_applies(t, &t->keys[k], kind) || t->keys[k].type == KEY_TEXT) continue;
+    char v[128];
+    keys_format(&t->keys[k], base, v, sizeof v);
+    fprintf(out, "%s%s = %s", first ? "" : "\\n", t->keys[k].name, v);
+    first = 0;
+  }
+  fputc('"', out);
+}
+
 int report_net_dot(const cfg_all *cfg, FILE *out) {
   const cfg_robot *r = &cfg->robot;
   const cfg_net *net = &cfg->net;
@@ -189,10 +202,13 @@ int report_net_dot(const cfg_all *cfg, FILE *out) {
   for (int layer = 1; layer <= net->n_layers; layer++) {
     fprintf(out, "  subgraph cluster_layer%d {\n    label=\"layer %d\";\n", layer, layer);
     for (int m = 0; m < net->n_modules; m++)
-      if (net->modules[m].layer == layer)
-        fprintf(out, "    \"m_%s\" [shape=ellipse, label=\"%s\\n%zu -> %u\"%s];\n", net->modules[m].name,
+      if (net->modules[m].layer == layer) {
+        fprintf(out, "    \"m_%s\" [shape=ellipse, label=\"%s\\n%zu -> %u\"%s", net->modules[m].name,
                 net->modules[m].name, net->modules[m].dim, net->modules[m].p.kmeans.max_clusters,
                 m == net->output ? ", peripheries=2" : "");
+        dot_tooltip(out, &param_im_keys, &net->modules[m].p, -1); /* the module's keys, from its table */
+        fputs("];\n", out);
+      }
     fprintf(out, "  }\n");
   }
   for (int m = 0; m < net->n_modules; m++) {
@@ -213,8 +229,11 @@ int report_net_dot(const cfg_all *cfg, FILE *out) {
   for (int i = 0; i < net->n_behaviors; i++) {
     const cfg_net_behavior *b = &net->behaviors[i];
     const cfg_robot_behavior *rb = &r->behaviors[b->robot_behavior];
-    fprintf(out, "  \"b_%s\" [shape=hexagon, label=\"%s\\n%s\"];\n", b->name, b->name,
+    fprintf(out, "  \"b_%s\" [shape=hexagon, label=\"%s\\n%s\"", b->name, b->name,
             rb->kind == PARAM_BEHAVIOR_GAZE ? "gaze" : key_value_name(idra_motor_preset_names, b->preset));
+    if (rb->kind == PARAM_BEHAVIOR_GAZE) dot_tooltip(out, &param_gaze_keys, &rb->gaze, rb->kind);
+    else dot_tooltip(out, &param_motor_net_keys, &b->motor, rb->kind);
+    fputs("];\n", out);
     fprintf(out, "  \"m_%s\" -> \"b_%s\" [color=blue, label=\"relevant\"];\n", net->modules[b->signal_module].name, b->name);
     if (rb->kind == PARAM_BEHAVIOR_DYNAMIC && b->motor.state_source != IDRA_STATE_JOINTS)
       fprintf(out, "  \"m_%s\" -> \"b_%s\" [label=\"state\"];\n",
