@@ -39,9 +39,6 @@ done
 echo "suite: ${#files[@]} experiments, $jobs at a time, into $out"
 t0=$(date +%s)
 export out build
-# llvmpipe's render threads only contend with the other job on 2 cores: one
-# thread renders the same pixels (the suite's numbers are unchanged) ~12 % faster.
-export LP_NUM_THREADS=${LP_NUM_THREADS:-0}
 # one experiment: its log in OUT/NAME.log, its results in OUT/NAME/
 run_one() {
   local f=$1; shift
