@@ -129,3 +129,23 @@ int ini_get_real_list(ini_section *s, const char *key, ini_presence p, double *o
   *count = n;
   return 0;
 }
+
+int ini_split_words(const char *text, char *out, size_t cap, int max, const char **bad, size_t *bad_len) {
+  int n = 0;
+  for (const char *c = text ? text : ""; *c;) {
+    while (*c == ' ' || *c == '\t' || *c == ',') c++;
+    if (!*c) break;
+    size_t len = strcspn(c, " \t,");
+    if (n == max) return -1;
+    if (len >= cap) {
+      if (bad) *bad = c;
+      if (bad_len) *bad_len = len;
+      return -2;
+    }
+    memcpy(out + (size_t)n * cap, c, len);
+    out[(size_t)n * cap + len] = '\0';
+    n++;
+    c += len;
+  }
+  return n;
+}

@@ -28,4 +28,10 @@ int ini_get_enum(ini_section *s, const char *key, ini_presence p, const char *co
 int ini_get_real_list(ini_section *s, const char *key, ini_presence p, double *out, int max, int *count,
                       ini_errors *errs);
 
+/* Splits a list "a b, c" (spaces, tabs, commas) into at most max words of
+ * at most cap - 1 characters each, word i at out + i * cap. Returns the
+ * count; -1 when there are more than max words, -2 when one is longer
+ * (*bad, *bad_len: where and how long; both may be NULL). */
+int ini_split_words(const char *text, char *out, size_t cap, int max, const char **bad, size_t *bad_len);
+
 #endif

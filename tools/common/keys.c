@@ -37,16 +37,6 @@ const key_def *keys_row(const key_table *t, const char *name) {
   return NULL;
 }
 
-int keys_read(const key_table *t, const char *name, ini_section *s, void *base, ini_errors *errs) {
-  const key_def *k = keys_row(t, name);
-  if (!k) return -1;
-  ini_entry *e = keys_find(k, s);
-  if (!e) {
-    if (k->flags & KEY_REQUIRED) ini_errorf(errs, s->file, s->line, s, k->name, "missing (required)");
-    return (k->flags & KEY_REQUIRED) ? -1 : 0;
-  }
-  return keys_parse(k, e, s, base, errs) == 0 ? 1 : -1;
-}
 
 static void *field(void *base, const key_def *k) { return (char *)base + k->offset; }
 static const void *cfield(const void *base, const key_def *k) { return (const char *)base + k->offset; }
@@ -111,34 +101,45 @@ static const char *kinds_text(const key_table *t, unsigned kinds, char *buf, siz
   return buf;
 }
 
+/* Reads row k of t from s into base: its name, else its deprecated alias
+ * (noted), refused for another kind or when both are given. 1 given and
+ * valid, 0 absent (an error if required), -1 refused. */
+static int read_row(const key_table *t, const key_def *k, ini_section *s, void *base, int kind, ini_errors *errs,
+                    ini_errors *notes) {
+  ini_entry *e = ini_section_take(s, k->name);
+  ini_entry *old = k->alias ? ini_section_take_old(s, k->alias) : NULL;
+  if (e && old) {
+    ini_errorf(errs, old->file, old->line, s, k->alias, "given with its new name %s (line %d): keep one", k->name, e->line);
+    return -1;
+  }
+  if (!e && old) {
+    e = old;
+    if (notes) ini_errorf(notes, old->file, old->line, s, k->alias, "deprecated name: use %s", k->name);
+  }
+  if (!keys_applies(t, k, kind)) {
+    char kinds[128];
+    if (!e) return 0;
+    ini_errorf(errs, e->file, e->line, s, e->key, "only for %s %s sections",
+               kinds_text(t, k->kinds ? k->kinds : t->kinds, kinds, sizeof kinds), t->section);
+    return -1;
+  }
+  if (!e) {
+    if (!(k->flags & KEY_REQUIRED)) return 0;
+    ini_errorf(errs, s->file, s->line, s, k->name, "missing (required)");
+    return -1;
+  }
+  return keys_parse(k, e, s, base, errs) == 0 ? 1 : -1;
+}
+
+int keys_read(const key_table *t, const char *name, ini_section *s, void *base, ini_errors *errs) {
+  const key_def *k = keys_row(t, name);
+  return k ? read_row(t, k, s, base, -1, errs, NULL) : -1;
+}
+
 int keys_apply(const key_table *t, ini_section *s, void *base, int kind, ini_errors *errs, ini_errors *notes) {
   size_t before = errs->count;
-  for (size_t i = 0; i < t->n_keys; i++) {
-    const key_def *k = &t->keys[i];
-    if (k->flags & KEY_EARLY) continue;
-    ini_entry *e = ini_section_take(s, k->name);
-    ini_entry *old = k->alias ? ini_section_take_old(s, k->alias) : NULL;
-    if (e && old) {
-      ini_errorf(errs, old->file, old->line, s, k->alias, "given with its new name %s (line %d): keep one", k->name,
-                 e->line);
-      continue;
-    }
-    if (!e && old) {
-      e = old;
-      if (notes) ini_errorf(notes, old->file, old->line, s, k->alias, "deprecated name: use %s", k->name);
-    }
-    if (!keys_applies(t, k, kind)) {
-      char kinds[128];
-      if (e)
-        ini_errorf(errs, e->file, e->line, s, e->key, "only for %s %s sections", kinds_text(t, k->kinds ? k->kinds : t->kinds, kinds, sizeof kinds), t->section);
-      continue;
-    }
-    if (!e) {
-      if (k->flags & KEY_REQUIRED) ini_errorf(errs, s->file, s->line, s, k->name, "missing (required)");
-      continue;
-    }
-    keys_parse(k, e, s, base, errs);
-  }
+  for (size_t i = 0; i < t->n_keys; i++)
+    if (!(t->keys[i].flags & KEY_EARLY)) read_row(t, &t->keys[i], s, base, kind, errs, notes);
   return (int)(errs->count - before);
 }
 
@@ -155,6 +156,7 @@ static int same_scalar(double d, const void *f) { return idra_from_double(d) == 
 static int same_frac(double d, const void *f) { return IDRA_ICA_FRAC(d) == *(const uint32_t *)f; }
 
 void keys_format_scalar(idra_s v, char *buf, size_t n) { shortest(buf, n, idra_to_double(v), same_scalar, &v); }
+void keys_format_frac32(uint32_t v, char *buf, size_t n) { shortest(buf, n, (double)v / 4294967296.0, same_frac, &v); }
 
 void keys_format(const key_def *k, const void *base, char *buf, size_t n) {
   const void *f = cfield(base, k);
@@ -165,7 +167,7 @@ void keys_format(const key_def *k, const void *base, char *buf, size_t n) {
   case KEY_INT: snprintf(buf, n, "%d", *(const int *)f); break;
   case KEY_REAL: snprintf(buf, n, "%g", *(const double *)f); break;
   case KEY_SCALAR: keys_format_scalar(*(const idra_s *)f, buf, n); break;
-  case KEY_FRAC32: shortest(buf, n, (double)*(const uint32_t *)f / 4294967296.0, same_frac, f); break;
+  case KEY_FRAC32: keys_format_frac32(*(const uint32_t *)f, buf, n); break;
   case KEY_ENUM: {
     int x;
     memcpy(&x, f, sizeof x);

@@ -112,6 +112,8 @@ void keys_format(const key_def *k, const void *base, char *buf, size_t n);
 
 /* An idra_s as the shortest decimal that parses back to it. */
 void keys_format_scalar(idra_s v, char *buf, size_t n);
+/* A Q0.32 fraction (KEY_FRAC32) the same way. */
+void keys_format_frac32(uint32_t v, char *buf, size_t n);
 
 /* 1 when row k of t applies to sections of this kind (-1: any). */
 int keys_applies(const key_table *t, const key_def *k, int kind);

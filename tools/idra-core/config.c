@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ini_values.h"
 #include "keys.h"
 
 const key_name cfg_sensor_type_names[] = {
@@ -226,26 +227,12 @@ static ini_entry *entry_of(ini_section *s, const char *key) { return ini_section
 static int name_list(ini_section *s, const char *key, const char *text, char names[][CFG_NAME_MAX], int max,
                      ini_errors *errs) {
   ini_entry *e = entry_of(s, key);
-  int n = 0;
-  const char *c = text ? text : "";
-  while (*c) {
-    while (*c == ' ' || *c == '\t' || *c == ',') c++;
-    if (!*c) break;
-    size_t len = strcspn(c, " \t,");
-    if (n == max) {
-      ini_errorf(errs, e->file, e->line, s, key, "more than %d names", max);
-      return -1;
-    }
-    if (len >= CFG_NAME_MAX) {
-      ini_errorf(errs, e->file, e->line, s, key, "name '%.*s' longer than %d characters", (int)len, c, CFG_NAME_MAX - 1);
-      return -1;
-    }
-    memcpy(names[n], c, len);
-    names[n][len] = '\0';
-    n++;
-    c += len;
-  }
-  return n;
+  const char *bad = NULL;
+  size_t len = 0;
+  int n = ini_split_words(text, names[0], CFG_NAME_MAX, max, &bad, &len);
+  if (n == -1) ini_errorf(errs, e->file, e->line, s, key, "more than %d names", max);
+  if (n == -2) ini_errorf(errs, e->file, e->line, s, key, "name '%.*s' longer than %d characters", (int)len, bad, CFG_NAME_MAX - 1);
+  return n < 0 ? -1 : n;
 }
 
 static int copy_name(char *dst, size_t cap, const char *src, ini_section *s, ini_errors *errs) {
@@ -788,7 +775,6 @@ static void load_net(cfg_all *cfg, ini_doc *doc, ini_errors *errs) {
                  (unsigned)IDRA_MOTOR_MAX_STATE_DIM);
     }
   }
-  for (int i = 0; i < net->n_modules; i++) net->modules[i].p.hebbian = net->agent.hebbian;
 }
 
 /* ---- the effective configuration, its hash ---- */

@@ -141,7 +141,7 @@ typedef struct cfg_module {
   int n_signals;                   /* signal links: modules whose relevant signal feeds this one's phylogenetic input */
   int signals[CFG_MAX_SIGNALS];
   int signal_feedback[CFG_MAX_SIGNALS]; /* 1: previous step's value */
-  idra_im_params p;                /* ICA, categories, Hebbian (input_dim, seed and hebbian filled at bind) */
+  idra_im_params p;                /* ICA, categories, Hebbian (input_dim, seed and hebbian filled by engine_desc_build) */
 } cfg_module;
 
 typedef enum cfg_state { CFG_STATE_NETWORK = 0, CFG_STATE_MODULE = 1, CFG_STATE_JOINTS = 2 } cfg_state;

@@ -85,6 +85,7 @@ static void module_desc(const cfg_all *cfg, int i, idra_net_module_desc *d) {
   d->params = m->p;
   d->params.input_dim = (uint32_t)m->dim;
   d->params.ica.seed = cfg->net.seed * 1000u + (uint64_t)i + 1;
+  d->params.hebbian = cfg->net.agent.hebbian; /* the agent's one source ([net] hebbian or the preset) */
 }
 
 static const char *NET_ERRORS[] = {"none", "module count", "layer", "duplicate name", "input count", "unknown filter",

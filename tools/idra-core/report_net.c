@@ -15,12 +15,9 @@ static double sd(idra_s v) {
   return strtod(b, NULL);
 }
 static double frac(uint32_t v) {
-  for (int p = 1; p <= 9; p++) {
-    char b[40];
-    snprintf(b, sizeof b, "%.*g", p, (double)v / 4294967296.0);
-    if (IDRA_ICA_FRAC(strtod(b, NULL)) == v) return strtod(b, NULL);
-  }
-  return (double)v / 4294967296.0;
+  char b[40];
+  keys_format_frac32(v, b, sizeof b);
+  return strtod(b, NULL);
 }
 
 static double mb(size_t b) { return (double)b / 1048576.0; }
@@ -122,7 +119,7 @@ int report_net_check(const cfg_all *cfg, const engine_sizes *sz, FILE *out, FILE
               p->kmeans.activation == IDRA_KMEANS_LINEAR ? "linear" : "Gaussian", sd(p->kmeans.width), sd(p->creation_gate),
               sd(p->kmeans.min_centroid_distance), p->kmeans.max_points);
       fprintf(out, "    Hebbian: eta %g, fix at %g, h = %s; output %u values\n", sd(p->ontogenetic.learning_rate),
-              sd(p->ontogenetic.fix_threshold), signal_name(p->hebbian), p->kmeans.max_clusters);
+              sd(p->ontogenetic.fix_threshold), signal_name(net->agent.hebbian), p->kmeans.max_clusters);
     }
   }
   for (int i = 0; i < net->n_behaviors; i++) {

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ini_values.h"
 #include "shapes.h"
 
 const key_name experiment_kind_names[] = {
@@ -75,19 +76,10 @@ static void resolve(const char *from, const char *rel, char *out, size_t n) {
   else snprintf(out, n, "%.*s/%s", (int)(slash - from), from, rel);
 }
 
-/* Splits text into words of at most cap-1 characters; returns the count or -1. */
+/* Splits text into words (ini_split_words); the count, or -1. */
 static int words(const char *text, char (*out)[32], int max) {
-  int n = 0;
-  for (const char *c = text; *c;) {
-    while (*c == ' ' || *c == ',' || *c == '\t') c++;
-    if (!*c) break;
-    size_t len = strcspn(c, " ,\t");
-    if (n == max || len >= 32) return -1;
-    memcpy(out[n], c, len);
-    out[n++][len] = '\0';
-    c += len;
-  }
-  return n;
+  int n = ini_split_words(text, out[0], sizeof out[0], max, NULL, NULL);
+  return n < 0 ? -1 : n;
 }
 
 /* The one shape kind of a board, or -1 (none or several). */

@@ -47,7 +47,6 @@ typedef struct experiment {
   int target;                          /* sim_shape_kind */
   /* new movements (experiment 2) */
   int run_steps, short_run_steps, last;
-  int motor_train_samples_short;       /* unused by now: 0 */
 } experiment;
 
 /* Reads path into x; 0, or the number of problems (each in errs). */

@@ -43,7 +43,7 @@
 #include "nao_kinematics.h"
 #include "scene.h"
 
-#define MAX_SEEDS 32
+#define MAX_SEEDS EXPERIMENT_MAX_SEEDS /* one limit for the file's seeds and the logs given */
 #define BASELINE_STEPS 100000
 
 static const char usage[] =
