@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs one experiment end to end on the simulated NAO:
 #   scripts/experiment.sh FILE|exp1|exp1_spectrum|exp2 [--short] [--out DIR] [--seed "S ..."] [--build DIR]
-#                         [--set S.K=V ...] [--preset best|faithful|thesis] [--fast]
+#                         [--set S.K=V ...] [--preset best|faithful|thesis] [--fast] [--no-figures]
 # FILE is an experiment file (config/experiments/*.ini: robot, net, scene,
 # protocol, target, seeds); a bare name is config/experiments/NAME.ini.
 # For each seed (the file's, or the ones given) it starts idra-sim (lockstep),
@@ -13,7 +13,9 @@
 # idra-run (the simulator and idra-core on one in-process memq:// handle,
 # the log written by idra-run itself: same commands, nothing lost, several
 # times faster); the three-process path stays the default because it is
-# the one the robot uses.
+# the one the robot uses. --no-figures skips the matplotlib figures (the
+# per-step CSVs they are drawn from are still written; scripts/suite.sh
+# draws its own).
 #
 # exp1 (§5.1): train-net session (ICA on views of the black board A at
 # uniformly random gazes), then the three phases of the scene
@@ -34,7 +36,7 @@ root=$(pwd)
 
 exp=${1:-}
 shift || true
-short=0 out="" seeds="" build=build extra=() preset="" fast=0
+short=0 out="" seeds="" build=build extra=() preset="" fast=0 figures=1
 while [ $# -gt 0 ]; do
   case $1 in
     --short) short=1 ;;
@@ -44,6 +46,7 @@ while [ $# -gt 0 ]; do
     --set) extra+=(--set "$2"); shift ;;
     --preset) preset=$2; shift ;;
     --fast) fast=1 ;;
+    --no-figures) figures=0 ;;
     *) echo "experiment.sh: unknown option $1" >&2; exit 2 ;;
   esac
   shift
@@ -114,6 +117,7 @@ if unshare -rn true 2>/dev/null; then ns=(env IDRA_NETNS=1 unshare -rn); else ns
 # plot_figures SCRIPT ARGS...: draws the figures with matplotlib (Debian's
 # python3-matplotlib; a PATH python such as pyenv's may lack it).
 plot_figures() {
+  [ $figures = 1 ] || return 0
   local py=/usr/bin/python3
   [ -x $py ] || py=python3
   if $py -c 'import matplotlib' 2>/dev/null; then

@@ -6,11 +6,14 @@
 # writes the R1-R4 table (OUT/suite.tsv, suite.json) and tools/plot/suite.py
 # draws OUT/suite.png.
 #   scripts/suite.sh [--short] [--split development|held-out] [--feed gray|spectrum] [--jobs N] [--multicast]
-#                    [--out DIR] [--seed "S ..."] [--set S.K=V ...] [--build DIR]
+#                    [--out DIR] [--seed "S ..."] [--set S.K=V ...] [--build DIR] [--figures]
+# --figures also draws each experiment's own figures (off by default: a
+# fifth of the suite's time; tools/plot/exp1.py draws them later from the
+# per-step CSVs each experiment keeps).
 # One configuration for every variant: --set applies to all of them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-short=() split="" feed="" jobs=2 path=(--fast) out=build/suite seeds=() sets=() build=build
+short=() split="" feed="" jobs=2 path=(--fast) figures=(--no-figures) out=build/suite seeds=() sets=() build=build
 while [ $# -gt 0 ]; do
   case $1 in
     --short) short=(--short) ;;
@@ -22,6 +25,7 @@ while [ $# -gt 0 ]; do
     --set) sets+=(--set "$2"); shift ;;
     --build) build=$2; shift ;;
     --multicast) path=() ;;
+    --figures) figures=() ;;
     *) echo "suite.sh: unknown option $1" >&2; exit 2 ;;
   esac
   shift
@@ -51,7 +55,7 @@ run_one() {
 }
 export -f run_one
 printf '%s\n' "${files[@]}" |
-  xargs -P "$jobs" -I{} bash -c 'run_one "$@"' _ {} ${path[@]+"${path[@]}"} ${short[@]+"${short[@]}"} ${seeds[@]+"${seeds[@]}"} ${sets[@]+"${sets[@]}"}
+  xargs -P "$jobs" -I{} bash -c 'run_one "$@"' _ {} ${path[@]+"${path[@]}"} ${figures[@]+"${figures[@]}"} ${short[@]+"${short[@]}"} ${seeds[@]+"${seeds[@]}"} ${sets[@]+"${sets[@]}"}
 echo "suite: $(( $(date +%s) - t0 )) s for ${#files[@]} experiments"
 status=0
 "$report" suite "$out" || status=1

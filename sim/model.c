@@ -41,9 +41,16 @@ struct sim_model {
   bool ball;
   double ball_radius, ball_offset[3];
   body_state saved[SIM_JOINT_COUNT];
+  bool awake[SIM_JOINT_COUNT]; /* the joint's chain has been commanded */
 };
 
 static int ode_users;
+
+/* First joint of j's chain (the one hinged on the torso). */
+static int chain_root(int j) {
+  while (parent[j] >= 0) j = parent[j];
+  return j;
+}
 
 /* Frame of joint j's link at angles q (torso frame). */
 static void link_frame(int j, const double q[SIM_JOINT_COUNT], sim_pose *out) {
@@ -129,6 +136,11 @@ sim_model *sim_model_create(const sim_scene *scene) {
   for (int j = 0; j < SIM_JOINT_COUNT; j++) {
     m->target[j] = sim_nao_clamp(j, scene->initial[j]);
     m->vmax[j] = sim_nao_joint(j)->vmax;
+    /* Asleep until commanded: ODE skips disabled bodies, and a chain hinged
+     * on the fixed torso is an island of its own, so the head's motion is
+     * computed exactly as with the arm awake (the arm only holds its pose
+     * in experiment 1, the head in experiment 2). */
+    dBodyDisable(m->body[j]);
   }
   return m;
 }
@@ -156,6 +168,16 @@ void sim_model_set_target(sim_model *m, int j, double target, double ff, double 
 }
 
 double sim_model_target(const sim_model *m, int j) { return m->target[j]; }
+
+void sim_model_wake(sim_model *m, int j) {
+  int root = chain_root(j);
+  if (m->awake[root]) return;
+  for (int k = 0; k < SIM_JOINT_COUNT; k++)
+    if (chain_root(k) == root) {
+      m->awake[k] = true;
+      dBodyEnable(m->body[k]);
+    }
+}
 
 void sim_model_hold(sim_model *m) {
   double q[SIM_JOINT_COUNT];

@@ -31,6 +31,11 @@ void sim_model_velocities(const sim_model *model, double v[SIM_JOINT_COUNT]);
 void sim_model_set_target(sim_model *model, int j, double target, double ff, double vmax);
 double sim_model_target(const sim_model *model, int j);
 
+/* Starts simulating joint j's chain (the head, or the arm). Until its first
+ * command a chain stays exactly in the scene's initial pose, held without
+ * being integrated. */
+void sim_model_wake(sim_model *model, int j);
+
 /* Holds every joint where it is now (targets = angles, no feed-forward). */
 void sim_model_hold(sim_model *model);
 

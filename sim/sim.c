@@ -132,6 +132,7 @@ int sim_begin_profile(sim *s, int n, const int *joints, int samples, const float
   for (long k = 0; k < (long)n * samples; k++)
     if (!isfinite(profile[k]) || fabs(profile[k]) > 1000) return -1;
   double q[SIM_JOINT_COUNT];
+  for (int i = 0; i < n; i++) sim_model_wake(s->model, joints[i]);
   sim_model_angles(s->model, q);
   /* The trajectory is the core's (idra/profile.h), in its scalar build. */
   static idra_s a[MAX_SAMPLES], out[MAX_SAMPLES];
@@ -166,6 +167,7 @@ int sim_begin_targets(sim *s, int n, const int *joints, const double *target, co
   if (check_joints(s, n, joints) || !target || !max_speed) return -1;
   for (int i = 0; i < n; i++)
     if (!isfinite(target[i]) || !isfinite(max_speed[i])) return -1;
+  for (int i = 0; i < n; i++) sim_model_wake(s->model, joints[i]);
   double q[SIM_JOINT_COUNT];
   sim_model_angles(s->model, q);
   sim_model_hold(s->model);

@@ -159,6 +159,13 @@ static void gemm(kacc *C, size_t ldc, const ks *A, size_t lda, const ks *B, size
   }
 }
 #else
+/* Fixed build on x86-64 Linux: an AVX2 clone too, chosen when the library is
+ * loaded (GCC's target_clones, a glibc ifunc). The sums are exact int64, so
+ * every clone gives the same bits; AVX2's 32x32->64 multiplies make ICA
+ * training about twice as fast on the machines that have them. */
+#if IDRA_SCALAR_FIXED && defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 static void gemm(kacc *C, size_t ldc, const ks *A, size_t lda, const ks *B, size_t ldb, size_t m, size_t L,
                  size_t pp) {
   size_t i = 0;
