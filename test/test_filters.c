@@ -534,6 +534,52 @@ static void spectrum_signatures_of_shapes(void **state) {
   assert_true(worst < 0.2);
 }
 
+/* channel = min_rgb: a shape in any fully saturated colour has the spectrum
+ * of the same shape in black (every one of its pixels has min(R, G, B) = 0),
+ * where luma tells them apart; a gray frame reads the same in both channels. */
+static void spectrum_min_rgb_sees_colour_as_black(void **state) {
+  (void)state;
+  idra_arena a;
+  idra_lpspectrum luma, minrgb;
+  spectrum_setup(&luma, &a);
+  idra_lpspectrum_params p = idra_lpspectrum_default_params(W, H);
+  p.channel = IDRA_SPECTRUM_MIN_RGB;
+  static _Alignas(16) uint8_t buf2[1 << 18];
+  idra_arena a2;
+  assert_int_equal(idra_arena_init(&a2, buf2, sizeof buf2), IDRA_OK);
+  assert_int_equal(idra_lpspectrum_init(&minrgb, &p, &a2), IDRA_OK);
+  static const uint8_t colours[4][3] = {{255, 0, 0}, {0, 200, 0}, {20, 0, 255}, {255, 255, 0}};
+  static uint8_t black[W * H * 3], colour[W * H * 3];
+  static idra_s s_black[32 * 9], s_colour[32 * 9], l_black[32 * 9], l_colour[32 * 9];
+  fill(black, W, H, WHITE);
+  draw(black, W, H, SIM_SHAPE_STAR, W / 2.0 + 3, H / 2.0 - 2, 40, 17, BLACK, 4);
+  spectrum_of(&minrgb, black, s_black);
+  spectrum_of(&luma, black, l_black);
+  for (int c = 0; c < 4; c++) {
+    fill(colour, W, H, WHITE);
+    draw(colour, W, H, SIM_SHAPE_STAR, W / 2.0 + 3, H / 2.0 - 2, 40, 17, colours[c], 4);
+    spectrum_of(&minrgb, colour, s_colour);
+    spectrum_of(&luma, colour, l_colour);
+    double d_min = 0, d_luma = 0;
+    for (int i = 0; i < 32 * 9; i++) {
+      d_min = fmax(d_min, fabs(D(s_colour[i]) - D(s_black[i])));
+      d_luma = fmax(d_luma, fabs(D(l_colour[i]) - D(l_black[i])));
+    }
+    print_message("  colour %d: largest spectrum change from black: min_rgb %.4f, luma %.4f\n", c, d_min, d_luma);
+    assert_true(d_min < 1e-3); /* the antialiased edge blends with white: min(R, G, B) agrees there too */
+    assert_true(d_luma > 0.5);
+  }
+  /* A gray frame: both channels give the luma (equal fields). */
+  smooth_frame(colour, W, H, 5);
+  for (int i = 0; i < W * H; i++) colour[3 * i + 1] = colour[3 * i + 2] = colour[3 * i];
+  spectrum_of(&minrgb, colour, s_colour);
+  spectrum_of(&luma, colour, l_colour);
+  for (int i = 0; i < 32 * 9; i++) assert_true(fabs(D(s_colour[i]) - D(l_colour[i])) < 2e-4);
+  /* An unknown channel is refused. */
+  p.channel = (idra_spectrum_channel)2;
+  assert_int_equal(idra_lpspectrum_bytes(&p), 0);
+}
+
 static void spectrum_state_across_calls(void **state) {
   (void)state;
   idra_arena a;
@@ -687,6 +733,7 @@ int main(void) {
     cmocka_unit_test(spectrum_is_rotation_invariant),
     cmocka_unit_test(spectrum_signatures_of_shapes),
     cmocka_unit_test(spectrum_state_across_calls),
+    cmocka_unit_test(spectrum_min_rgb_sees_colour_as_black),
     cmocka_unit_test(cartesian_and_joints),
     cmocka_unit_test(errors_are_reported),
   };

@@ -422,6 +422,7 @@ static int spectrum_params_valid(const idra_lpspectrum_params *p) {
   uint32_t max_h = p->geometry.wedges / 2u + 1u;
   if (max_h > IDRA_SPECTRUM_MAX_HARMONICS) max_h = IDRA_SPECTRUM_MAX_HARMONICS;
   if (p->harmonics < 1 || p->harmonics > max_h) return 0;
+  if (p->channel != IDRA_SPECTRUM_LUMA && p->channel != IDRA_SPECTRUM_MIN_RGB) return 0;
   return p->gain > 0;
 }
 
@@ -519,7 +520,7 @@ static int spectrum_sizes(const idra_lpspectrum_params *p, const spectrum_layout
 
 idra_lpspectrum_params idra_lpspectrum_default_params(uint16_t width, uint16_t height) {
   idra_lpspectrum_params p = {idra_logpolar_default_params(width, height), IDRA_SPECTRUM_DEFAULT_SIGMA,
-                              IDRA_SPECTRUM_DEFAULT_HARMONICS, IDRA_SPECTRUM_DEFAULT_GAIN};
+                              IDRA_SPECTRUM_DEFAULT_HARMONICS, IDRA_SPECTRUM_DEFAULT_GAIN, IDRA_SPECTRUM_LUMA};
   return p;
 }
 
@@ -633,6 +634,15 @@ static void decimate_row(const idra_lpspectrum *sp, const idra_image *img, int32
   const uint64_t gray_fields = 1 | UINT64_C(1) << PACK_SHIFT | UINT64_C(1) << (2 * PACK_SHIFT);
   /* Columns left of, inside and right of the frame: only the edges clamp. */
   int32_t t_in = clamp_i32(-x_first, 0, n), t_out = clamp_i32(w1 + 1 - x_first, t_in, n);
+  if (rgb && sp->params.channel == IDRA_SPECTRUM_MIN_RGB) {
+    /* min(R, G, B) is not linear: taken per pixel, packed into all three
+     * fields like a gray pixel, so the filter and luma_packed below return it. */
+    for (int32_t t = 0; t < n; t++) {
+      const uint8_t *p = row + (size_t)clamp_i32(x_first + t, 0, w1) * 3;
+      uint8_t m = p[0] < p[1] ? p[0] : p[1];
+      l[t] = (m < p[2] ? m : p[2]) * gray_fields;
+    }
+  } else
   for (int32_t t = 0; t < n; t++) {
     if (t == t_in && rgb) { /* the interior in one straight run */
       const uint8_t *p = row + (size_t)(x_first + t) * 3;

@@ -27,6 +27,8 @@ const key_name idra_filter_kind_names[] = {{"logpolar_gray", IDRA_FILTER_LOGPOLA
                                            {"joint_vector", IDRA_FILTER_JOINT_VECTOR},
                                            {NULL, 0}};
 const key_name idra_contrast_names[] = {{"none", IDRA_CONTRAST_NONE}, {"minmax", IDRA_CONTRAST_MINMAX}, {NULL, 0}};
+const key_name idra_spectrum_channel_names[] = {
+    {"luma", IDRA_SPECTRUM_LUMA}, {"min_rgb", IDRA_SPECTRUM_MIN_RGB}, {NULL, 0}};
 const key_name idra_instinct_kind_names[] = {{"saturation_fraction", IDRA_INSTINCT_SATURATION_FRACTION},
                                              {"fraction_above", IDRA_INSTINCT_FRACTION_ABOVE},
                                              {"mean", IDRA_INSTINCT_MEAN},
@@ -128,6 +130,8 @@ static const key_def logpolar_rows[] = {
      NULL, "angular harmonics kept per ring (<= wedges / 2 + 1)", NULL},
     {"gain", LP(gain), KEY_SCALAR, POS, SCALAR_MAX, NULL, BIT(IDRA_FILTER_LOGPOLAR_SPECTRUM), 0, NULL,
      "spectrum magnitude gain", NULL},
+    {"channel", LP(channel), KEY_ENUM, 0, 0, idra_spectrum_channel_names, BIT(IDRA_FILTER_LOGPOLAR_SPECTRUM), 0, NULL,
+     "image channel: luma, or min_rgb (black and saturated colours alike)", NULL},
 };
 const key_table param_logpolar_keys =
     KEY_TABLE("filter", "the log-polar map (idra_logpolar_params, idra_lpspectrum_params)", logpolar_rows,

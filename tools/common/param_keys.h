@@ -16,6 +16,7 @@
 /* Names of the library's enums. */
 extern const key_name idra_filter_kind_names[];
 extern const key_name idra_contrast_names[];
+extern const key_name idra_spectrum_channel_names[];
 extern const key_name idra_instinct_kind_names[];
 extern const key_name idra_phylo_combine_names[];
 extern const key_name idra_ica_method_names[];

@@ -183,7 +183,7 @@ int idra_logpolar_gray_saturation(idra_logpolar *lp, const idra_image *img, idra
                                   idra_s *sat) IDRA_MUST_CHECK;
 
 /* The angular spectrum filter (beyond the thesis, DESIGN.md §7):
- *   1. luma low-passed by a Gaussian of sigma px, folded into the sampling
+ *   1. luma (or min(R, G, B), see channel) low-passed by a Gaussian of sigma px, folded into the sampling
  *      (no full-frame blur): the luma of the disk's bounding box is first
  *      decimated 2x by the separable binomial [1 5 10 10 5 1] / 32
  *      (variance 5/4 px^2 per axis), then each log-polar cell is a separable
@@ -201,11 +201,21 @@ int idra_logpolar_gray_saturation(idra_logpolar *lp, const idra_image *img, idra
  * rotation invariant (and nearly so for other angles). A 5-point star has
  * energy at k = 5, a square at 4 (and 8), a triangle at 3 (and 6), a circle
  * only at 0. Range [0, log(1 + gain N)] (5.77 for the defaults). */
+/* The image channel the spectrum is taken of (step 1). */
+typedef enum idra_spectrum_channel {
+  IDRA_SPECTRUM_LUMA = 0,    /* BT.601 luma (default): a saturated colour on white has anything from strong
+                              * (blue) to almost no (yellow) contrast, so a colour star and a black star differ */
+  IDRA_SPECTRUM_MIN_RGB = 1, /* min(R, G, B) of each pixel: 0 for black and for every fully saturated colour
+                              * alike, unchanged for white and grays, so a shape's outline looks the same
+                              * whatever its colour; taken per pixel before the (linear) decimation */
+} idra_spectrum_channel;
+
 typedef struct idra_lpspectrum_params {
   idra_logpolar_params geometry; /* size, rings, wedges, radii (contrast ignored) */
   idra_s sigma;                  /* Gaussian low-pass, px, 1.5 .. 6 (default 3) */
   uint16_t harmonics;            /* 1 .. min(wedges/2 + 1, IDRA_SPECTRUM_MAX_HARMONICS) (default 9) */
   idra_s gain;                   /* > 0 (default 10) */
+  idra_spectrum_channel channel; /* luma (default) or min_rgb */
 } idra_lpspectrum_params;
 
 /* A built spectrum filter: the struct points into the arena given to init. */
