@@ -580,6 +580,150 @@ static void spectrum_min_rgb_sees_colour_as_black(void **state) {
   assert_int_equal(idra_lpspectrum_bytes(&p), 0);
 }
 
+/* skip_low = 2: each ring keeps harmonics 0 and 3..8 of the full spectrum,
+ * in order, and the output is that much shorter. */
+static void spectrum_skip_low_drops_harmonics(void **state) {
+  (void)state;
+  idra_arena a;
+  idra_lpspectrum full, part;
+  spectrum_setup(&full, &a);
+  idra_lpspectrum_params p = idra_lpspectrum_default_params(W, H);
+  p.skip_low = 2;
+  assert_int_equal(idra_lpspectrum_params_len(&p), 32 * 7);
+  static _Alignas(16) uint8_t buf2[1 << 18];
+  idra_arena a2;
+  assert_int_equal(idra_arena_init(&a2, buf2, sizeof buf2), IDRA_OK);
+  assert_int_equal(idra_lpspectrum_init(&part, &p, &a2), IDRA_OK);
+  assert_int_equal(idra_lpspectrum_len(&part), 32 * 7);
+  static idra_s s_full[32 * 9], s_part[32 * 7 + 1];
+  shapes_frame(frame, W, H, 4);
+  spectrum_of(&full, frame, s_full);
+  s_part[32 * 7] = S(-5);
+  spectrum_of(&part, frame, s_part);
+  assert_true(s_part[32 * 7] == S(-5)); /* nothing written past the shorter output */
+  for (int i = 0; i < 32; i++) {
+    assert_true(s_part[i * 7] == s_full[i * 9]);
+    for (int k = 3; k < 9; k++) assert_true(s_part[i * 7 + (k - 2)] == s_full[i * 9 + k]);
+  }
+  /* At least one harmonic above 0 stays. */
+  p.skip_low = 8;
+  assert_int_equal(idra_lpspectrum_bytes(&p), 0);
+  assert_int_equal(idra_lpspectrum_params_len(&p), 0);
+  p.skip_low = 7;
+  assert_int_equal(idra_lpspectrum_params_len(&p), 32 * 2);
+}
+
+/* recentre = 30: a star drawn 8 px right and 6 px up of the frame centre
+ * is sampled about its own centre (the shift is 4, -3 half-res px), so its
+ * spectrum is that of the centred star; without recentring it is not. A
+ * uniform frame keeps the centre. */
+static void spectrum_recentres_on_the_ink(void **state) {
+  (void)state;
+  idra_arena a;
+  idra_lpspectrum plain, moved;
+  spectrum_setup(&plain, &a);
+  idra_lpspectrum_params p = idra_lpspectrum_default_params(W, H);
+  p.recentre = S(30);
+  static _Alignas(16) uint8_t buf2[1 << 18];
+  idra_arena a2;
+  assert_int_equal(idra_arena_init(&a2, buf2, sizeof buf2), IDRA_OK);
+  assert_int_equal(idra_lpspectrum_init(&moved, &p, &a2), IDRA_OK);
+  assert_int_equal(moved.reach, 15);
+  static uint8_t centred[W * H * 3], off[W * H * 3];
+  static idra_s s_c[32 * 9], s_off[32 * 9], p_c[32 * 9], p_off[32 * 9];
+  /* Centre at pixel (79.5, 59.5) is between half-res pixels; draw both stars on half-res pixel centres. */
+  fill(centred, W, H, WHITE);
+  draw(centred, W, H, SIM_SHAPE_STAR, 80.5, 60.5, 40, 10, BLACK, 4);
+  fill(off, W, H, WHITE);
+  draw(off, W, H, SIM_SHAPE_STAR, 88.5, 54.5, 40, 10, BLACK, 4);
+  spectrum_of(&moved, centred, s_c);
+  assert_int_equal(moved.shift_u, 0);
+  assert_int_equal(moved.shift_v, 0);
+  spectrum_of(&moved, off, s_off);
+  assert_int_equal(moved.shift_u, 4);
+  assert_int_equal(moved.shift_v, -3);
+  spectrum_of(&plain, centred, p_c);
+  spectrum_of(&plain, off, p_off);
+  double d_moved = 0, d_plain = 0;
+  for (int i = 0; i < 32 * 9; i++) {
+    d_moved += fabs(D(s_off[i]) - D(s_c[i]));
+    d_plain += fabs(D(p_off[i]) - D(p_c[i]));
+  }
+  print_message("  star 8 px right, 6 px up: mean spectrum change %.4f recentred, %.4f not\n", d_moved / 288, d_plain / 288);
+  assert_true(d_moved / 288 < 0.01);
+  assert_true(d_plain / 288 > 0.1);
+  fill(off, W, H, WHITE);
+  spectrum_of(&moved, off, s_off);
+  assert_int_equal(moved.shift_u, 0);
+  assert_int_equal(moved.shift_v, 0);
+  /* recentre beyond r_outer is refused. */
+  p.recentre = idra_add(p.geometry.r_outer, S(1));
+  assert_int_equal(idra_lpspectrum_bytes(&p), 0);
+}
+
+/* size_rings = 20, size_inside = 14: the edges of a star of 28 px and one
+ * of 40 px (seen from 1.4 times as far) are found 2.6 rings apart, and each
+ * output ring m is the spectrum of the map interpolated at edge - 14 + m
+ * (checked against a double-precision DFT of sp->map); an empty frame cuts
+ * from ring 0. */
+static void spectrum_size_normalises(void **state) {
+  (void)state;
+  idra_arena a;
+  idra_lpspectrum plain, sized;
+  spectrum_setup(&plain, &a);
+  idra_lpspectrum_params p = idra_lpspectrum_default_params(W, H);
+  p.size_rings = 20;
+  p.size_inside = 14;
+  assert_int_equal(idra_lpspectrum_params_len(&p), 20 * 9);
+  static _Alignas(16) uint8_t buf2[1 << 18];
+  idra_arena a2;
+  assert_int_equal(idra_arena_init(&a2, buf2, sizeof buf2), IDRA_OK);
+  assert_int_equal(idra_lpspectrum_init(&sized, &p, &a2), IDRA_OK);
+  assert_int_equal(idra_lpspectrum_len(&sized), 20 * 9);
+  static uint8_t big[W * H * 3], small[W * H * 3];
+  static idra_s s_big[20 * 9 + 1], s_small[20 * 9];
+  fill(big, W, H, WHITE);
+  draw(big, W, H, SIM_SHAPE_STAR, 79.5, 59.5, 40, 10, BLACK, 4);
+  fill(small, W, H, WHITE);
+  draw(small, W, H, SIM_SHAPE_STAR, 79.5, 59.5, 28, 10, BLACK, 4);
+  s_big[20 * 9] = S(-7);
+  spectrum_of(&sized, big, s_big);
+  assert_true(s_big[20 * 9] == S(-7));
+  double e_big = D(sized.edge);
+  spectrum_of(&sized, small, s_small);
+  double e_small = D(sized.edge);
+  /* ring ratio (60/1)^(1/31): a 40/28 size ratio is 2.6 rings */
+  double rings_apart = log(40.0 / 28.0) / (log(60.0) / 31);
+  print_message("  star edges at rings %.2f and %.2f (%.2f apart, expected %.2f)\n", e_big, e_small, e_big - e_small,
+                rings_apart);
+  assert_true(fabs((e_big - e_small) - rings_apart) < 0.5);
+  /* The small star's cut, recomputed from its map (sp->map holds the last frame's rings). */
+  double worst = 0;
+  for (int m = 0; m < 20; m++) {
+    double q = fmin(fmax(e_small - 14 + m, 0), 31);
+    int r0 = (int)floor(q), r1 = r0 < 31 ? r0 + 1 : r0;
+    double t = q - r0, ring[32];
+    for (int j = 0; j < 32; j++) ring[j] = ((1 - t) * sized.map[r0 * 32 + j] + t * sized.map[r1 * 32 + j]) / 65536.0;
+    for (int k = 0; k < 9; k++) {
+      double re = 0, im = 0;
+      for (int j = 0; j < 32; j++) re += ring[j] * cos(2 * M_PI * k * j / 32), im -= ring[j] * sin(2 * M_PI * k * j / 32);
+      worst = fmax(worst, fabs(D(s_small[m * 9 + k]) - log(1 + 10 * hypot(re, im))));
+    }
+  }
+  print_message("  size-normalised cut against the interpolated map: largest difference %.4f\n", worst);
+  assert_true(worst < 0.02);
+  fill(big, W, H, WHITE);
+  spectrum_of(&sized, big, s_big);
+  assert_true(sized.edge == S(14));
+  /* Bad combinations are refused. */
+  p.size_inside = 20;
+  assert_int_equal(idra_lpspectrum_bytes(&p), 0);
+  p.size_rings = 33, p.size_inside = 0;
+  assert_int_equal(idra_lpspectrum_bytes(&p), 0);
+  p.size_rings = 0, p.size_inside = 1;
+  assert_int_equal(idra_lpspectrum_bytes(&p), 0);
+}
+
 static void spectrum_state_across_calls(void **state) {
   (void)state;
   idra_arena a;
@@ -734,6 +878,9 @@ int main(void) {
     cmocka_unit_test(spectrum_signatures_of_shapes),
     cmocka_unit_test(spectrum_state_across_calls),
     cmocka_unit_test(spectrum_min_rgb_sees_colour_as_black),
+    cmocka_unit_test(spectrum_skip_low_drops_harmonics),
+    cmocka_unit_test(spectrum_recentres_on_the_ink),
+    cmocka_unit_test(spectrum_size_normalises),
     cmocka_unit_test(cartesian_and_joints),
     cmocka_unit_test(errors_are_reported),
   };

@@ -20,7 +20,7 @@ static int agent_net_desc(const idra_agent_desc *d, idra_net_module_desc *mods, 
   if (d->filters & BIT(IDRA_FILTER_LOGPOLAR_GRAY)) out->filter_len[IDRA_FILTER_LOGPOLAR_GRAY] = lp_cells;
   if (d->filters & BIT(IDRA_FILTER_LOGPOLAR_SATURATION)) out->filter_len[IDRA_FILTER_LOGPOLAR_SATURATION] = lp_cells;
   if (d->filters & BIT(IDRA_FILTER_LOGPOLAR_SPECTRUM))
-    out->filter_len[IDRA_FILTER_LOGPOLAR_SPECTRUM] = (uint32_t)d->spectrum.geometry.rings * d->spectrum.harmonics;
+    out->filter_len[IDRA_FILTER_LOGPOLAR_SPECTRUM] = (uint32_t)idra_lpspectrum_params_len(&d->spectrum);
   if (d->filters & BIT(IDRA_FILTER_JOINT_VECTOR)) out->filter_len[IDRA_FILTER_JOINT_VECTOR] = d->n_joints;
   return IDRA_OK;
 }

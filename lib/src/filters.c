@@ -1,5 +1,6 @@
 #include "idra/filters.h"
 
+#include <stddef.h>
 #include <string.h>
 
 /* Per-pixel values are Q16 integers (1.0 = 65536). Luma: BT.601 weights
@@ -423,6 +424,10 @@ static int spectrum_params_valid(const idra_lpspectrum_params *p) {
   if (max_h > IDRA_SPECTRUM_MAX_HARMONICS) max_h = IDRA_SPECTRUM_MAX_HARMONICS;
   if (p->harmonics < 1 || p->harmonics > max_h) return 0;
   if (p->channel != IDRA_SPECTRUM_LUMA && p->channel != IDRA_SPECTRUM_MIN_RGB) return 0;
+  if (p->skip_low + 1u >= p->harmonics && p->skip_low > 0) return 0;
+  if (!(p->recentre >= 0 && p->recentre <= p->geometry.r_outer)) return 0;
+  if (p->size_rings > p->geometry.rings || (p->size_rings > 0 && p->size_inside >= p->size_rings)) return 0;
+  if (p->size_rings == 0 && p->size_inside != 0) return 0;
   return p->gain > 0;
 }
 
@@ -477,11 +482,17 @@ static void blur_window(idra_s x, idra_s y, int32_t h, int32_t *u0, int32_t *v0,
 
 typedef struct spectrum_layout {
   int32_t h, u_min, v_min, u_max, v_max;
+  int32_t reach, u_c, v_c; /* recentre radius (half-res px) and the half-res pixel nearest the frame centre */
 } spectrum_layout;
 
-/* Bounding box of every window on the half-res grid. */
+/* Bounding box of every window on the half-res grid, widened by the
+ * recentring reach on every side (the windows move by up to that much). */
 static void spectrum_layout_of(const idra_lpspectrum_params *p, spectrum_layout *l) {
+  int32_t ph;
   l->h = window_half(half_sigma(p->sigma));
+  l->reach = idra_to_int(idra_div_int(p->recentre, 2)); /* rounded: 2 px per half-res px */
+  l->u_c = nearest_half(idra_div_int(idra_from_int(p->geometry.width - 1), 2), &ph);
+  l->v_c = nearest_half(idra_div_int(idra_from_int(p->geometry.height - 1), 2), &ph);
   l->u_min = l->v_min = INT32_MAX;
   l->u_max = l->v_max = INT32_MIN;
   for (uint16_t i = 0; i < p->geometry.rings; i++)
@@ -496,6 +507,7 @@ static void spectrum_layout_of(const idra_lpspectrum_params *p, spectrum_layout 
       if (u0 + 2 * l->h > l->u_max) l->u_max = u0 + 2 * l->h;
       if (v0 + 2 * l->h > l->v_max) l->v_max = v0 + 2 * l->h;
     }
+  l->u_min -= l->reach, l->v_min -= l->reach, l->u_max += l->reach, l->v_max += l->reach;
 }
 
 static int spectrum_sizes(const idra_lpspectrum_params *p, const spectrum_layout *l, size_t *total) {
@@ -512,6 +524,7 @@ static int spectrum_sizes(const idra_lpspectrum_params *p, const spectrum_layout
       idra_arena_size_add(total, 2 * (size_t)p->harmonics * p->geometry.wedges * sizeof(int16_t), 2) != IDRA_OK ||
       idra_arena_size_add(total, scratch, 4) != IDRA_OK ||
       idra_arena_size_add(total, (size_t)p->geometry.wedges * sizeof(int32_t), 4) != IDRA_OK ||
+      (p->size_rings > 0 && idra_arena_size_add(total, cells * sizeof(int32_t), 4) != IDRA_OK) ||
       idra_arena_size_add(total, (2 * su + DECIM_TAPS - 2) * sizeof(uint64_t), 8) != IDRA_OK ||
       idra_arena_size_add(total, DECIM_SLOTS * su * sizeof(uint64_t), 8) != IDRA_OK)
     return IDRA_ERANGE;
@@ -520,7 +533,7 @@ static int spectrum_sizes(const idra_lpspectrum_params *p, const spectrum_layout
 
 idra_lpspectrum_params idra_lpspectrum_default_params(uint16_t width, uint16_t height) {
   idra_lpspectrum_params p = {idra_logpolar_default_params(width, height), IDRA_SPECTRUM_DEFAULT_SIGMA,
-                              IDRA_SPECTRUM_DEFAULT_HARMONICS, IDRA_SPECTRUM_DEFAULT_GAIN, IDRA_SPECTRUM_LUMA};
+                              IDRA_SPECTRUM_DEFAULT_HARMONICS, IDRA_SPECTRUM_DEFAULT_GAIN, IDRA_SPECTRUM_LUMA, 0, 0, 0, 0};
   return p;
 }
 
@@ -571,9 +584,11 @@ int idra_lpspectrum_init(idra_lpspectrum *sp, const idra_lpspectrum_params *para
   int16_t *dft = idra_arena_alloc(arena, 2 * (size_t)params->harmonics * g->wedges * sizeof(int16_t), 2);
   int32_t *scratch = idra_arena_alloc(arena, su * sv * sizeof(int32_t), 4);
   int32_t *ring = idra_arena_alloc(arena, (size_t)g->wedges * sizeof(int32_t), 4);
+  int32_t *map = params->size_rings > 0 ? idra_arena_alloc(arena, cells * sizeof(int32_t), 4) : NULL;
   uint64_t *luma_row = idra_arena_alloc(arena, (2 * su + DECIM_TAPS - 2) * sizeof(uint64_t), 8);
   uint64_t *binom_rows = idra_arena_alloc(arena, DECIM_SLOTS * su * sizeof(uint64_t), 8);
-  if (!origin || !phase || !weights || !dft || !scratch || !ring || !luma_row || !binom_rows) {
+  if (!origin || !phase || !weights || !dft || !scratch || !ring || !luma_row || !binom_rows ||
+      (params->size_rings > 0 && !map)) {
     idra_arena_reset(arena, mark);
     return IDRA_ENOMEM;
   }
@@ -608,15 +623,25 @@ int idra_lpspectrum_init(idra_lpspectrum *sp, const idra_lpspectrum_params *para
   sp->weights = weights;
   sp->dft = dft;
   sp->scratch = scratch;
+  sp->reach = l.reach;
+  sp->cu = l.u_c - l.u_min;
+  sp->cv = l.v_c - l.v_min;
+  sp->shift_u = sp->shift_v = 0;
   sp->ring = ring;
+  sp->map = map;
+  sp->edge = 0;
   sp->luma_row = luma_row;
   sp->binom_rows = binom_rows;
   return IDRA_OK;
 }
 
-size_t idra_lpspectrum_len(const idra_lpspectrum *sp) {
-  return sp ? (size_t)sp->params.geometry.rings * sp->params.harmonics : 0;
+size_t idra_lpspectrum_params_len(const idra_lpspectrum_params *params) {
+  if (!spectrum_params_valid(params)) return 0;
+  size_t rings = params->size_rings > 0 ? params->size_rings : params->geometry.rings;
+  return rings * (size_t)(params->harmonics - params->skip_low);
 }
+
+size_t idra_lpspectrum_len(const idra_lpspectrum *sp) { return sp ? idra_lpspectrum_params_len(&sp->params) : 0; }
 
 static inline int32_t clamp_i32(int32_t v, int32_t lo, int32_t hi) { return v < lo ? lo : v > hi ? hi : v; }
 
@@ -697,13 +722,46 @@ static void build_half_res(idra_lpspectrum *sp, const idra_image *img) {
 #undef FILL_ROW
 }
 
-/* Blurred samples of one ring into sp->ring (Q16). Row sums are below
- * 4096 * 65536 = 2^28 and rounded back to Q16 before the vertical pass. */
-static void blur_ring(idra_lpspectrum *sp, uint16_t ring) {
+/* a / b rounded to nearest (ties away from zero), b > 0. */
+static int32_t div_round(int64_t a, int64_t b) { return (int32_t)(a >= 0 ? (a + b / 2) / b : -((-a + b / 2) / b)); }
+
+/* The recentring shift of this frame (sp->shift_u, shift_v): the centroid of
+ * the ink over the half-res pixels within reach of the centre pixel, where a
+ * pixel's ink is the disk's brightest value minus its own (a dark shape on a
+ * light board, or a light one on a dark board seen as its surround). A
+ * uniform disk keeps the centre. Integer sums: the same in both builds. */
+static void find_centre(idra_lpspectrum *sp) {
+  sp->shift_u = sp->shift_v = 0;
+  const int32_t r = sp->reach, su = sp->su;
+  if (r <= 0) return;
+  int32_t bright = INT32_MIN;
+  for (int32_t dv = -r; dv <= r; dv++)
+    for (int32_t du = -r; du <= r; du++) {
+      if (du * du + dv * dv > r * r) continue;
+      int32_t v = sp->scratch[(size_t)(sp->cv + dv) * su + (size_t)(sp->cu + du)];
+      if (v > bright) bright = v;
+    }
+  int64_t ink = 0, mu = 0, mv = 0;
+  for (int32_t dv = -r; dv <= r; dv++)
+    for (int32_t du = -r; du <= r; du++) {
+      if (du * du + dv * dv > r * r) continue;
+      int64_t w = (int64_t)bright - sp->scratch[(size_t)(sp->cv + dv) * su + (size_t)(sp->cu + du)];
+      ink += w, mu += w * du, mv += w * dv;
+    }
+  if (ink <= 0) return;
+  sp->shift_u = div_round(mu, ink);
+  sp->shift_v = div_round(mv, ink);
+}
+
+/* Blurred samples of one ring into sp->ring (Q16), about the recentred
+ * centre. Row sums are below 4096 * 65536 = 2^28 and rounded back to Q16
+ * before the vertical pass. */
+static void blur_ring(idra_lpspectrum *sp, uint16_t ring, int32_t *dst) {
   const size_t taps = sp->taps, su = sp->su, n = sp->params.geometry.wedges;
+  const ptrdiff_t shift = (ptrdiff_t)sp->shift_v * (ptrdiff_t)su + sp->shift_u;
   for (size_t j = 0; j < n; j++) {
     size_t c = (size_t)ring * n + j;
-    const int32_t *s = sp->scratch + sp->origin[c];
+    const int32_t *s = sp->scratch + (ptrdiff_t)sp->origin[c] + shift;
     const uint16_t *wx = sp->weights + (size_t)sp->phase[2 * c] * taps;
     const uint16_t *wy = sp->weights + (size_t)sp->phase[2 * c + 1] * taps;
     int32_t acc = 0;
@@ -721,7 +779,7 @@ static void blur_ring(idra_lpspectrum *sp, uint16_t ring) {
         acc += (int32_t)wy[b] * ((row + BLUR_ONE / 2) >> 12);
       }
     }
-    sp->ring[j] = (acc + BLUR_ONE / 2) >> 12;
+    dst[j] = (acc + BLUR_ONE / 2) >> 12;
   }
 }
 
@@ -730,12 +788,60 @@ int idra_logpolar_blurred(idra_lpspectrum *sp, const idra_image *img, idra_s *ou
   int rc = check_image(img, sp->params.geometry.width, sp->params.geometry.height);
   if (rc != IDRA_OK) return rc;
   build_half_res(sp, img);
+  find_centre(sp);
   const uint16_t n = sp->params.geometry.wedges;
   for (uint16_t i = 0; i < sp->params.geometry.rings; i++) {
-    blur_ring(sp, i);
+    blur_ring(sp, i, sp->ring);
     for (uint16_t j = 0; j < n; j++) out[(size_t)i * n + j] = from_q16(sp->ring[j]);
   }
   return IDRA_OK;
+}
+
+/* The kept harmonics of one ring of blurred samples into o. */
+static void ring_spectrum(const idra_lpspectrum *sp, const int32_t *ring, idra_s *o) {
+  const size_t n = sp->params.geometry.wedges, nh = sp->params.harmonics, hn = nh * n, skip = sp->params.skip_low;
+  for (size_t k = 0; k < nh; k++) {
+    if (k >= 1 && k <= skip) continue;
+    const int16_t *cs = sp->dft + k * n, *sn = sp->dft + hn + k * n;
+    int64_t re = 0, im = 0;
+    for (size_t j = 0; j < n; j++) {
+      re += (int64_t)ring[j] * cs[j];
+      im += (int64_t)ring[j] * sn[j];
+    }
+    /* Q30 -> Q16; |F| <= N, so both fit int32 for N <= 16384. */
+    idra_s re_s = from_q16((int32_t)rshift_round(re, 14));
+    idra_s im_s = from_q16((int32_t)rshift_round(im, 14));
+    idra_s mag = idra_acc_sqrt(idra_acc_mac(idra_acc_mac(idra_acc_zero(), re_s, re_s), im_s, im_s));
+    *o++ = idra_log(idra_add(IDRA_ONE, idra_mul(sp->params.gain, mag)));
+  }
+}
+
+/* The shape's edge in sp->map as a fractional ring, Q16 (see size_rings):
+ * ink of a ring = wedges x the map's brightest sample - the ring's sum. No
+ * shape at the centre (its ink below a quarter of the brightest) puts the
+ * edge at size_inside, so that the cut starts at ring 0. Integer sums: the
+ * same in both builds. */
+static int32_t shape_edge(const idra_lpspectrum *sp) {
+  const size_t n = sp->params.geometry.wedges, rings = sp->params.geometry.rings;
+  const int32_t fallback = (int32_t)sp->params.size_inside << 16;
+  int32_t bright = INT32_MIN;
+  for (size_t c = 0; c < rings * n; c++)
+    if (sp->map[c] > bright) bright = sp->map[c];
+  int64_t half = 0, prev = 0;
+  for (size_t i = 0; i < rings; i++) {
+    int64_t sum = 0;
+    for (size_t j = 0; j < n; j++) sum += sp->map[i * n + j];
+    int64_t ink = (int64_t)n * bright - sum;
+    if (i == 0) {
+      if (bright <= 0 || 4 * ink < (int64_t)n * bright) return fallback;
+      half = ink / 2, prev = ink;
+      continue;
+    }
+    if (ink < half) /* crossed between rings i - 1 and i: interpolate */
+      return (int32_t)(((int64_t)(i - 1) << 16) + ((prev - half) << 16) / (prev - ink));
+    prev = ink;
+  }
+  return (int32_t)((rings - 1) << 16); /* inked out to the last ring: a shape too big for the map */
 }
 
 int idra_logpolar_spectrum(idra_lpspectrum *sp, const idra_image *img, idra_s *out) {
@@ -743,22 +849,28 @@ int idra_logpolar_spectrum(idra_lpspectrum *sp, const idra_image *img, idra_s *o
   int rc = check_image(img, sp->params.geometry.width, sp->params.geometry.height);
   if (rc != IDRA_OK) return rc;
   build_half_res(sp, img);
-  const size_t n = sp->params.geometry.wedges, nh = sp->params.harmonics, hn = nh * n;
-  for (uint16_t i = 0; i < sp->params.geometry.rings; i++) {
-    blur_ring(sp, i);
-    for (size_t k = 0; k < nh; k++) {
-      const int16_t *cs = sp->dft + k * n, *sn = sp->dft + hn + k * n;
-      int64_t re = 0, im = 0;
-      for (size_t j = 0; j < n; j++) {
-        re += (int64_t)sp->ring[j] * cs[j];
-        im += (int64_t)sp->ring[j] * sn[j];
-      }
-      /* Q30 -> Q16; |F| <= N, so both fit int32 for N <= 16384. */
-      idra_s re_s = from_q16((int32_t)rshift_round(re, 14));
-      idra_s im_s = from_q16((int32_t)rshift_round(im, 14));
-      idra_s mag = idra_acc_sqrt(idra_acc_mac(idra_acc_mac(idra_acc_zero(), re_s, re_s), im_s, im_s));
-      out[(size_t)i * nh + k] = idra_log(idra_add(IDRA_ONE, idra_mul(sp->params.gain, mag)));
+  find_centre(sp);
+  const size_t n = sp->params.geometry.wedges, rings = sp->params.geometry.rings;
+  const size_t kept = (size_t)sp->params.harmonics - sp->params.skip_low;
+  if (sp->params.size_rings == 0) {
+    for (uint16_t i = 0; i < rings; i++) {
+      blur_ring(sp, i, sp->ring);
+      ring_spectrum(sp, sp->ring, out + (size_t)i * kept);
     }
+    return IDRA_OK;
+  }
+  for (uint16_t i = 0; i < rings; i++) blur_ring(sp, i, sp->map + (size_t)i * n);
+  int32_t edge = shape_edge(sp);
+  sp->edge = from_q16(edge);
+  const int64_t last = (int64_t)(rings - 1) << 16;
+  for (size_t m = 0; m < sp->params.size_rings; m++) {
+    int64_t q = (int64_t)edge - ((int64_t)sp->params.size_inside << 16) + ((int64_t)m << 16);
+    q = q < 0 ? 0 : q > last ? last : q;
+    size_t a = (size_t)(q >> 16), b = a + 1 < rings ? a + 1 : a;
+    int64_t t = q & 0xFFFF;
+    for (size_t j = 0; j < n; j++)
+      sp->ring[j] = (int32_t)((sp->map[a * n + j] * (65536 - t) + sp->map[b * n + j] * t + 32768) >> 16);
+    ring_spectrum(sp, sp->ring, out + m * kept);
   }
   return IDRA_OK;
 }

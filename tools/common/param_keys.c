@@ -132,6 +132,14 @@ static const key_def logpolar_rows[] = {
      "spectrum magnitude gain", NULL},
     {"channel", LP(channel), KEY_ENUM, 0, 0, idra_spectrum_channel_names, BIT(IDRA_FILTER_LOGPOLAR_SPECTRUM), 0, NULL,
      "image channel: luma, or min_rgb (black and saturated colours alike)", NULL},
+    {"skip_low", LP(skip_low), KEY_U16, 0, IDRA_SPECTRUM_MAX_HARMONICS - 2, NULL, BIT(IDRA_FILTER_LOGPOLAR_SPECTRUM), 0,
+     NULL, "harmonics 1..skip_low left out (offset, perspective stretch)", NULL},
+    {"recentre", LP(recentre), KEY_SCALAR, 0, IDRA_IMAGE_MAX_SIDE, NULL, BIT(IDRA_FILTER_LOGPOLAR_SPECTRUM), 0, NULL,
+     "centre the map on the ink centroid within this radius, px (0: off; <= r_outer)", NULL},
+    {"size_rings", LP(size_rings), KEY_U16, 0, IDRA_LOGPOLAR_MAX_CELLS, NULL, BIT(IDRA_FILTER_LOGPOLAR_SPECTRUM), 0, NULL,
+     "size-normalised output rings cut about the shape's edge (0: off; <= rings)", NULL},
+    {"size_inside", LP(size_inside), KEY_U16, 0, IDRA_LOGPOLAR_MAX_CELLS, NULL, BIT(IDRA_FILTER_LOGPOLAR_SPECTRUM), 0,
+     NULL, "ring of the cut the shape's edge lands on (< size_rings)", NULL},
 };
 const key_table param_logpolar_keys =
     KEY_TABLE("filter", "the log-polar map (idra_logpolar_params, idra_lpspectrum_params)", logpolar_rows,

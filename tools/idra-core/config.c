@@ -209,7 +209,7 @@ size_t cfg_filter_len(const cfg_filter *f, const cfg_sensor *s) {
   switch (f->kind) {
   case IDRA_FILTER_LOGPOLAR_GRAY:
   case IDRA_FILTER_LOGPOLAR_SATURATION: return (size_t)f->lp.geometry.rings * (size_t)f->lp.geometry.wedges;
-  case IDRA_FILTER_LOGPOLAR_SPECTRUM: return (size_t)f->lp.geometry.rings * (size_t)f->lp.harmonics;
+  case IDRA_FILTER_LOGPOLAR_SPECTRUM: return idra_lpspectrum_params_len(&f->lp);
   case IDRA_FILTER_CARTESIAN_RGB: return s ? (size_t)s->width * (size_t)s->height * 3 : 0;
   case IDRA_FILTER_JOINT_VECTOR: return (size_t)f->n_joints;
   default: return 0;
@@ -342,6 +342,20 @@ static void load_filter(cfg_all *cfg, ini_section *s, ini_errors *errs) {
       ini_errorf(errs, s->file, s->line, s, "r_outer", "%g is below r_inner %g", idra_to_double(g->r_outer),
                  idra_to_double(g->r_inner));
   }
+  if (kind == IDRA_FILTER_LOGPOLAR_SPECTRUM && f->lp.skip_low > 0 && f->lp.skip_low + 1u >= f->lp.harmonics)
+    ini_errorf(errs, s->file, s->line, s, "skip_low", "%u leaves no harmonic above 0 of %u", (unsigned)f->lp.skip_low,
+               (unsigned)f->lp.harmonics);
+  if (kind == IDRA_FILTER_LOGPOLAR_SPECTRUM && f->lp.size_rings > g->rings)
+    ini_errorf(errs, s->file, s->line, s, "size_rings", "%u exceeds rings %u", (unsigned)f->lp.size_rings,
+               (unsigned)g->rings);
+  if (kind == IDRA_FILTER_LOGPOLAR_SPECTRUM && f->lp.size_rings > 0 && f->lp.size_inside >= f->lp.size_rings)
+    ini_errorf(errs, s->file, s->line, s, "size_inside", "%u is not below size_rings %u", (unsigned)f->lp.size_inside,
+               (unsigned)f->lp.size_rings);
+  if (kind == IDRA_FILTER_LOGPOLAR_SPECTRUM && f->lp.size_rings == 0 && f->lp.size_inside > 0)
+    ini_errorf(errs, s->file, s->line, s, "size_inside", "needs size_rings");
+  if (kind == IDRA_FILTER_LOGPOLAR_SPECTRUM && f->lp.recentre > g->r_outer)
+    ini_errorf(errs, s->file, s->line, s, "recentre", "%g is beyond r_outer %g", idra_to_double(f->lp.recentre),
+               idra_to_double(g->r_outer));
   if (kind == IDRA_FILTER_LOGPOLAR_SPECTRUM && f->lp.harmonics > g->wedges / 2 + 1)
     ini_errorf(errs, s->file, s->line, s, "harmonics", "%u exceeds wedges / 2 + 1 = %u", (unsigned)f->lp.harmonics,
                (unsigned)(g->wedges / 2 + 1));

@@ -195,7 +195,8 @@ int idra_logpolar_gray_saturation(idra_logpolar *lp, const idra_image *img, idra
  *      GaussianBlur(sigma) + warpPolar in test/test_filters.c;
  *   2. per ring, the DFT over the N wedges, F_k = sum_j v_j e^(-2 pi i k j / N)
  *      (unnormalised, numpy's convention), for k = 0 .. harmonics-1;
- *   3. out[i * harmonics + k] = log(1 + gain |F_k|).
+ *   3. out[i * kept + m] = log(1 + gain |F_k|), k running over the kept
+ *      harmonics 0, skip_low + 1, .., harmonics - 1 (m counts them).
  * A rotation of the frame about its centre by a multiple of 360/N degrees
  * shifts every ring cyclically and leaves |F_k| unchanged: the output is
  * rotation invariant (and nearly so for other angles). A 5-point star has
@@ -216,6 +217,20 @@ typedef struct idra_lpspectrum_params {
   uint16_t harmonics;            /* 1 .. min(wedges/2 + 1, IDRA_SPECTRUM_MAX_HARMONICS) (default 9) */
   idra_s gain;                   /* > 0 (default 10) */
   idra_spectrum_channel channel; /* luma (default) or min_rgb */
+  uint16_t skip_low;             /* harmonics 1 .. skip_low are left out, 0 .. harmonics - 2 (default 0): k = 1
+                                  * grows with the shape's offset from the view centre and k = 2 with its
+                                  * perspective stretch on an oblique wall, neither says which shape it is */
+  idra_s recentre;               /* px, 0 .. r_outer (default 0 = off): the map is centred on the centroid of
+                                  * the ink (the disk's brightest value minus each value) within this radius
+                                  * of the frame centre, in whole half-res pixels (2 px), so a shape near the
+                                  * fovea is sampled about its own centre wherever the walk left it */
+  uint16_t size_rings;           /* 0 (default): the output has the map's rings. 1 .. rings: size-normalised
+                                  * output of this many rings, cut from the map so that the shape's edge
+                                  * (the first ring whose ink falls below half the centre ring's) lands on
+                                  * ring size_inside, by linear interpolation between rings: a shape seen
+                                  * nearer or farther (a board off to the side is farther) keeps its
+                                  * spectrum. With nothing at the centre the cut starts at ring 0 */
+  uint16_t size_inside;          /* 0 .. size_rings - 1 (default 0) */
 } idra_lpspectrum_params;
 
 /* A built spectrum filter: the struct points into the arena given to init. */
@@ -229,7 +244,12 @@ typedef struct idra_lpspectrum {
   uint16_t *weights;     /* 256 phases x K, Q12, each row sums to 4096 */
   int16_t *dft;          /* harmonics x wedges cos then harmonics x wedges sin, Q14 */
   int32_t *scratch;      /* su x sv half-res luma (Q16) */
+  int32_t reach;         /* recentre radius in half-res px (0 = off) */
+  int32_t cu, cv;        /* scratch coordinates of the half-res pixel nearest the frame centre */
+  int32_t shift_u, shift_v; /* the last frame's recentring shift, half-res px (telemetry, tests) */
   int32_t *ring;         /* wedges blurred samples of one ring (Q16) */
+  int32_t *map;          /* rings x wedges blurred samples (size_rings > 0 only, else NULL) */
+  idra_s edge;           /* the last frame's shape edge, fractional ring (size_rings > 0; telemetry, tests) */
   uint64_t *luma_row;    /* 2 su + 4 packed RGB pixels of one full-res row */
   uint64_t *binom_rows;  /* 8 x su horizontally decimated rows, packed RGB */
 } idra_lpspectrum;
@@ -243,8 +263,11 @@ size_t idra_lpspectrum_bytes(const idra_lpspectrum_params *params);
 /* Checks params and builds the tables. On failure the arena is left as it was. */
 int idra_lpspectrum_init(idra_lpspectrum *sp, const idra_lpspectrum_params *params, idra_arena *arena) IDRA_MUST_CHECK;
 
-/* Output length: rings * harmonics. */
+/* Output length: (size_rings, or rings) * (harmonics - skip_low). */
 size_t idra_lpspectrum_len(const idra_lpspectrum *sp);
+
+/* The same from the parameters alone (0 if they are invalid). */
+size_t idra_lpspectrum_params_len(const idra_lpspectrum_params *params);
 
 /* The spectrum of a frame into out[0 .. rings*harmonics). The filter keeps
  * per-step scratch in its arena storage, so it is not const: one call at a
