@@ -53,13 +53,25 @@ if get_option('tests') == 'full'
       test(suite_name + '_' + variant, exe, suite : ['core', variant], timeout : 300)
     endforeach
   endforeach
-  # Experiment 1 end to end on the toy world; metrics from tools/common/exp1_metrics.
+  # Experiment 1 end to end on the toy world (one seed: exp1_rig.c, compiled per
+  # scalar build); metrics from tools/common/exp1_metrics.
   if get_option('tools')
+    exp1_rig_sources = files('exp1_rig.c')
     foreach variant : ['fixed', 'float']
-      exe = executable('test_experiment1_synthetic_' + variant, 'test_experiment1_synthetic.c',
+      exe = executable('test_experiment1_synthetic_' + variant, 'test_experiment1_synthetic.c', exp1_rig_sources,
         link_with : toyworld_exp1,
         dependencies : [idra_dep[variant], cmocka_dep, m_dep, sim_geometry_dep, host_common_dep])
       test('experiment1_synthetic_' + variant, exe, suite : ['core', variant], timeout : 600)
+    endforeach
+    # The same on every variant scene of config/scenes/variants (scene library),
+    # for the tools' scalar build: one test per split, so that meson runs them in
+    # parallel. Suite toy_variants: left out of the sanitized run of scripts/test.sh.
+    variants_exe = executable('test_experiment1_variants', 'test_experiment1_variants.c', exp1_rig_sources,
+      link_with : toyworld_exp1,
+      dependencies : [idra_dep_selected, cmocka_dep, m_dep, scene_dep, host_common_dep])
+    foreach split : ['development', 'held-out']
+      test('experiment1_variants_' + split.underscorify(), variants_exe, args : [meson.project_source_root(), split],
+        suite : ['core', get_option('scalar'), 'toy_variants'], timeout : 600)
     endforeach
   endif
 endif
