@@ -43,7 +43,10 @@ static exp1_feed toy_feed_default(void) {
   f.spectrum.sigma = IDRA_C(3.0);
   f.spectrum.harmonics = 9;
   f.spectrum.gain = IDRA_C(10.0);
-  f.spectrum.channel = IDRA_SPECTRUM_LUMA;
+  f.spectrum.channel = IDRA_SPECTRUM_MIN_RGB;
+  f.spectrum.recentre = IDRA_C(30.0);
+  f.spectrum.size_rings = 24;
+  f.spectrum.size_inside = 18;
   /* exp1_spectrum.ini [module im1] (train_samples = 2000 is the rig's EXP1_TRAIN_VIEWS) */
   f.im = idra_im_default_params(0);
   f.im.ica.max_components = 32;
