@@ -377,6 +377,14 @@ static void spectrum_setup(idra_lpspectrum *sp, idra_arena *a) {
   assert_int_equal(idra_lpspectrum_len(sp), 32 * 9);
 }
 
+/* A second spectrum filter with params p, in its own arena (beside spectrum_setup's). */
+static void spectrum_setup_with(idra_lpspectrum *sp, const idra_lpspectrum_params *p) {
+  static _Alignas(16) uint8_t buf[1 << 18];
+  idra_arena a;
+  assert_int_equal(idra_arena_init(&a, buf, sizeof buf), IDRA_OK);
+  assert_int_equal(idra_lpspectrum_init(sp, p, &a), IDRA_OK);
+}
+
 static void blur_matches_opencv_gaussian(void **state) {
   (void)state;
   idra_arena a;
@@ -544,10 +552,7 @@ static void spectrum_min_rgb_sees_colour_as_black(void **state) {
   spectrum_setup(&luma, &a);
   idra_lpspectrum_params p = idra_lpspectrum_default_params(W, H);
   p.channel = IDRA_SPECTRUM_MIN_RGB;
-  static _Alignas(16) uint8_t buf2[1 << 18];
-  idra_arena a2;
-  assert_int_equal(idra_arena_init(&a2, buf2, sizeof buf2), IDRA_OK);
-  assert_int_equal(idra_lpspectrum_init(&minrgb, &p, &a2), IDRA_OK);
+  spectrum_setup_with(&minrgb, &p);
   static const uint8_t colours[4][3] = {{255, 0, 0}, {0, 200, 0}, {20, 0, 255}, {255, 255, 0}};
   static uint8_t black[W * H * 3], colour[W * H * 3];
   static idra_s s_black[32 * 9], s_colour[32 * 9], l_black[32 * 9], l_colour[32 * 9];
@@ -590,10 +595,7 @@ static void spectrum_skip_low_drops_harmonics(void **state) {
   idra_lpspectrum_params p = idra_lpspectrum_default_params(W, H);
   p.skip_low = 2;
   assert_int_equal(idra_lpspectrum_params_len(&p), 32 * 7);
-  static _Alignas(16) uint8_t buf2[1 << 18];
-  idra_arena a2;
-  assert_int_equal(idra_arena_init(&a2, buf2, sizeof buf2), IDRA_OK);
-  assert_int_equal(idra_lpspectrum_init(&part, &p, &a2), IDRA_OK);
+  spectrum_setup_with(&part, &p);
   assert_int_equal(idra_lpspectrum_len(&part), 32 * 7);
   static idra_s s_full[32 * 9], s_part[32 * 7 + 1];
   shapes_frame(frame, W, H, 4);
@@ -624,10 +626,7 @@ static void spectrum_recentres_on_the_ink(void **state) {
   spectrum_setup(&plain, &a);
   idra_lpspectrum_params p = idra_lpspectrum_default_params(W, H);
   p.recentre = S(30);
-  static _Alignas(16) uint8_t buf2[1 << 18];
-  idra_arena a2;
-  assert_int_equal(idra_arena_init(&a2, buf2, sizeof buf2), IDRA_OK);
-  assert_int_equal(idra_lpspectrum_init(&moved, &p, &a2), IDRA_OK);
+  spectrum_setup_with(&moved, &p);
   assert_int_equal(moved.reach, 15);
   static uint8_t centred[W * H * 3], off[W * H * 3];
   static idra_s s_c[32 * 9], s_off[32 * 9], p_c[32 * 9], p_off[32 * 9];
@@ -675,10 +674,7 @@ static void spectrum_size_normalises(void **state) {
   p.size_rings = 20;
   p.size_inside = 14;
   assert_int_equal(idra_lpspectrum_params_len(&p), 20 * 9);
-  static _Alignas(16) uint8_t buf2[1 << 18];
-  idra_arena a2;
-  assert_int_equal(idra_arena_init(&a2, buf2, sizeof buf2), IDRA_OK);
-  assert_int_equal(idra_lpspectrum_init(&sized, &p, &a2), IDRA_OK);
+  spectrum_setup_with(&sized, &p);
   assert_int_equal(idra_lpspectrum_len(&sized), 20 * 9);
   static uint8_t big[W * H * 3], small[W * H * 3];
   static idra_s s_big[20 * 9 + 1], s_small[20 * 9];
