@@ -139,6 +139,7 @@ set -eu
 seed=\$1 dir=\$2
 if [ "\${IDRA_NETNS:-}" = 1 ]; then ip link set lo up; ip route add 224.0.0.0/4 dev lo; fi
 cd "$root"
+. scripts/lib/common.sh
 rm -rf "\$dir/state" "\$dir/trained" "\$dir/run.lcmlog" "\$dir/random.lcmlog"
 core=("$core" --robot $robot --net $net ${sets[*]:-} --seed \$seed --lcm-url '$url')
 # 1. net training, then 2. motor training: a simulator session each
@@ -165,13 +166,7 @@ run() { # name mode state
   simpid=\$!
   wait \$corepid || { kill \$simpid \$logpid 2>/dev/null; cat "\$dir/core_\$1.log" >&2; exit 1; }
   kill \$simpid 2>/dev/null; wait \$simpid 2>/dev/null || true
-  for i in \$(seq 1 100); do
-    last=\$("$report" count "\$dir/\$1.lcmlog" IDRA_STATUS 2>/dev/null | awk '{print \$2}')
-    [ "\${last:--1}" -ge $((steps - 1)) ] && break
-    sleep 0.1
-  done
-  sleep 0.3
-  kill -INT \$logpid; wait \$logpid 2>/dev/null || true
+  stop_logger "$report" "\$dir/\$1.lcmlog" $((steps - 1)) \$logpid
 }
 run run run "\$dir/state"
 run random random "\$dir/trained"
@@ -236,6 +231,7 @@ set -eu
 seed=\$1 dir=\$2 logcam=\$3
 if [ "\${IDRA_NETNS:-}" = 1 ]; then ip link set lo up; ip route add 224.0.0.0/4 dev lo; fi
 cd "$root"
+. scripts/lib/common.sh
 rm -rf "\$dir/state" "\$dir/run.lcmlog"
 # 1. training session
 "$sim" --scene "$out/scene_train.ini" --lockstep --session \$((1000 + seed)) --lcm-url '$url' > "\$dir/sim_train.log" 2>&1 &
@@ -259,13 +255,7 @@ simpid=\$!
 wait \$corepid || { kill \$simpid \$logpid 2>/dev/null; cat "\$dir/core_run.log" >&2; exit 1; }
 kill \$simpid 2>/dev/null; wait \$simpid 2>/dev/null || true
 # 3. stop the logger only once the last step's status is in the log (it can lose queued messages at SIGINT)
-for i in \$(seq 1 100); do
-  last=\$("$report" count "\$dir/run.lcmlog" IDRA_STATUS 2>/dev/null | awk '{print \$2}')
-  [ "\${last:--1}" -ge $((steps - 1)) ] && break
-  sleep 0.1
-done
-sleep 0.3
-kill -INT \$logpid; wait \$logpid 2>/dev/null || true
+stop_logger "$report" "\$dir/run.lcmlog" $((steps - 1)) \$logpid
 EOF
 
 # --fast: one seed through idra-run (seed dir, log the camera too: 1 or 0)

@@ -11,6 +11,7 @@
 # lcm-logger can lose messages on a loaded machine and at SIGINT (NOTES.md):
 # the script stops it only once the last step's status is in the log.
 set -eu
+. "$(dirname "$0")/lib/common.sh"
 build=$1
 shift
 sim_args=() core_args=() log="" chan='.*' steps=""
@@ -44,16 +45,5 @@ rc=0
 wait $corepid || rc=$?
 kill $simpid 2>/dev/null || true
 wait $simpid 2>/dev/null || true
-if [ -n "$logpid" ]; then
-  if [ -n "$steps" ]; then
-    for _ in $(seq 1 100); do
-      last=$("$build/tools/idra-report/idra-report" count "$log" IDRA_STATUS 2>/dev/null | awk '{print $2}')
-      [ "${last:--1}" -ge $((steps - 1)) ] && break
-      sleep 0.1
-    done
-  fi
-  sleep 0.3
-  kill -INT $logpid
-  wait $logpid 2>/dev/null || true
-fi
+[ -z "$logpid" ] || stop_logger "$build/tools/idra-report/idra-report" "$log" "${steps:+$((steps - 1))}" $logpid
 exit $rc

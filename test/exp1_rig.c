@@ -9,6 +9,7 @@
 #include "idra/net.h"
 #include "idra/persist.h"
 #include "idra/phylogenetic.h"
+#include "toy_walk.h"
 
 /* The experiment's core: filters, instinct, a one-module network. */
 typedef struct rig {
@@ -95,31 +96,10 @@ static idra_s rig_step(rig *r, const exp1_feed *feed, const toy_world *w, double
 }
 
 /* The walk of eq. 5.1 in nao_sim.ini's gaze box. */
-static idra_gaze_params toy_gaze_params(void) {
-  idra_gaze_params p = idra_gaze_default_params();
-  p.yaw_min = S(TOY_YAW_MIN), p.yaw_max = S(TOY_YAW_MAX), p.pitch_min = S(TOY_PITCH_MIN), p.pitch_max = S(TOY_PITCH_MAX);
-  return p;
-}
-
 /* As idra-report's fovea_of: the first shape whose centre is at the fovea decides. */
 static exp1_fovea fovea_of(const toy_world *w, sim_shape_kind target, double yaw, double pitch) {
   int k = toy_world_fovea_shape(w, yaw, pitch);
   return k < 0 ? EXP1_FOVEA_NONE : w->shapes[k].kind == target ? EXP1_FOVEA_STAR : EXP1_FOVEA_OTHER;
-}
-
-/* R2's denominator: share of steps with the target at the fovea over a
- * relevant = 0 walk on board a, geometry only. */
-static double baseline_share(const toy_world *a, sim_shape_kind target, uint64_t seed) {
-  idra_gaze g;
-  idra_gaze_params gp = toy_gaze_params();
-  assert_int_equal(idra_gaze_init(&g, &gp, seed), IDRA_OK);
-  int hits = 0;
-  for (int t = 0; t < EXP1_BASELINE_STEPS; t++) {
-    idra_s yaw, pitch;
-    assert_int_equal(idra_gaze_step(&g, 0, &yaw, &pitch), IDRA_OK);
-    hits += fovea_of(a, target, D(yaw), D(pitch)) == EXP1_FOVEA_STAR;
-  }
-  return (double)hits / EXP1_BASELINE_STEPS;
 }
 
 exp1_training exp1_train(const exp1_feed *feed, uint64_t seed, const toy_world *a) {
@@ -185,7 +165,8 @@ exp1_seed_result exp1_run_phases(const exp1_feed *feed, uint64_t seed, const exp
     steps[t] = (exp1_step){phase, fovea_of(w, target, D(yaw), D(pitch)), D(phylo), D(tm.ontogenetic), tm.categories};
     if (phase != 2) res.max_phylogenetic_a = fmax(res.max_phylogenetic_a, D(phylo));
   }
-  exp1_metrics_compute(steps, 3 * EXP1_PHASE_STEPS, baseline_share(a, target, seed + 1000), &res.m);
+  double baseline = toy_walk_share(a, (int)target, seed + 1000, EXP1_BASELINE_STEPS); /* R2's denominator */
+  exp1_metrics_compute(steps, 3 * EXP1_PHASE_STEPS, baseline, &res.m);
   int n_other = 0;
   for (int k = 0; k < a->count; k++) n_other += a->shapes[k].kind != target;
   exp1_metrics_r4(&res.m, n_other);

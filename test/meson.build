@@ -47,7 +47,7 @@ if get_option('tests') == 'full'
   toyworld_exp1 = static_library('toyworld_exp1', 'toyworld_exp1.c', dependencies : sim_geometry_dep)
   foreach suite_name : ['toyworld_exp1']
     foreach variant : ['fixed', 'float']
-      exe = executable('test_' + suite_name + '_' + variant, 'test_' + suite_name + '.c',
+      exe = executable('test_' + suite_name + '_' + variant, 'test_' + suite_name + '.c', 'toy_walk.c',
         link_with : toyworld_exp1,
         dependencies : [idra_dep[variant], cmocka_dep, m_dep, sim_geometry_dep])
       test(suite_name + '_' + variant, exe, suite : ['core', variant], timeout : 300)
@@ -56,7 +56,7 @@ if get_option('tests') == 'full'
   # Experiment 1 end to end on the toy world (one seed: exp1_rig.c, compiled per
   # scalar build); metrics from tools/common/exp1_metrics.
   if get_option('tools')
-    exp1_rig_sources = files('exp1_rig.c')
+    exp1_rig_sources = files('exp1_rig.c', 'toy_walk.c')
     foreach variant : ['fixed', 'float']
       exe = executable('test_experiment1_synthetic_' + variant, 'test_experiment1_synthetic.c', exp1_rig_sources,
         link_with : toyworld_exp1,

@@ -86,8 +86,11 @@ typedef struct variant {
   sim_shape_kind target;
 } variant;
 
-/* Reads split.ini's variants into v (strings point into doc). Returns the count; fails the test on any error. */
-static int read_split(ini_doc *doc, const char *path, variant *v) {
+/* Reads the source tree's config/scenes/variants/split.ini into v (strings
+ * point into doc). Returns the count; fails the test on any error. */
+static int read_split(ini_doc *doc, variant *v) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/config/scenes/variants/split.ini", source_root);
   ini_errors errs = {0};
   int n = 0;
   if (ini_doc_load(doc, path, &errs) == 0) {
@@ -160,10 +163,9 @@ static void thesis_boards_match_scenes(void **state) {
 static void views_match_per_pixel_path(void **state) {
   (void)state;
   char path[1024];
-  snprintf(path, sizeof path, "%s/config/scenes/variants/split.ini", source_root);
   static variant v[MAX_VARIANTS];
   ini_doc doc = {0};
-  int n_all = read_split(&doc, path, v), boards = 0;
+  int n_all = read_split(&doc, v), boards = 0;
   static uint8_t fast[TOY_VIEW_W * TOY_VIEW_H * 3], ref[sizeof fast];
   srand(13);
   for (int i = 0; i < n_all; i++) {
@@ -224,10 +226,9 @@ typedef struct variant_run {
 static void variants_of_split(void **state) {
   (void)state;
   char path[1024];
-  snprintf(path, sizeof path, "%s/config/scenes/variants/split.ini", source_root);
   static variant v[MAX_VARIANTS];
   ini_doc doc = {0};
-  int n_all = read_split(&doc, path, v);
+  int n_all = read_split(&doc, v);
   exp1_feed feed = toy_feed_default();
   static variant_run run[MAX_VARIANTS];
   static double med[MAX_VARIANTS][N_METRICS]; /* per-variant medians of R1-R4 */

@@ -14,6 +14,7 @@
 #include "idra/filters.h"
 #include "idra/gaze.h"
 #include "idra/phylogenetic.h"
+#include "toy_walk.h"
 #include "toyworld_exp1.h"
 
 static _Alignas(16) uint8_t arena_buf[64 * 1024];
@@ -144,12 +145,6 @@ static idra_s front_end_step(front_end *fe, const toy_world *w, double yaw, doub
 }
 
 /* The walk of eq. 5.1 in nao_sim.ini's gaze box. */
-static idra_gaze_params toy_gaze_params(void) {
-  idra_gaze_params p = idra_gaze_default_params();
-  p.yaw_min = S(TOY_YAW_MIN), p.yaw_max = S(TOY_YAW_MAX), p.pitch_min = S(TOY_PITCH_MIN), p.pitch_max = S(TOY_PITCH_MAX);
-  return p;
-}
-
 typedef struct walk_stats {
   int steps, at_fovea;
   double sum_fovea, sum_else, max_all, above_gate;
@@ -178,21 +173,6 @@ static walk_stats walk(front_end *fe, const toy_world *w, uint64_t seed, int ste
     relevant = phylo;
   }
   return st;
-}
-
-/* Share of steps with a shape at the fovea for the walk with relevant = 0:
- * geometry only, no rendering (the R2 denominator of DESIGN.md §6). */
-static double baseline_share(const toy_world *w, uint64_t seed, int steps) {
-  idra_gaze g;
-  idra_gaze_params gp = toy_gaze_params();
-  assert_int_equal(idra_gaze_init(&g, &gp, seed), IDRA_OK);
-  int hits = 0;
-  for (int t = 0; t < steps; t++) {
-    idra_s yaw, pitch;
-    assert_int_equal(idra_gaze_step(&g, 0, &yaw, &pitch), IDRA_OK);
-    hits += toy_world_fovea_shape(w, D(yaw), D(pitch)) >= 0;
-  }
-  return (double)hits / steps;
 }
 
 static int cmp_double(const void *a, const void *b) {
@@ -254,7 +234,7 @@ static void phylogenetic_signal_on_boards_a_and_b(void **state) {
   double ratios[5];
   for (uint64_t seed = 0; seed < 5; seed++) {
     walk_stats sa = walk(&fe, &a, seed, 1000), sb = walk(&fe, &b, seed, 1000);
-    double base = baseline_share(&b, seed + 1000, 100000);
+    double base = toy_walk_share(&b, -1, seed + 1000, 100000);
     double share = (double)sb.at_fovea / sb.steps;
     ratios[seed] = share / base;
     print_message("  %4d | %12.4f | %6.3f / %6.4f = %5.1f | %5.3f / %5.3f | %5.1f%%\n", (int)seed, sa.max_all, share, base,

@@ -734,23 +734,21 @@ static void find_centre(idra_lpspectrum *sp) {
   sp->shift_u = sp->shift_v = 0;
   const int32_t r = sp->reach, su = sp->su;
   if (r <= 0) return;
+  /* One pass: with B the brightest value, the ink sums are B * count - sum(v)
+   * and B * sum(d) - sum(v d), so B need not be known before the sums. */
   int32_t bright = INT32_MIN;
+  int64_t count = 0, sum = 0, sum_u = 0, sum_v = 0, vu = 0, vv = 0;
   for (int32_t dv = -r; dv <= r; dv++)
     for (int32_t du = -r; du <= r; du++) {
       if (du * du + dv * dv > r * r) continue;
       int32_t v = sp->scratch[(size_t)(sp->cv + dv) * su + (size_t)(sp->cu + du)];
       if (v > bright) bright = v;
+      count++, sum += v, sum_u += du, sum_v += dv, vu += (int64_t)v * du, vv += (int64_t)v * dv;
     }
-  int64_t ink = 0, mu = 0, mv = 0;
-  for (int32_t dv = -r; dv <= r; dv++)
-    for (int32_t du = -r; du <= r; du++) {
-      if (du * du + dv * dv > r * r) continue;
-      int64_t w = (int64_t)bright - sp->scratch[(size_t)(sp->cv + dv) * su + (size_t)(sp->cu + du)];
-      ink += w, mu += w * du, mv += w * dv;
-    }
+  int64_t ink = bright * count - sum;
   if (ink <= 0) return;
-  sp->shift_u = div_round(mu, ink);
-  sp->shift_v = div_round(mv, ink);
+  sp->shift_u = div_round(bright * sum_u - vu, ink);
+  sp->shift_v = div_round(bright * sum_v - vv, ink);
 }
 
 /* Blurred samples of one ring into sp->ring (Q16), about the recentred

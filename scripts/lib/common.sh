@@ -1,4 +1,4 @@
-# Shared by scripts/test.sh and scripts/demo.sh (sourced, not run).
+# Shared by the scripts and the test scripts that run lcm-logger (sourced, not run).
 
 # Debian packages the project needs (../shared/NOTES.md lists why each).
 IDRA_PACKAGES=(
@@ -43,4 +43,22 @@ meson_configure() {
   else
     meson setup "$dir" "$@" >/dev/null
   fi
+}
+
+# stop_logger REPORT LOG LAST PID: stops lcm-logger PID (SIGINT) once LOG holds
+# the status of step LAST (LAST empty: no wait), waiting at most 10 s: the
+# logger can still have messages queued, and loses them at SIGINT (NOTES.md).
+# REPORT is idra-report, whose `count` gives a channel's last seq.
+stop_logger() {
+  local report=$1 log=$2 last=$3 pid=$4 seen _
+  if [ -n "$last" ]; then
+    for _ in $(seq 1 100); do
+      seen=$("$report" count "$log" IDRA_STATUS 2>/dev/null | awk '{print $2}')
+      [ "${seen:--1}" -ge "$last" ] && break
+      sleep 0.1
+    done
+  fi
+  sleep 0.3
+  kill -INT "$pid" 2>/dev/null || true
+  wait "$pid" 2>/dev/null || true
 }

@@ -23,6 +23,7 @@ if [ "${IDRA_NETNS:-}" != 1 ]; then
 fi
 ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "no multicast route in the namespace"; exit 1; }
 build=$(cd "$1" && pwd) src=$(cd "$2" && pwd)
+. "$src/scripts/lib/common.sh"
 frames=${3:-300} rate=${4:-20}
 core=$build/tools/idra-core/idra-core sim=$build/sim/idra-sim report=$build/tools/idra-report/idra-report
 tmp=$(mktemp -d); trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
@@ -65,13 +66,7 @@ if kill -0 $corepid 2>/dev/null; then
   kill -TERM $corepid
 fi
 wait $corepid; corerc=$?
-for i in $(seq 1 50); do
-  last=$("$report" count "$tmp/rt.lcmlog" IDRA_STATUS 2>/dev/null | awk '{print $2}')
-  [ "${last:--1}" -ge $((frames - 1)) ] && break
-  sleep 0.1
-done
-sleep 0.3
-kill -INT $logpid; wait $logpid 2>/dev/null
+stop_logger "$report" "$tmp/rt.lcmlog" $((frames - 1)) $logpid
 cat "$tmp/sim.log" "$tmp/core.log" | grep -E 'idra-(sim|core): .*(steps|realtime)'
 awk -v a="$t0" -v b="$t1" -v n=$((frames + 1)) -v r=$rate 'BEGIN{printf "simulator ran %.1f s for %d frames at %d Hz\n", b - a, n, r}'
 
