@@ -24,4 +24,9 @@ done
 "$build/tools/idra-report/idra-report" suite "$out" > "$out/suite.txt" || { cat "$out/suite.txt"; fail=1; }
 [ "$(tail -n +2 "$out/suite.tsv" | wc -l)" -eq 2 ] && grep -q held-out "$out/suite.tsv" && grep -q development "$out/suite.tsv" &&
   echo "ok: idra-report suite tabulates both" || { echo "FAIL: suite table"; cat "$out/suite.txt"; fail=1; }
+# one summary line per split and feed, in the text and in the JSON
+grep -q "^development .* 1 runs: median R1 .* below 1.2: " "$out/suite.txt" &&
+  grep -q "^held-out .* 1 runs: median R1 .* below 1.2: " "$out/suite.txt" &&
+  python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); assert len(d["runs"]) == 2 and len(d["splits"]) == 2' \
+    "$out/suite.json" && echo "ok: split summaries" || { echo "FAIL: split summaries"; cat "$out/suite.txt"; fail=1; }
 exit $fail

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "exp1_metrics.h"
 #include "experiment.h"
 #include "shapes.h"
 
@@ -45,6 +46,50 @@ static void feed_of(const char *net, char *out, size_t n) {
   const char *b = strrchr(net, '/');
   b = b ? b + 1 : net;
   snprintf(out, n, "%.*s", (int)strcspn(b, "."), b);
+}
+
+/* The floor every variant must keep on R2-R4 (issue 14). */
+#define SUITE_FLOOR 1.2
+
+/* Per split and feed: the median over its runs of each run's median, the
+ * worst run's R2-R4, and the runs below SUITE_FLOOR on any of them; printed
+ * and written as the JSON's "splits". runs are sorted by split. */
+static void summarise_splits(const suite_run *runs, int n, FILE *j) {
+  fprintf(j, "  \"splits\": [\n");
+  int first = 1;
+  for (int i = 0; i < n; i++) {
+    int seen = 0;
+    for (int k = 0; k < i; k++) seen |= !strcmp(runs[k].split, runs[i].split) && !strcmp(runs[k].feed, runs[i].feed);
+    if (seen) continue;
+    static double v[SUITE_METRICS][SUITE_MAX_RUNS];
+    double worst[SUITE_METRICS] = {0};
+    int m = 0;
+    char below[1024] = "";
+    for (int k = i; k < n; k++) {
+      const suite_run *r = &runs[k];
+      if (strcmp(r->split, runs[i].split) || strcmp(r->feed, runs[i].feed)) continue;
+      int low = 0;
+      for (int q = 0; q < SUITE_METRICS; q++) {
+        v[q][m] = r->med[q];
+        if (m == 0 || r->med[q] < worst[q]) worst[q] = r->med[q];
+        low |= q > 0 && r->med[q] < SUITE_FLOOR;
+      }
+      if (low) snprintf(below + strlen(below), sizeof below - strlen(below), "%s%s", below[0] ? " " : "", r->variant);
+      m++;
+    }
+    double med[SUITE_METRICS];
+    for (int q = 0; q < SUITE_METRICS; q++) med[q] = exp1_median(v[q], (size_t)m);
+    printf("%-11s %-14s %2d runs: median R1 %.2f R2 %.2f R3 %.2f R4 %.2f; worst R2 %.2f R3 %.2f R4 %.2f; below %.1f: %s\n",
+           runs[i].split, runs[i].feed, m, med[0], med[1], med[2], med[3], worst[1], worst[2], worst[3], SUITE_FLOOR,
+           below[0] ? below : "none");
+    fprintf(j, "%s    {\"split\": \"%s\", \"net\": \"%s\", \"runs\": %d", first ? "" : ",\n", runs[i].split,
+            runs[i].feed, m);
+    for (int q = 0; q < SUITE_METRICS; q++)
+      fprintf(j, ", \"%s\": {\"median\": %.6g, \"worst\": %.6g}", METRICS[q], med[q], worst[q]);
+    fprintf(j, ", \"below_floor\": \"%s\"}", below);
+    first = 0;
+  }
+  fprintf(j, "\n  ]\n");
 }
 
 static int by_name(const void *a, const void *b) {
@@ -121,7 +166,9 @@ int suite_report(const char *dir) {
     fputc('\n', t);
     putchar('\n');
   }
-  fprintf(j, "  ]\n}\n");
+  fprintf(j, "  ],\n");
+  summarise_splits(runs, n, j);
+  fprintf(j, "}\n");
   fclose(t);
   fclose(j);
   printf("wrote %s/suite.tsv and %s/suite.json (%d runs%s)\n", dir, dir, n, missing ? ", some incomplete: see above" : "");
