@@ -13,7 +13,7 @@
   {"rng_below", 0x75f20e01u},
   {"kernels", 0x2ba57ff1u},
   {"motor", 0xeea583b9u},
-  {"behavior", 0x1f586769u},
+  {"behavior", 0xb2357e19u},
   {"ica_sym", 0x191622f2u},
   {"ica_defl", 0xff3731d4u},
   {"kmeans", 0x7d60c20cu},

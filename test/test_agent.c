@@ -371,7 +371,8 @@ static void motor_modes_and_errors(void **state) {
   assert_int_equal(bp.state_source, IDRA_STATE_JOINTS);
   assert_int_equal(bp.n_clusters, 25);
   assert_int_equal(bp.reward, IDRA_SIGNAL_PHYLOGENETIC);
-  assert_int_equal(bp.policy.explore, IDRA_EXPLORE_CAPPED);
+  assert_int_equal(bp.policy.explore, IDRA_EXPLORE_COUNTED);
+  assert_true(bp.policy.discount == IDRA_C(0.3) && bp.policy.growth == IDRA_C(1));
   assert_int_equal(bp.policy.cell_rule, IDRA_CELL_MEAN);
 }
 

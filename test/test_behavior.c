@@ -1,5 +1,6 @@
-/* Dynamic Behavior: the previous-state update rule, both cell rules, every
- * branch of every exploration rule, capacities when full, presets. */
+/* Dynamic Behavior: the previous-state update rule, both cell rules and the
+ * discount, every branch of every exploration rule, capacities when full,
+ * presets. */
 #include "test_util.h"
 
 #include "idra/behavior.h"
@@ -130,6 +131,113 @@ static void capped_explores_k_then_exploits(void **state) {
   make(IDRA_EXPLORE_CAPPED, IDRA_CELL_MEAN, IDRA_UNTRIED_RANDOM, 2, 16);
   uint32_t m = step(0, 0, IDRA_PICK_NEW);
   assert_int_equal(step(0, 0.9, IDRA_PICK_BEST), m);
+}
+
+/* Counted (behavior.h): K movements first, then one more each time
+ * floor(growth * sqrt(N)) grows (N the row's credited visits), while the row
+ * has no cell above the threshold; the rest are UCB picks of tried cells. */
+static void counted_tries_k_then_one_more_per_sqrt_visits(void **state) {
+  (void)state;
+  make(IDRA_EXPLORE_COUNTED, IDRA_CELL_MEAN, IDRA_UNTRIED_RANDOM, 1, 256);
+  fx.b.params.capped_k = 3;
+  uint32_t tried = 0, explored_late = 0;
+  for (uint32_t i = 0; i < 900; i++) {
+    uint32_t root = 0;
+    while ((root + 1) * (root + 1) <= i) root++;
+    int explore = tried < 3 + root; /* i visits credited before this choice */
+    step(0, 0.25, explore ? IDRA_PICK_NEW : IDRA_PICK_BEST);
+    tried += explore;
+    if (i >= 800) explored_late += explore;
+  }
+  assert_int_equal(fx.b.n_movements, 3 + 29); /* floor(sqrt(899)) = 29 */
+  assert_true(explored_late <= 2);           /* growth / (2 sqrt N): ~1.7 % near N = 850 */
+  /* growth 2: twice as many by the same count */
+  make(IDRA_EXPLORE_COUNTED, IDRA_CELL_MEAN, IDRA_UNTRIED_RANDOM, 1, 256);
+  fx.b.params.capped_k = 3;
+  fx.b.params.growth = S(2);
+  for (uint32_t i = 0; i < 900; i++) {
+    idra_behavior_choice c;
+    assert_int_equal(idra_behavior_step(&fx.b, 0, S(0.25), &fx.rng, &c), IDRA_OK);
+  }
+  assert_int_equal(fx.b.n_movements, 3 + 59); /* floor(2 sqrt(899)) = 59 */
+}
+
+static void counted_stops_trying_once_a_cell_is_above_the_threshold(void **state) {
+  (void)state;
+  make(IDRA_EXPLORE_COUNTED, IDRA_CELL_MEAN, IDRA_UNTRIED_RANDOM, 1, 256);
+  fx.b.params.capped_k = 2;
+  uint32_t good = step(0, 0, IDRA_PICK_NEW);
+  step(0, 0.9, IDRA_PICK_NEW); /* (0, good) = 0.9; K = 2 still wants a second */
+  step(0, 0.0, IDRA_PICK_BEST);
+  for (int i = 0; i < 500; i++) {
+    /* the good cell keeps paying, the other never: only UCB picks, no new ones */
+    uint32_t m = step(0, fx.b.prev_movement == (int32_t)good ? 0.9 : 0.0, IDRA_PICK_BEST);
+    (void)m;
+  }
+  assert_int_equal(fx.b.n_movements, 2);
+  uint32_t v_good, v_other;
+  cell(0, good, &v_good);
+  cell(0, 1 - good, &v_other);
+  assert_true(v_good > 480 && v_other < 20); /* bonus 0.1 * sqrt(ln N / n) leaves a 0 cell rarely */
+}
+
+static void counted_never_rewrites_a_full_list(void **state) {
+  (void)state;
+  make(IDRA_EXPLORE_COUNTED, IDRA_CELL_MEAN, IDRA_UNTRIED_RANDOM, 2, 3);
+  for (int i = 0; i < 3; i++) step(0, 0.1, IDRA_PICK_NEW);
+  const idra_s *w = idra_behavior_movement(&fx.b, 0);
+  idra_s before[10];
+  memcpy(before, w, sizeof before);
+  for (int i = 0; i < 50; i++) step(0, 0.1, IDRA_PICK_BEST); /* the budget wants 5: no room, no rewrite */
+  assert_int_equal(fx.b.n_movements, 3);
+  assert_memory_equal(before, idra_behavior_movement(&fx.b, 0), sizeof before);
+  uint32_t total = 0, v;
+  for (uint32_t m = 0; m < 3; m++) {
+    cell(0, m, &v);
+    total += v;
+  }
+  assert_int_equal(total, 52);
+  /* another row still takes the list's movements as untried ones */
+  step(1, 0.1, IDRA_PICK_UNTRIED);
+}
+
+/* Equal cells: UCB visits the least visited, ties drawn at random, so a row
+ * with nothing learned walks its movements in a changing order. */
+static void counted_draws_ties_between_equal_cells(void **state) {
+  (void)state;
+  make(IDRA_EXPLORE_COUNTED, IDRA_CELL_MEAN, IDRA_UNTRIED_RANDOM, 1, 64);
+  fx.b.params.capped_k = 4;
+  fx.b.params.growth = 0;
+  for (int i = 0; i < 4; i++) step(0, 0, IDRA_PICK_NEW);
+  uint32_t first_of_round[40];
+  for (int round = 0; round < 40; round++) {
+    uint32_t seen = 0;
+    for (int k = 0; k < 4; k++) {
+      uint32_t m = step(0, 0, IDRA_PICK_BEST);
+      if (k == 0) first_of_round[round] = m;
+      seen |= 1u << m;
+    }
+    assert_int_equal(seen, 0xf); /* every round visits each movement once */
+  }
+  uint32_t firsts = 0;
+  for (int round = 0; round < 40; round++) firsts |= 1u << first_of_round[round];
+  assert_true(firsts != (1u << first_of_round[0])); /* not one fixed order */
+}
+
+/* discount gamma: target = (1 - gamma) reward + gamma * best tried cell of
+ * the state reached, read before this step's update. */
+static void discount_blends_the_best_cell_of_the_state_reached(void **state) {
+  (void)state;
+  make(IDRA_EXPLORE_COUNTED, IDRA_CELL_MEAN, IDRA_UNTRIED_FIRST, 2, 8);
+  fx.b.params.discount = S(0.5);
+  uint32_t a = step(0, 0, IDRA_PICK_NEW);
+  step(1, 0.4, IDRA_PICK_UNTRIED); /* (0,a) = 0.5 * 0.4 + 0.5 * 0 (row 1 untried) */
+  uint32_t b = step(1, 0.6, IDRA_PICK_NEW); /* (1,a) = 0.3: row 1 had no tried cell yet */
+  step(0, 0.8, IDRA_PICK_UNTRIED); /* (1,b) = 0.5 * 0.8 + 0.5 * (0,a) */
+  double tol = PER_BUILD(4 * FIXED_LSB, 1e-6);
+  assert_close(cell(0, a, NULL), 0.2, tol);
+  assert_close(cell(1, a, NULL), 0.3, tol);
+  assert_close(cell(1, b, NULL), 0.5, tol);
 }
 
 /* Epsilon (behavior.h): a row with a cell above the threshold exploits the
@@ -271,8 +379,8 @@ static void bad_parameters_states_and_arenas_are_refused(void **state) {
   idra_behavior b;
   assert_int_equal(idra_arena_init(&a, arena_buf, sizeof arena_buf), IDRA_OK);
   idra_behavior_params good = idra_behavior_default_params(4, 5, 25, 64);
-  idra_behavior_params bad[6];
-  for (int i = 0; i < 6; i++) bad[i] = good;
+  idra_behavior_params bad[9];
+  for (int i = 0; i < 9; i++) bad[i] = good;
   bad[0].n_actuators = 0;
   bad[1].n_primitives = 0;
   bad[2].max_states = IDRA_BEHAVIOR_MAX_STATES + 1;
@@ -280,7 +388,10 @@ static void bad_parameters_states_and_arenas_are_refused(void **state) {
   bad[4].epsilon = S(1.5);
   bad[5].explore = IDRA_EXPLORE_CAPPED;
   bad[5].capped_k = 0;
-  for (int i = 0; i < 6; i++) {
+  bad[6].bonus = S(-0.1);
+  bad[7].growth = S(-1);
+  bad[8].discount = S(1);
+  for (int i = 0; i < 9; i++) {
     assert_int_equal(idra_behavior_bytes(&bad[i]), 0);
     assert_int_equal(idra_behavior_init(&b, &bad[i], &a), IDRA_EINVAL);
   }
@@ -317,12 +428,15 @@ static void presets_have_their_documented_values(void **state) {
               f->epsilon == S(0.1));
   assert_string_equal(b->name, "best");
   assert_true(b->state_source == IDRA_STATE_JOINTS && b->n_clusters == 25 && b->reward == IDRA_SIGNAL_PHYLOGENETIC &&
-              b->cell_rule == IDRA_CELL_MEAN && b->explore == IDRA_EXPLORE_CAPPED && b->capped_k == 5 &&
-              b->capped_threshold == S(0.3) && b->untried_order == IDRA_UNTRIED_RANDOM &&
-              b->hebbian == IDRA_SIGNAL_RELEVANT && b->select_threshold == S(0.8));
+              b->cell_rule == IDRA_CELL_MEAN && b->explore == IDRA_EXPLORE_COUNTED && b->capped_k == 5 &&
+              b->growth == S(1) && b->bonus == S(0.1) && b->discount == S(0.3) &&
+              b->untried_order == IDRA_UNTRIED_RANDOM && b->hebbian == IDRA_SIGNAL_RELEVANT &&
+              b->select_threshold == S(0.8));
+  assert_true(t->discount == 0 && f->discount == 0); /* the thesis's cells keep the reward alone */
   idra_behavior_params p = idra_behavior_default_params(4, 5, 25, 64);
   idra_behavior_apply_preset(&p, b);
-  assert_true(p.explore == IDRA_EXPLORE_CAPPED && p.cell_rule == IDRA_CELL_MEAN && p.max_states == 25);
+  assert_true(p.explore == IDRA_EXPLORE_COUNTED && p.cell_rule == IDRA_CELL_MEAN && p.max_states == 25 &&
+              p.discount == S(0.3) && p.bonus == S(0.1) && p.growth == S(1));
 }
 
 int main(void) {
@@ -332,6 +446,11 @@ int main(void) {
     cmocka_unit_test(thesis_rule_best_else_untried_else_new),
     cmocka_unit_test(appendix_d_tries_untried_movements_first),
     cmocka_unit_test(capped_explores_k_then_exploits),
+    cmocka_unit_test(counted_tries_k_then_one_more_per_sqrt_visits),
+    cmocka_unit_test(counted_stops_trying_once_a_cell_is_above_the_threshold),
+    cmocka_unit_test(counted_never_rewrites_a_full_list),
+    cmocka_unit_test(counted_draws_ties_between_equal_cells),
+    cmocka_unit_test(discount_blends_the_best_cell_of_the_state_reached),
     cmocka_unit_test(epsilon_explores_with_probability_epsilon),
     cmocka_unit_test(epsilon_never_exploits_a_cell_at_or_below_the_threshold),
     cmocka_unit_test(epsilon_leaves_a_good_cell_for_an_untried_then_a_new_movement),

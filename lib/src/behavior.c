@@ -19,6 +19,9 @@ idra_behavior_params idra_behavior_default_params(uint32_t n_actuators, uint32_t
   p.capped_k = 5;
   p.capped_threshold = IDRA_C(0.3);
   p.epsilon = IDRA_C(0.1);
+  p.bonus = IDRA_C(0.1);
+  p.growth = IDRA_C(1);
+  p.discount = 0;
   p.stroke = IDRA_C(1.0);
   return p;
 }
@@ -28,8 +31,9 @@ static int params_valid(const idra_behavior_params *p) {
          p->n_primitives <= IDRA_PRIMITIVES_MAX_COUNT && p->max_states >= 1 &&
          p->max_states <= IDRA_BEHAVIOR_MAX_STATES && p->max_movements >= 1 &&
          p->max_movements <= IDRA_BEHAVIOR_MAX_MOVEMENTS && (unsigned)p->cell_rule <= IDRA_CELL_MEAN &&
-         (unsigned)p->explore <= IDRA_EXPLORE_EPSILON && (unsigned)p->untried_order <= IDRA_UNTRIED_RANDOM &&
-         (p->explore != IDRA_EXPLORE_CAPPED || p->capped_k >= 1) && p->epsilon >= 0 && p->epsilon <= IDRA_ONE;
+         (unsigned)p->explore <= IDRA_EXPLORE_COUNTED && (unsigned)p->untried_order <= IDRA_UNTRIED_RANDOM &&
+         (p->explore != IDRA_EXPLORE_CAPPED || p->capped_k >= 1) && p->epsilon >= 0 && p->epsilon <= IDRA_ONE &&
+         p->bonus >= 0 && p->growth >= 0 && p->discount >= 0 && p->discount < IDRA_ONE;
 }
 
 /* The five arrays, in allocation order. */
@@ -98,9 +102,12 @@ const idra_s *idra_behavior_movement(const idra_behavior *b, uint32_t movement) 
   return b->weights + (size_t)movement * b->params.n_actuators * b->params.n_primitives;
 }
 
-/* Step 1: the reward observed now belongs to the previous choice. */
-static void credit_previous(idra_behavior *b, idra_s reward) {
+/* Step 1: the reward observed now belongs to the previous choice; with a
+ * discount, blended with the value of the state it led to. */
+static void credit_previous(idra_behavior *b, idra_s reward, idra_s next_value) {
   if (b->prev_state < 0 || b->prev_movement < 0) return;
+  if (b->params.discount > 0)
+    reward = idra_add(idra_mul(idra_sub(IDRA_ONE, b->params.discount), reward), idra_mul(b->params.discount, next_value));
   size_t c = cell_index(b, (uint32_t)b->prev_state, (uint32_t)b->prev_movement);
   /* Counts saturate; past 2^31 visits the mean just keeps that weight. */
   if (b->cell_visits[c] < UINT32_MAX) b->cell_visits[c]++;
@@ -176,6 +183,81 @@ static uint32_t explore(idra_behavior *b, uint32_t state, uint32_t n_tried, idra
   return add_movement(b, rng);
 }
 
+/* ln n of a visit count, within Q16.16's range for any count (ln 2^64 = 44). */
+static idra_s log_count(uint64_t n) {
+  int halvings = 0;
+  while (n > 16384) {
+    n >>= 1;
+    halvings++;
+  }
+  return idra_add(idra_log(idra_from_int((int32_t)n)), idra_mul_int(IDRA_C(0.693147), halvings));
+}
+
+/* The tried cell of the row with the highest value + bonus * sqrt(ln N / n)
+ * and that score; ties drawn uniformly when rng is given, else the first. */
+static int32_t ucb_best(const idra_behavior *b, uint32_t state, uint64_t visits, idra_rng *rng, idra_s *best_score) {
+  idra_s log_n = log_count(visits);
+  int32_t best = -1;
+  uint32_t ties = 0;
+  *best_score = 0;
+  for (uint32_t m = 0; m < b->n_movements; m++) {
+    size_t c = cell_index(b, state, m);
+    uint32_t n = b->cell_visits[c];
+    if (!n) continue;
+    int32_t weight = n > (uint32_t)INT32_MAX ? INT32_MAX : (int32_t)n;
+    idra_s score = idra_add(b->cell_value[c], idra_mul(b->params.bonus, idra_sqrt(idra_div_int(log_n, weight))));
+    if (best < 0 || score > *best_score) {
+      best = (int32_t)m;
+      *best_score = score;
+      ties = 1;
+    } else if (rng && score == *best_score && idra_rng_below(rng, ++ties) == 0) {
+      best = (int32_t)m; /* reservoir draw: each of the tied cells with probability 1 / ties */
+    }
+  }
+  return best;
+}
+
+static uint64_t row_visits(const idra_behavior *b, uint32_t state) {
+  uint64_t visits = 0;
+  for (uint32_t m = 0; m < b->n_movements; m++) visits += b->cell_visits[cell_index(b, state, m)];
+  return visits;
+}
+
+/* What reaching a state is worth to the cell that led there: its best tried cell. */
+static idra_s state_value(const idra_behavior *b, uint32_t state) {
+  idra_s v;
+  uint32_t n_tried;
+  (void)best_tried(b, state, &v, &n_tried);
+  return v;
+}
+
+/* Counted: the first K movements; then, while the row has no cell above the
+ * selection threshold, one more each time sqrt(N) grows by 1 / growth (a new
+ * one only while the list has room); else UCB1 over the tried cells. */
+static uint32_t choose_counted(idra_behavior *b, uint32_t state, uint32_t n_tried, int has_good, idra_rng *rng,
+                               idra_pick_kind *kind) {
+  const idra_behavior_params *p = &b->params;
+  uint64_t visits = row_visits(b, state);
+  /* n_tried < K + floor(growth sqrt(N)), squared into integers:
+   * 16 (n_tried - K + 1)^2 <= 16 growth^2 N */
+  uint64_t g16 = (uint64_t)idra_to_int(idra_mul(p->growth, idra_mul(p->growth, IDRA_C(16))));
+  uint64_t over = n_tried >= p->capped_k ? (uint64_t)(n_tried - p->capped_k) + 1 : 0;
+  if (n_tried < p->capped_k || (!has_good && 16 * over * over <= g16 * visits)) {
+    int32_t m = pick_untried(b, state, b->n_movements - n_tried, rng);
+    if (m >= 0) {
+      *kind = IDRA_PICK_UNTRIED;
+      return (uint32_t)m;
+    }
+    if (b->n_movements < p->max_movements) {
+      *kind = IDRA_PICK_NEW;
+      return add_movement(b, rng);
+    }
+  }
+  idra_s score;
+  *kind = IDRA_PICK_BEST;
+  return (uint32_t)ucb_best(b, state, visits, rng, &score);
+}
+
 static uint32_t choose(idra_behavior *b, uint32_t state, idra_rng *rng, idra_pick_kind *kind) {
   const idra_behavior_params *p = &b->params;
   idra_s best_value;
@@ -202,6 +284,8 @@ static uint32_t choose(idra_behavior *b, uint32_t state, idra_rng *rng, idra_pic
      * for good; a row with no good cell explores, as in §3.2.2. */
     if (has_good && idra_rng_uniform01(rng) >= p->epsilon) return (uint32_t)best;
     return explore(b, state, n_tried, rng, kind);
+  case IDRA_EXPLORE_COUNTED:
+    return choose_counted(b, state, n_tried, has_good, rng, kind);
   case IDRA_EXPLORE_THESIS:
   default:
     if (has_good) return (uint32_t)best;
@@ -211,7 +295,7 @@ static uint32_t choose(idra_behavior *b, uint32_t state, idra_rng *rng, idra_pic
 
 int idra_behavior_step(idra_behavior *b, uint32_t state, idra_s reward, idra_rng *rng, idra_behavior_choice *out) {
   if (!b || !rng || !out || state >= b->params.max_states) return IDRA_EINVAL;
-  credit_previous(b, reward);
+  credit_previous(b, reward, b->params.discount > 0 ? state_value(b, state) : 0);
   if (!b->state_seen[state]) {
     b->state_seen[state] = 1;
     b->n_states_seen++;
@@ -238,12 +322,14 @@ int idra_behavior_profiles(const idra_behavior *b, const idra_primitives *bank, 
 
 static const idra_motor_preset presets[IDRA_PRESET_COUNT] = {
   [IDRA_PRESET_THESIS] = {"thesis", IDRA_STATE_IA, 100, IDRA_SIGNAL_RELEVANT, IDRA_SIGNAL_RELEVANT, IDRA_CELL_LATEST,
-                          IDRA_EXPLORE_THESIS, IDRA_UNTRIED_FIRST, IDRA_C(0.8), 5, IDRA_C(0.3), IDRA_C(0.1)},
+                          IDRA_EXPLORE_THESIS, IDRA_UNTRIED_FIRST, IDRA_C(0.8), 5, IDRA_C(0.3), IDRA_C(0.1), IDRA_C(0.1), IDRA_C(1), 0},
   [IDRA_PRESET_FAITHFUL] = {"faithful", IDRA_STATE_IA, 25, IDRA_SIGNAL_RELEVANT, IDRA_SIGNAL_PHYLOGENETIC,
                             IDRA_CELL_LATEST, IDRA_EXPLORE_EPSILON, IDRA_UNTRIED_RANDOM, IDRA_C(0.8), 5, IDRA_C(0.3),
-                            IDRA_C(0.1)},
+                            IDRA_C(0.1), IDRA_C(0.1), IDRA_C(1), 0},
+  /* counted exploration: chosen on experiment 2's seeds 0-14 (README, issue 14) */
   [IDRA_PRESET_BEST] = {"best", IDRA_STATE_JOINTS, 25, IDRA_SIGNAL_PHYLOGENETIC, IDRA_SIGNAL_RELEVANT, IDRA_CELL_MEAN,
-                        IDRA_EXPLORE_CAPPED, IDRA_UNTRIED_RANDOM, IDRA_C(0.8), 5, IDRA_C(0.3), IDRA_C(0.1)},
+                        IDRA_EXPLORE_COUNTED, IDRA_UNTRIED_RANDOM, IDRA_C(0.8), 5, IDRA_C(0.3), IDRA_C(0.1), IDRA_C(0.1),
+                        IDRA_C(1), IDRA_C(0.3)},
 };
 
 const idra_motor_preset *idra_motor_preset_get(idra_motor_preset_id id) {
@@ -259,4 +345,7 @@ void idra_behavior_apply_preset(idra_behavior_params *params, const idra_motor_p
   params->capped_k = preset->capped_k;
   params->capped_threshold = preset->capped_threshold;
   params->epsilon = preset->epsilon;
+  params->bonus = preset->bonus;
+  params->growth = preset->growth;
+  params->discount = preset->discount;
 }

@@ -48,6 +48,7 @@ const key_name idra_explore_rule_names[] = {{"thesis", IDRA_EXPLORE_THESIS},
                                             {"appendix_d", IDRA_EXPLORE_APPENDIX_D},
                                             {"capped", IDRA_EXPLORE_CAPPED},
                                             {"epsilon", IDRA_EXPLORE_EPSILON},
+                                            {"counted", IDRA_EXPLORE_COUNTED},
                                             {NULL, 0}};
 const key_name idra_untried_order_names[] = {{"first", IDRA_UNTRIED_FIRST}, {"random", IDRA_UNTRIED_RANDOM}, {NULL, 0}};
 const key_name idra_motor_preset_names[] = {
@@ -213,10 +214,16 @@ static const key_def motor_net_rows[] = {
     {"select_threshold", MB(policy.select_threshold), KEY_SCALAR, 0, 1, NULL, 0, 0, NULL, "exploit a cell above this",
      NULL},
     {"capped_k", MB(policy.capped_k), KEY_U32, 1, IDRA_BEHAVIOR_MAX_MOVEMENTS, NULL, 0, 0, NULL,
-     "capped: movements a row explores before exploiting", NULL},
+     "capped: movements a row explores before exploiting; counted: movements every row tries first", NULL},
     {"capped_threshold", MB(policy.capped_threshold), KEY_SCALAR, 0, 1, NULL, 0, 0, NULL,
      "capped: lowest best cell worth exploiting", NULL},
     {"epsilon", MB(policy.epsilon), KEY_SCALAR, 0, 1, NULL, 0, 0, NULL, "epsilon rule: exploration probability", NULL},
+    {"bonus", MB(policy.bonus), KEY_SCALAR, 0, 10, NULL, 0, 0, NULL, "counted: weight c of the count bonus c sqrt(ln N / n)",
+     NULL},
+    {"growth", MB(policy.growth), KEY_SCALAR, 0, 100, NULL, 0, 0, NULL,
+     "counted: a row with no cell above select_threshold tries at most capped_k + growth sqrt(N) movements, N its visits", NULL},
+    {"discount", MB(policy.discount), KEY_SCALAR, 0, 0.99, NULL, 0, 0, NULL,
+     "share of a cell's target taken from the best cell of the state reached (0: the reward alone)", NULL},
     {"max_movements", MB(policy.max_movements), KEY_U32, 1, IDRA_BEHAVIOR_MAX_MOVEMENTS, NULL, 0, 0, NULL,
      "table columns kept at most", NULL},
 };

@@ -141,10 +141,13 @@ int report_net_check(const cfg_all *cfg, const engine_sizes *sz, FILE *out, FILE
               key_value_name(idra_motor_preset_names, b->preset), STATE_NAMES[st], st == 1 ? " " : "",
               st == 1 ? net->modules[b->state_module].name : "", b->state_dim, mb->n_clusters, b->training.train_samples,
               signal_name(mb->reward), signal_name(net->agent.hebbian));
-      fprintf(out, "  cells %s, explore %s (%s untried), select > %g, K %u / %g, epsilon %g, %u movements at most;\n",
+      fprintf(out,
+              "  cells %s, explore %s (%s untried), select > %g, K %u / %g, epsilon %g, bonus %g, growth %g, "
+              "discount %g, %u movements at most;\n",
               key_value_name(idra_cell_rule_names, pol->cell_rule), key_value_name(idra_explore_rule_names, pol->explore),
               key_value_name(idra_untried_order_names, pol->untried_order), sd(pol->select_threshold), pol->capped_k,
-              sd(pol->capped_threshold), sd(pol->epsilon), pol->max_movements);
+              sd(pol->capped_threshold), sd(pol->epsilon), sd(pol->bonus), sd(pol->growth), sd(pol->discount),
+              pol->max_movements);
       fprintf(out, "  %u primitives sigma %g, %u samples over %g s, stroke %g rad\n", rb->primitives.count,
               sd(rb->primitives.sigma), rb->primitives.samples, sd(rb->motor.duration), sd(rb->motor.policy.stroke));
     }

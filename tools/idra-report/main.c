@@ -648,16 +648,28 @@ static int cmd_exp2(int argc, char **argv) {
     fprintf(j, ", \"ratio_high_instinct\": %.4f, \"ratio_ball_visible\": %.4f, \"ratio_ball_centred\": %.4f}%s\n",
             res[i].r_high, res[i].r_visible, res[i].r_centred, i + 1 < n_res ? "," : "");
   }
-  metric m[5] = {{.name = "high_instinct_policy"},
+  metric m[6] = {{.name = "high_instinct_policy"},
                  {.name = "high_instinct_random"},
                  {.name = "ratio_high_instinct", .label = "high-instinct", .unit = "x"},
                  {.name = "ratio_ball_visible", .label = "visible", .unit = "x"},
-                 {.name = "ratio_ball_centred", .label = "centred", .unit = "x"}};
+                 {.name = "ratio_ball_centred", .label = "centred", .unit = "x"},
+                 {.name = "exploring_share", .label = "untried+new picks", .unit = ""}};
+  int below = 0;
   for (int i = 0; i < n_res; i++) {
+    const exp2_shares *p = &res[i].run;
+    long np = p->picks[0] + p->picks[1] + p->picks[2] + p->picks[3];
     m[0].v[i] = res[i].run.high, m[1].v[i] = res[i].rnd.high;
     m[2].v[i] = res[i].r_high, m[3].v[i] = res[i].r_visible, m[4].v[i] = res[i].r_centred;
+    m[5].v[i] = np ? (double)(p->picks[1] + p->picks[2]) / np : 0; /* the table still exploring at the end */
+    below += res[i].r_high < 2.0;
   }
-  summary_end(j, path, m, 5, n_res, refused, "seed(s)");
+  if (n_res) {
+    printf("seeds below 2x random (high-instinct): %d of %d", below, n_res);
+    for (int i = 0; i < n_res; i++)
+      if (res[i].r_high < 2.0) printf(" %ld (%.2fx)", res[i].seed, res[i].r_high);
+    printf("\n");
+  }
+  summary_end(j, path, m, 6, n_res, refused, "seed(s)");
   return refused ? 1 : 0;
 }
 

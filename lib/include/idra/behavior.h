@@ -37,12 +37,26 @@
  *     (a row whose cell stays above 0.8 holds the arm for good); plain
  *     epsilon-greedy (exploit the best tried cell whatever its value) 3/5 and
  *     3/5.
+ *   - counted (exploration that fades): a row tries K movements first;
+ *     then, while none of its cells is above select_threshold, one more
+ *     whenever it has tried fewer than K + growth * sqrt(N), N its visits;
+ *     every other pick is the tried cell with the highest value + bonus *
+ *     sqrt(ln N / n), n the cell's visits (UCB1; ties drawn uniformly, so a
+ *     row of equal cells is walked like a random policy rather than stuck
+ *     on one). The untried share of a row falls as growth / (2 sqrt N) and
+ *     the bonus as sqrt(ln N / n): the table converges whatever
+ *     max_movements is, and a full list is never rewritten (its rows use
+ *     what they have). Experiment 2, seeds 0-14: README, issue 14.
+ *   - discount gamma: a cell's target is (1 - gamma) * reward + gamma * the
+ *     best tried cell of the state reached (0: the reward alone). Values stay
+ *     in [0, 1] and a movement that leads towards rewarded states is worth
+ *     something before the reward itself is reached.
  *   - "explore" takes an untried movement of the row (the first in list order
  *     or a random one, by untried_order) and adds a new random movement only
  *     when the row has tried them all.
- *   - When the movement list is full, a new movement replaces the least
- *     visited one (fewest visits over all rows; ties: the oldest), whose cells
- *     become untried in every row.
+ *   - When the movement list is full (every rule but counted), a new
+ *     movement replaces the least visited one (fewest visits over all rows;
+ *     ties: the oldest), whose cells become untried in every row.
  * Every reward is stored as given; rewards are expected in [0, 1]. */
 #ifndef IDRA_BEHAVIOR_H
 #define IDRA_BEHAVIOR_H
@@ -88,6 +102,7 @@ typedef enum idra_explore_rule {
   IDRA_EXPLORE_APPENDIX_D = 1,  /* Appendix D: untried, else best above threshold, else new */
   IDRA_EXPLORE_CAPPED = 2,      /* explore at most K movements per row, then exploit */
   IDRA_EXPLORE_EPSILON = 3,     /* epsilon-greedy */
+  IDRA_EXPLORE_COUNTED = 4,     /* exploration that fades with visit counts; converges by construction */
 } idra_explore_rule;
 
 /* Which untried movement exploration takes. */
@@ -114,9 +129,12 @@ typedef struct idra_behavior_params {
   idra_explore_rule explore;
   idra_untried_order untried_order;
   idra_s select_threshold;   /* exploit a cell above this (thesis 0.8) */
-  uint32_t capped_k;         /* capped: movements a row explores before exploiting (K) */
+  uint32_t capped_k;         /* capped: movements a row explores before exploiting (K); counted: the first K */
   idra_s capped_threshold;   /* capped: lowest best cell worth exploiting */
   idra_s epsilon;            /* epsilon rule: exploration probability in [0, 1] */
+  idra_s bonus;              /* counted: weight c of the count bonus c * sqrt(ln N / n) */
+  idra_s growth;             /* counted: a row tries at most K + growth * sqrt(N) movements, N its visits */
+  idra_s discount;           /* share gamma in [0, 1) of a cell's target taken from the next state's best cell */
   idra_s stroke;             /* v_max * T of the movements, radians (default 1) */
 } idra_behavior_params;
 
@@ -143,8 +161,8 @@ typedef struct idra_behavior_choice {
 } idra_behavior_choice;
 
 /* The thesis's values: threshold 0.8, cells latest, thesis exploration
- * (first untried), capped K 5 / 0.3 and epsilon 0.1 for the other rules,
- * stroke 1 rad. */
+ * (first untried), no discount; for the other rules capped K 5 / 0.3,
+ * epsilon 0.1, counted bonus 0.1 and growth 1; stroke 1 rad. */
 idra_behavior_params idra_behavior_default_params(uint32_t n_actuators, uint32_t n_primitives,
                                                   uint32_t max_states, uint32_t max_movements);
 
@@ -188,7 +206,7 @@ typedef enum idra_state_source {
 typedef enum idra_motor_preset_id {
   IDRA_PRESET_THESIS = 0,   /* IA state, 100 clusters, reward relevant, cells latest, thesis rule, h relevant */
   IDRA_PRESET_FAITHFUL = 1, /* IA state, 25 clusters, reward relevant, latest, epsilon 0.1 random untried, h phylogenetic */
-  IDRA_PRESET_BEST = 2,     /* joints, 25 clusters, reward phylogenetic, mean, capped K 5 / 0.3 random untried, h relevant */
+  IDRA_PRESET_BEST = 2,     /* joints, 25 clusters, reward phylogenetic, mean, counted K 5 growth 1 bonus 0.1 discount 0.3, h relevant */
   IDRA_PRESET_COUNT = 3,
 } idra_motor_preset_id;
 
@@ -206,6 +224,9 @@ typedef struct idra_motor_preset {
   uint32_t capped_k;
   idra_s capped_threshold;
   idra_s epsilon;
+  idra_s bonus;
+  idra_s growth;
+  idra_s discount;
 } idra_motor_preset;
 
 /* The preset's values, or NULL for an unknown id. */
