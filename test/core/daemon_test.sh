@@ -47,9 +47,25 @@ refused "corrupt state" "$tmp/bad" 'corrupt: CRC-32 mismatch'
 head -c 1000 "$tmp/st/state.bin" > "$tmp/bad/state.bin"
 refused "truncated state" "$tmp/bad" 'corrupt: truncated'
 printf 'not a state file' > "$tmp/bad/state.bin"
+: > "$tmp/bad/state.bin.tmpAAAAAA"; : > "$tmp/bad/state.bin.tmpBBBBBB"  # what a save cut short leaves
 refused "foreign file" "$tmp/bad" 'bad magic'
+grep -q 'removed 2 temporary file(s) of an interrupted save' "$tmp/o" && [ ! -e "$tmp/bad/state.bin.tmpAAAAAA" ] &&
+  ok "start-up removes the orphans of an interrupted save" || { bad "orphan temporaries"; cat "$tmp/o"; }
 printf 'IDRACORE\x02\x00\x00\x00' > "$tmp/bad/state.bin"
 refused "old framed state" "$tmp/bad" 'old framed format (version 2)'
+# scalar code 7 with a valid CRC (bytes 0-15 and 20-len, zlib's CRC-32)
+python3 -c 'import sys, zlib, struct
+b = bytearray(open(sys.argv[1], "rb").read()); b[6] = 7; n = struct.unpack_from("<I", b, 8)[0]
+struct.pack_into("<I", b, 16, zlib.crc32(bytes(b[20:n]), zlib.crc32(bytes(b[:16]))))
+open(sys.argv[2], "wb").write(b)' "$tmp/st/state.bin" "$tmp/bad/state.bin"
+refused "unknown scalar code" "$tmp/bad" 'unknown scalar code 7'
+"$core" --robot $robot --net $net "${sets[@]}" --state "$tmp/st/state.bin" --mode run --steps 1 > "$tmp/o" 2>&1
+[ $? -eq 2 ] && grep -q 'not a folder' "$tmp/o" && ok "--state naming a file refused: $(tail -1 "$tmp/o")" ||
+  { bad "--state naming a file"; cat "$tmp/o"; }
+rm -f "$tmp/bad/state.bin" && mkfifo "$tmp/bad/state.bin"
+timeout 10 "$core" --robot $robot --net $net "${sets[@]}" --state "$tmp/bad" --mode run --steps 1 > "$tmp/o" 2>&1
+rc=$?; rm -f "$tmp/bad/state.bin"
+[ $rc -eq 1 ] && grep -q 'not a regular file' "$tmp/o" && ok "a FIFO as state.bin refused at once" || { bad "FIFO state (rc $rc)"; cat "$tmp/o"; }
 refused "mismatched state" "$tmp/st" 'another configuration (hash [0-9a-f]\{16\}, now [0-9a-f]\{16\})' --set module:im1.creation_gate=0.7
 
 # 3. a run with hostile traffic, a simulator restart, SIGUSR1 and SIGTERM, logged

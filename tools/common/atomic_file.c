@@ -1,6 +1,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "atomic_file.h"
 
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <libgen.h>
@@ -42,48 +43,83 @@ static int fsync_dir_of(const char *path) {
   return rc;
 }
 
+void (*atomic_file_test_hook)(const char *step) = NULL;
+
+/* A crash point: the tests stop the process here (atomic_file.h). */
+static void reached(const char *step) {
+  if (atomic_file_test_hook) atomic_file_test_hook(step);
+}
+
+/* A fresh name PATH.tmpXXXXXX: created by mkstemp (fd returned), or, with
+ * keep_fd 0, reserved and removed again so that link() can take it. */
+static int temp_name(const char *path, char *tmp, size_t cap, int keep_fd) {
+  snprintf(tmp, cap, "%s.tmpXXXXXX", path);
+  int fd = mkstemp(tmp);
+  if (fd < 0 || keep_fd) return fd;
+  close(fd);
+  unlink(tmp);
+  return 0;
+}
+
 int atomic_file_write(const char *path, const void *data, size_t size, char *why) {
   size_t n = strlen(path);
-  char *tmp = malloc(n + 16), *prev = malloc(n + 8);
-  if (!tmp || !prev) {
-    free(tmp);
-    free(prev);
-    errno = ENOMEM;
-    return fail(why, "cannot save", path);
-  }
-  snprintf(tmp, n + 16, "%s.tmpXXXXXX", path);
-  snprintf(prev, n + 8, "%s.prev", path);
+  char *tmp = malloc(n + 16), *prev = malloc(n + 8), *prev_tmp = malloc(n + 16);
   int rc = -1;
-  int fd = mkstemp(tmp);
+  if (!tmp || !prev || !prev_tmp) {
+    errno = ENOMEM;
+    fail(why, "cannot save", path);
+    goto out;
+  }
+  snprintf(prev, n + 8, "%s.prev", path);
+  int fd = temp_name(path, tmp, n + 16, 1);
   if (fd < 0) {
     fail(why, "cannot create a temporary file beside", path);
     goto out;
   }
-  if (write_all(fd, data, size) != 0 || fsync(fd) != 0) {
+  if (write_all(fd, data, size) != 0) {
     fail(why, "cannot write", tmp);
     close(fd);
     unlink(tmp);
     goto out;
   }
+  reached("written");
+  if (fsync(fd) != 0) {
+    fail(why, "cannot write", tmp);
+    close(fd);
+    unlink(tmp);
+    goto out;
+  }
+  reached("synced");
   if (close(fd) != 0) {
     fail(why, "cannot close", tmp);
     unlink(tmp);
     goto out;
   }
-  /* Keep the previous state: a hard link, so PATH exists throughout. */
+  /* The current file becomes PATH.prev by a hard link under a temporary
+   * name renamed over the old .prev: PATH and a complete .prev exist at
+   * every instant (unlinking .prev first left none after a crash there). */
   if (access(path, F_OK) == 0) {
-    unlink(prev);
-    if (link(path, prev) != 0) {
+    if (temp_name(path, prev_tmp, n + 16, 0) != 0 || link(path, prev_tmp) != 0) {
       fail(why, "cannot keep the previous", path);
       unlink(tmp);
       goto out;
     }
+    reached("linked");
+    if (rename(prev_tmp, prev) != 0) {
+      fail(why, "cannot keep the previous", path);
+      unlink(prev_tmp);
+      unlink(tmp);
+      goto out;
+    }
+    unlink(prev_tmp); /* rename() leaves both names when they already were one file */
+    reached("kept");
   }
   if (rename(tmp, path) != 0) {
     fail(why, "cannot replace", path);
     unlink(tmp);
     goto out;
   }
+  reached("renamed");
   if (fsync_dir_of(path) != 0) {
     fail(why, "cannot sync the folder of", path);
     goto out;
@@ -92,13 +128,47 @@ int atomic_file_write(const char *path, const void *data, size_t size, char *why
 out:
   free(tmp);
   free(prev);
+  free(prev_tmp);
   return rc;
+}
+
+int atomic_file_clean(const char *path, char *why) {
+  char *copy = strdup(path), *copy2 = strdup(path);
+  if (!copy || !copy2) {
+    free(copy);
+    free(copy2);
+    errno = ENOMEM;
+    return fail(why, "cannot clean beside", path);
+  }
+  const char *folder = dirname(copy), *base = basename(copy2);
+  size_t base_len = strlen(base);
+  int removed = 0;
+  DIR *d = opendir(folder);
+  if (!d) {
+    fail(why, "cannot list the folder of", path);
+    removed = -1;
+  }
+  for (struct dirent *e; d && (e = readdir(d));) {
+    /* exactly BASE.tmp + mkstemp's 6 characters: nothing else is ours */
+    if (strncmp(e->d_name, base, base_len) || strncmp(e->d_name + base_len, ".tmp", 4) ||
+        strlen(e->d_name) != base_len + 10)
+      continue;
+    char full[4096];
+    snprintf(full, sizeof full, "%s/%s", folder, e->d_name);
+    if (unlink(full) == 0) removed++;
+  }
+  if (d) closedir(d);
+  free(copy);
+  free(copy2);
+  return removed;
 }
 
 int atomic_file_read(const char *path, size_t max_size, void **data, size_t *size, char *why) {
   *data = NULL;
   *size = 0;
-  int fd = open(path, O_RDONLY);
+  /* O_NONBLOCK: a FIFO in the file's place must not block the open; it is
+   * refused below like anything that is not a regular file */
+  int fd = open(path, O_RDONLY | O_NONBLOCK);
   if (fd < 0) return fail(why, "cannot open", path);
   struct stat st;
   if (fstat(fd, &st) != 0) {
@@ -110,6 +180,12 @@ int atomic_file_read(const char *path, size_t max_size, void **data, size_t *siz
     if (why) snprintf(why, 256, "%s: not a regular file of at most %zu bytes", path, max_size);
     close(fd);
     errno = EFBIG;
+    return -1;
+  }
+  int flags = fcntl(fd, F_GETFL);
+  if (flags < 0 || fcntl(fd, F_SETFL, flags & ~O_NONBLOCK) != 0) {
+    fail(why, "cannot read", path);
+    close(fd);
     return -1;
   }
   size_t want = (size_t)st.st_size;

@@ -369,7 +369,12 @@ int core_app_prepare(core_app *a) {
   if (a->opt.state) {
     if (mkdir(a->opt.state, 0777) && errno != EEXIST)
       return fprintf(stderr, "idra-core: cannot create %s: %s\n", a->opt.state, strerror(errno)), 1;
+    struct stat st;
+    if (stat(a->opt.state, &st) != 0 || !S_ISDIR(st.st_mode)) /* every save would fail in a file's place */
+      return fprintf(stderr, "idra-core: --state %s: not a folder\n", a->opt.state), 2;
     snprintf(a->state_path, sizeof a->state_path, "%s/state.bin", a->opt.state);
+    int orphans = atomic_file_clean(a->state_path, why); /* what a save cut short left */
+    if (orphans > 0) fprintf(stderr, "idra-core: removed %d temporary file(s) of an interrupted save\n", orphans);
     if (access(a->state_path, F_OK) == 0 && atomic_file_read(a->state_path, 1u << 30, &saved, &saved_size, why))
       return fprintf(stderr, "idra-core: %s: %s\n", a->state_path, why), 1;
   }

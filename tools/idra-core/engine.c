@@ -384,7 +384,7 @@ int engine_save(const engine *e, void **data, size_t *size) {
 }
 
 static const char *scalar_name(uint32_t kind) {
-  return kind == IDRA_PERSIST_SCALAR_FIXED ? "fixed" : kind == IDRA_PERSIST_SCALAR_FLOAT ? "float" : "unknown";
+  return kind == IDRA_PERSIST_SCALAR_FIXED ? "fixed" : kind == IDRA_PERSIST_SCALAR_FLOAT ? "float" : NULL;
 }
 
 int engine_load(engine *e, const void *data, size_t size, char *why, size_t n) {
@@ -398,6 +398,9 @@ int engine_load(engine *e, const void *data, size_t size, char *why, size_t n) {
     if (info.fault == IDRA_PERSIST_FAULT_MAGIC) return fail(why, n, "not an idra-core state file (bad magic)");
     if (info.fault == IDRA_PERSIST_FAULT_VERSION)
       return fail(why, n, "format version %u, this program reads %u", info.version, IDRA_PERSIST_VERSION);
+    if (info.fault == IDRA_PERSIST_FAULT_SCALAR && !scalar_name(info.scalar_kind))
+      return fail(why, n, "corrupt: unknown scalar code %u (this is the %s build)", (unsigned)info.scalar_kind,
+                  scalar_name(IDRA_PERSIST_SCALAR_KIND));
     if (info.fault == IDRA_PERSIST_FAULT_SCALAR)
       return fail(why, n, "saved by the %s build, this is the %s build", scalar_name(info.scalar_kind),
                   scalar_name(IDRA_PERSIST_SCALAR_KIND));
