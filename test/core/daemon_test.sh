@@ -132,4 +132,24 @@ rc=$?; kill $simpid; wait $simpid 2>/dev/null
 [ $rc -eq 1 ] && grep -q 'training \[module im1\] failed: ' "$tmp/tf.log" && [ ! -e "$tmp/tf/state.bin" ] &&
   ok "failed training: exit 1, $(grep -o 'training \[module im1\] failed: [^(]*' "$tmp/tf.log")" ||
   { bad "failed training (rc $rc)"; tail -5 "$tmp/tf.log"; }
+# 8. a refused or missing state.bin falls back to a good state.bin.prev (and keeps it); a failed final save is exit 1
+replay() { # DIR: the live log replayed from DIR's state; output in $tmp/o, status in $rc
+  "$core" --robot $robot --net $net "${sets[@]}" --state "$1" --mode run --replay "$tmp/live.lcmlog" --out "$tmp/fb.lcmlog" \
+    > "$tmp/o" 2>&1
+  rc=$?
+}
+mkdir -p "$tmp/fb" && cp "$tmp/st_replay/state.bin" "$tmp/fb/state.bin.prev" && printf 'not a state file' > "$tmp/fb/state.bin"
+replay "$tmp/fb"
+[ $rc -eq 0 ] && grep -q 'falling back to .*state.bin.prev' "$tmp/o" && cmp -s "$tmp/fb/state.bin.prev" "$tmp/st_replay/state.bin" &&
+  [ -s "$tmp/fb/state.bin.refused" ] && [ -s "$tmp/fb/state.bin" ] &&
+  ok "corrupt state.bin: fell back to .prev, kept both, saved anew" || { bad "fallback from a corrupt state.bin (rc $rc)"; cat "$tmp/o"; }
+rm -f "$tmp/fb/state.bin"
+replay "$tmp/fb"
+[ $rc -eq 0 ] && grep -q 'falling back to' "$tmp/o" && grep -q 'loaded .*state.bin.prev' "$tmp/o" &&
+  ok "missing state.bin: fell back to .prev" || { bad "fallback from a missing state.bin (rc $rc)"; cat "$tmp/o"; }
+rm -f "$tmp/fb/state.bin.prev" && mkdir -p "$tmp/fb/state.bin.prev/x"  # the final save cannot keep the previous file
+replay "$tmp/fb"
+[ $rc -eq 1 ] && grep -q 'the final save failed' "$tmp/o" && ok "a failed final save exits 1" ||
+  { bad "failed final save (rc $rc)"; cat "$tmp/o"; }
+
 exit $fail

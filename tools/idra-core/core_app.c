@@ -361,6 +361,28 @@ int core_app_load(core_app *a, engine_sizes *sz) {
   return 0;
 }
 
+static int prev_exists(core_app *a) {
+  snprintf(a->prev_path, sizeof a->prev_path, "%s.prev", a->state_path);
+  return access(a->prev_path, F_OK) == 0;
+}
+
+/* Loads state.bin.prev into the engine; a state.bin that is there (refused)
+ * is renamed state.bin.refused first. */
+static int load_prev(core_app *a, void **saved, size_t *size, char *why, size_t n) {
+  char aside[sizeof a->state_path + 16];
+  snprintf(aside, sizeof aside, "%s.refused", a->state_path);
+  if (atomic_file_read(a->prev_path, 1u << 30, saved, size, why)) return -1;
+  if (engine_load(&a->eng, *saved, *size, why, n)) {
+    free(*saved);
+    *saved = NULL;
+    return -1;
+  }
+  if (access(a->state_path, F_OK) == 0 && rename(a->state_path, aside) == 0)
+    fprintf(stderr, "idra-core: kept the refused %s as %s\n", a->state_path, aside);
+  fprintf(stderr, "idra-core: falling back to %s\n", a->prev_path);
+  return 0;
+}
+
 int core_app_prepare(core_app *a) {
   /* Saved state decides what auto does: the agent trains what is missing (net, then motor), then runs. */
   char why[512];
@@ -375,25 +397,43 @@ int core_app_prepare(core_app *a) {
     snprintf(a->state_path, sizeof a->state_path, "%s/state.bin", a->opt.state);
     int orphans = atomic_file_clean(a->state_path, why); /* what a save cut short left */
     if (orphans > 0) fprintf(stderr, "idra-core: removed %d temporary file(s) of an interrupted save\n", orphans);
-    if (access(a->state_path, F_OK) == 0 && atomic_file_read(a->state_path, 1u << 30, &saved, &saved_size, why))
-      return fprintf(stderr, "idra-core: %s: %s\n", a->state_path, why), 1;
+    if (access(a->state_path, F_OK) == 0 && atomic_file_read(a->state_path, 1u << 30, &saved, &saved_size, why)) {
+      if (!prev_exists(a)) return fprintf(stderr, "idra-core: %s: %s\n", a->state_path, why), 1;
+      fprintf(stderr, "idra-core: %s: %s\n", a->state_path, why);
+      saved = NULL; /* the engine below tries .prev */
+    }
   }
   if (saved && a->opt.mode == ENGINE_TRAIN_NET) {
     free(saved);
     saved = NULL; /* retraining from scratch on request */
   }
   if (engine_init(&a->eng, &a->cfg, why, sizeof why)) return fprintf(stderr, "idra-core: %s\n", why), 2;
-  if (saved) {
-    if (engine_load(&a->eng, saved, saved_size, why, sizeof why)) {
-      fprintf(stderr, "idra-core: refusing %s: %s\n", a->state_path, why);
-      free(saved);
+  const char *loaded = a->state_path;
+  if (saved && engine_load(&a->eng, saved, saved_size, why, sizeof why)) {
+    fprintf(stderr, "idra-core: refusing %s: %s\n", a->state_path, why);
+    free(saved);
+    saved = NULL;
+    if (!prev_exists(a)) {
       engine_free(&a->eng);
       cfg_free(&a->cfg);
       return 1;
     }
+  }
+  if (!saved && a->opt.mode != ENGINE_TRAIN_NET && prev_exists(a)) {
+    /* state.bin missing or refused: the previous good state, said so; the
+     * refused file is kept aside, so the next save links no bad .prev */
+    if (load_prev(a, &saved, &saved_size, why, sizeof why)) {
+      fprintf(stderr, "idra-core: refusing %s.prev too: %s\n", a->state_path, why);
+      engine_free(&a->eng);
+      cfg_free(&a->cfg);
+      return 1;
+    }
+    loaded = a->prev_path;
+  }
+  if (saved) {
     free(saved);
     if (!a->opt.quiet)
-      fprintf(stderr, "idra-core: loaded %s (%llu steps learned)\n", a->state_path, (unsigned long long)engine_steps(&a->eng));
+      fprintf(stderr, "idra-core: loaded %s (%llu steps learned)\n", loaded, (unsigned long long)engine_steps(&a->eng));
   } else if (a->opt.mode == ENGINE_RUN || a->opt.mode == ENGINE_TRAIN_MOTOR || a->opt.mode == ENGINE_RANDOM) {
     fprintf(stderr, "idra-core: --mode %s needs a saved state (--state DIR with DIR/state.bin)\n",
             a->opt.mode == ENGINE_RUN ? "run" : a->opt.mode == ENGINE_RANDOM ? "random" : "train-motor");
@@ -461,7 +501,8 @@ void core_app_poll(core_app *a) {
 }
 
 int core_app_finish(core_app *a, int interrupted) {
-  if (engine_net_trained(&a->eng)) core_app_save(a, interrupted ? "on exit" : "at the end");
+  /* the last save is what the run leaves behind: its failure fails the run */
+  int lost = engine_net_trained(&a->eng) && core_app_save(a, interrupted ? "on exit" : "at the end") != 0;
   if (!a->opt.quiet && a->eng.n_dynamic) {
     const idra_motor *m = &a->eng.ag.motor;
     for (uint32_t b = 0; b < m->params.n_behaviors; b++) {
@@ -476,7 +517,8 @@ int core_app_finish(core_app *a, int interrupted) {
     fprintf(stderr, "idra-core: %lld steps, %llu messages accepted, %llu dropped (malformed), %lld stale, %lld incomplete sets\n",
             a->steps_done, (unsigned long long)a->counters.accepted, (unsigned long long)a->counters.dropped, (long long)a->stale,
             (long long)a->incomplete);
-  return a->fatal ? 1 : 0;
+  if (lost) fprintf(stderr, "idra-core: the final save failed: exit 1\n");
+  return a->fatal || lost ? 1 : 0;
 }
 
 void core_app_free(core_app *a) {

@@ -73,6 +73,7 @@ typedef struct core_app {
   long long steps_done;
   int mode;                       /* engine mode now */
   char state_path[600];
+  char prev_path[616];            /* state_path + ".prev" */
   int last_pct;
   int stop;                       /* set by a step: training done, --steps reached, or a fatal step */
   int fatal;
