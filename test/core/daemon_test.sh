@@ -7,7 +7,9 @@
 # and exits 0; a restart continues from the saved state; kill -9 during
 # saves leaves a loadable state; two replays of a log from the same state
 # give byte-identical output logs; a training that fails for good stops it
-# with exit 1, naming the module.
+# with exit 1, naming the module; a refused or missing state.bin falls back
+# to .prev and a failed final save is exit 1; a forged far-future step
+# costs at most one step.
 # usage: daemon_test.sh BUILD SRC
 set -u
 if [ "${IDRA_NETNS:-}" != 1 ]; then
@@ -15,7 +17,7 @@ if [ "${IDRA_NETNS:-}" != 1 ]; then
 fi
 ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "no multicast route in the namespace"; exit 1; }
 build=$(cd "$1" && pwd) src=$(cd "$2" && pwd)
-core=$build/tools/idra-core/idra-core sim=$build/sim/idra-sim junk=$build/test/core/lcm_junk
+core=$build/tools/idra-core/idra-core sim=$build/sim/idra-sim junk=$build/test/core/lcm_junk forge=$build/test/core/lcm_forge
 report=$build/tools/idra-report/idra-report
 tmp=$(mktemp -d); trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
 cd "$src"
@@ -151,5 +153,19 @@ rm -f "$tmp/fb/state.bin.prev" && mkdir -p "$tmp/fb/state.bin.prev/x"  # the fin
 replay "$tmp/fb"
 [ $rc -eq 1 ] && grep -q 'the final save failed' "$tmp/o" && ok "a failed final save exits 1" ||
   { bad "failed final save (rc $rc)"; cat "$tmp/o"; }
+
+# 9. one forged step of the running session with seq + 10^9 costs at most one step (it used to make every
+#    later message stale)
+"$forge" "$tmp/live.lcmlog" "$tmp/forged.lcmlog" IDRA_ 50 1000000000 > "$tmp/o" || { bad "forging a step"; cat "$tmp/o"; }
+for k in plain forged; do
+  log=$tmp/live.lcmlog; [ $k = forged ] && log=$tmp/forged.lcmlog
+  rm -rf "$tmp/f_$k" && cp -r "$tmp/st_replay" "$tmp/f_$k"
+  "$core" --robot $robot --net $net "${sets[@]}" --state "$tmp/f_$k" --mode run --replay "$log" --out "$tmp/f_$k.lcmlog" \
+    > "$tmp/f_$k.txt" 2>&1 || { bad "replay of the $k log"; cat "$tmp/f_$k.txt"; }
+done
+np=$(statuses "$tmp/f_plain.lcmlog") nf=$(statuses "$tmp/f_forged.lcmlog")
+[ "$nf" -ge $((np - 1)) ] && grep -q '[1-9][0-9]* beyond the seq window' "$tmp/f_forged.txt" &&
+  ok "a forged seq + 10^9 costs at most one step ($np steps, $nf with it; dropped and counted)" ||
+  { bad "forged far-future step: $np steps, $nf with it"; tail -3 "$tmp/f_forged.txt"; }
 
 exit $fail

@@ -2,6 +2,8 @@
 lcm_junk = executable('lcm_junk', 'lcm_junk.c', dependencies : idra_msgs_dep)
 # The command messages of a log, one hex line each (runner_test.sh compares two logs with it).
 lcm_commands = executable('lcm_commands', 'lcm_commands.c', dependencies : idra_msgs_dep)
+# A log copy with one forged far-future step (daemon_test.sh).
+lcm_forge = executable('lcm_forge', 'lcm_forge.c', dependencies : idra_msgs_dep)
 # Under LeakSanitizer idra-sim's exit would report Mesa's per-context leftovers (not ours).
 core_test_env = ['LSAN_OPTIONS=suppressions=' + meson.project_source_root() / 'test' / 'sim' / 'lsan.supp']
 test('idra_core_config', find_program('config_test.sh'), args : [idra_core_exe, meson.project_source_root()],
@@ -37,7 +39,7 @@ if get_option('sim')
       ['realtime_loop', 'realtime_test.sh', 180, [], []],
       ['variants_short', 'variants_short_test.sh', 300, ['variants_e2e'], []]]
     test(t[0], find_program(t[1]), args : [meson.project_build_root(), meson.project_source_root()] + t[4],
-      depends : [idra_core_exe, idra_sim_exe, idra_report_exe, idra_run_exe, lcm_junk, lcm_commands], timeout : t[2], is_parallel : false,
+      depends : [idra_core_exe, idra_sim_exe, idra_report_exe, idra_run_exe, lcm_junk, lcm_commands, lcm_forge], timeout : t[2], is_parallel : false,
       env : core_test_env, suite : t[3])
   endforeach
 endif

@@ -20,6 +20,8 @@ static void robot_defaults(void *p) {
   strcpy(r->lcm_url, "udpm://239.255.76.67:7667?ttl=0");
   strcpy(r->prefix, "IDRA_");
   r->sensor_timeout_ms = 1000;
+  r->seq_window = 1000;
+  r->seq_resync = 16;
 }
 #define RB(f) KEY_FIELD(cfg_robot, f)
 static const key_def robot_rows[] = {
@@ -28,6 +30,12 @@ static const key_def robot_rows[] = {
     {"prefix", RB(prefix), KEY_CHARS, 0, 0, NULL, 0, 0, NULL, "channel prefix", NULL},
     {"sensor_timeout_ms", RB(sensor_timeout_ms), KEY_INT, 1, 600000, NULL, 0, 0, NULL,
      "an incomplete set of sensor messages is dropped after this, ms", NULL},
+    {"seq_window", RB(seq_window), KEY_INT, 1, 1000000000, NULL, 0, 0, NULL,
+     "a sensor message of the running session is accepted if its seq is the last step's or in (last, last + this]",
+     NULL},
+    {"seq_resync", RB(seq_resync), KEY_INT, 1, 1000000, NULL, 0, 0, NULL,
+     "after this many sensor messages in a row outside the window, the next one is accepted (a robot that jumped)",
+     NULL},
 };
 static const key_table robot_keys = KEY_TABLE("robot", "the robot", robot_rows, cfg_robot, robot_defaults, NULL, 0);
 

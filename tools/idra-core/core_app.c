@@ -228,6 +228,26 @@ static void run_step(core_app *a) {
   pending_clear(p);
 }
 
+/* A sensor message of the running session is taken if its seq is the last
+ * answered step's (a repeat) or at most seq_window past it: one forged far
+ * seq must not make every real message stale. Older ones are stale; newer
+ * ones beyond the window are dropped, and after seq_resync of them in a row
+ * the next is taken (the robot's counter really jumped). */
+static int seq_accepted(core_app *a, int64_t seq, int64_t session) {
+  if (!a->answered || session != a->last_session) return 1;
+  if (seq < a->last_seq) {
+    a->stale++;
+    return 0;
+  }
+  if (seq - a->last_seq <= a->cfg.robot.seq_window || a->drops_in_a_row >= a->cfg.robot.seq_resync) {
+    a->drops_in_a_row = 0;
+    return 1;
+  }
+  a->out_of_window++;
+  a->drops_in_a_row++;
+  return 0;
+}
+
 /* A message of step (seq, session): starts a new set or completes the current one. */
 static void sensor_arrived(core_app *a, int64_t seq, int64_t session, int64_t utime) {
   core_pending *p = &a->cur;
@@ -259,8 +279,7 @@ static void on_camera(const lcm_recv_buf_t *rbuf, const char *channel, void *use
     idra_image_t_decode_cleanup(&m);
     return;
   }
-  if (a->answered && m.session == a->last_session && m.seq < a->last_seq) {
-    a->stale++;
+  if (!seq_accepted(a, m.seq, m.session)) {
     idra_image_t_decode_cleanup(&m);
     return;
   }
@@ -296,10 +315,7 @@ static void on_joints(const lcm_recv_buf_t *rbuf, const char *channel, void *use
     a->counters.dropped++;
     return;
   }
-  if (a->answered && session == a->last_session && seq < a->last_seq) {
-    a->stale++;
-    return;
-  }
+  if (!seq_accepted(a, seq, session)) return;
   sensor_arrived(a, seq, session, utime);
   memcpy(a->cur.joints, q, sizeof q);
   a->cur.have_joints = 1;
@@ -514,9 +530,11 @@ int core_app_finish(core_app *a, int interrupted) {
     }
   }
   if (!a->opt.quiet)
-    fprintf(stderr, "idra-core: %lld steps, %llu messages accepted, %llu dropped (malformed), %lld stale, %lld incomplete sets\n",
+    fprintf(stderr,
+            "idra-core: %lld steps, %llu messages accepted, %llu dropped (malformed), %lld stale, %lld beyond the seq "
+            "window, %lld incomplete sets\n",
             a->steps_done, (unsigned long long)a->counters.accepted, (unsigned long long)a->counters.dropped, (long long)a->stale,
-            (long long)a->incomplete);
+            (long long)a->out_of_window, (long long)a->incomplete);
   if (lost) fprintf(stderr, "idra-core: the final save failed: exit 1\n");
   return a->fatal || lost ? 1 : 0;
 }

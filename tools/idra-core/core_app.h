@@ -64,6 +64,8 @@ typedef struct core_app {
   idra_msg_limits limits;
   idra_msg_counters counters;
   int64_t stale, incomplete;
+  int64_t out_of_window;          /* sensor messages beyond last seq + seq_window, dropped */
+  int64_t drops_in_a_row;         /* out-of-window drops since the last accepted message */
   core_pending cur;
   int64_t last_session, last_seq; /* the step answered last */
   int answered;
