@@ -2,6 +2,7 @@
  * The simulator's logic is sim_app.c; this file parses the arguments and
  * runs the lockstep or realtime loop. */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <getopt.h>
 #include <signal.h>
 #include <stdio.h>
@@ -50,6 +51,14 @@ static void on_signal(int sig) {
   stop_requested = 1;
 }
 
+/* lcm_handle_timeout; interrupted by a signal (SIGTERM, SIGINT: stop) is not a failure. */
+static int receive(sim_app *a, int ms) {
+  int rc = lcm_handle_timeout(a->lcm, ms);
+  if (rc < 0 && (stop_requested || errno == EINTR)) return 0;
+  if (rc < 0) fprintf(stderr, "idra-sim: LCM receive failed\n");
+  return rc;
+}
+
 static int run_lockstep(sim_app *a, const options *o) {
   idra_rng rng;
   idra_rng_seed(&rng, o->babble_seed, 6);
@@ -59,11 +68,7 @@ static int run_lockstep(sim_app *a, const options *o) {
     double deadline = sim_app_now() + o->timeout_ms / 1000.0;
     while (!stop_requested && a->cmd.kind == SIM_CMD_NONE) {
       double left = free_run ? 0 : deadline - sim_app_now();
-      int rc = left > 0 ? lcm_handle_timeout(a->lcm, (int)(left * 1000) + 1) : lcm_handle_timeout(a->lcm, 0);
-      if (rc < 0) {
-        fprintf(stderr, "idra-sim: LCM receive failed\n");
-        return 1;
-      }
+      if (receive(a, left > 0 ? (int)(left * 1000) + 1 : 0) < 0) return 1;
       if (a->cmd.kind != SIM_CMD_NONE) break;
       if (sim_app_now() >= deadline || free_run) {
         if (a->opt.snapshot && !a->controller_seen) {
@@ -91,12 +96,9 @@ static int run_realtime(sim_app *a, const options *o) {
     if (now >= next_pub) {
       /* commands that came while this process was not running belong before the frame */
       int got;
-      while ((got = lcm_handle_timeout(a->lcm, 0)) > 0) {
+      while ((got = receive(a, 0)) > 0) {
       }
-      if (got < 0) {
-        fprintf(stderr, "idra-sim: LCM receive failed\n");
-        return 1;
-      }
+      if (got < 0) return 1;
       if (sim_app_publish(a, true)) return 1;
       published++;
       next_pub += period;
@@ -105,10 +107,7 @@ static int run_realtime(sim_app *a, const options *o) {
     double wake = t0 + sim_time(a->sim) + dt;
     if (next_pub < wake) wake = next_pub;
     double left = wake - sim_app_now();
-    if (lcm_handle_timeout(a->lcm, left > 0 ? (int)(left * 1000) + 1 : 0) < 0) {
-      fprintf(stderr, "idra-sim: LCM receive failed\n");
-      return 1;
-    }
+    if (receive(a, left > 0 ? (int)(left * 1000) + 1 : 0) < 0) return 1;
   }
   return 0;
 }

@@ -117,6 +117,19 @@ grep -q "\[behavior right_arm\] epsilon = 0.25  (--set behavior:right_arm.epsilo
 awk '/<!-- keys:begin/{f=1;next} /<!-- keys:end/{f=0} f' "$src/README.md" > "$tmp/readme.md"
 if cmp -s "$tmp/ref.md" "$tmp/readme.md"; then echo "ok: README reference matches the key tables"
 else echo "FAIL: README reference differs from idra-core --reference (regenerate it):"; diff "$tmp/readme.md" "$tmp/ref.md" | head -20; fail=1; fi
+# The robot's lcm_url is checked by --check as by the run: ttl > 0 only with allow_network = true.
+sed 's|^lcm_url = .*|lcm_url = udpm://239.255.76.67:7667?ttl=5|' "$robot" > "$tmp/robot_ttl.ini"
+"$core" --check --robot "$tmp/robot_ttl.ini" --net "$src/config/nets/exp1.ini" > "$tmp/out" 2>&1
+rc=$?
+[ $rc -eq 2 ] && grep -q "robot_ttl.ini:9: \[robot\] lcm_url: .*ttl" "$tmp/out" && echo "ok: --check refuses the robot's ttl=5: $(tail -1 "$tmp/out")" ||
+  { echo "FAIL: robot lcm_url ttl=5 (exit $rc):"; cat "$tmp/out"; fail=1; }
+sed -i 's|^name = nao_sim|name = nao_sim\nallow_network = true|' "$tmp/robot_ttl.ini"
+"$core" --check --robot "$tmp/robot_ttl.ini" --net "$src/config/nets/exp1.ini" > "$tmp/out" 2>&1 && grep -q '^bind: ok' "$tmp/out" &&
+  echo "ok: allow_network = true opts in to ttl=5" || { echo "FAIL: allow_network = true:"; cat "$tmp/out"; fail=1; }
+sed 's|^lcm_url = .*|lcm_url = udpm://239.255.76.67:99999?ttl=0|' "$robot" > "$tmp/robot_port.ini"
+"$core" --check --robot "$tmp/robot_port.ini" --net "$src/config/nets/exp1.ini" > "$tmp/out" 2>&1
+[ $? -eq 2 ] && grep -q "robot_port.ini:9: \[robot\] lcm_url:" "$tmp/out" && echo "ok: --check refuses port 99999" ||
+  { echo "FAIL: robot lcm_url port 99999:"; cat "$tmp/out"; fail=1; }
 check arena "${base/name = t/name = t
 arena_mb = 1}" "[net] arena_mb: the agent needs"
 check no_net "[module im1]

@@ -33,7 +33,9 @@ statuses() { "$report" count "$1" IDRA_STATUS | awk '{print $1}'; }
 # 1. training
 "$sim" --scene "$tmp/train.ini" --session 1 > "$tmp/sim0.log" 2>&1 & simpid=$!
 "$core" --robot $robot --net $net "${sets[@]}" --state "$tmp/st" --mode train-net > "$tmp/train.log" 2>&1
-rc=$?; kill $simpid; wait $simpid 2>/dev/null
+rc=$?; kill $simpid; wait $simpid 2>/dev/null; simrc=$?
+[ $simrc -eq 0 ] && ! grep -q 'LCM receive failed' "$tmp/sim0.log" && ok "idra-sim stops on SIGTERM with exit 0" ||
+  { bad "idra-sim on SIGTERM: exit $simrc"; tail -3 "$tmp/sim0.log"; }
 [ $rc -eq 0 ] && [ -s "$tmp/st/state.bin" ] && grep -q 'after training' "$tmp/train.log" && ok "train-net saves $(stat -c %s "$tmp/st/state.bin") bytes" ||
   { bad "training (rc $rc)"; cat "$tmp/train.log"; exit 1; }
 

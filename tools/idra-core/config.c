@@ -23,10 +23,13 @@ static void robot_defaults(void *p) {
   r->seq_window = 1000;
   r->seq_resync = 16;
 }
+static const key_name bool_names[] = {{"false", 0}, {"true", 1}, {NULL, 0}};
 #define RB(f) KEY_FIELD(cfg_robot, f)
 static const key_def robot_rows[] = {
     {"name", RB(name), KEY_CHARS, 0, 0, NULL, 0, 0, NULL, "the robot's name", NULL},
     {"lcm_url", RB(lcm_url), KEY_CHARS, 0, 0, NULL, 0, 0, NULL, "LCM provider URL (ttl=0 keeps traffic on the host)", NULL},
+    {"allow_network", RB(allow_network), KEY_ENUM, 0, 0, bool_names, 0, 0, NULL,
+     "accept an lcm_url with ttl > 0, whose packets may leave this host (as --allow-network)", NULL},
     {"prefix", RB(prefix), KEY_CHARS, 0, 0, NULL, 0, 0, NULL, "channel prefix", NULL},
     {"sensor_timeout_ms", RB(sensor_timeout_ms), KEY_INT, 1, 600000, NULL, 0, 0, NULL,
      "an incomplete set of sensor messages is dropped after this, ms", NULL},

@@ -112,6 +112,7 @@ typedef struct cfg_robot {
   char lcm_url[256];
   char prefix[32];
   int sensor_timeout_ms;           /* an incomplete sensor set is dropped after this */
+  int allow_network;               /* an lcm_url with ttl > 0 is accepted (opt-in) */
   int seq_window;                  /* a step's seq is accepted in (last, last + seq_window] */
   int seq_resync;                  /* after this many messages in a row outside it, the next one is */
   int n_sensors, n_filters, n_instincts, n_actuators, n_behaviors;

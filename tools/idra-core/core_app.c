@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "atomic_file.h"
+#include "lcm_url.h"
 
 static void *xmalloc(size_t n) {
   void *p = malloc(n ? n : 1);
@@ -369,6 +370,17 @@ int core_app_load(core_app *a, engine_sizes *sz) {
   }
   ini_errors_free(&errs);
   char why[512];
+  /* the robot's URL is checked here, so --check refuses what the run would */
+  if (idra_lcm_url_check(a->cfg.robot.lcm_url, a->opt.allow_network || a->cfg.robot.allow_network, why, sizeof why)) {
+    const ini_section *rs = ini_doc_find(&a->cfg.robot_doc, "robot", "");
+    const ini_entry *e = NULL;
+    for (size_t i = 0; rs && i < rs->n_entries; i++)
+      if (!strcmp(rs->entries[i].key, "lcm_url")) e = &rs->entries[i];
+    fprintf(stderr, "%s:%d: [robot] lcm_url: %s%s\n", e ? e->file : a->cfg.robot.file, e ? e->line : 0, why,
+            strstr(why, "--allow-network") ? " or the robot key allow_network = true" : "");
+    cfg_free(&a->cfg);
+    return 2;
+  }
   if (engine_sizes_get(&a->cfg, sz, why, sizeof why)) {
     fprintf(stderr, "%s: %s\n", a->cfg.net.file, why);
     cfg_free(&a->cfg);

@@ -96,7 +96,7 @@ int main(int argc, char **argv) {
     url = url_buf;
     if (access(a.opt.replay, R_OK)) return fprintf(stderr, "idra-core: cannot read %s\n", a.opt.replay), 2;
   }
-  if (idra_lcm_url_check(url, a.opt.allow_network, why, sizeof why))
+  if (idra_lcm_url_check(url, a.opt.allow_network || a.cfg.robot.allow_network, why, sizeof why))
     return fprintf(stderr, "idra-core: --lcm-url %s: %s\n", url, why), 2;
   int rc = core_app_prepare(&a);
   if (rc) return rc;
