@@ -131,7 +131,7 @@ sed 's|^lcm_url = .*|lcm_url = udpm://239.255.76.67:99999?ttl=0|' "$robot" > "$t
 [ $? -eq 2 ] && grep -q "robot_port.ini:9: \[robot\] lcm_url:" "$tmp/out" && echo "ok: --check refuses port 99999" ||
   { echo "FAIL: robot lcm_url port 99999:"; cat "$tmp/out"; fail=1; }
 check arena "${base/name = t/name = t
-arena_mb = 1}" "[net] arena_mb: the agent needs"
+arena_mb = 1}" "arena.ini:3: [net] arena_mb: the agent needs"
 check no_net "[module im1]
 inputs = gray" "no [net] section"
 # Every problem is reported: three independent errors, three lines.
