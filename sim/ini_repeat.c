@@ -5,8 +5,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The whole file as a NUL-terminated string (malloc'd), or NULL. */
-static char *read_all(const char *path) {
+/* The whole file as a NUL-terminated string (malloc'd), or NULL; *too_big
+ * when it holds more than INI_MAX_BYTES (a device such as /dev/zero). */
+static char *read_all(const char *path, int *too_big) {
+  *too_big = 0;
   FILE *f = fopen(path, "r");
   if (!f) return NULL;
   size_t n = 0, cap = 4096;
@@ -14,6 +16,12 @@ static char *read_all(const char *path) {
   while (text) {
     n += fread(text + n, 1, cap - 1 - n, f);
     if (n < cap - 1) break;
+    if (n > INI_MAX_BYTES) {
+      *too_big = 1;
+      free(text);
+      text = NULL;
+      break;
+    }
     char *bigger = realloc(text, cap *= 2);
     if (!bigger) free(text);
     text = bigger;
@@ -74,9 +82,11 @@ static int load_piece(ini_repeat *r, const char *path, const char *from, const c
 
 int ini_repeat_load(ini_repeat *r, const char *path, const char *const *kinds, ini_errors *errs) {
   memset(r, 0, sizeof *r);
-  char *text = read_all(path);
+  int too_big;
+  char *text = read_all(path, &too_big);
   if (!text) {
-    ini_errorf(errs, path, 0, NULL, NULL, "cannot read the file");
+    if (too_big) ini_errorf(errs, path, 0, NULL, NULL, "more than %d bytes: not a scene file", INI_MAX_BYTES);
+    else ini_errorf(errs, path, 0, NULL, NULL, "cannot read the file");
     return -1;
   }
   /* The main text: the file with the lines of repeated sections emptied. */

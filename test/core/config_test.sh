@@ -117,6 +117,16 @@ grep -q "\[behavior right_arm\] epsilon = 0.25  (--set behavior:right_arm.epsilo
 awk '/<!-- keys:begin/{f=1;next} /<!-- keys:end/{f=0} f' "$src/README.md" > "$tmp/readme.md"
 if cmp -s "$tmp/ref.md" "$tmp/readme.md"; then echo "ok: README reference matches the key tables"
 else echo "FAIL: README reference differs from idra-core --reference (regenerate it):"; diff "$tmp/readme.md" "$tmp/ref.md" | head -20; fail=1; fi
+# A device or an endless pipe as the net file ends with file:line, at once; a pipe of a real file still works.
+timeout 20 "$core" --check --robot "$robot" --net /dev/zero > "$tmp/out" 2>&1
+rc=$?
+[ $rc -eq 2 ] && grep -q "^/dev/zero:1: more than 1048576 bytes: not a configuration file" "$tmp/out" &&
+  echo "ok: --net /dev/zero: $(head -1 "$tmp/out")" || { echo "FAIL: --net /dev/zero (exit $rc):"; head -3 "$tmp/out"; fail=1; }
+timeout 20 "$core" --check --robot "$robot" --net /dev/urandom > "$tmp/out" 2>&1
+rc=$?
+[ $rc -eq 2 ] && echo "ok: --net /dev/urandom: exit 2, $(tail -1 "$tmp/out")" || { echo "FAIL: --net /dev/urandom (exit $rc)"; fail=1; }
+"$core" --check --robot "$robot" --net <(cat "$src/config/nets/exp1.ini") 2>&1 | grep -q '^bind: ok' &&
+  echo "ok: --net <(cat exp1.ini) binds" || { echo "FAIL: a pipe as the net file"; fail=1; }
 # The robot's lcm_url is checked by --check as by the run: ttl > 0 only with allow_network = true.
 sed 's|^lcm_url = .*|lcm_url = udpm://239.255.76.67:7667?ttl=5|' "$robot" > "$tmp/robot_ttl.ini"
 "$core" --check --robot "$tmp/robot_ttl.ini" --net "$src/config/nets/exp1.ini" > "$tmp/out" 2>&1

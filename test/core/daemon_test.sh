@@ -156,7 +156,15 @@ replay "$tmp/fb"
 [ $rc -eq 1 ] && grep -q 'the final save failed' "$tmp/o" && ok "a failed final save exits 1" ||
   { bad "failed final save (rc $rc)"; cat "$tmp/o"; }
 
-# 9. one forged step of the running session with seq + 10^9 costs at most one step (it used to make every
+# 9. a device as the scene ends at once with the reason
+for f in /dev/zero /dev/urandom; do
+  timeout 20 "$sim" --scene $f --check > "$tmp/o" 2>&1
+  rc=$?
+  [ $rc -eq 2 ] && grep -q "more than 1048576 bytes: not a scene file" "$tmp/o" && ok "idra-sim --scene $f: exit 2 at once" ||
+    { bad "idra-sim --scene $f (exit $rc)"; head -3 "$tmp/o"; }
+done
+
+# 10. one forged step of the running session with seq + 10^9 costs at most one step (it used to make every
 #    later message stale)
 "$forge" "$tmp/live.lcmlog" "$tmp/forged.lcmlog" IDRA_ 50 1000000000 > "$tmp/o" || { bad "forging a step"; cat "$tmp/o"; }
 for k in plain forged; do

@@ -60,31 +60,43 @@ typedef struct reader_state {
   int skipping;         /* after a refused header: its keys are dropped quietly */
   char *raw;            /* the physical line being read */
   size_t raw_cap;
+  size_t bytes;         /* read so far: a file past INI_MAX_BYTES is refused (a device, not a config) */
+  int too_big;
 } reader_state;
 
-/* Reads one physical line (without its newline); returns its length or -1 at EOF. */
+/* Reads one physical line (without its newline); returns its length or -1 at
+ * EOF. At most INI_MAX_LINE characters of it are kept (the length says how
+ * long it was), and past INI_MAX_BYTES in all it stops as at EOF with
+ * too_big set: /dev/zero or /dev/urandom as a file must not run forever. */
 static long read_physical(reader_state *st) {
-  size_t n = 0;
+  size_t n = 0, kept = 0;
   int c, any = 0;
   for (;;) {
+    if (st->bytes >= INI_MAX_BYTES) {
+      st->too_big = 1;
+      return -1;
+    }
     if (st->fp) {
       c = fgetc(st->fp);
     } else {
       c = *st->text ? (unsigned char)*st->text++ : EOF;
     }
     if (c == EOF) break;
+    st->bytes++;
     any = 1;
     if (c == '\n') break;
-    if (n + 2 > st->raw_cap) {
+    n++;
+    if (kept >= INI_MAX_LINE) continue;
+    if (kept + 2 > st->raw_cap) {
       st->raw_cap = st->raw_cap ? 2 * st->raw_cap : 256;
       st->raw = xrealloc(st->raw, st->raw_cap);
     }
-    st->raw[n++] = (char)c;
+    st->raw[kept++] = (char)c;
   }
   if (!any) return -1;
   if (!st->raw) st->raw = xrealloc(NULL, st->raw_cap = 256);
-  if (n && st->raw[n - 1] == '\r') n--;
-  st->raw[n] = '\0';
+  if (kept && kept == n && st->raw[kept - 1] == '\r') kept--, n--;
+  st->raw[kept] = '\0';
   return (long)n;
 }
 
@@ -256,9 +268,13 @@ static const char *keep_name(ini_doc *doc, const char *prefix, const char *name)
 
 static int load(ini_doc *doc, const char *name, FILE *fp, const char *text, ini_errors *errs) {
   const char *owned = keep_name(doc, "", name);
-  reader_state st = {fp, text, owned, 0, doc, errs, NULL, 0, NULL, 0};
+  reader_state st = {fp, text, owned, 0, doc, errs, NULL, 0, NULL, 0, 0, 0};
   int rc = ini_parse_stream(counting_reader, &st, handler, NULL);
   free(st.raw);
+  if (st.too_big) {
+    ini_errorf(errs, owned, st.line + 1, NULL, NULL, "more than %d bytes: not a configuration file", INI_MAX_BYTES);
+    return -1;
+  }
   if (rc > 0) ini_errorf(errs, owned, rc, NULL, NULL, "syntax error");
   return rc < 0 ? -1 : 0;
 }

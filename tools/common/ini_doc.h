@@ -17,6 +17,14 @@
 #include <stdarg.h>
 #include <stddef.h>
 
+/* A file longer than this is refused ("not a configuration file"): reading
+ * stops there, so a device (/dev/zero, /dev/urandom) or an endless pipe ends
+ * with file:line instead of running out of memory or forever. The largest
+ * shipped file is a few KB. */
+#define INI_MAX_BYTES (1 << 20)
+/* Characters of one line kept; a longer line is reported too long anyway. */
+#define INI_MAX_LINE 4096
+
 /* One key = value line. */
 typedef struct ini_entry {
   char *key;
