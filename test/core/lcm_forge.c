@@ -2,6 +2,7 @@
  * after the K-th step whose camera frame and joint state have both passed,
  * inserts copies of that pair with seq + DELTA (the running session, so only
  * the seq lies). usage: lcm_forge IN OUT PREFIX K DELTA */
+#define _POSIX_C_SOURCE 200809L
 #include <lcm/lcm.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -21,18 +22,24 @@ static void put_be64(uint8_t *p, int64_t v) {
   for (int i = 7; i >= 0; i--) p[i] = (uint8_t)(v & 0xff), v >>= 8;
 }
 
+/* A copy of an event: its data and channel outlive the log's own event. */
 typedef struct held {
   lcm_eventlog_event_t ev;
   uint8_t *data;
+  char *channel;
   int64_t seq;
 } held;
 
 static void hold(held *h, const lcm_eventlog_event_t *ev) {
   free(h->data);
+  free(h->channel);
   h->data = malloc((size_t)ev->datalen);
-  if (!h->data) exit(1);
+  h->channel = strdup(ev->channel);
+  if (!h->data || !h->channel) exit(1);
   memcpy(h->data, ev->data, (size_t)ev->datalen);
   h->ev = *ev;
+  h->ev.channel = h->channel;
+  h->ev.data = h->data;
   h->seq = get_be64(h->data + SEQ_AT);
 }
 
@@ -72,7 +79,7 @@ int main(int argc, char **argv) {
     }
     lcm_eventlog_free_event(ev);
   }
-  free(c.data), free(j.data);
+  free(c.data), free(j.data), free(c.channel), free(j.channel);
   lcm_eventlog_destroy(in);
   lcm_eventlog_destroy(out);
   return forged ? 0 : 1;
