@@ -122,15 +122,19 @@ static void credit_previous(idra_behavior *b, idra_s reward, idra_s next_value) 
   if (b->move_visits[b->prev_movement] < UINT32_MAX) b->move_visits[b->prev_movement]++;
 }
 
-/* The row's best tried cell: its movement or -1, and how many cells are tried. */
-static int32_t best_tried(const idra_behavior *b, uint32_t state, idra_s *best_value, uint32_t *n_tried) {
+/* The row's best tried cell: its movement or -1, how many cells are tried
+ * and (if visits is not NULL) the row's visits over all its cells. */
+static int32_t best_tried(const idra_behavior *b, uint32_t state, idra_s *best_value, uint32_t *n_tried,
+                          uint64_t *visits) {
   int32_t best = -1;
   uint32_t tried = 0;
+  uint64_t sum = 0;
   idra_s v = 0;
   for (uint32_t m = 0; m < b->n_movements; m++) {
     size_t c = cell_index(b, state, m);
     if (!b->cell_visits[c]) continue;
     tried++;
+    sum += b->cell_visits[c];
     if (best < 0 || b->cell_value[c] > v) {
       best = (int32_t)m;
       v = b->cell_value[c];
@@ -138,6 +142,7 @@ static int32_t best_tried(const idra_behavior *b, uint32_t state, idra_s *best_v
   }
   *best_value = v;
   *n_tried = tried;
+  if (visits) *visits = sum;
   return best;
 }
 
@@ -217,27 +222,20 @@ static int32_t ucb_best(const idra_behavior *b, uint32_t state, uint64_t visits,
   return best;
 }
 
-static uint64_t row_visits(const idra_behavior *b, uint32_t state) {
-  uint64_t visits = 0;
-  for (uint32_t m = 0; m < b->n_movements; m++) visits += b->cell_visits[cell_index(b, state, m)];
-  return visits;
-}
-
 /* What reaching a state is worth to the cell that led there: its best tried cell. */
 static idra_s state_value(const idra_behavior *b, uint32_t state) {
   idra_s v;
   uint32_t n_tried;
-  (void)best_tried(b, state, &v, &n_tried);
+  (void)best_tried(b, state, &v, &n_tried, NULL);
   return v;
 }
 
 /* Counted: the first K movements; then, while the row has no cell above the
  * selection threshold, one more each time sqrt(N) grows by 1 / growth (a new
  * one only while the list has room); else UCB1 over the tried cells. */
-static uint32_t choose_counted(idra_behavior *b, uint32_t state, uint32_t n_tried, int has_good, idra_rng *rng,
-                               idra_pick_kind *kind) {
+static uint32_t choose_counted(idra_behavior *b, uint32_t state, uint32_t n_tried, uint64_t visits, int has_good,
+                               idra_rng *rng, idra_pick_kind *kind) {
   const idra_behavior_params *p = &b->params;
-  uint64_t visits = row_visits(b, state);
   /* n_tried < K + floor(growth sqrt(N)), squared into integers:
    * 16 (n_tried - K + 1)^2 <= 16 growth^2 N */
   uint64_t g16 = (uint64_t)idra_to_int(idra_mul(p->growth, idra_mul(p->growth, IDRA_C(16))));
@@ -262,7 +260,8 @@ static uint32_t choose(idra_behavior *b, uint32_t state, idra_rng *rng, idra_pic
   const idra_behavior_params *p = &b->params;
   idra_s best_value;
   uint32_t n_tried;
-  int32_t best = best_tried(b, state, &best_value, &n_tried);
+  uint64_t visits;
+  int32_t best = best_tried(b, state, &best_value, &n_tried, &visits);
   int has_good = best >= 0 && best_value > p->select_threshold;
   *kind = IDRA_PICK_BEST;
   switch (p->explore) {
@@ -285,7 +284,7 @@ static uint32_t choose(idra_behavior *b, uint32_t state, idra_rng *rng, idra_pic
     if (has_good && idra_rng_uniform01(rng) >= p->epsilon) return (uint32_t)best;
     return explore(b, state, n_tried, rng, kind);
   case IDRA_EXPLORE_COUNTED:
-    return choose_counted(b, state, n_tried, has_good, rng, kind);
+    return choose_counted(b, state, n_tried, visits, has_good, rng, kind);
   case IDRA_EXPLORE_THESIS:
   default:
     if (has_good) return (uint32_t)best;

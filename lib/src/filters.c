@@ -3,6 +3,8 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "div_round.h"
+
 /* Per-pixel values are Q16 integers (1.0 = 65536). Luma: BT.601 weights
  * scaled by 2^30 / 255 so that (k . rgb) / 2^14 is Y / 255 in Q16 (white
  * gives exactly 65536; the largest sum, 255 * 4210752, fits 32 bits). */
@@ -722,8 +724,6 @@ static void build_half_res(idra_lpspectrum *sp, const idra_image *img) {
 #undef FILL_ROW
 }
 
-/* a / b rounded to nearest (ties away from zero), b > 0. */
-static int32_t div_round(int64_t a, int64_t b) { return (int32_t)(a >= 0 ? (a + b / 2) / b : -((-a + b / 2) / b)); }
 
 /* The recentring shift of this frame (sp->shift_u, shift_v): the centroid of
  * the ink over the half-res pixels within reach of the centre pixel, where a
@@ -747,8 +747,8 @@ static void find_centre(idra_lpspectrum *sp) {
     }
   int64_t ink = bright * count - sum;
   if (ink <= 0) return;
-  sp->shift_u = div_round(bright * sum_u - vu, ink);
-  sp->shift_v = div_round(bright * sum_v - vv, ink);
+  sp->shift_u = (int32_t)idra_div_round64(bright * sum_u - vu, ink);
+  sp->shift_v = (int32_t)idra_div_round64(bright * sum_v - vv, ink);
 }
 
 /* Blurred samples of one ring into sp->ring (Q16), about the recentred

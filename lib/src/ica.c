@@ -13,6 +13,7 @@
 
 #include "idra/rng.h"
 
+#include "div_round.h"
 #include "ica_tanh_table.h"
 
 #if IDRA_SCALAR_FIXED
@@ -66,12 +67,6 @@ static inline int64_t scale_pow2(int64_t v, int s) { return s >= 0 ? lshift(v, s
 
 static inline int32_t sat32(int64_t v) { return v > INT32_MAX ? INT32_MAX : v < -INT32_MAX ? -INT32_MAX : (int32_t)v; }
 
-/* a / b rounded to nearest (ties away from zero), b != 0. */
-static int64_t div_round(int64_t a, int64_t b) {
-  uint64_t ua = a < 0 ? -(uint64_t)a : (uint64_t)a, ub = b < 0 ? -(uint64_t)b : (uint64_t)b;
-  uint64_t q = (ua + ub / 2) / ub;
-  return ((a < 0) != (b < 0)) ? -(int64_t)q : (int64_t)q;
-}
 
 /* round(sqrt(v)) for any v < 2^64 (Newton from above, then rounding). */
 static uint64_t isqrt_round(uint64_t v) {
@@ -88,7 +83,7 @@ static uint64_t isqrt_round(uint64_t v) {
 }
 
 static inline wr wr_mul(wr a, wr b) { return idra_round_shift64(a * b, 30); }
-static inline wr wr_div(wr a, wr b) { return div_round(lshift(a, 30), b); } /* |a| < 2^33 */
+static inline wr wr_div(wr a, wr b) { return idra_div_round64(lshift(a, 30), b); } /* |a| < 2^33 */
 static inline wr wr_sqrt(wr a) { return a <= 0 ? 0 : (wr)isqrt_round((uint64_t)a << 30); } /* a < 2^33 */
 static inline wr wr_abs(wr a) { return a < 0 ? -a : a; }
 /* Q30 unit value to kernel scalar (Q30 in int32). */
@@ -379,7 +374,7 @@ static void sym_eig(wr *A, wr *U, wr *lam, size_t n) {
         dd = scale_pow2(dd, sh);
         aa = scale_pow2(aa, sh);
         int64_t root = (int64_t)isqrt_round((uint64_t)(dd * dd) + (uint64_t)(aa * aa));
-        wr t = div_round(lshift(aa, 30), (dd < 0 ? -dd : dd) + root);
+        wr t = idra_div_round64(lshift(aa, 30), (dd < 0 ? -dd : dd) + root);
 #else
         wr root = wr_sqrt(wr_mul(d, d) + 4 * wr_mul(apq, apq));
         wr t = wr_div(2 * apq, wr_abs(d) + root);
@@ -714,7 +709,7 @@ static int center(trainer *tr, const idra_s *data) {
   for (size_t j = 0; j < d; j++) {
     int64_t s = w->colacc[j];
     int64_t m0 = s >= 0 ? s / nn : -((-s + nn - 1) / nn);
-    w->mean[j] = (idra_s)div_round(s, nn);
+    w->mean[j] = (idra_s)idra_div_round64(s, nn);
     w->colacc[j] = m0;
     w->colrem[j] = s - m0 * nn;
   }
@@ -735,7 +730,7 @@ static int center(trainer *tr, const idra_s *data) {
   int e = 30 - bitlen_u64(bound);       /* bound * 2^e < 2^30 */
   tr->e = e;
   for (size_t j = 0; j < d; j++)
-    w->colrem[j] = e >= 0 ? div_round(lshift(w->colrem[j], e), nn) : div_round(lshift(w->colrem[j], 16), nn);
+    w->colrem[j] = e >= 0 ? idra_div_round64(lshift(w->colrem[j], e), nn) : idra_div_round64(lshift(w->colrem[j], 16), nn);
   for (size_t i = 0; i < n; i++)
     for (size_t j = 0; j < d; j++) {
       int64_t dv = (int64_t)data[i * d + j] - w->colacc[j];
@@ -1045,8 +1040,8 @@ static void apply_g(ks *s, size_t ld, size_t n, size_t cols, int zf, int gf, wr 
 static wr sample_mean(wr sum, size_t n, int frac) {
 #if IDRA_SCALAR_FIXED
   int64_t nn = (int64_t)n;
-  if (frac >= 30) return div_round(sum, lshift(nn, frac - 30));
-  return div_round(lshift(sum, 30 - frac), nn);
+  if (frac >= 30) return idra_div_round64(sum, lshift(nn, frac - 30));
+  return idra_div_round64(lshift(sum, 30 - frac), nn);
 #else
   (void)frac;
   return sum / (double)n;
@@ -1247,7 +1242,7 @@ static int build_model(trainer *tr) {
 #if IDRA_SCALAR_FIXED
     int64_t a = w->ynorm[imin], b = w->ynorm[i];
     int s = 32 - bitlen_u64((uint64_t)a);
-    wr rho = div_round(lshift(scale_pow2(a, s), 30), scale_pow2(b, s));
+    wr rho = idra_div_round64(lshift(scale_pow2(a, s), 30), scale_pow2(b, s));
 #else
     wr rho = w->ynorm[imin] / w->ynorm[i];
 #endif

@@ -115,14 +115,19 @@ sleep 1
 for i in $(seq 1 40); do kill -USR1 $corepid 2>/dev/null; sleep 0.0$((RANDOM % 5)); done
 kill -9 $corepid; wait $corepid 2>/dev/null
 kill $simpid; wait $simpid 2>/dev/null
-"$core" --robot $robot --net $net "${sets[@]}" --state "$tmp/st" --mode run --replay "$tmp/live.lcmlog" --out "$tmp/x.lcmlog" > "$tmp/o" 2>&1
-grep -q 'loaded' "$tmp/o" && ok "loadable after kill -9 during saves" || { bad "state after kill -9"; cat "$tmp/o"; }
+# replay DIR LOG OUT: LOG replayed from DIR's state into OUT.lcmlog, idra-core's output in OUT.txt, status in $rc
+replay() {
+  "$core" --robot $robot --net $net "${sets[@]}" --state "$1" --mode run --replay "$2" --out "$3.lcmlog" > "$3.txt" 2>&1
+  rc=$?
+}
+replay "$tmp/st" "$tmp/live.lcmlog" "$tmp/x"
+grep -q 'loaded' "$tmp/x.txt" && ok "loadable after kill -9 during saves" || { bad "state after kill -9"; cat "$tmp/x.txt"; }
 
 # 6. replay determinism: the same log from the same state, twice
 for k in 1 2; do
   rm -rf "$tmp/r$k" && cp -r "$tmp/st_replay" "$tmp/r$k"
-  "$core" --robot $robot --net $net "${sets[@]}" --state "$tmp/r$k" --mode run --replay "$tmp/live.lcmlog" \
-    --out "$tmp/out$k.lcmlog" --quiet > "$tmp/rep$k.log" 2>&1 || { bad "replay $k"; cat "$tmp/rep$k.log"; }
+  replay "$tmp/r$k" "$tmp/live.lcmlog" "$tmp/out$k"
+  [ $rc -eq 0 ] || { bad "replay $k"; cat "$tmp/out$k.txt"; }
 done
 n=$(statuses "$tmp/out1.lcmlog")
 if [ "$n" -gt 10 ] && cmp -s "$tmp/out1.lcmlog" "$tmp/out2.lcmlog"; then ok "two replays byte-identical ($n steps)"; else bad "replays differ or are empty ($n)"; fi
@@ -136,25 +141,21 @@ rc=$?; kill $simpid; wait $simpid 2>/dev/null
 [ $rc -eq 1 ] && grep -q 'training \[module im1\] failed: ' "$tmp/tf.log" && [ ! -e "$tmp/tf/state.bin" ] &&
   ok "failed training: exit 1, $(grep -o 'training \[module im1\] failed: [^(]*' "$tmp/tf.log")" ||
   { bad "failed training (rc $rc)"; tail -5 "$tmp/tf.log"; }
+
 # 8. a refused or missing state.bin falls back to a good state.bin.prev (and keeps it); a failed final save is exit 1
-replay() { # DIR: the live log replayed from DIR's state; output in $tmp/o, status in $rc
-  "$core" --robot $robot --net $net "${sets[@]}" --state "$1" --mode run --replay "$tmp/live.lcmlog" --out "$tmp/fb.lcmlog" \
-    > "$tmp/o" 2>&1
-  rc=$?
-}
 mkdir -p "$tmp/fb" && cp "$tmp/st_replay/state.bin" "$tmp/fb/state.bin.prev" && printf 'not a state file' > "$tmp/fb/state.bin"
-replay "$tmp/fb"
-[ $rc -eq 0 ] && grep -q 'falling back to .*state.bin.prev' "$tmp/o" && cmp -s "$tmp/fb/state.bin.prev" "$tmp/st_replay/state.bin" &&
+replay "$tmp/fb" "$tmp/live.lcmlog" "$tmp/fb_out"
+[ $rc -eq 0 ] && grep -q 'falling back to .*state.bin.prev' "$tmp/fb_out.txt" && cmp -s "$tmp/fb/state.bin.prev" "$tmp/st_replay/state.bin" &&
   [ -s "$tmp/fb/state.bin.refused" ] && [ -s "$tmp/fb/state.bin" ] &&
-  ok "corrupt state.bin: fell back to .prev, kept both, saved anew" || { bad "fallback from a corrupt state.bin (rc $rc)"; cat "$tmp/o"; }
+  ok "corrupt state.bin: fell back to .prev, kept both, saved anew" || { bad "fallback from a corrupt state.bin (rc $rc)"; cat "$tmp/fb_out.txt"; }
 rm -f "$tmp/fb/state.bin"
-replay "$tmp/fb"
-[ $rc -eq 0 ] && grep -q 'falling back to' "$tmp/o" && grep -q 'loaded .*state.bin.prev' "$tmp/o" &&
-  ok "missing state.bin: fell back to .prev" || { bad "fallback from a missing state.bin (rc $rc)"; cat "$tmp/o"; }
+replay "$tmp/fb" "$tmp/live.lcmlog" "$tmp/fb_out"
+[ $rc -eq 0 ] && grep -q 'falling back to' "$tmp/fb_out.txt" && grep -q 'loaded .*state.bin.prev' "$tmp/fb_out.txt" &&
+  ok "missing state.bin: fell back to .prev" || { bad "fallback from a missing state.bin (rc $rc)"; cat "$tmp/fb_out.txt"; }
 rm -f "$tmp/fb/state.bin.prev" && mkdir -p "$tmp/fb/state.bin.prev/x"  # the final save cannot keep the previous file
-replay "$tmp/fb"
-[ $rc -eq 1 ] && grep -q 'the final save failed' "$tmp/o" && ok "a failed final save exits 1" ||
-  { bad "failed final save (rc $rc)"; cat "$tmp/o"; }
+replay "$tmp/fb" "$tmp/live.lcmlog" "$tmp/fb_out"
+[ $rc -eq 1 ] && grep -q 'the final save failed' "$tmp/fb_out.txt" && ok "a failed final save exits 1" ||
+  { bad "failed final save (rc $rc)"; cat "$tmp/fb_out.txt"; }
 
 # 9. a device as the scene ends at once with the reason
 for f in /dev/zero /dev/urandom; do
@@ -170,8 +171,8 @@ done
 for k in plain forged; do
   log=$tmp/live.lcmlog; [ $k = forged ] && log=$tmp/forged.lcmlog
   rm -rf "$tmp/f_$k" && cp -r "$tmp/st_replay" "$tmp/f_$k"
-  "$core" --robot $robot --net $net "${sets[@]}" --state "$tmp/f_$k" --mode run --replay "$log" --out "$tmp/f_$k.lcmlog" \
-    > "$tmp/f_$k.txt" 2>&1 || { bad "replay of the $k log"; cat "$tmp/f_$k.txt"; }
+  replay "$tmp/f_$k" "$log" "$tmp/f_$k"
+  [ $rc -eq 0 ] || { bad "replay of the $k log"; cat "$tmp/f_$k.txt"; }
 done
 np=$(statuses "$tmp/f_plain.lcmlog") nf=$(statuses "$tmp/f_forged.lcmlog")
 [ "$nf" -ge $((np - 1)) ] && grep -q '[1-9][0-9]* beyond the seq window' "$tmp/f_forged.txt" &&

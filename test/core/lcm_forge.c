@@ -9,18 +9,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "be64.h"
+
 /* seq is the second int64 of both messages, after the 8-byte fingerprint and utime (big-endian) */
 enum { SEQ_AT = 16 };
-
-static int64_t get_be64(const uint8_t *p) {
-  uint64_t v = 0;
-  for (int i = 0; i < 8; i++) v = v << 8 | p[i];
-  return (int64_t)v;
-}
-
-static void put_be64(uint8_t *p, int64_t v) {
-  for (int i = 7; i >= 0; i--) p[i] = (uint8_t)(v & 0xff), v >>= 8;
-}
 
 /* A copy of an event: its data and channel outlive the log's own event. */
 typedef struct held {

@@ -7,11 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "be64.h"
 #include "idra_msgs.h"
-
-static void be64(uint8_t *p, int64_t v) {
-  for (int i = 7; i >= 0; i--) p[i] = (uint8_t)(v & 0xff), v >>= 8;
-}
 
 int main(int argc, char **argv) {
   if (argc != 5) return fprintf(stderr, "usage: lcm_junk URL PREFIX N SEED\n"), 2;
@@ -29,8 +26,8 @@ int main(int argc, char **argv) {
     lcm_publish(lcm, i % 2 ? cam : js, buf, (unsigned)len); /* random bytes */
     /* forged: the right fingerprint, then seq/session and a huge or negative length */
     memset(buf, 0, 64);
-    be64(buf, idra_msg_fingerprint_image());
-    be64(buf + 16, 5), be64(buf + 24, 77);
+    put_be64(buf, idra_msg_fingerprint_image());
+    put_be64(buf + 16, 5), put_be64(buf + 24, 77);
     int32_t w = (i % 3 == 0) ? -5 : (i % 3 == 1) ? 0x7fffffff : 160;
     for (int k = 0; k < 6; k++) {
       int32_t v = k == 5 ? w : 160;
@@ -38,7 +35,7 @@ int main(int argc, char **argv) {
                    buf[35 + 4 * k] = (uint8_t)v;
     }
     lcm_publish(lcm, cam, buf, 64);
-    be64(buf, idra_msg_fingerprint_joint_state());
+    put_be64(buf, idra_msg_fingerprint_joint_state());
     buf[32] = 0xff, buf[33] = 0xff, buf[34] = 0xff, buf[35] = 0xfb; /* num_joints = -5 */
     lcm_publish(lcm, js, buf, 40);
   }

@@ -301,6 +301,16 @@ ini_section *ini_doc_find(ini_doc *doc, const char *kind, const char *name) {
   return NULL;
 }
 
+const ini_entry *ini_doc_entry(const ini_doc *doc, const char *kind, const char *name, const char *key) {
+  for (size_t i = 0; i < doc->n_sections; i++) {
+    const ini_section *s = &doc->sections[i];
+    if (strcmp(s->kind, kind) || strcmp(s->name, name ? name : "")) continue;
+    for (size_t j = 0; j < s->n_entries; j++)
+      if (!strcmp(s->entries[j].key, key)) return &s->entries[j];
+  }
+  return NULL;
+}
+
 ini_section *ini_doc_nth(ini_doc *doc, const char *kind, size_t i) {
   for (size_t j = 0; j < doc->n_sections; j++)
     if (!strcmp(doc->sections[j].kind, kind) && i-- == 0) return &doc->sections[j];

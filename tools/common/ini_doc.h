@@ -90,6 +90,10 @@ ini_section *ini_doc_nth(ini_doc *doc, const char *kind, size_t i);
 /* The section [kind name] (name "" for [kind]), or NULL. */
 ini_section *ini_doc_find(ini_doc *doc, const char *kind, const char *name);
 
+/* The entry for key in section [kind name] (name "" for none), or NULL;
+ * marks nothing: for diagnostics after validation (its file and line). */
+const ini_entry *ini_doc_entry(const ini_doc *doc, const char *kind, const char *name, const char *key);
+
 /* The entry for key in a section (marking it used), or NULL. The key is
  * remembered as one the section knows, present or not. */
 ini_entry *ini_section_take(ini_section *s, const char *key);

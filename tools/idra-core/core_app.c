@@ -372,10 +372,7 @@ int core_app_load(core_app *a, engine_sizes *sz) {
   char why[512];
   /* the robot's URL is checked here, so --check refuses what the run would */
   if (idra_lcm_url_check(a->cfg.robot.lcm_url, a->opt.allow_network || a->cfg.robot.allow_network, why, sizeof why)) {
-    const ini_section *rs = ini_doc_find(&a->cfg.robot_doc, "robot", "");
-    const ini_entry *e = NULL;
-    for (size_t i = 0; rs && i < rs->n_entries; i++)
-      if (!strcmp(rs->entries[i].key, "lcm_url")) e = &rs->entries[i];
+    const ini_entry *e = ini_doc_entry(&a->cfg.robot_doc, "robot", "", "lcm_url");
     fprintf(stderr, "%s:%d: [robot] lcm_url: %s%s\n", e ? e->file : a->cfg.robot.file, e ? e->line : 0, why,
             strstr(why, "--allow-network") ? " or the robot key allow_network = true" : "");
     cfg_free(&a->cfg);
@@ -389,13 +386,10 @@ int core_app_load(core_app *a, engine_sizes *sz) {
   return 0;
 }
 
-static int prev_exists(core_app *a) {
-  snprintf(a->prev_path, sizeof a->prev_path, "%s.prev", a->state_path);
-  return access(a->prev_path, F_OK) == 0;
-}
+static int prev_exists(const core_app *a) { return a->opt.state && access(a->prev_path, F_OK) == 0; }
 
-/* Loads state.bin.prev into the engine; a state.bin that is there (refused)
- * is renamed state.bin.refused first. */
+/* Loads state.bin.prev into the engine; once it is in, a state.bin that is
+ * there (refused) is renamed state.bin.refused. */
 static int load_prev(core_app *a, void **saved, size_t *size, char *why, size_t n) {
   char aside[sizeof a->state_path + 16];
   snprintf(aside, sizeof aside, "%s.refused", a->state_path);
@@ -423,6 +417,7 @@ int core_app_prepare(core_app *a) {
     if (stat(a->opt.state, &st) != 0 || !S_ISDIR(st.st_mode)) /* every save would fail in a file's place */
       return fprintf(stderr, "idra-core: --state %s: not a folder\n", a->opt.state), 2;
     snprintf(a->state_path, sizeof a->state_path, "%s/state.bin", a->opt.state);
+    snprintf(a->prev_path, sizeof a->prev_path, "%s.prev", a->state_path);
     int orphans = atomic_file_clean(a->state_path, why); /* what a save cut short left */
     if (orphans > 0) fprintf(stderr, "idra-core: removed %d temporary file(s) of an interrupted save\n", orphans);
     if (access(a->state_path, F_OK) == 0 && atomic_file_read(a->state_path, 1u << 30, &saved, &saved_size, why)) {

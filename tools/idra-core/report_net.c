@@ -162,10 +162,9 @@ int report_net_check(const cfg_all *cfg, const engine_sizes *sz, FILE *out, FILE
   if (mb(sz->total) > net->arena_mb) {
     /* the line that set it, else the [net] header's (the default was too small) */
     const ini_section *ns = ini_doc_find((ini_doc *)&cfg->net_doc, "net", "");
-    const char *file = net->file;
-    int line = ns ? ns->line : 0;
-    for (size_t i = 0; ns && i < ns->n_entries; i++)
-      if (!strcmp(ns->entries[i].key, "arena_mb")) file = ns->entries[i].file, line = ns->entries[i].line;
+    const ini_entry *e = ini_doc_entry(&cfg->net_doc, "net", "", "arena_mb");
+    const char *file = e ? e->file : net->file;
+    int line = e ? e->line : ns ? ns->line : 0;
     fflush(out); /* the report first, then the reason, when both go to one terminal */
     fprintf(err, "%s:%d: [net] arena_mb: the agent needs %.2f MB while training, more than %g MB\n", file, line,
             mb(sz->total), net->arena_mb);
