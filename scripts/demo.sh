@@ -2,7 +2,7 @@
 # The main job of the README: experiment 1 of the thesis (new goals, §5.1)
 # end to end on the simulated NAO, on a fresh machine. Installs what is
 # missing (Debian packages), builds, then runs scripts/experiment.sh exp1:
-# for seeds 0-4, idra-sim + idra-core + lcm-logger over LCM in a private
+# for seeds 0-4, idra-sim + idra-core over LCM in a private
 # network namespace, ICA training on board A, then phases A / B / A of
 # 1,000 steps; idra-report computes R1, R2, R3 and tools/plot draws the
 # figures. About two minutes on 2 cores. Extra options go to

@@ -4,11 +4,12 @@
 #                         [--set S.K=V ...] [--preset best|faithful|thesis] [--fast] [--no-figures]
 # FILE is an experiment file (config/experiments/*.ini: robot, net, scene,
 # protocol, target, seeds); a bare name is config/experiments/NAME.ini.
-# For each seed (the file's, or the ones given) it starts idra-sim (lockstep),
-# idra-core and lcm-logger over LCM in a private network namespace
-# (unshare -rn: nothing can leave the machine; ttl=0 otherwise), runs the
-# thesis protocol, stops everything cleanly (after the last step is in the
-# log), then idra-report computes the metrics and tools/plot draws the
+# For each seed (the file's, or the ones given) it starts idra-sim (lockstep)
+# and idra-core over LCM in a private network namespace (unshare -rn:
+# nothing can leave the machine; ttl=0 otherwise), runs the thesis
+# protocol with each process recording what it received and sent (--log),
+# merges the two logs (idra-report merge), then idra-report computes the
+# metrics and tools/plot draws the
 # figures into DIR. With --fast each session runs in one process instead,
 # idra-run (the simulator and idra-core on one in-process memq:// handle,
 # the log written by idra-run itself: same commands, nothing lost, several
@@ -78,13 +79,7 @@ mkdir -p "$out"
 out=$(cd "$out" && pwd)
 # the experiment as run (paths absolute, target resolved): idra-report suite reads it
 "$report" experiment "$file" > "$out/experiment.ini"
-[ $fast = 1 ] || command -v lcm-logger >/dev/null || { echo "experiment.sh: lcm-logger missing (liblcm-bin)" >&2; exit 2; }
-
 url='udpm://239.255.76.67:7667?ttl=0'
-# The logger gets a bigger socket buffer (the kernel caps it at
-# net.core.rmem_max): on a loaded machine the default 208 KiB, under four
-# camera frames, overflowed and the log lost messages.
-logger_url="$url&recv_buf_size=4194304"
 # log_complete LOG STEPS: LOG holds STEPS statuses and ground-truth messages.
 log_complete() {
   local c n
@@ -94,23 +89,16 @@ log_complete() {
   done
 }
 # run_seed SEED DIR "LOG..." [ARG...]: runs $out/run_seed.sh SEED DIR ARG...
-# (in the namespace) and checks that each of DIR's LOGs holds $steps steps.
-# lcm-logger can still lose a message on a loaded machine and idra-report
-# refuses gaps, so a seed with an incomplete log runs once more; returns 1
-# if it is still incomplete (the seed is left out).
+# (in the namespace). Each process records what it received and sent and
+# the logs are merged, so a LOG without its $steps steps is a defect, not
+# a lost packet: the experiment stops (as a failed run does).
 run_seed() {
-  local s=$1 dir=$2 logs=$3 try log complete
+  local s=$1 dir=$2 logs=$3 log
   shift 3
-  for try in 1 2; do
-    # a failed run is final (same seed, same result): stop, as set -e would outside this function
-    "${ns[@]}" bash "$out/run_seed.sh" "$s" "$dir" "$@" || exit 1
-    complete=1
-    for log in $logs; do log_complete "$dir/$log" $steps || complete=0; done
-    [ $complete = 1 ] && return 0
-    [ $try = 1 ] && echo "seed $s: messages lost in a log, running the seed again"
+  "${ns[@]}" bash "$out/run_seed.sh" "$s" "$dir" "$@" || exit 1
+  for log in $logs; do
+    log_complete "$dir/$log" $steps || { echo "seed $s: $dir/$log lacks steps of the run" >&2; exit 1; }
   done
-  echo "seed $s: messages lost again; the seed is left out" >&2
-  return 1
 }
 if unshare -rn true 2>/dev/null; then ns=(env IDRA_NETNS=1 unshare -rn); else ns=(); echo "experiment.sh: no network namespace; using ttl=0 on the host"; fi
 
@@ -151,22 +139,22 @@ for m in train-net train-motor; do
 done
 cp -r "\$dir/state" "\$dir/trained"
 # 3. the run (policy), then 4. the random-movement baseline from the same trained state; each logged
+chan='IDRA_(JOINT_STATE|SIM_TRUTH|STATUS|MOTOR_COMMAND)'
 run() { # name mode state
-  lcm-logger --lcm-url='$logger_url' -q -c 'IDRA_(JOINT_STATE|SIM_TRUTH|STATUS|MOTOR_COMMAND)' -f "\$dir/\$1.lcmlog" > "\$dir/logger_\$1.log" 2>&1 &
-  logpid=\$!
-  sleep 0.5
-  "\${core[@]}" --state "\$3" --mode \$2 --steps $steps > "\$dir/core_\$1.log" 2>&1 &
+  "\${core[@]}" --state "\$3" --mode \$2 --steps $steps --log "\$dir/\$1.core.lcmlog" --log-channels "\$chan" \
+    > "\$dir/core_\$1.log" 2>&1 &
   corepid=\$!
-  sleep 0.2
   snap=()
   # the policy run keeps every 10th camera frame for the figures (frames at high-signal hand positions)
   if [ \$1 = run ]; then rm -rf "\$dir/frames"; snap=(--snapshot "\$dir/frames" --snapshot-every 10); fi
   "$sim" --scene "$out/scene.ini" --lockstep --session \$((2000 + seed)) --steps $((steps + 1)) --lcm-url '$url' \\
-    \${snap[@]+"\${snap[@]}"} > "\$dir/sim_\$1.log" 2>&1 &
+    --log "\$dir/\$1.sim.lcmlog" --log-channels "\$chan" \${snap[@]+"\${snap[@]}"} > "\$dir/sim_\$1.log" 2>&1 &
   simpid=\$!
-  wait \$corepid || { kill \$simpid \$logpid 2>/dev/null; cat "\$dir/core_\$1.log" >&2; exit 1; }
+  wait \$corepid || { kill \$simpid 2>/dev/null; cat "\$dir/core_\$1.log" >&2; exit 1; }
   kill \$simpid 2>/dev/null; wait \$simpid 2>/dev/null || true
-  stop_logger "$report" "\$dir/\$1.lcmlog" $((steps - 1)) \$logpid
+  # each process recorded what it received and sent: one log of the session
+  "$report" merge "\$dir/\$1.lcmlog" "\$dir/\$1.core.lcmlog" "\$dir/\$1.sim.lcmlog" > /dev/null
+  rm -f "\$dir/\$1.core.lcmlog" "\$dir/\$1.sim.lcmlog"
 }
 run run run "\$dir/state"
 run random random "\$dir/trained"
@@ -196,7 +184,7 @@ EOF
     mkdir -p "$dir"
     ts=$(date +%s)
     if [ $fast = 1 ]; then fast_seed_exp2 "$s" "$dir" || exit 1
-    else run_seed "$s" "$dir" "run.lcmlog random.lcmlog" || { status=1; continue; }; fi
+    else run_seed "$s" "$dir" "run.lcmlog random.lcmlog"; fi
     echo "seed $s: training, $steps run and $steps random steps in $(( $(date +%s) - ts )) s"
     pairs+=("$s=$dir/run.lcmlog,$dir/random.lcmlog")
     kept+=("$s")
@@ -242,20 +230,17 @@ kill \$simpid; wait \$simpid 2>/dev/null || true
 # 2. the three phases, logged
 chan='.*'
 [ "\$logcam" = 1 ] || chan='IDRA_(JOINT_STATE|SIM_TRUTH|STATUS|JOINT_COMMAND|MOTOR_COMMAND)'
-lcm-logger --lcm-url='$logger_url' -q -c "\$chan" -f "\$dir/run.lcmlog" > "\$dir/logger.log" 2>&1 &
-logpid=\$!
-sleep 0.5
 "$core" --robot $robot --net $net ${sets[*]} --seed \$seed --state "\$dir/state" --mode run --steps $steps \
-  --lcm-url '$url' --quiet > "\$dir/core_run.log" 2>&1 &
+  --lcm-url '$url' --quiet --log "\$dir/run.core.lcmlog" --log-channels "\$chan" > "\$dir/core_run.log" 2>&1 &
 corepid=\$!
-sleep 0.2
 "$sim" --scene "$out/scene_run.ini" --lockstep --session \$((2000 + seed)) --steps $((steps + 1)) --lcm-url '$url' \
-  > "\$dir/sim_run.log" 2>&1 &
+  --log "\$dir/run.sim.lcmlog" --log-channels "\$chan" > "\$dir/sim_run.log" 2>&1 &
 simpid=\$!
-wait \$corepid || { kill \$simpid \$logpid 2>/dev/null; cat "\$dir/core_run.log" >&2; exit 1; }
+wait \$corepid || { kill \$simpid 2>/dev/null; cat "\$dir/core_run.log" >&2; exit 1; }
 kill \$simpid 2>/dev/null; wait \$simpid 2>/dev/null || true
-# 3. stop the logger only once the last step's status is in the log (it can lose queued messages at SIGINT)
-stop_logger "$report" "\$dir/run.lcmlog" $((steps - 1)) \$logpid
+# 3. each process recorded what it received and sent: one log of the session
+"$report" merge "\$dir/run.lcmlog" "\$dir/run.core.lcmlog" "\$dir/run.sim.lcmlog" > /dev/null
+rm -f "\$dir/run.core.lcmlog" "\$dir/run.sim.lcmlog"
 EOF
 
 # --fast: one seed through idra-run (seed dir, log the camera too: 1 or 0)
@@ -280,7 +265,7 @@ for s in $seeds; do
   mkdir -p "$dir"
   ts=$(date +%s)
   if [ $fast = 1 ]; then fast_seed_exp1 "$s" "$dir" "$first" || exit 1
-  else run_seed "$s" "$dir" run.lcmlog "$first" || { status=1; continue; }; fi
+  else run_seed "$s" "$dir" run.lcmlog "$first"; fi
   echo "seed $s: $((steps)) steps in $(( $(date +%s) - ts )) s"
   pairs+=("$s=$dir/run.lcmlog")
   kept+=("$s")

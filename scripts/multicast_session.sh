@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
-# Runs one session the three-process way: idra-sim --lockstep, idra-core and
-# (with --log) lcm-logger over udpm (ttl=0), with the arguments idra-run
-# takes, so that one session can run through either path:
+# Runs one session the multi-process way: idra-sim --lockstep and idra-core
+# over udpm (ttl=0), with the arguments idra-run takes, so that one session
+# can run through either path:
 #   scripts/multicast_session.sh BUILD --scene S --robot R --net N [--set K=V]... [--seed S]
 #       [--state DIR] [--mode M] [--steps N] [--session ID] [--log OUT.lcmlog]
 #       [--log-channels REGEX] [--snapshot DIR --snapshot-every K] [--quiet]
 # Run it inside a private network namespace (env IDRA_NETNS=1 unshare -rn ...:
 # it then brings up lo with a multicast route); outside one, ttl=0 keeps the
 # packets on this host. Exit status is idra-core's.
-# lcm-logger can lose messages on a loaded machine and at SIGINT (NOTES.md):
-# the script stops it only once the last step's status is in the log.
+# With --log each process records what it received and sent (--log of
+# idra-sim and idra-core: no listener on the network that could miss a
+# message) and idra-report merge joins the two logs into OUT.lcmlog.
 set -eu
 . "$(dirname "$0")/lib/common.sh"
 build=$1
@@ -29,21 +30,22 @@ while [ $# -gt 0 ]; do
 done
 url='udpm://239.255.76.67:7667?ttl=0'
 if [ "${IDRA_NETNS:-}" = 1 ]; then ip link set lo up; ip route add 224.0.0.0/4 dev lo; fi
-logpid=""
+core_log=() sim_log=()
 if [ -n "$log" ]; then
-  # a bigger socket buffer for the logger (four camera frames overflowed the default)
-  lcm-logger --lcm-url="$url&recv_buf_size=4194304" -q -c "$chan" -f "$log" > "$log.logger.txt" 2>&1 &
-  logpid=$!
-  sleep 0.5 # lcm-logger says nowhere that it listens
+  core_log=(--log "$log.core" --log-channels "$chan")
+  sim_log=(--log "$log.sim" --log-channels "$chan")
 fi
-"$build/tools/idra-core/idra-core" "${core_args[@]}" --lcm-url "$url" &
+"$build/tools/idra-core/idra-core" "${core_args[@]}" ${core_log[@]+"${core_log[@]}"} --lcm-url "$url" &
 corepid=$!
 # idra-sim republishes step 0 until idra-core answers; with --steps it publishes the step after the last one too
-"$build/sim/idra-sim" --lockstep --lcm-url "$url" ${steps:+--steps $((steps + 1))} "${sim_args[@]}" &
+"$build/sim/idra-sim" --lockstep --lcm-url "$url" ${steps:+--steps $((steps + 1))} "${sim_args[@]}" ${sim_log[@]+"${sim_log[@]}"} &
 simpid=$!
 rc=0
 wait $corepid || rc=$?
 kill $simpid 2>/dev/null || true
 wait $simpid 2>/dev/null || true
-[ -z "$logpid" ] || stop_logger "$build/tools/idra-report/idra-report" "$log" "${steps:+$((steps - 1))}" $logpid
+if [ -n "$log" ]; then
+  "$build/tools/idra-report/idra-report" merge "$log" "$log.core" "$log.sim" > /dev/null || rc=1
+  rm -f "$log.core" "$log.sim"
+fi
 exit $rc

@@ -31,13 +31,15 @@ static const char usage[] =
     "                      fixed) so free-running snapshots show something; SEED picks them\n"
     "  --steps N           stop after N steps (default: run until SIGINT/SIGTERM)\n"
     "  --session ID        session id of the messages (default: random)\n"
+    "  --log OUT.lcmlog    record the messages this process receives and sends (an LCM event log)\n"
+    "  --log-channels RE   the channels --log records (a POSIX extended regex of whole names; default all)\n"
     "  --check             load the scene and check the URL, then exit\n"
     "  --help              this text\n"
     "Exit status: 0 done, 1 runtime failure, 2 bad arguments or scene file (nothing started).\n";
 
 typedef struct options {
   sim_app_options app; /* scene, prefix, snapshot, realtime, session */
-  const char *url;
+  const char *url, *log, *log_channels;
   bool allow_network, check;
   double rate;
   long timeout_ms, steps;
@@ -121,6 +123,7 @@ static int parse_args(int argc, char **argv, options *o) {
       {"snapshot", required_argument, 0, 'o'},   {"snapshot-every", required_argument, 0, 'e'},
       {"babble", required_argument, 0, 'b'},     {"steps", required_argument, 0, 'n'},
       {"session", required_argument, 0, 'S'},    {"check", no_argument, 0, 'c'},
+      {"log", required_argument, 0, 'l'},        {"log-channels", required_argument, 0, 'C'},
       {"help", no_argument, 0, 'h'},             {0, 0, 0, 0}};
   *o = (options){.app = {.prefix = "IDRA_", .snapshot_every = 1}, .url = IDRA_LCM_DEFAULT_URL, .rate = 10, .timeout_ms = 500,
                  .steps = -1};
@@ -152,6 +155,8 @@ static int parse_args(int argc, char **argv, options *o) {
     case 'n': if (sim_app_parse_long("--steps", optarg, 0, 2000000000L, &o->steps)) return -1; break;
     case 'S': if (sim_app_parse_session(&o->app, optarg)) return -1; break;
     case 'c': o->check = true; break;
+    case 'l': o->log = optarg; break;
+    case 'C': o->log_channels = optarg; break;
     case 'h': fputs(usage, stdout); exit(0);
     default:
       fprintf(stderr, "idra-sim: unknown or incomplete option '%s'\n%s", argv[optind - 1], usage);
@@ -160,6 +165,7 @@ static int parse_args(int argc, char **argv, options *o) {
   }
   if (optind < argc) return fprintf(stderr, "idra-sim: unexpected argument '%s'\n", argv[optind]), -1;
   if (!o->app.scene) return fprintf(stderr, "idra-sim: --scene is required\n%s", usage), -1;
+  if (o->log_channels && !o->log) return fprintf(stderr, "idra-sim: --log-channels needs --log\n"), -1;
   return 0;
 }
 
@@ -185,6 +191,12 @@ int main(int argc, char **argv) {
     sim_app_free(&a);
     return 1;
   }
+  if (o.log && !(a.record = process_log_open(o.log, o.log_channels, err, sizeof err))) {
+    fprintf(stderr, "idra-sim: --log: %s\n", err);
+    sim_app_free(&a);
+    lcm_destroy(lcm);
+    return 2;
+  }
   sim_app_attach(&a, lcm);
   struct sigaction sa;
   memset(&sa, 0, sizeof sa);
@@ -194,6 +206,7 @@ int main(int argc, char **argv) {
 
   int rc = o.app.realtime ? run_realtime(&a, &o) : run_lockstep(&a, &o);
   sim_app_summary(&a, o.rate);
+  if (process_log_close(a.record, NULL)) rc = 1, fprintf(stderr, "idra-sim: writing %s failed\n", o.log);
   sim_app_free(&a);
   lcm_destroy(lcm);
   return rc;

@@ -67,8 +67,8 @@ static void take_command(sim_app *a, int kind, int64_t seq, void *msg) {
 }
 
 static void on_motor(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
-  (void)channel;
   sim_app *a = user;
+  process_log_put(a->record, channel, rbuf->data, rbuf->data_size, rbuf->recv_utime);
   idra_motor_command_t m;
   int rc = idra_msg_decode_motor_command(rbuf->data, rbuf->data_size, &a->limits, &m);
   idra_msg_count(&a->counters, rc);
@@ -76,8 +76,8 @@ static void on_motor(const lcm_recv_buf_t *rbuf, const char *channel, void *user
 }
 
 static void on_joint(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
-  (void)channel;
   sim_app *a = user;
+  process_log_put(a->record, channel, rbuf->data, rbuf->data_size, rbuf->recv_utime);
   idra_joint_command_t m;
   int rc = idra_msg_decode_joint_command(rbuf->data, rbuf->data_size, &a->limits, &m);
   idra_msg_count(&a->counters, rc);
@@ -85,8 +85,8 @@ static void on_joint(const lcm_recv_buf_t *rbuf, const char *channel, void *user
 }
 
 static void on_scene(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
-  (void)channel;
   sim_app *a = user;
+  process_log_put(a->record, channel, rbuf->data, rbuf->data_size, rbuf->recv_utime);
   idra_scene_command_t m;
   int rc = idra_msg_decode_scene_command(rbuf->data, rbuf->data_size, &a->limits, &m);
   idra_msg_count(&a->counters, rc);
@@ -94,6 +94,10 @@ static void on_scene(const lcm_recv_buf_t *rbuf, const char *channel, void *user
   if (sim_apply_scene_command(a->sim, &a->scene, &m)) a->refused++;
   idra_scene_command_t_decode_cleanup(&m);
 }
+
+PROCESS_LOG_DEFINE_PUBLISH(idra_joint_state_t)
+PROCESS_LOG_DEFINE_PUBLISH(idra_sim_truth_t)
+PROCESS_LOG_DEFINE_PUBLISH(idra_image_t)
 
 int sim_app_publish(sim_app *a, bool fresh) {
   sim_msgs *m = &a->msgs;
@@ -117,8 +121,9 @@ int sim_app_publish(sim_app *a, bool fresh) {
       }
     }
   }
-  if (idra_joint_state_t_publish(a->lcm, a->ch_joints, &m->joints) || idra_sim_truth_t_publish(a->lcm, a->ch_truth, &m->truth) ||
-      idra_image_t_publish(a->lcm, a->ch_camera, &m->image)) {
+  if (publish_idra_joint_state_t(a->lcm, a->record, a->ch_joints, &m->joints) ||
+      publish_idra_sim_truth_t(a->lcm, a->record, a->ch_truth, &m->truth) ||
+      publish_idra_image_t(a->lcm, a->record, a->ch_camera, &m->image)) {
     fprintf(stderr, "idra-sim: publishing failed\n");
     return -1;
   }

@@ -13,6 +13,7 @@
 
 #include "idra/rng.h"
 #include "idra_msgs.h"
+#include "process_log.h"
 #include "sim.h"
 #include "sim_lcm.h"
 
@@ -50,6 +51,7 @@ typedef struct sim_app {
   sim_scene scene;
   sim *sim;
   lcm_t *lcm; /* borrowed */
+  process_log *record; /* borrowed: what this process received and sent, or NULL */
   int64_t session;
   idra_msg_limits limits;
   idra_msg_counters counters;

@@ -193,6 +193,66 @@ static void save_load_continues(void **state) {
   }
 }
 
+/* A save in the middle of net training keeps the collected samples: the
+ * agent loaded from it, fed the same world, ends byte for byte where the
+ * unbroken one does; the ranks order the two states. Run storage keeps no
+ * samples and starts collecting again. */
+static void training_cut_short_resumes_exactly(void **state) {
+  (void)state;
+  const idra_persist_origin origin = {0x51u, "test_agent"};
+  idra_rng wr;
+  idra_rng_seed(&wr, 11, 2);
+  toy_arm arm;
+  toy_arm_init(&arm, &wr);
+  static rig a, b, r;
+  rig_init(&a, IDRA_PRESET_BEST, &arm, IDRA_IM_STORAGE_TRAINING);
+  rig_init(&b, IDRA_PRESET_BEST, &arm, IDRA_IM_STORAGE_TRAINING);
+  rig_init(&r, IDRA_PRESET_BEST, &arm, IDRA_IM_STORAGE_RUN);
+  idra_motor_output out;
+  for (int k = 0; k < SMALL / 2; k++) world_step(&a.ag, &arm, &out);
+  assert_int_equal(a.ag.mode, IDRA_AGENT_TRAIN_NET);
+  assert_true(a.ag.net.modules[0].collected > 0);
+  size_t cap = idra_agent_save_bytes(&a.ag), len;
+  uint8_t *cut = malloc(cap);
+  assert_int_equal(idra_agent_save(&a.ag, &origin, cut, cap, &len), IDRA_OK);
+  idra_agent_rank at_cut, from_blob;
+  idra_agent_rank_get(&a.ag, &at_cut);
+  assert_int_equal(idra_agent_blob_rank(cut, len, &from_blob), IDRA_OK);
+  assert_int_equal(idra_agent_rank_cmp(&at_cut, &from_blob), 0);
+  assert_true(from_blob.steps == (uint64_t)(SMALL / 2) && from_blob.mode == IDRA_AGENT_TRAIN_NET);
+  cut[len / 3] ^= 1;
+  assert_int_equal(idra_agent_blob_rank(cut, len, &from_blob), IDRA_ECORRUPT);
+  cut[len / 3] ^= 1;
+
+  assert_int_equal(idra_agent_load(&b.ag, cut, len), IDRA_OK);
+  assert_int_equal(b.ag.net.modules[0].collected, a.ag.net.modules[0].collected);
+  assert_int_equal(idra_agent_load(&r.ag, cut, len), IDRA_OK);
+  assert_int_equal(r.ag.net.modules[0].collected, 0);
+  assert_int_equal(r.ag.net.modules[0].phase, IDRA_IM_COLLECTING);
+
+  toy_arm arm2 = arm;
+  while (a.ag.mode != IDRA_AGENT_RUN) world_step(&a.ag, &arm, &out);
+  for (int k = 0; k < 30; k++) world_step(&a.ag, &arm, &out);
+  while (b.ag.mode != IDRA_AGENT_RUN) world_step(&b.ag, &arm2, &out);
+  for (int k = 0; k < 30; k++) world_step(&b.ag, &arm2, &out);
+  size_t la = idra_agent_save_bytes(&a.ag), lb = idra_agent_save_bytes(&b.ag);
+  assert_int_equal(la, lb);
+  uint8_t *ba = malloc(la), *bb = malloc(lb);
+  assert_int_equal(idra_agent_save(&a.ag, &origin, ba, la, NULL), IDRA_OK);
+  assert_int_equal(idra_agent_save(&b.ag, &origin, bb, lb, NULL), IDRA_OK);
+  assert_memory_equal(ba, bb, la);
+  idra_agent_rank done;
+  idra_agent_rank_get(&a.ag, &done);
+  assert_true(idra_agent_rank_cmp(&at_cut, &done) < 0 && idra_agent_rank_cmp(&done, &at_cut) > 0);
+  assert_int_equal(done.modules_trained, 3);
+  free(cut);
+  free(ba);
+  free(bb);
+  rig_free(&a);
+  rig_free(&b);
+  rig_free(&r);
+}
+
 /* ---- the Motor System alone ---- */
 
 static uint8_t mbuf[4 << 20], wbuf[1 << 20];
@@ -444,6 +504,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(modes_and_progress),
       cmocka_unit_test(save_load_continues),
+      cmocka_unit_test(training_cut_short_resumes_exactly),
       cmocka_unit_test(motor_modes_and_errors),
       cmocka_unit_test(agent_bad_descriptions),
   };

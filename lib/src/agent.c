@@ -359,6 +359,42 @@ int idra_agent_save(const idra_agent *ag, const idra_persist_origin *origin, voi
   return idra_persist_writer_finish(&w, len);
 }
 
+void idra_agent_rank_get(const idra_agent *ag, idra_agent_rank *r) {
+  memset(r, 0, sizeof *r);
+  if (!ag) return;
+  r->mode = (uint32_t)ag->mode;
+  r->steps = ag->steps;
+  for (uint32_t i = 0; i < ag->net.n_modules; i++) r->modules_trained += ag->net.modules[i].phase == IDRA_IM_TRAINED;
+}
+
+int idra_agent_blob_rank(const void *buf, size_t len, idra_agent_rank *r) {
+  if (!buf || !r) return IDRA_EINVAL;
+  memset(r, 0, sizeof *r);
+  idra_persist_reader rd;
+  if (idra_persist_reader_init(&rd, buf, len) != IDRA_OK) return IDRA_ECORRUPT;
+  idra_persist_chunk c;
+  if (idra_persist_find(&rd, IDRA_PERSIST_AGENT, 0, &c) != IDRA_OK) return IDRA_ECORRUPT;
+  r->mode = idra_persist_get_u32(&c);
+  r->steps = idra_persist_get_u64(&c);
+  if (c.err != IDRA_OK || r->mode > IDRA_AGENT_RUN) return IDRA_ECORRUPT;
+  if (idra_persist_find(&rd, IDRA_PERSIST_NET, 0, &c) != IDRA_OK) return IDRA_ECORRUPT;
+  uint32_t n = idra_persist_get_u32(&c);
+  if (c.err != IDRA_OK || n > IDRA_NET_MAX_MODULES) return IDRA_ECORRUPT;
+  for (uint32_t i = 0; i < n; i++) {
+    if (idra_persist_find(&rd, IDRA_PERSIST_IM, i, &c) != IDRA_OK) return IDRA_ECORRUPT;
+    uint32_t kind = idra_persist_get_u32(&c);
+    if (c.err != IDRA_OK) return IDRA_ECORRUPT;
+    r->modules_trained += kind == IDRA_PERSIST_IM_TRAINED;
+  }
+  return IDRA_OK;
+}
+
+int idra_agent_rank_cmp(const idra_agent_rank *a, const idra_agent_rank *b) {
+  if (a->mode != b->mode) return a->mode < b->mode ? -1 : 1;
+  if (a->modules_trained != b->modules_trained) return a->modules_trained < b->modules_trained ? -1 : 1;
+  return a->steps < b->steps ? -1 : a->steps > b->steps;
+}
+
 int idra_agent_load(idra_agent *ag, const void *buf, size_t len) {
   if (!ag || !buf) return IDRA_EINVAL;
   idra_persist_reader r;

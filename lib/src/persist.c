@@ -333,7 +333,14 @@ size_t idra_persist_remaining(const idra_persist_chunk *c) { return c->err ? 0 :
 
 /* ---- the network's chunks ------------------------------------------------- */
 
+/* An untrained module with samples in training storage saves them, so a
+ * training cut short resumes where it stopped. */
+static int im_saves_samples(const idra_im *im) {
+  return im->phase != IDRA_IM_TRAINED && im->samples && im->collected > 0;
+}
+
 static size_t im_payload_bytes(const idra_im *im) {
+  if (im_saves_samples(im)) return 4 + 4 + 4 * (size_t)im->collected * im->params.input_dim;
   if (im->phase != IDRA_IM_TRAINED) return 4;
   size_t k = im->ica.n_components, d = im->ica.dim, c = im->kmeans.count;
   return 4 + 4 + 4 * d + 4 * k * d + 4 * k + 8 * k + 4 + 4 * c + 8 * c * k + 4 + 4 * im->ontogenetic.count;
@@ -378,8 +385,12 @@ int idra_net_save(const idra_net *net, idra_persist_writer *w) {
   for (uint32_t i = 0; i < net->n_modules; i++) {
     const idra_im *im = &net->modules[i];
     idra_persist_chunk_begin(w, IDRA_PERSIST_IM, i);
-    idra_persist_put_u32(w, im->phase == IDRA_IM_TRAINED);
-    if (im->phase == IDRA_IM_TRAINED) {
+    uint32_t kind = im->phase == IDRA_IM_TRAINED ? IDRA_PERSIST_IM_TRAINED : im_saves_samples(im) ? IDRA_PERSIST_IM_COLLECTING : IDRA_PERSIST_IM_UNTRAINED;
+    idra_persist_put_u32(w, kind);
+    if (kind == IDRA_PERSIST_IM_COLLECTING) {
+      idra_persist_put_u32(w, im->collected);
+      idra_persist_put_s(w, im->samples, (size_t)im->collected * im->params.input_dim);
+    } else if (kind == IDRA_PERSIST_IM_TRAINED) {
       const idra_ica_model *m = &im->ica;
       size_t k = m->n_components, d = m->dim;
       idra_persist_put_u32(w, (uint32_t)k);
@@ -421,16 +432,30 @@ static int finite_s(idra_s v) {
 /* Reads (apply = 0: only checks) or installs (apply = 1) module im's chunk.
  * The check pass accepts exactly what the install pass can install. */
 static int im_chunk(idra_im *im, idra_persist_chunk *c, int apply) {
-  uint32_t trained = idra_persist_get_u32(c);
-  if (c->err || trained > 1) return IDRA_ECORRUPT;
-  if (!trained) {
-    if (idra_persist_remaining(c) != 0) return IDRA_ECORRUPT;
+  uint32_t kind = idra_persist_get_u32(c);
+  if (c->err || kind > IDRA_PERSIST_IM_COLLECTING) return IDRA_ECORRUPT;
+  if (kind != IDRA_PERSIST_IM_TRAINED) {
+    const size_t d = im->params.input_dim;
+    uint32_t n = 0;
+    if (kind == IDRA_PERSIST_IM_COLLECTING) {
+      n = idra_persist_get_u32(c);
+      if (c->err || n == 0 || n > im->params.train_samples) return IDRA_ECORRUPT;
+    }
+    if (idra_persist_remaining(c) != 4 * (size_t)n * d) return IDRA_ECORRUPT;
     if (apply) {
-      im->phase = IDRA_IM_COLLECTING;
-      im->collected = 0;
+      uint32_t kept = im->samples ? n : 0; /* run storage keeps no samples: it waits for a model */
+      idra_persist_get_s(c, im->samples, (size_t)kept * d);
+      im->collected = kept;
+      im->phase = kept == im->params.train_samples ? IDRA_IM_READY : IDRA_IM_COLLECTING;
       im->ica.n_components = 0;
       im->ontogenetic.count = 0;
       memset(im->activations, 0, im->params.kmeans.max_clusters * sizeof(idra_s));
+    } else {
+      for (size_t j = 0; j < (size_t)n * d; j++) {
+        idra_s v;
+        idra_persist_get_s(c, &v, 1);
+        if (!finite_s(v)) return IDRA_ECORRUPT;
+      }
     }
     return IDRA_OK;
   }

@@ -9,7 +9,9 @@
 # give byte-identical output logs; a training that fails for good stops it
 # with exit 1, naming the module; a refused or missing state.bin falls back
 # to .prev and a failed final save is exit 1; a forged far-future step
-# costs at most one step.
+# costs at most one step; signals during net training save the collected
+# samples and a restart resumes; a trained state is not replaced by a less
+# trained one without --overwrite-state.
 # usage: daemon_test.sh BUILD SRC
 set -u
 if [ "${IDRA_NETNS:-}" != 1 ]; then
@@ -178,5 +180,40 @@ np=$(statuses "$tmp/f_plain.lcmlog") nf=$(statuses "$tmp/f_forged.lcmlog")
 [ "$nf" -ge $((np - 1)) ] && grep -q '[1-9][0-9]* beyond the seq window' "$tmp/f_forged.txt" &&
   ok "a forged seq + 10^9 costs at most one step ($np steps, $nf with it; dropped and counted)" ||
   { bad "forged far-future step: $np steps, $nf with it"; tail -3 "$tmp/f_forged.txt"; }
+
+# 11. SIGUSR1 and SIGTERM during net training save the collected samples; a restart resumes where it stopped
+#    (SIGTERM used to exit 0 saving nothing, and SIGUSR1 saved a state that restarted at 0 %)
+"$sim" --scene "$tmp/train.ini" --session 6 > /dev/null 2>&1 & simpid=$!
+tsets=(--set module:im1.train_samples=1500)
+"$core" --robot $robot --net $net "${tsets[@]}" --state "$tmp/tr" --mode train-net > "$tmp/tr1.log" 2>&1 & corepid=$!
+for _ in $(seq 1 300); do grep -q 'training [2-9]0%' "$tmp/tr1.log" && break; sleep 0.1; done
+kill -USR1 $corepid; sleep 0.3
+kill -TERM $corepid; wait $corepid; rc=$?
+grep -q 'SIGUSR1' "$tmp/tr1.log" && [ $rc -eq 0 ] && grep -q 'saved .*on exit' "$tmp/tr1.log" &&
+  ok "SIGUSR1 and SIGTERM during training save ($(stat -c %s "$tmp/tr/state.bin") bytes), exit 0" ||
+  { bad "saving during training (rc $rc)"; cat "$tmp/tr1.log"; }
+"$core" --robot $robot --net $net "${tsets[@]}" --state "$tmp/tr" --mode train-net > "$tmp/tr2.log" 2>&1
+rc=$?; kill $simpid; wait $simpid 2>/dev/null
+at=$(grep -o 'net training resumes at [0-9]*%' "$tmp/tr2.log" | grep -o '[0-9]*')
+learned=$(grep -o 'loaded .*(\([0-9]*\) steps learned' "$tmp/tr2.log" | grep -o '[0-9]* steps' | awk '{print $1}')
+session=$(grep -o '^idra-core: [0-9]* steps,' "$tmp/tr1.log" | grep -o '[0-9]*')
+[ $rc -eq 0 ] && [ "${at:-0}" -ge 20 ] && [ "$learned" = "$session" ] && grep -q 'after training' "$tmp/tr2.log" &&
+  ok "a restart resumes net training at $at% with the $learned steps it kept, then trains" ||
+  { bad "resuming training (rc $rc, at ${at:-none}%, $learned learned, $session answered)"; cat "$tmp/tr2.log"; }
+
+# 12. a trained state is never replaced by a less trained one unless asked (--mode train-net used to
+#    retrain over it)
+cp "$tmp/st_replay/state.bin" "$tmp/keep.bin"
+"$core" --robot $robot --net $net "${sets[@]}" --state "$tmp/st_replay" --mode train-net --replay "$tmp/live.lcmlog" \
+  --out "$tmp/o.lcmlog" > "$tmp/o" 2>&1
+rc=$?
+[ $rc -eq 2 ] && grep -q 'holds a trained network: .*--overwrite-state' "$tmp/o" && cmp -s "$tmp/keep.bin" "$tmp/st_replay/state.bin" &&
+  ok "train-net over a trained state refused, state kept: $(tail -1 "$tmp/o")" || { bad "train-net over a trained state (rc $rc)"; cat "$tmp/o"; }
+"$core" --robot $robot --net $net "${sets[@]}" --state "$tmp/st_replay" --mode train-net --overwrite-state \
+  --replay "$tmp/live.lcmlog" --out "$tmp/o.lcmlog" > "$tmp/o" 2>&1
+rc=$?
+[ $rc -eq 0 ] && grep -q 'training a new network over' "$tmp/o" && ! cmp -s "$tmp/keep.bin" "$tmp/st_replay/state.bin" &&
+  ok "--overwrite-state trains a new network over it" ||
+  { bad "--overwrite-state (rc $rc)"; cat "$tmp/o"; }
 
 exit $fail

@@ -35,8 +35,25 @@ static void pending_clear(core_pending *p) {
   memset(p, 0, sizeof *p);
 }
 
+/* "the net trains (3 of 5 modules trained, 933 steps)" and the like. */
+static void rank_text(const idra_agent_rank *r, char *buf, size_t n) {
+  snprintf(buf, n, "%s, %u module(s) trained, %llu steps learned",
+           r->mode == IDRA_AGENT_TRAIN_NET ? "net training" : r->mode == IDRA_AGENT_TRAIN_MOTOR ? "motor training" : "trained",
+           r->modules_trained, (unsigned long long)r->steps);
+}
+
 int core_app_save(core_app *a, const char *when) {
   if (!a->opt.state || a->opt.mode == ENGINE_RANDOM) return 0;
+  idra_agent_rank now;
+  idra_agent_rank_get(&a->eng.ag, &now);
+  if (a->on_disk_known && !a->opt.overwrite_state && idra_agent_rank_cmp(&now, &a->on_disk) < 0) {
+    /* the file being replaced becomes .prev, and the next save would drop it */
+    char have[128], would[128];
+    rank_text(&a->on_disk, have, sizeof have), rank_text(&now, would, sizeof would);
+    fprintf(stderr, "idra-core: not saving (%s): %s is more trained (%s) than this state (%s); --overwrite-state replaces it\n",
+            when, a->state_path, have, would);
+    return -1;
+  }
   void *data;
   size_t size;
   if (engine_save(&a->eng, &data, &size)) {
@@ -50,6 +67,7 @@ int core_app_save(core_app *a, const char *when) {
     fprintf(stderr, "idra-core: cannot save %s: %s\n", a->state_path, why);
     return -1;
   }
+  a->on_disk = now, a->on_disk_known = 1;
   if (!a->opt.quiet) fprintf(stderr, "idra-core: state saved to %s (%zu bytes, %s)\n", a->state_path, size, when);
   return 0;
 }
@@ -64,7 +82,7 @@ static void publish(core_app *a, const char *chan, const void *buf, int len, int
     ev.data = (void *)buf;
     lcm_eventlog_write_event(a->outlog, &ev);
   } else {
-    lcm_publish(a->lcm, chan, buf, (unsigned)len);
+    process_log_publish(a->lcm, a->record, chan, buf, (size_t)len);
   }
 }
 
@@ -268,8 +286,8 @@ static void maybe_complete(core_app *a) {
 }
 
 static void on_camera(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
-  (void)channel;
   core_app *a = user;
+  process_log_put(a->record, channel, rbuf->data, rbuf->data_size, rbuf->recv_utime);
   idra_image_t m;
   int rc = idra_msg_decode_image(rbuf->data, rbuf->data_size, &a->limits, &m);
   idra_msg_count(&a->counters, rc);
@@ -293,8 +311,8 @@ static void on_camera(const lcm_recv_buf_t *rbuf, const char *channel, void *use
 }
 
 static void on_joints(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
-  (void)channel;
   core_app *a = user;
+  process_log_put(a->record, channel, rbuf->data, rbuf->data_size, rbuf->recv_utime);
   idra_joint_state_t m;
   int rc = idra_msg_decode_joint_state(rbuf->data, rbuf->data_size, &a->limits, &m);
   idra_msg_count(&a->counters, rc);
@@ -355,6 +373,7 @@ int core_options_parse(core_options *o, int code, const char *arg) {
     return add_set(o, o->seed_set);
   }
   case 'q': o->quiet = 1; return 1;
+  case 'O': o->overwrite_state = 1; return 1;
   default: return 0;
   }
 }
@@ -426,10 +445,8 @@ int core_app_prepare(core_app *a) {
       saved = NULL; /* the engine below tries .prev */
     }
   }
-  if (saved && a->opt.mode == ENGINE_TRAIN_NET) {
-    free(saved);
-    saved = NULL; /* retraining from scratch on request */
-  }
+  /* how trained state.bin is: no save replaces it with less (--overwrite-state) */
+  a->on_disk_known = saved && idra_agent_blob_rank(saved, saved_size, &a->on_disk) == IDRA_OK;
   if (engine_init(&a->eng, &a->cfg, why, sizeof why)) return fprintf(stderr, "idra-core: %s\n", why), 2;
   const char *loaded = a->state_path;
   if (saved && engine_load(&a->eng, saved, saved_size, why, sizeof why)) {
@@ -442,7 +459,7 @@ int core_app_prepare(core_app *a) {
       return 1;
     }
   }
-  if (!saved && a->opt.mode != ENGINE_TRAIN_NET && prev_exists(a)) {
+  if (!saved && prev_exists(a)) {
     /* state.bin missing or refused: the previous good state, said so; the
      * refused file is kept aside, so the next save links no bad .prev */
     if (load_prev(a, &saved, &saved_size, why, sizeof why)) {
@@ -451,12 +468,30 @@ int core_app_prepare(core_app *a) {
       cfg_free(&a->cfg);
       return 1;
     }
+    a->on_disk_known = access(a->state_path, F_OK) == 0; /* a refused state.bin went aside */
     loaded = a->prev_path;
+  }
+  if (saved && a->opt.mode == ENGINE_TRAIN_NET && engine_net_trained(&a->eng)) {
+    /* a training cut short resumes; a trained network is replaced only on request */
+    free(saved);
+    saved = NULL;
+    engine_free(&a->eng);
+    if (!a->opt.overwrite_state) {
+      fprintf(stderr, "idra-core: %s holds a trained network: --mode train-net trains a new one over it only with "
+              "--overwrite-state\n", loaded);
+      cfg_free(&a->cfg);
+      return 2;
+    }
+    if (engine_init(&a->eng, &a->cfg, why, sizeof why)) return fprintf(stderr, "idra-core: %s\n", why), 2;
+    fprintf(stderr, "idra-core: training a new network over %s (--overwrite-state)\n", loaded);
   }
   if (saved) {
     free(saved);
+    char resume[64] = "";
+    if (engine_mode_get(&a->eng) == ENGINE_TRAIN_NET)
+      snprintf(resume, sizeof resume, ", net training resumes at %d%%", (int)(engine_progress(&a->eng) * 100));
     if (!a->opt.quiet)
-      fprintf(stderr, "idra-core: loaded %s (%llu steps learned)\n", loaded, (unsigned long long)engine_steps(&a->eng));
+      fprintf(stderr, "idra-core: loaded %s (%llu steps learned%s)\n", loaded, (unsigned long long)engine_steps(&a->eng), resume);
   } else if (a->opt.mode == ENGINE_RUN || a->opt.mode == ENGINE_TRAIN_MOTOR || a->opt.mode == ENGINE_RANDOM) {
     fprintf(stderr, "idra-core: --mode %s needs a saved state (--state DIR with DIR/state.bin)\n",
             a->opt.mode == ENGINE_RUN ? "run" : a->opt.mode == ENGINE_RANDOM ? "random" : "train-motor");
@@ -525,7 +560,7 @@ void core_app_poll(core_app *a) {
 
 int core_app_finish(core_app *a, int interrupted) {
   /* the last save is what the run leaves behind: its failure fails the run */
-  int lost = engine_net_trained(&a->eng) && core_app_save(a, interrupted ? "on exit" : "at the end") != 0;
+  int lost = core_app_save(a, interrupted ? "on exit" : "at the end") != 0;
   if (!a->opt.quiet && a->eng.n_dynamic) {
     const idra_motor *m = &a->eng.ag.motor;
     for (uint32_t b = 0; b < m->params.n_behaviors; b++) {

@@ -17,6 +17,7 @@
 #include "config.h"
 #include "engine.h"
 #include "idra_msgs.h"
+#include "process_log.h"
 
 /* What the caller asks of the daemon (the command-line options both
  * idra-core and idra-run take, plus idra-core's own). */
@@ -26,16 +27,18 @@ typedef struct core_options {
   int n_sets;
   char seed_set[64];              /* storage of --seed's "net.seed=S" */
   int check, dot, allow_network, quiet;
+  int overwrite_state;            /* --overwrite-state: a save may replace a more trained state */
   engine_mode mode;               /* what --mode asks for */
   long long steps;                /* stop after this many agent steps (0: never) */
 } core_options;
 
 /* The option rows core_options_parse understands (getopt_long codes
- * 'r' 'n' 'S' 's' 'm' 'N' 'e' 'q'); a program lists them in its table. */
+ * 'r' 'n' 'S' 's' 'm' 'N' 'e' 'q' 'O'); a program lists them in its table. */
 #define CORE_OPTION_ROWS                                                                                         \
   {"robot", required_argument, 0, 'r'}, {"net", required_argument, 0, 'n'}, {"set", required_argument, 0, 'S'},  \
       {"state", required_argument, 0, 's'}, {"mode", required_argument, 0, 'm'},                                 \
-      {"steps", required_argument, 0, 'N'}, {"seed", required_argument, 0, 'e'}, {"quiet", no_argument, 0, 'q'}
+      {"steps", required_argument, 0, 'N'}, {"seed", required_argument, 0, 'e'}, {"quiet", no_argument, 0, 'q'}, \
+      {"overwrite-state", no_argument, 0, 'O'}
 
 /* Applies one of CORE_OPTION_ROWS's options. Returns 1 if it took the code,
  * 0 if the code is not one of them, -1 on a bad value (printed). */
@@ -76,6 +79,9 @@ typedef struct core_app {
   int mode;                       /* engine mode now */
   char state_path[600];
   char prev_path[616];            /* state_path + ".prev" */
+  idra_agent_rank on_disk;        /* how trained state.bin is (on_disk_known) */
+  int on_disk_known;
+  process_log *record;            /* borrowed: what this process received and sent, or NULL */
   int last_pct;
   int stop;                       /* set by a step: training done, --steps reached, or a fatal step */
   int fatal;

@@ -283,6 +283,14 @@ int engine_set_random(engine *e, char *why, size_t n) {
   return 0;
 }
 
+/* The gaze of a training step of gaze behavior b: ICA samples at uniformly
+ * random gazes (DESIGN §6), not along the walk. */
+static void training_gaze(engine *e, uint32_t b, idra_s *yaw, idra_s *pitch) {
+  const idra_gaze_params *gp = &e->desc.motor.behaviors[b].gaze;
+  *yaw = idra_rng_uniform(&e->train_rng, gp->yaw_min, gp->yaw_max);
+  *pitch = idra_rng_uniform(&e->train_rng, gp->pitch_min, gp->pitch_max);
+}
+
 int engine_step(engine *e, const idra_image *img, const double *joints, engine_output *out, char *why, size_t n) {
   memset(out, 0, sizeof *out);
   const cfg_robot *r = &e->cfg->robot;
@@ -324,12 +332,7 @@ int engine_step(engine *e, const idra_image *img, const double *joints, engine_o
     const idra_motor_command *c = &e->out.commands[b];
     if (c->kind == IDRA_MOTOR_GAZE) {
       idra_s yaw = c->targets[0], pitch = c->targets[1];
-      if (train_net) {
-        /* ICA samples at uniformly random gazes (DESIGN §6), not along the walk. */
-        const idra_gaze_params *gp = &e->desc.motor.behaviors[b].gaze;
-        yaw = idra_rng_uniform(&e->train_rng, gp->yaw_min, gp->yaw_max);
-        pitch = idra_rng_uniform(&e->train_rng, gp->pitch_min, gp->pitch_max);
-      }
+      if (train_net) training_gaze(e, b, &yaw, &pitch);
       out->has_gaze = 1;
       out->gaze_behavior = e->net_behavior[b];
       out->yaw = idra_to_double(yaw), out->pitch = idra_to_double(pitch);
@@ -416,5 +419,15 @@ int engine_load(engine *e, const void *data, size_t size, char *why, size_t n) {
   if (rc == IDRA_ECORRUPT) return fail(why, n, "corrupt: the agent refuses its state (%s)", idra_strerror(rc));
   if (rc == IDRA_EMISMATCH) return fail(why, n, "mismatch: the state is of another agent shape (%s)", idra_strerror(rc));
   if (rc != IDRA_OK) return fail(why, n, "the agent refuses its state: %s", idra_strerror(rc));
+  /* A net training cut short resumes with the training gazes an unbroken
+   * one would have drawn: every step so far drew one per gaze behavior. */
+  idra_rng_seed(&e->train_rng, e->cfg->net.seed, 99);
+  if (e->ag.mode == IDRA_AGENT_TRAIN_NET)
+    for (uint64_t step = 0; step < e->ag.steps; step++)
+      for (uint32_t k = 0; k < e->ag.motor.params.n_behaviors; k++)
+        if (e->ag.motor.params.behaviors[k].kind == IDRA_MOTOR_GAZE) {
+          idra_s yaw, pitch;
+          training_gaze(e, k, &yaw, &pitch);
+        }
   return 0;
 }

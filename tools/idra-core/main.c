@@ -24,6 +24,7 @@ static const char usage[] =
     "  --dot               print the network as Graphviz DOT and exit\n"
     "  --reference         print every configuration key (Markdown, the README's reference) and exit\n"
     "  --state DIR         saved state folder (DIR/state.bin, DIR/state.bin.prev); loaded when present\n"
+    "  --overwrite-state   let a save replace a more trained state (and train-net retrain a trained net)\n"
     "  --mode M            auto (default: train what is missing, save, run), train-net (stop once the net is\n"
     "                      trained), train-motor (stop once the motor clusters are built), run, or random\n"
     "                      (the random-movement baseline: a trained state, random movements, nothing saved)\n"
@@ -33,10 +34,14 @@ static const char usage[] =
     "  --seed S            the net's seed (same as --set net.seed=S)\n"
     "  --replay LOG        read sensor messages from an LCM log as fast as possible (no network)\n"
     "  --out OUT.lcmlog    with --replay: write commands and status there (time stamps from the sensors)\n"
+    "  --log OUT.lcmlog    record the messages this process receives and sends (an LCM event log)\n"
+    "  --log-channels RE   the channels --log records (a POSIX extended regex of whole names; default all)\n"
     "  --quiet             no progress output\n"
     "  --help              this text\n"
-    "Signals: SIGUSR1 saves now; SIGINT/SIGTERM save and exit.\n"
+    "Signals: SIGUSR1 saves now; SIGINT/SIGTERM save and exit (during training too: it resumes).\n"
     "Exit status: 0 done, 1 runtime failure, 2 bad arguments or configuration (nothing started).\n";
+
+static const char *log_path, *log_channels;
 
 static int parse_args(int argc, char **argv, core_options *o) {
   static const struct option longopts[] = {
@@ -45,6 +50,7 @@ static int parse_args(int argc, char **argv, core_options *o) {
       {"lcm-url", required_argument, 0, 'u'}, {"allow-network", no_argument, 0, 'A'},
       {"replay", required_argument, 0, 'R'},  {"out", required_argument, 0, 'o'},
       {"reference", no_argument, 0, 'K'},     {"help", no_argument, 0, 'h'},
+      {"log", required_argument, 0, 'l'},     {"log-channels", required_argument, 0, 'L'},
       {0, 0, 0, 0}};
   int c;
   while ((c = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -58,6 +64,8 @@ static int parse_args(int argc, char **argv, core_options *o) {
     case 'A': o->allow_network = 1; break;
     case 'R': o->replay = optarg; break;
     case 'o': o->out = optarg; break;
+    case 'l': log_path = optarg; break;
+    case 'L': log_channels = optarg; break;
     case 'h': fputs(usage, stdout); exit(0);
     case 'K': { /* the configuration reference, from the key tables (README) */
       size_t n;
@@ -72,6 +80,7 @@ static int parse_args(int argc, char **argv, core_options *o) {
   if (!o->robot || !o->net) return fprintf(stderr, "idra-core: --robot and --net are required\n"), -1;
   if (o->out && !o->replay) return fprintf(stderr, "idra-core: --out needs --replay\n"), -1;
   if (o->replay && !o->out) return fprintf(stderr, "idra-core: --replay needs --out\n"), -1;
+  if (log_channels && !log_path) return fprintf(stderr, "idra-core: --log-channels needs --log\n"), -1;
   return 0;
 }
 
@@ -108,6 +117,12 @@ int main(int argc, char **argv) {
     outlog = lcm_eventlog_create(a.opt.out, "w");
     if (!outlog) return fprintf(stderr, "idra-core: cannot write %s\n", a.opt.out), 1;
   }
+  process_log *record = NULL;
+  if (log_path && !(record = process_log_open(log_path, log_channels, why, sizeof why))) {
+    lcm_destroy(lcm);
+    return fprintf(stderr, "idra-core: --log: %s\n", why), 2;
+  }
+  a.record = record;
   core_app_attach(&a, lcm, outlog);
 
   core_signals_install();
@@ -132,6 +147,9 @@ int main(int argc, char **argv) {
   }
   rc = core_app_finish(&a, core_stop_signal || a.stop);
   core_app_free(&a);
+  long long recorded = 0;
+  if (process_log_close(record, &recorded)) rc = 1, fprintf(stderr, "idra-core: writing %s failed\n", log_path);
+  else if (record && !a.opt.quiet) fprintf(stderr, "idra-core: %lld messages recorded in %s\n", recorded, log_path);
   if (outlog) lcm_eventlog_destroy(outlog);
   lcm_destroy(lcm);
   return rc;

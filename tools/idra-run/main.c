@@ -28,6 +28,7 @@ static const char usage[] =
     "  --set S.K=V         override a configuration value (repeatable), as idra-core's\n"
     "  --seed S            the net's seed (same as --set net.seed=S)\n"
     "  --state DIR         saved state folder, as idra-core's\n"
+    "  --overwrite-state   let a save replace a more trained state, as idra-core's\n"
     "  --mode M            auto, train-net, train-motor, run or random, as idra-core's\n"
     "  --steps N           stop (saving) after N agent steps (default: when the mode's training is done)\n"
     "  --session ID        the simulator's session id (default: random)\n"

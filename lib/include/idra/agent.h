@@ -153,9 +153,9 @@ void idra_agent_progress_get(const idra_agent *ag, idra_agent_progress *p);
  * configuration hash, tag, library version), chunk IDRA_PERSIST_AGENT (mode, steps,
  * signals, training status), the network's chunks (idra_net_save) and chunk
  * IDRA_PERSIST_MOTOR (idra_motor_save's bytes: clusters, tables, movements,
- * generator, gaze walk, collected vectors). Not saved: the net's collected
- * samples (a save during TRAIN_NET restarts the collection of the module
- * that was collecting) and the last step's filter outputs. */
+ * generator, gaze walk, collected vectors). The net's collected samples are
+ * saved too, so a save during TRAIN_NET resumes where it stopped. Not saved:
+ * the last step's filter outputs. */
 #define IDRA_PERSIST_AGENT IDRA_PERSIST_FOURCC('A', 'G', 'T', '1')
 #define IDRA_PERSIST_MOTOR IDRA_PERSIST_FOURCC('M', 'O', 'T', '1')
 
@@ -167,6 +167,25 @@ size_t idra_agent_save_bytes(const idra_agent *ag);
  * NULL) receives its length. IDRA_ENOMEM if short. */
 int idra_agent_save(const idra_agent *ag, const idra_persist_origin *origin, void *buf, size_t cap, size_t *len)
     IDRA_MUST_CHECK;
+
+/* How far an agent has learned, to order two saved states: the mode
+ * (train-net < train-motor < run), then the modules trained, then the steps
+ * learned. A caller keeps the more trained of two states of one agent. */
+typedef struct idra_agent_rank {
+  uint32_t mode;            /* idra_agent_mode */
+  uint32_t modules_trained; /* modules whose ICA and categories exist */
+  uint64_t steps;           /* agent steps learned */
+} idra_agent_rank;
+
+void idra_agent_rank_get(const idra_agent *ag, idra_agent_rank *r);
+
+/* The rank of a saved agent blob, read without loading it: IDRA_OK, or
+ * IDRA_ECORRUPT for a blob that idra_agent_load would refuse outright
+ * (header, CRC, missing or malformed chunks). */
+int idra_agent_blob_rank(const void *buf, size_t len, idra_agent_rank *r) IDRA_MUST_CHECK;
+
+/* < 0, 0 or > 0 as a is less, as much or more trained than b. */
+int idra_agent_rank_cmp(const idra_agent_rank *a, const idra_agent_rank *b);
 
 /* Loads a blob into an agent built from the same description (either
  * storage), all or nothing: IDRA_ECORRUPT / IDRA_EMISMATCH leave the agent

@@ -26,12 +26,15 @@
  * The network's chunks (idra_net_save / idra_net_load):
  *   IDRA_PERSIST_NET  index 0: module count, then per module its input_dim,
  *       ICA component capacity, category capacity and layer (the shape);
- *   IDRA_PERSIST_IM   index i: module i's learned state: trained flag; when
- *       trained the ICA model (n_components, mean, IC rows, ic_shift, offset),
- *       the categories (count, counts, sums: centroids are recomputed) and
- *       the Hebbian weights (count, weights).
- * Not saved: collected training samples, the last step's outputs, and the
- * previous-step values of feedback links (they restart at zero).
+ *   IDRA_PERSIST_IM   index i: module i's learned state: a kind word, 0
+ *       untrained, 1 trained, 2 untrained with collected samples. Trained:
+ *       the ICA model (n_components, mean, IC rows, ic_shift, offset), the
+ *       categories (count, counts, sums: centroids are recomputed) and the
+ *       Hebbian weights (count, weights). Collecting: the sample count and
+ *       the samples, so that a training cut short resumes where it stopped
+ *       (a module in run storage drops them and starts collecting again).
+ * Not saved: the last step's outputs and the previous-step values of
+ * feedback links (they restart at zero).
  *
  * Provenance (idra_persist_put_origin / idra_persist_peek):
  *   IDRA_PERSIST_ORIGIN index 0, 28 bytes: the caller's configuration hash
@@ -71,6 +74,11 @@ extern "C" {
 #endif
 
 #define IDRA_PERSIST_VERSION 1u
+
+/* The first word of an IDRA_PERSIST_IM chunk: what the module holds. */
+#define IDRA_PERSIST_IM_UNTRAINED 0u  /* nothing learned, nothing collected */
+#define IDRA_PERSIST_IM_TRAINED 1u    /* ICA model, categories, weights */
+#define IDRA_PERSIST_IM_COLLECTING 2u /* untrained, with its collected samples */
 #define IDRA_PERSIST_HEADER_BYTES 20u
 #define IDRA_PERSIST_CHUNK_HEADER_BYTES 12u
 #define IDRA_PERSIST_FOURCC(a, b, c, d) \
