@@ -20,9 +20,11 @@ m_dep = cc.find_library('m', required : false)
 subdir('lib')
 
 # `meson test` runs every suite but 'experiments' (acceptance experiments that
-# do not meet their targets yet, run with --setup experiments).
-add_test_setup('default', exclude_suites : ['experiments'], is_default : true)
-add_test_setup('experiments')
+# do not meet their targets yet, run with --setup experiments) and 'soak'
+# (200,000 steps of idra-sim + idra-core, ~15 min: --setup soak --suite soak).
+add_test_setup('default', exclude_suites : ['experiments', 'soak'], is_default : true)
+add_test_setup('experiments', exclude_suites : ['soak'])
+add_test_setup('soak', exclude_suites : ['experiments'])
 
 # LCM message types (need liblcm) and the host glue of tools/common (INI
 # documents, needs inih): host programs only. tools/common comes before sim/

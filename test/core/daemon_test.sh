@@ -76,7 +76,8 @@ refused "mismatched state" "$tmp/st" 'another configuration (hash [0-9a-f]\{16\}
 
 # 3. a run with hostile traffic, a simulator restart, SIGUSR1 and SIGTERM, logged
 lcm-logger --lcm-url="$url" -q -f "$tmp/live.lcmlog" > /dev/null 2>&1 & logpid=$!
-"$core" --robot $robot --net $net "${sets[@]}" --state "$tmp/st" --mode run --lcm-url "$url" > "$tmp/run.log" 2>&1 & corepid=$!
+"$core" --robot $robot --net $net "${sets[@]}" --state "$tmp/st" --mode run --lcm-url "$url" --log "$tmp/own.lcmlog" \
+  > "$tmp/run.log" 2>&1 & corepid=$!
 "$sim" --scene config/scenes/exp1.ini --session 2 --timeout-ms 200 > "$tmp/sim1.log" 2>&1 & simpid=$!
 sleep 2
 "$junk" "$url" IDRA_ 300 7
@@ -100,6 +101,13 @@ sleep 0.5; kill -INT $logpid; wait $logpid 2>/dev/null
 dropped=$(grep -o '[0-9]* dropped (malformed)' "$tmp/run.log" | awk '{print $1}')
 [ "${dropped:-0}" -ge 100 ] && ok "$dropped malformed messages dropped and counted (UDP loses some of the burst)" || { bad "dropped count ${dropped:-none}"; tail -2 "$tmp/run.log"; }
 learned=$(grep -o 'loaded .* (\([0-9]*\) steps' "$tmp/run.log" | grep -o '[0-9]* steps' | awk '{print $1}')
+# idra-core's own record holds every step it answered, hostile traffic and all; merged with the
+# listener's log, each message is there once
+answered=$(grep -o '^idra-core: [0-9]* steps,' "$tmp/run.log" | grep -o '[0-9]*') own=$(statuses "$tmp/own.lcmlog")
+"$report" merge "$tmp/merged.lcmlog" "$tmp/own.lcmlog" "$tmp/live.lcmlog" > "$tmp/o"
+[ "$own" = "$answered" ] && [ "$(statuses "$tmp/merged.lcmlog")" = "$own" ] && grep -q 'copies of the same messages left out' "$tmp/o" &&
+  ok "idra-core --log recorded all $own steps it answered (the listener: $(statuses "$tmp/live.lcmlog")); merged once each" ||
+  { bad "own log: $own statuses, $answered answered, merged $(statuses "$tmp/merged.lcmlog")"; cat "$tmp/o"; }
 
 # 4. restart continues from the saved state
 cp -r "$tmp/st" "$tmp/st_replay"

@@ -4,6 +4,8 @@ lcm_junk = executable('lcm_junk', 'lcm_junk.c', dependencies : idra_msgs_dep)
 lcm_commands = executable('lcm_commands', 'lcm_commands.c', dependencies : idra_msgs_dep)
 # A log copy with one forged far-future step (daemon_test.sh).
 lcm_forge = executable('lcm_forge', 'lcm_forge.c', dependencies : idra_msgs_dep)
+# The learning steps of a log: duplicates and gaps of the status seq (soak_test.sh).
+lcm_steps = executable('lcm_steps', 'lcm_steps.c', dependencies : idra_msgs_dep)
 # Under LeakSanitizer idra-sim's exit would report Mesa's per-context leftovers (not ours).
 core_test_env = ['LSAN_OPTIONS=suppressions=' + meson.project_source_root() / 'test' / 'sim' / 'lsan.supp']
 test('idra_core_config', find_program('config_test.sh'), args : [idra_core_exe, meson.project_source_root()],
@@ -37,9 +39,14 @@ if get_option('sim')
       ['experiment1_short', 'exp1_short_test.sh', 300, [], []],
       ['experiment2_short', 'exp2_short_test.sh', 400, ['exp2_e2e'], []],
       ['realtime_loop', 'realtime_test.sh', 180, [], []],
-      ['variants_short', 'variants_short_test.sh', 300, ['variants_e2e'], []]]
+      ['variants_short', 'variants_short_test.sh', 300, ['variants_e2e'], []],
+      # soak: 200,000 steps of experiment 2 with saves, SIGUSR1 and a simulator restart
+      # (RSS, fds, every step learned once); the short variant's exp2 trainings keep it out
+      # of the sanitized stage (exp2_e2e)
+      ['soak_short', 'soak_test.sh', 300, ['exp2_e2e'], ['10000', '4000']],
+      ['soak', 'soak_test.sh', 3600, ['soak'], ['200000', '10000']]]
     test(t[0], find_program(t[1]), args : [meson.project_build_root(), meson.project_source_root()] + t[4],
-      depends : [idra_core_exe, idra_sim_exe, idra_report_exe, idra_run_exe, lcm_junk, lcm_commands, lcm_forge], timeout : t[2], is_parallel : false,
+      depends : [idra_core_exe, idra_sim_exe, idra_report_exe, idra_run_exe, lcm_junk, lcm_commands, lcm_forge, lcm_steps], timeout : t[2], is_parallel : false,
       env : core_test_env, suite : t[3])
   endforeach
 endif

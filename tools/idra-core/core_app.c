@@ -186,6 +186,7 @@ static void run_step(core_app *a) {
     fprintf(stderr, "idra-core: step %lld: %s\n", (long long)p->seq, why);
     a->fatal = 1;
     a->stop = 1;
+    a->training_failed = 1;
   }
   free(a->cached_cmd);
   a->cached_cmd = NULL;
@@ -560,7 +561,7 @@ void core_app_poll(core_app *a) {
 
 int core_app_finish(core_app *a, int interrupted) {
   /* the last save is what the run leaves behind: its failure fails the run */
-  int lost = core_app_save(a, interrupted ? "on exit" : "at the end") != 0;
+  int lost = !a->training_failed && core_app_save(a, interrupted ? "on exit" : "at the end") != 0;
   if (!a->opt.quiet && a->eng.n_dynamic) {
     const idra_motor *m = &a->eng.ag.motor;
     for (uint32_t b = 0; b < m->params.n_behaviors; b++) {

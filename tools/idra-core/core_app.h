@@ -85,6 +85,7 @@ typedef struct core_app {
   int last_pct;
   int stop;                       /* set by a step: training done, --steps reached, or a fatal step */
   int fatal;
+  int training_failed;            /* for good (same samples, same result): the exit saves nothing */
 } core_app;
 
 /* Reads the robot and net files with the --set overrides and sizes the
