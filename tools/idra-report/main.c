@@ -1,5 +1,5 @@
-/* idra-report: reads experiment logs (LCM event logs written by lcm-logger)
- * and computes the metrics of the thesis's experiments (DESIGN.md §6),
+/* idra-report: reads experiment logs (LCM event logs: idra-run's, or those
+ * idra-sim and idra-core recorded, merged) and computes the metrics of the thesis's experiments (DESIGN.md §6),
  * writing CSV for the figures (tools/plot/) and metrics JSON with
  * provenance. Debian has no Python LCM bindings, so the log is read here,
  * in C, with lcm_eventlog_*.
