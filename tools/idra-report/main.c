@@ -1,8 +1,8 @@
 /* idra-report: reads experiment logs (LCM event logs: idra-run's, or those
  * idra-sim and idra-core recorded, merged) and computes the metrics of the
  * thesis's experiments (DESIGN.md §6), writing CSV for the figures
- * (tools/plot/) and metrics JSON with provenance. Debian has no Python LCM bindings, so the log is read here,
- * in C, with lcm_eventlog_*.
+ * (tools/plot/) and metrics JSON with provenance. Debian has no Python
+ * LCM bindings, so the log is read here, in C, with lcm_eventlog_*.
  *
  *   idra-report merge OUT LOG...
  *       one log from the logs idra-sim and idra-core wrote with --log
