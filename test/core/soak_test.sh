@@ -27,6 +27,17 @@ if [ "$steps" -lt 50000 ]; then # the short variant reaches the run within its s
     --set behavior:right_arm.train_samples=300)
 fi
 fail=0
+# open_fds PID: the fewest of three looks 50 ms apart, so that a save's
+# short-lived file (SIGUSR1, save_every) is not counted as a leak
+open_fds() {
+  local n best=
+  for _ in 1 2 3; do
+    n=$(ls /proc/$1/fd 2>/dev/null | wc -l)
+    [ -z "$best" ] || [ "$n" -lt "$best" ] && best=$n
+    sleep 0.05
+  done
+  echo "$best"
+}
 ok() { echo "ok: $*"; }
 bad() { echo "FAIL: $*"; fail=1; }
 
@@ -39,10 +50,11 @@ every=$((steps < 50000 ? 1 : 5)) # samples every 2 s on short runs, every 10 s o
 while kill -0 $corepid 2>/dev/null; do
   sleep 2
   kill -USR1 $corepid 2>/dev/null || break
+  sleep 0.2 # the save SIGUSR1 asked for
   tick=$((tick + 1))
   [ $((tick % every)) = 0 ] || continue
   done_steps=$("$report" count "$tmp/core.lcmlog" IDRA_STATUS 2>/dev/null | awk '{print $1}')
-  rss=$(awk '/^VmRSS/ {print $2}' /proc/$corepid/status 2>/dev/null) fds=$(ls /proc/$corepid/fd 2>/dev/null | wc -l)
+  rss=$(awk '/^VmRSS/ {print $2}' /proc/$corepid/status 2>/dev/null) fds=$(open_fds $corepid)
   [ -n "$rss" ] || break
   echo "$(awk -v a="$t0" -v b="$EPOCHREALTIME" 'BEGIN{printf "%.1f", b - a}'),${done_steps:-0},$rss,$fds" >> "$tmp/soak.csv"
   if [ $restarted = 0 ] && [ "${done_steps:-0}" -ge $((steps / 2)) ]; then
