@@ -206,6 +206,7 @@ int idra_msg_check_status(const void *buf, size_t len, const idra_msg_limits *li
     skip(&c, 3 * 4);
     int32_t k = get_len(&c, 0, c.lim->max_categories);
     skip_array(&c, k, 4);
+    skip(&c, 4 + 4 + 1); /* winner, its weight, fixed */
   }
   skip(&c, 3 * 4 + 1 + 2 * 8); /* behavior states, movements, pick, pick kind, counters */
   return end(&c);

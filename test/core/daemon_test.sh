@@ -224,4 +224,22 @@ rc=$?
   ok "--overwrite-state trains a new network over it" ||
   { bad "--overwrite-state (rc $rc)"; cat "$tmp/o"; }
 
+# 13. --dump-state: the learned state as JSON, every category of the saved state with its weight and fixed flag
+"$core" --robot $robot --net $net "${sets[@]}" --dump-state "$tmp/r1" > "$tmp/dump.json" 2> "$tmp/o"
+rc=$?
+want=$("$build/test/core/lcm_steps" "$tmp/out1.lcmlog" | awk '$1 == "last" && $2 == "im1" {print $3}')
+python3 - "$tmp/dump.json" "$want" <<'PY' > "$tmp/check" 2>&1
+import json, sys
+d = json.load(open(sys.argv[1]))
+m = d["modules"][0]
+cats = m["categories"]
+assert m["name"] == "im1" and m["phase"] == "trained", m
+assert len(cats) == int(sys.argv[2]), (len(cats), sys.argv[2])
+assert [c["index"] for c in cats] == list(range(len(cats)))
+assert all(0 <= c["weight"] <= 1 and c["points"] >= 1 and c["centroid_norm"] > 0 for c in cats)
+assert all(c["fixed"] == (c["weight"] == 1) for c in cats)  # a fixed weight is exactly 1
+print(f'{len(cats)} categories, {sum(c["fixed"] for c in cats)} fixed, {d["steps"]} steps')
+PY
+[ $rc -eq 0 ] && [ -n "$want" ] && ok "--dump-state: valid JSON, $(cat "$tmp/check")" || { bad "--dump-state (rc $rc)"; cat "$tmp/o" "$tmp/check"; }
+
 exit $fail

@@ -2,7 +2,8 @@
  * one status per step it learned (a repeated step is answered without one),
  * so every (session, seq) of the status channel must appear once, and
  * within a session the seqs must follow each other.
- * Prints "statuses N distinct D duplicates X gaps G sessions S".
+ * Prints "statuses N distinct D duplicates X gaps G sessions S", then one
+ * line "last MODULE CATEGORIES" per module of the last status.
  * usage: lcm_steps LOG [CHANNEL] (default IDRA_STATUS) */
 #include <lcm/eventlog.h>
 #include <stdio.h>
@@ -22,6 +23,7 @@ int main(int argc, char **argv) {
   int64_t session[MAX_SESSIONS], last[MAX_SESSIONS];
   int n_sessions = 0;
   long long statuses = 0, duplicates = 0, gaps = 0, bad = 0;
+  char last_modules[2048] = "";
   lcm_eventlog_event_t *ev;
   while ((ev = lcm_eventlog_read_next_event(log))) {
     if (!strcmp(ev->channel, channel)) {
@@ -36,6 +38,10 @@ int main(int argc, char **argv) {
           else if (m.seq != last[s] + 1) gaps++;
           if (m.seq > last[s]) last[s] = m.seq;
         }
+        size_t at = 0;
+        for (int k = 0; k < m.num_modules && at < sizeof last_modules; k++)
+          at += (size_t)snprintf(last_modules + at, sizeof last_modules - at, "last %s %d\n", m.modules[k].name,
+                                 m.modules[k].num_categories);
         idra_status_t_decode_cleanup(&m);
       } else {
         bad++;
@@ -46,5 +52,6 @@ int main(int argc, char **argv) {
   lcm_eventlog_destroy(log);
   printf("statuses %lld distinct %lld duplicates %lld gaps %lld sessions %d\n", statuses, statuses - duplicates,
          duplicates, gaps, n_sessions);
+  fputs(last_modules, stdout);
   return bad ? fprintf(stderr, "lcm_steps: %lld statuses do not decode\n", bad), 1 : 0;
 }

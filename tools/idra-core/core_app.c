@@ -126,8 +126,17 @@ static void publish_status(core_app *a, const engine_output *out, int64_t utime,
     mods[i].relevant = (float)idra_to_double(t.relevant);
     mods[i].num_categories = (int32_t)t.categories;
     acts[i] = xmalloc(sizeof(float) * (t.categories + 1));
-    for (uint32_t k = 0; k < t.categories; k++) acts[i][k] = (float)idra_to_double(t.activations[k]);
+    mods[i].winner = -1;
+    for (uint32_t k = 0; k < t.categories; k++) {
+      acts[i][k] = (float)idra_to_double(t.activations[k]);
+      if (mods[i].winner < 0 || t.activations[k] > t.activations[mods[i].winner]) mods[i].winner = (int32_t)k;
+    }
     mods[i].activation = acts[i];
+    if (mods[i].winner >= 0) { /* what the viewer shows of the winning category */
+      const idra_ontogenetic *o = &net->modules[i].ontogenetic;
+      mods[i].winner_weight = (float)idra_to_double(o->weights[mods[i].winner]);
+      mods[i].winner_fixed = idra_ontogenetic_is_fixed(o, (uint32_t)mods[i].winner) != 0;
+    }
   }
   st.modules = mods;
   st.behavior_pick = -1;

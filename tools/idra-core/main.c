@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "core_app.h"
+#include "dump_state.h"
 #include "lcm_url.h"
 #include "report_net.h"
 
@@ -23,6 +24,7 @@ static const char usage[] =
     "  --check             bind robot and net, print the network and its memory, exit 0 (or 2)\n"
     "  --dot               print the network as Graphviz DOT and exit\n"
     "  --reference         print every configuration key (Markdown, the README's reference) and exit\n"
+    "  --dump-state DIR    print the learned state saved in DIR as JSON (categories, weights, tables) and exit\n"
     "  --state DIR         saved state folder (DIR/state.bin, DIR/state.bin.prev); loaded when present\n"
     "  --overwrite-state   let a save replace a more trained state (and train-net retrain a trained net)\n"
     "  --mode M            auto (default: train what is missing, save, run), train-net (stop once the net is\n"
@@ -41,7 +43,7 @@ static const char usage[] =
     "Signals: SIGUSR1 saves now; SIGINT/SIGTERM save and exit (during training too: it resumes).\n"
     "Exit status: 0 done, 1 runtime failure, 2 bad arguments or configuration (nothing started).\n";
 
-static const char *log_path, *log_channels;
+static const char *log_path, *log_channels, *dump_dir;
 
 static int parse_args(int argc, char **argv, core_options *o) {
   static const struct option longopts[] = {
@@ -51,6 +53,7 @@ static int parse_args(int argc, char **argv, core_options *o) {
       {"replay", required_argument, 0, 'R'},  {"out", required_argument, 0, 'o'},
       {"reference", no_argument, 0, 'K'},     {"help", no_argument, 0, 'h'},
       {"log", required_argument, 0, 'l'},     {"log-channels", required_argument, 0, 'L'},
+      {"dump-state", required_argument, 0, 'D'},
       {0, 0, 0, 0}};
   int c;
   while ((c = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -65,6 +68,7 @@ static int parse_args(int argc, char **argv, core_options *o) {
     case 'R': o->replay = optarg; break;
     case 'o': o->out = optarg; break;
     case 'l': log_path = optarg; break;
+    case 'D': dump_dir = optarg; break;
     case 'L': log_channels = optarg; break;
     case 'h': fputs(usage, stdout); exit(0);
     case 'K': { /* the configuration reference, from the key tables (README) */
@@ -81,7 +85,26 @@ static int parse_args(int argc, char **argv, core_options *o) {
   if (o->out && !o->replay) return fprintf(stderr, "idra-core: --out needs --replay\n"), -1;
   if (o->replay && !o->out) return fprintf(stderr, "idra-core: --replay needs --out\n"), -1;
   if (log_channels && !log_path) return fprintf(stderr, "idra-core: --log-channels needs --log\n"), -1;
+  if (dump_dir && o->state) return fprintf(stderr, "idra-core: --dump-state names the state folder: no --state\n"), -1;
   return 0;
+}
+
+/* --dump-state DIR: loads DIR's state (falling back to .prev as a run
+ * would), prints it, saves nothing. */
+static int dump_state(core_app *a) {
+  char path[600];
+  snprintf(path, sizeof path, "%s/state.bin", dump_dir);
+  if (access(path, F_OK) && (snprintf(path, sizeof path, "%s/state.bin.prev", dump_dir), access(path, F_OK))) {
+    cfg_free(&a->cfg);
+    return fprintf(stderr, "idra-core: --dump-state: no saved state in %s\n", dump_dir), 1;
+  }
+  a->opt.state = dump_dir;
+  a->opt.quiet = 1;
+  int rc = core_app_prepare(a);
+  if (rc) return rc;
+  rc = dump_state_json(&a->eng, a->state_path, stdout) ? 1 : 0;
+  core_app_free(a);
+  return rc;
 }
 
 int main(int argc, char **argv) {
@@ -98,6 +121,7 @@ int main(int argc, char **argv) {
     cfg_free(&a.cfg);
     return rc;
   }
+  if (dump_dir) return dump_state(&a);
   const char *url = a.opt.lcm_url ? a.opt.lcm_url : a.cfg.robot.lcm_url;
   char url_buf[1200];
   if (a.opt.replay) {

@@ -14,6 +14,6 @@ idra_core_app_lib = static_library('idra_core_app', 'core_app.c',
   dependencies : [idra_core_host_dep, idra_msgs_dep])
 idra_core_app_dep = declare_dependency(link_with : idra_core_app_lib, include_directories : include_directories('.'),
   dependencies : [idra_core_host_dep, idra_msgs_dep])
-idra_core_exe = executable('idra-core', 'main.c',
+idra_core_exe = executable('idra-core', 'main.c', 'dump_state.c',
   dependencies : idra_core_app_dep,
   install : true)
