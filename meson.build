@@ -52,6 +52,9 @@ if get_option('tests') == 'full'
   subdir('test/sim')
   if get_option('tools')
     subdir('test/core')
+    if get_option('sim')
+      subdir('test/view')
+    endif
   endif
   if get_option('fuzz') and get_option('tools')
     subdir('test/fuzz')

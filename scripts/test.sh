@@ -65,7 +65,7 @@ ninja -C build-san >/dev/null
 IDRA_EXP1_SEEDS=1 IDRA_PERSIST_FLIPS=1000 \
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   run_suite build-san "sanitized" --no-suite exp2_e2e --no-suite exp2_synthetic --no-suite variants_e2e \
-  --no-suite toy_variants
+  --no-suite toy_variants --no-suite x11
 
 echo "cortex-m4 cross build"
 scripts/cross-check.sh build-arm | sed 's/^/  /'

@@ -6,4 +6,7 @@ subdir('kmeans-sim')
 subdir('idra-core')
 subdir('idra-report')
 subdir('idra-run')
+if get_option('sim') # OpenCV (and C++) come with the simulator's dependencies
+  subdir('idra-view')
+endif
 subdir('behavior-sim')
