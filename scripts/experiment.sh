@@ -220,13 +220,14 @@ seed=\$1 dir=\$2 logcam=\$3
 if [ "\${IDRA_NETNS:-}" = 1 ]; then ip link set lo up; ip route add 224.0.0.0/4 dev lo; fi
 cd "$root"
 . scripts/lib/common.sh
-rm -rf "\$dir/state" "\$dir/run.lcmlog"
+rm -rf "\$dir/state" "\$dir/trained" "\$dir/run.lcmlog"
 # 1. training session
 "$sim" --scene "$out/scene_train.ini" --lockstep --session \$((1000 + seed)) --lcm-url '$url' > "\$dir/sim_train.log" 2>&1 &
 simpid=\$!
 "$core" --robot $robot --net $net ${sets[*]} --seed \$seed --state "\$dir/state" --mode train-net --lcm-url '$url' \
   > "\$dir/core_train.log" 2>&1 || { kill \$simpid; cat "\$dir/core_train.log" >&2; exit 1; }
 kill \$simpid; wait \$simpid 2>/dev/null || true
+cp -r "\$dir/state" "\$dir/trained" # the state the run starts from: a replay of run.lcmlog from it gives the run's commands
 # 2. the three phases, logged
 chan='.*'
 [ "\$logcam" = 1 ] || chan='IDRA_(JOINT_STATE|SIM_TRUTH|STATUS|JOINT_COMMAND|MOTOR_COMMAND)'
@@ -248,9 +249,10 @@ fast_seed_exp1() {
   local s=$1 dir=$2 chan='.*'
   [ "$3" = 1 ] || chan='IDRA_(JOINT_STATE|SIM_TRUTH|STATUS|JOINT_COMMAND|MOTOR_COMMAND)'
   local args=(--robot $robot --net $net "${sets[@]}" --seed "$s" --state "$dir/state")
-  rm -rf "$dir/state" "$dir/run.lcmlog"
+  rm -rf "$dir/state" "$dir/trained" "$dir/run.lcmlog"
   "$runner" --scene "$out/scene_train.ini" --session $((1000 + s)) "${args[@]}" --mode train-net > "$dir/run_train.log" 2>&1 ||
     { cat "$dir/run_train.log" >&2; return 1; }
+  cp -r "$dir/state" "$dir/trained"
   "$runner" --scene "$out/scene_run.ini" --session $((2000 + s)) "${args[@]}" --mode run --steps $steps --quiet \
     --log "$dir/run.lcmlog" --log-channels "$chan" > "$dir/run_run.log" 2>&1 || { cat "$dir/run_run.log" >&2; return 1; }
 }

@@ -1,7 +1,5 @@
 # idra-core and the experiments, end to end (scripts; udpm tests in their own network namespace).
 lcm_junk = executable('lcm_junk', 'lcm_junk.c', dependencies : idra_msgs_dep)
-# The command messages of a log, one hex line each (runner_test.sh compares two logs with it).
-lcm_commands = executable('lcm_commands', 'lcm_commands.c', dependencies : idra_msgs_dep)
 # A log copy with one forged far-future step (daemon_test.sh).
 lcm_forge = executable('lcm_forge', 'lcm_forge.c', dependencies : idra_msgs_dep)
 # The learning steps of a log: duplicates and gaps of the status seq (soak_test.sh).
@@ -46,7 +44,18 @@ if get_option('sim')
       ['soak_short', 'soak_test.sh', 300, ['exp2_e2e'], ['10000', '4000']],
       ['soak', 'soak_test.sh', 3600, ['soak'], ['200000', '10000']]]
     test(t[0], find_program(t[1]), args : [meson.project_build_root(), meson.project_source_root()] + t[4],
-      depends : [idra_core_exe, idra_sim_exe, idra_report_exe, idra_run_exe, lcm_junk, lcm_commands, lcm_forge, lcm_steps], timeout : t[2], is_parallel : false,
+      depends : [idra_core_exe, idra_sim_exe, idra_report_exe, idra_run_exe, lcm_junk, lcm_forge, lcm_steps], timeout : t[2], is_parallel : false,
       env : core_test_env, suite : t[3])
   endforeach
+endif
+# Stock LCM tools: lcm-logplayer into a live idra-core (udpm, own namespace), and the
+# types jar decoding a log as lcm-spy would (when a JDK built the jar).
+if get_option('sim')
+  test('lcm_logplayer', find_program('logplayer_test.sh'), args : [meson.project_build_root(), meson.project_source_root()],
+    depends : [idra_core_exe, idra_sim_exe, idra_report_exe], timeout : 300, is_parallel : false, env : core_test_env)
+  if is_variable('lcmtypes_jar')
+    test('lcm_java_decode', find_program('java_decode_test.sh'),
+      args : [meson.project_build_root(), meson.project_source_root(), lcmtypes_jar.full_path()],
+      depends : [lcmtypes_jar, idra_run_exe, idra_report_exe], timeout : 300, is_parallel : false)
+  endif
 endif

@@ -9,7 +9,7 @@ set -eu
 build=$(cd "$1" && pwd) src=$(cd "$2" && pwd) which=${3:-both}
 out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
 cd "$src"
-run=$build/tools/idra-run/idra-run cmds=$build/test/core/lcm_commands
+run=$build/tools/idra-run/idra-run report=$build/tools/idra-report/idra-report
 robot=config/robots/nao_sim.ini steps=300 fail=0
 # session NAME PATH ARGS...: one session through PATH (fast or multicast), output in $out/NAME.txt
 session() {
@@ -25,7 +25,7 @@ session() {
 # path answered twice (idra-sim repeated it) counted once
 same_commands() {
   local f
-  for f in fast multicast; do "$cmds" "$out/$1_$f/run.lcmlog" | uniq > "$out/$1_$f.cmds"; done
+  for f in fast multicast; do "$report" commands "$out/$1_$f/run.lcmlog" | uniq > "$out/$1_$f.cmds"; done
   local n
   n=$(wc -l < "$out/$1_fast.cmds")
   if [ "$n" -ge $steps ] && cmp -s "$out/$1_fast.cmds" "$out/$1_multicast.cmds"; then

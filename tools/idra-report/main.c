@@ -4,6 +4,8 @@
  * (tools/plot/) and metrics JSON with provenance. Debian has no Python
  * LCM bindings, so the log is read here, in C, with lcm_eventlog_*.
  *
+ *   idra-report commands LOG
+ *       the commands of a log as hex lines (commands.h), for cmp.
  *   idra-report merge OUT LOG...
  *       one log from the logs idra-sim and idra-core wrote with --log
  *       (merge.h): every message once, in time-stamp order.
@@ -39,6 +41,7 @@
 #include "config.h"
 #include "exp1_metrics.h"
 #include "experiment.h"
+#include "commands.h"
 #include "merge.h"
 #include "suite.h"
 #include "idra/gaze.h"
@@ -52,6 +55,7 @@
 
 static const char usage[] =
     "usage: idra-report count LOG CHANNEL\n"
+    "       idra-report commands LOG                  (the commands of a log, one hex line each)\n"
     "       idra-report merge OUT LOG...              (one log from the logs of each process: --log)\n"
     "       idra-report experiment FILE [--get KEY | --scenes DIR [--short]]\n"
     "                        (check an experiment file; print it, one value, or write its two scenes)\n"
@@ -708,6 +712,7 @@ static int cmd_experiment(int argc, char **argv) {
 
 int main(int argc, char **argv) {
   if (argc >= 4 && !strcmp(argv[1], "count")) return cmd_count(argv[2], argv[3]);
+  if (argc == 3 && !strcmp(argv[1], "commands")) return report_commands(argv[2]);
   if (argc >= 4 && !strcmp(argv[1], "merge")) return report_merge(argv[2], (const char *const *)argv + 3, argc - 3);
   if (argc >= 3 && !strcmp(argv[1], "experiment")) return cmd_experiment(argc - 2, argv + 2);
   if (argc == 3 && !strcmp(argv[1], "suite")) return suite_report(argv[2]);

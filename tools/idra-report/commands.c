@@ -1,18 +1,14 @@
-/* Prints the command messages of an LCM event log, one line per event on a
- * channel ending in COMMAND: the channel, the decoded seq and session, and
- * the payload in hex (so two logs' commands compare byte for byte with
- * diff). A payload that does not decode is an error.
- * usage: lcm_commands LOG */
+#include "commands.h"
+
 #include <lcm/eventlog.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "idra_msgs.h"
 
-int main(int argc, char **argv) {
-  if (argc != 2) return fprintf(stderr, "usage: lcm_commands LOG\n"), 2;
-  lcm_eventlog_t *log = lcm_eventlog_create(argv[1], "r");
-  if (!log) return fprintf(stderr, "lcm_commands: cannot read %s\n", argv[1]), 1;
+int report_commands(const char *path) {
+  lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
+  if (!log) return fprintf(stderr, "idra-report commands: cannot read %s\n", path), 1;
   idra_msg_limits lim = idra_msg_default_limits();
   int bad = 0;
   lcm_eventlog_event_t *ev;
@@ -31,7 +27,7 @@ int main(int argc, char **argv) {
           seq = m.seq, session = m.session, idra_joint_command_t_decode_cleanup(&m);
       }
       if (rc != IDRA_MSG_OK) {
-        fprintf(stderr, "lcm_commands: event %lld on %s does not decode\n", (long long)ev->eventnum, ev->channel);
+        fprintf(stderr, "idra-report commands: event %lld on %s does not decode\n", (long long)ev->eventnum, ev->channel);
         bad = 1;
       } else {
         printf("%s %lld %lld ", ev->channel, (long long)seq, (long long)session);
