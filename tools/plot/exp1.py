@@ -46,14 +46,24 @@ def read_scene(path):
 
 
 def draw_board(ax, board):
+    """The board and its shapes, drawn above the gaze points: each shape as
+    a faint disc under the data and its outline and label over it. Returns
+    the legend handles of the shapes."""
     w, h = board["size"]
     cx, cy = board["centre"]
-    ax.add_patch(idra_plot.plt.Rectangle((cx - w / 2, cy - h / 2), w, h, fill=False, color="0.5"))
+    ax.add_patch(idra_plot.plt.Rectangle((cx - w / 2, cy - h / 2), w, h, fill=False, color="0.5", zorder=1))
+    handles = []
     for s in board["shapes"]:
         x, y = s["centre"]
         size = s["size"] if isinstance(s["size"], float) else s["size"][0]
-        ax.add_patch(idra_plot.plt.Circle((cx + x, cy + y), size / 2, color=s["colour"], alpha=0.35, zorder=1))
-        ax.text(cx + x, cy + y - size / 2 - 0.12, s["kind"], ha="center", va="top", fontsize=7, color="0.3")
+        ax.add_patch(idra_plot.plt.Circle((cx + x, cy + y), size / 2, color=s["colour"], alpha=0.2, zorder=1))
+        outline = idra_plot.plt.Circle((cx + x, cy + y), size / 2, fill=False, edgecolor=s["colour"], linewidth=1.6,
+                                       zorder=4, label=s["kind"])
+        ax.add_patch(outline)
+        ax.text(cx + x, cy + y - size / 2 - 0.08, s["kind"], ha="center", va="top", fontsize=7, color="0.15", zorder=5,
+                bbox=dict(boxstyle="round,pad=0.15", facecolor="white", edgecolor="none", alpha=0.8))
+        handles.append(outline)
+    return handles
 
 
 def main():
@@ -67,17 +77,17 @@ def main():
     for path in a.csv:
         c = idra_plot.read_csv(path)
         tag = os.path.basename(path).replace("_steps.csv", "")
-        fig = idra_plot.new_figure(12, 4)
+        fig = idra_plot.new_figure(12, 4.8)
         names = ["A", "B", "A"]
         for ph in (1, 2, 3):
             ax = fig.add_subplot(1, 3, ph)
             board = boards.get(names[ph - 1])
-            if board:
-                draw_board(ax, board)
             xs = [x for x, q in zip(c["gaze_x"], c["phase"]) if q == ph and not math.isnan(x)]
             ys = [y for y, q, x in zip(c["gaze_y"], c["phase"], c["gaze_x"]) if q == ph and not math.isnan(x)]
-            ax.plot(xs, ys, color="0.6", linewidth=0.3, zorder=2)
-            ax.scatter(xs, ys, s=3, color="C0", zorder=3)
+            path, = ax.plot(xs, ys, color="0.6", linewidth=0.3, zorder=2, label="gaze path")
+            points = ax.scatter(xs, ys, s=3, color="C0", alpha=0.6, zorder=3, label="gaze points")
+            shapes = draw_board(ax, board) if board else []
+            ax.legend(handles=[points, path] + shapes, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=4, fontsize=6)
             ax.set_title(f"phase {ph}: board {names[ph - 1]} ({len(xs)} gazes)")
             ax.set_aspect("equal")
             ax.set_xlabel("wall x (m)")
