@@ -11,13 +11,16 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 . scripts/lib/common.sh
 
+started=$(date +%s)
 ensure_packages
+echo "building (meson, ninja -C build)"
 meson_configure build
 ninja -C build >/dev/null
+echo "built in $(elapsed $started); experiment 1, seeds 0-4: training, then phases A / B / A"
 out=build/demo/exp1
 scripts/experiment.sh exp1 --out "$out" "$@"
 echo
-echo "IDRA demo, experiment 1 (targets: median R1 >= 3, R2 >= 2, R3 >= 1.5):"
+echo "IDRA demo, experiment 1, $(elapsed $started) in all (targets: median R1 >= 3, R2 >= 2, R3 >= 1.5):"
 grep "median over" "$out/metrics.txt" | sed "s/^/  /" || true
 echo "  metrics:  $out/metrics.json (per seed, median, min, max; commit, build variant, config hash)"
 echo "  figures:  $(ls "$out"/*_gaze.png | head -1) (gaze points on each board, per phase)"

@@ -34,6 +34,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
+. scripts/lib/common.sh # progress_start, elapsed
 
 exp=${1:-}
 shift || true
@@ -179,13 +180,16 @@ EOF
   status=0
   t0=$(date +%s)
   pairs=() kept=()
+  n_seeds=$(echo $seeds | wc -w) i=0
   for s in $seeds; do
     dir=$out/seed$s
     mkdir -p "$dir"
-    ts=$(date +%s)
-    if [ $fast = 1 ]; then fast_seed_exp2 "$s" "$dir" || exit 1
+    ts=$(date +%s) i=$((i + 1))
+    progress_start "seed $s ($i of $n_seeds):" "$dir"
+    if [ $fast = 1 ]; then fast_seed_exp2 "$s" "$dir" || { progress_stop; exit 1; }
     else run_seed "$s" "$dir" "run.lcmlog random.lcmlog"; fi
-    echo "seed $s: training, $steps run and $steps random steps in $(( $(date +%s) - ts )) s"
+    progress_stop
+    echo "seed $s: training, $steps run and $steps random steps in $(( $(date +%s) - ts )) s ($i of $n_seeds, $(elapsed $t0) in all)"
     pairs+=("$s=$dir/run.lcmlog,$dir/random.lcmlog")
     kept+=("$s")
   done
@@ -262,13 +266,16 @@ first=1
 kept=()
 status=0
 t0=$(date +%s)
+n_seeds=$(echo $seeds | wc -w) i=0
 for s in $seeds; do
   dir=$out/seed$s
   mkdir -p "$dir"
-  ts=$(date +%s)
-  if [ $fast = 1 ]; then fast_seed_exp1 "$s" "$dir" "$first" || exit 1
+  ts=$(date +%s) i=$((i + 1))
+  progress_start "seed $s ($i of $n_seeds):" "$dir"
+  if [ $fast = 1 ]; then fast_seed_exp1 "$s" "$dir" "$first" || { progress_stop; exit 1; }
   else run_seed "$s" "$dir" run.lcmlog "$first"; fi
-  echo "seed $s: $((steps)) steps in $(( $(date +%s) - ts )) s"
+  progress_stop
+  echo "seed $s: training and $((steps)) steps in $(( $(date +%s) - ts )) s ($i of $n_seeds, $(elapsed $t0) in all)"
   pairs+=("$s=$dir/run.lcmlog")
   kept+=("$s")
   first=0

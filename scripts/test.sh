@@ -20,14 +20,26 @@ werror=()
 
 passed=0
 failed=0
+started=$(date +%s)
 # Runs meson test in DIR, adds its counts to the totals, shows the log on failure.
 run_suite() {
   local dir=$1 label=$2; shift 2
   local out; out=$(mktemp)
-  if meson test -C "$dir" --num-processes 2 --print-errorlogs "$@" >"$out" 2>&1; then
+  local t0; t0=$(date +%s)
+  meson test -C "$dir" --num-processes 2 --print-errorlogs "$@" >"$out" 2>&1 &
+  local pid=$!
+  # on a terminal: the last test finished and the time so far, redrawn
+  if [ -t 1 ]; then
+    while kill -0 $pid 2>/dev/null; do
+      printf '\r\033[K  %s: %s (%s)' "$label" "$(grep -E '^ *[0-9]+/[0-9]+ ' "$out" | tail -1 | awk '{print $1, $2, $3, $4}')" "$(elapsed $t0)"
+      sleep 1
+    done
+    printf '\r\033[K'
+  fi
+  if wait $pid; then
     local ok; ok=$(awk '/^Ok:/ {print $2}' "$out")
     passed=$((passed + ${ok:-0}))
-    echo "  $label: ${ok:-0} tests ok"
+    echo "  $label: ${ok:-0} tests ok in $(elapsed $t0)"
     rm -f "$out"
   else
     cat "$out"
@@ -35,7 +47,7 @@ run_suite() {
     passed=$((passed + ${ok:-0})); failed=$((failed + ${bad:-1}))
     rm -f "$out"
     echo "$label: FAILED"
-    echo "test.sh: $passed passed, $failed failed"
+    echo "test.sh: $passed passed, $failed failed in $(elapsed $started)"
     exit 1
   fi
 }
@@ -45,11 +57,11 @@ meson_configure build "${werror[@]}"
 ninja -C build >/dev/null
 run_suite build "native"
 
-echo "installed library, consumed through pkg-config"
+echo "installed library, consumed through pkg-config ($(elapsed $started) so far)"
 scripts/install-check.sh build | sed 's/^/  /'
 passed=$((passed + 1))
 
-echo "sanitizers (address, undefined)"
+echo "sanitizers (address, undefined) ($(elapsed $started) so far)"
 meson_configure build-san "${werror[@]}" -Dbuildtype=debug -Db_sanitize=address,undefined \
   -Db_lundef=false -Dc_args=-fno-sanitize-recover=all
 ninja -C build-san >/dev/null
@@ -67,16 +79,16 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
   run_suite build-san "sanitized" --no-suite exp2_e2e --no-suite exp2_synthetic --no-suite variants_e2e \
   --no-suite toy_variants --no-suite x11
 
-echo "cortex-m4 cross build"
+echo "cortex-m4 cross build ($(elapsed $started) so far)"
 scripts/cross-check.sh build-arm | sed 's/^/  /'
 passed=$((passed + 1))
 
-echo "aarch64 bit-exactness under qemu-user"
+echo "aarch64 bit-exactness under qemu-user ($(elapsed $started) so far)"
 meson_configure build-aarch64 --cross-file cross/aarch64-linux-gnu.ini -Dtests=bitexact -Dtools=false "${werror[@]}"
 ninja -C build-aarch64 >/dev/null
 run_suite build-aarch64 "aarch64"
 
-echo "fuzzing the LCM decoders (clang, address, undefined)"
+echo "fuzzing the LCM decoders (clang, address, undefined) ($(elapsed $started) so far)"
 CC=clang meson_configure build-fuzz -Dfuzz=true -Dsim=false -Db_lundef=false -Db_sanitize=address,undefined \
   -Dc_args=-fsanitize=fuzzer-no-link "${werror[@]}"
 fuzz_types="motor_command joint_command scene_command image joint_state sim_truth status"
@@ -95,7 +107,7 @@ run_fuzzer() {
     tail -40 "$log"
     failed=$((failed + 1))
     echo "$name: FAILED (log: $log)"
-    echo "test.sh: $passed passed, $failed failed"
+    echo "test.sh: $passed passed, $failed failed in $(elapsed $started)"
     exit 1
   fi
 }
@@ -106,9 +118,9 @@ for t in $fuzz_types; do
   run_fuzzer "fuzz_$t" "$secs" "$corpus/$t"
 done
 
-echo "fuzzing the saved-state loader (CRC compiled out, address, undefined)"
+echo "fuzzing the saved-state loader (CRC compiled out, address, undefined) ($(elapsed $started) so far)"
 ninja -C build-fuzz test/fuzz/fuzz_persist test/fuzz/make_persist_seeds >/dev/null
 build-fuzz/test/fuzz/make_persist_seeds "$corpus/persist"
 run_fuzzer fuzz_persist "${FUZZ_PERSIST_SECONDS:-30}" "$corpus/persist"
 
-echo "test.sh: $passed passed, $failed failed"
+echo "test.sh: $passed passed, $failed failed in $(elapsed $started)"

@@ -63,3 +63,32 @@ stop_logger() {
   kill -INT "$pid" 2>/dev/null || true
   wait "$pid" 2>/dev/null || true
 }
+
+# progress_start LABEL DIR: on a terminal, redraws one line every second:
+# LABEL, the newest log in DIR (the stage: core_train, run_run, ...), the
+# last training percentage idra-core wrote there and the elapsed time.
+# Nothing otherwise (plain lines come from the callers). progress_stop ends it.
+progress_start() {
+  [ -t 1 ] || return 0
+  local label=$1 dir=$2
+  (
+    t0=$SECONDS
+    while sleep 1; do
+      log=$(ls -t "$dir"/*.log 2>/dev/null | head -1)
+      pct=$([ -n "$log" ] && grep -o '\(motor \)\?training [0-9]*%' "$log" 2>/dev/null | tail -1)
+      printf '\r\033[K%s %s %s %d:%02d' "$label" "$(basename "${log:-starting}" .log)" "$pct" \
+        $(((SECONDS - t0) / 60)) $(((SECONDS - t0) % 60))
+    done
+  ) &
+  progress_pid=$!
+}
+progress_stop() {
+  [ -n "${progress_pid:-}" ] || return 0
+  kill "$progress_pid" 2>/dev/null; wait "$progress_pid" 2>/dev/null
+  progress_pid=
+  printf '\r\033[K'
+}
+
+# elapsed T0: minutes:seconds since T0 (seconds since the epoch).
+elapsed() { local d=$(($(date +%s) - $1)); printf '%d:%02d' $((d / 60)) $((d % 60)); }
+
