@@ -43,6 +43,10 @@ if get_option('tools')
   subdir('tools')
 endif
 
+# Cortex-M4 cross builds run their tests on an emulated board (cross/).
+if host_machine.system() == 'none' and get_option('tests') != 'none'
+  subdir('cross')
+endif
 if get_option('tests') != 'none'
   subdir('test')
 endif

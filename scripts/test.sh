@@ -5,7 +5,8 @@
 #   2. an install of the library used by a consumer through pkg-config;
 #   3. the same suites under AddressSanitizer + UndefinedBehaviorSanitizer;
 #   4. the Cortex-M4F cross build and its no-malloc/no-stdio/no-OS link check;
-#   5. the bit-exactness checksums built for aarch64 and run under qemu-user;
+#   5. the bit-exactness checksums built for aarch64 and run under qemu-user,
+#      and for the Cortex-M4 and run on an emulated board (qemu-system-arm);
 #   6. the libFuzzer targets of the LCM decoders (clang), each for a fixed
 #      time (FUZZ_SECONDS, default 20 s for what idra-sim receives, half that
 #      for the other types).
@@ -75,6 +76,12 @@ echo "aarch64 bit-exactness under qemu-user"
 meson_configure build-aarch64 --cross-file cross/aarch64-linux-gnu.ini -Dtests=bitexact -Dtools=false "${werror[@]}"
 ninja -C build-aarch64 >/dev/null
 run_suite build-aarch64 "aarch64"
+
+echo "cortex-m4 on an emulated board (qemu-system-arm, cross/board)"
+meson_configure build-m4 --cross-file cross/arm-none-eabi.ini -Dtests=bitexact -Dtools=false -Dbuildtype=release \
+  -Db_staticpic=false "${werror[@]}"
+ninja -C build-m4 >/dev/null
+run_suite build-m4 "cortex-m4"
 
 echo "fuzzing the LCM decoders (clang, address, undefined)"
 CC=clang meson_configure build-fuzz -Dfuzz=true -Dsim=false -Db_lundef=false -Db_sanitize=address,undefined \

@@ -2,9 +2,17 @@
 # _fixed or _float. The bit-exactness test has no CMocka dependency so that
 # cross builds (aarch64 under qemu-user) can run it too.
 
-bitexact_exe = executable('bitexact', 'bitexact.c', 'checksums.c',
-  dependencies : idra_dep['fixed'])
-test('bitexact_fixed', bitexact_exe, suite : 'core')
+if host_machine.system() == 'none'
+  # Cortex-M4: a bare-metal image on the emulated mps2-an386 (cross/meson.build).
+  bitexact_exe = executable('bitexact', 'bitexact.c', 'checksums.c', name_suffix : 'elf',
+    dependencies : [idra_dep['fixed'], board_dep['mps2-an386']])
+  test('bitexact_fixed', qemu_system_arm, args : board_qemu['mps2-an386'] + [bitexact_exe], suite : 'core',
+    timeout : 120)
+else
+  bitexact_exe = executable('bitexact', 'bitexact.c', 'checksums.c',
+    dependencies : idra_dep['fixed'])
+  test('bitexact_fixed', bitexact_exe, suite : 'core')
+endif
 
 if get_option('tests') == 'full'
   cmocka_dep = dependency('cmocka')

@@ -5,7 +5,7 @@ IDRA_PACKAGES=(
   meson ninja-build pkg-config gcc g++ python3
   libode-dev libccd-dev libopencv-dev libglib2.0-dev libosmesa6-dev libinih-dev libcmocka-dev
   liblcm-dev liblcm-bin liblcm-java
-  gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-aarch64-linux-gnu qemu-user
+  gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-aarch64-linux-gnu qemu-user qemu-system-arm
   clang python3-matplotlib iproute2 util-linux
 )
 

@@ -1,0 +1,10 @@
+/* mps2-an386 (Cortex-M4, QEMU hw/arm/mps2.c): 4 MiB ZBT SSRAM1 at 0 holds
+ * the image (QEMU loads it there like flash), 4 MiB SSRAM2/3 at 0x20000000
+ * is the RAM. Room for the checksum suite (about 2.5 MB). */
+MEMORY
+{
+  FLASH (rx) : ORIGIN = 0x00000000, LENGTH = 4M
+  RAM (rwx)  : ORIGIN = 0x20000000, LENGTH = 4M
+}
+STACK_SIZE = 64K;
+INCLUDE sections.ld

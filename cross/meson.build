@@ -1,0 +1,27 @@
+# Bare-metal Cortex-M4 images run under qemu-system-arm (board/: reset and
+# vector table, semihosting, newlib's system calls on it, the SysTick
+# instruction counter, one linker script per machine). A test links
+# board_dep[machine] and runs as qemu_system_arm with board_qemu[machine]
+# + [its image] (the program's arguments: board_args).
+qemu_system_arm = find_program('qemu-system-arm')
+
+# Machine: its processor clock (SysTick's, in QEMU 7.2) in Hz.
+board_machines = {'mps2-an386' : 25000000, 'netduinoplus2' : 168000000}
+board_dir = meson.current_source_dir() / 'board'
+board_dep = {}
+board_qemu = {}
+foreach machine, hz : board_machines
+  board_dep += {machine : declare_dependency(
+    sources : files('board/startup.c', 'board/semihost.c', 'board/syscalls.c', 'board/icount.c'),
+    include_directories : include_directories('board'),
+    compile_args : '-DBOARD_CPU_HZ=@0@u'.format(hz),
+    link_args : ['-nostartfiles', '--specs=nano.specs', '-L' + board_dir, '-T' + machine + '.ld',
+                 '-Wl,--gc-sections', '-Wl,--print-memory-usage', '-Wl,--no-warn-rwx-segments'])}
+  # -icount shift=0: one instruction per virtual nanosecond (board/icount.h).
+  board_qemu += {machine : ['-M', machine, '-nographic', '-monitor', 'none', '-serial', 'none',
+                            '-icount', 'shift=0', '-semihosting-config', 'enable=on,target=native', '-kernel']}
+endforeach
+
+test('board_exit_status', qemu_system_arm, suite : 'core', should_fail : true,
+  args : board_qemu['mps2-an386'] + [executable('exit_status', 'exit_status.c', name_suffix : 'elf',
+                                                dependencies : board_dep['mps2-an386'])])
