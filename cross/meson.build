@@ -1,8 +1,9 @@
 # Bare-metal Cortex-M4 images run under qemu-system-arm (board/: reset and
 # vector table, semihosting, newlib's system calls on it, the SysTick
 # instruction counter, one linker script per machine). A test links
-# board_dep[machine] and runs as qemu_system_arm with board_qemu[machine]
-# + [its image] (the program's arguments: board_args).
+# board_dep[machine] and runs as qemu_system_arm with board_qemu[machine] +
+# ['-semihosting-config', board_semihosting (+ ',arg=argv0,arg=argv1...'),
+# '-kernel', its image].
 qemu_system_arm = find_program('qemu-system-arm')
 
 # Machine: its processor clock (SysTick's, in QEMU 7.2) in Hz.
@@ -19,9 +20,10 @@ foreach machine, hz : board_machines
                  '-Wl,--gc-sections', '-Wl,--print-memory-usage', '-Wl,--no-warn-rwx-segments'])}
   # -icount shift=0: one instruction per virtual nanosecond (board/icount.h).
   board_qemu += {machine : ['-M', machine, '-nographic', '-monitor', 'none', '-serial', 'none',
-                            '-icount', 'shift=0', '-semihosting-config', 'enable=on,target=native', '-kernel']}
+                            '-icount', 'shift=0']}
 endforeach
+board_semihosting = 'enable=on,target=native'
 
 test('board_exit_status', qemu_system_arm, suite : 'core', should_fail : true,
-  args : board_qemu['mps2-an386'] + [executable('exit_status', 'exit_status.c', name_suffix : 'elf',
+  args : board_qemu['mps2-an386'] + ['-semihosting-config', board_semihosting, '-kernel', executable('exit_status', 'exit_status.c', name_suffix : 'elf',
                                                 dependencies : board_dep['mps2-an386'])])

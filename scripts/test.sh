@@ -5,7 +5,8 @@
 #   2. an install of the library used by a consumer through pkg-config;
 #   3. the same suites under AddressSanitizer + UndefinedBehaviorSanitizer;
 #   4. the Cortex-M4F cross build and its no-malloc/no-stdio/no-OS link check;
-#   5. the bit-exactness checksums built for aarch64 and run under qemu-user,
+#   5. the bit-exactness checksums and the experiment-1 agent replay
+#      (command-stream checksums) built for aarch64 and run under qemu-user,
 #      and for the Cortex-M4 and run on an emulated board (qemu-system-arm);
 #   6. the libFuzzer targets of the LCM decoders (clang), each for a fixed
 #      time (FUZZ_SECONDS, default 20 s for what idra-sim receives, half that
@@ -73,13 +74,15 @@ scripts/cross-check.sh build-arm | sed 's/^/  /'
 passed=$((passed + 1))
 
 echo "aarch64 bit-exactness under qemu-user"
-meson_configure build-aarch64 --cross-file cross/aarch64-linux-gnu.ini -Dtests=bitexact -Dtools=false "${werror[@]}"
+# replay_states: the experiment-1 state the native build trained (test/agent_replay.c).
+meson_configure build-aarch64 --cross-file cross/aarch64-linux-gnu.ini -Dtests=bitexact -Dtools=false \
+  -Dreplay_states="$PWD/build/test" "${werror[@]}"
 ninja -C build-aarch64 >/dev/null
 run_suite build-aarch64 "aarch64"
 
 echo "cortex-m4 on an emulated board (qemu-system-arm, cross/board)"
 meson_configure build-m4 --cross-file cross/arm-none-eabi.ini -Dtests=bitexact -Dtools=false -Dbuildtype=release \
-  -Db_staticpic=false "${werror[@]}"
+  -Db_staticpic=false -Dreplay_states="$PWD/build/test" "${werror[@]}"
 ninja -C build-m4 >/dev/null
 run_suite build-m4 "cortex-m4"
 

@@ -16,16 +16,8 @@
 #include "idra/vec.h"
 #include <string.h>
 
-#define FNV_INIT 2166136261u
+#include "fnv.h"
 
-static uint32_t fnv(uint32_t h, int32_t v) {
-  uint32_t u = (uint32_t)v;
-  for (int i = 0; i < 4; i++) {
-    h ^= (u >> (8 * i)) & 0xffu;
-    h *= 16777619u;
-  }
-  return h;
-}
 
 /* Deterministic operands spread over the whole Q16.16 range. */
 static int32_t operand(idra_rng *r) {

@@ -247,14 +247,21 @@ static int advance(idra_agent *ag) {
   return IDRA_OK;
 }
 
+static void probe(const idra_agent *ag, idra_agent_stage done) {
+  if (ag->probe) ag->probe(ag->probe_ctx, done);
+}
+
 int idra_agent_step(idra_agent *ag, const idra_agent_input *in, idra_motor_output *out) {
   if (!ag || !in || !out) return IDRA_EINVAL;
   int rc = run_filters(ag, in);
   if (rc != IDRA_OK) return rc;
+  probe(ag, IDRA_AGENT_STAGE_FILTERS);
   rc = idra_phylogenetic_step(&ag->phylogenetic, ag->views, &ag->phylo);
   if (rc != IDRA_OK) return rc;
+  probe(ag, IDRA_AGENT_STAGE_PHYLOGENETIC);
   rc = idra_net_step(&ag->net, ag->views, ag->phylo);
   if (rc != IDRA_OK) return rc;
+  probe(ag, IDRA_AGENT_STAGE_NET);
   const idra_s *ia;
   idra_net_output(&ag->net, &ia, NULL, &ag->relevant);
   idra_motor_input mi;
@@ -285,7 +292,9 @@ int idra_agent_step(idra_agent *ag, const idra_agent_input *in, idra_motor_outpu
   rc = idra_motor_step(&ag->motor, &mi, out);
   if (rc != IDRA_OK) return rc;
   ag->steps++;
-  return advance(ag);
+  rc = advance(ag);
+  probe(ag, IDRA_AGENT_STAGE_MOTOR);
+  return rc;
 }
 
 void idra_agent_progress_get(const idra_agent *ag, idra_agent_progress *p) {

@@ -98,6 +98,19 @@ typedef struct idra_agent_progress {
   int last_train_status;  /* status of the last training call (IDRA_ENOCONV is usable) */
 } idra_agent_progress;
 
+/* The stages of one idra_agent_step, in order (for a profiler). */
+typedef enum idra_agent_stage {
+  IDRA_AGENT_STAGE_FILTERS = 0,
+  IDRA_AGENT_STAGE_PHYLOGENETIC = 1,
+  IDRA_AGENT_STAGE_NET = 2,
+  IDRA_AGENT_STAGE_MOTOR = 3, /* the motor step and any training that became due */
+  IDRA_AGENT_STAGE_COUNT = 4,
+} idra_agent_stage;
+
+/* Called by idra_agent_step as each stage ends (a board reads its cycle
+ * counter there: the stages cost what they cost with or without it). */
+typedef void (*idra_agent_probe)(void *ctx, idra_agent_stage done);
+
 /* An agent. Caller-owned; storage in the arenas given to init. */
 typedef struct idra_agent {
   idra_agent_mode mode;
@@ -118,6 +131,8 @@ typedef struct idra_agent {
   uint32_t ica_iterations;
   int last_train_status;
   uint64_t steps;
+  idra_agent_probe probe;                /* NULL (init's default), or set by the caller after init */
+  void *probe_ctx;                       /* the probe's first argument */
 } idra_agent;
 
 /* Arena bytes idra_agent_init takes for desc with the given net storage
