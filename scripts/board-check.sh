@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# The longer board check (issue 18): the experiment-1 agent replayed through
-# the library alone for STEPS frames (default 3000) on x86-64, on aarch64
-# under qemu-user and on the emulated Cortex-M4 (mps2-an386), from the state
-# the native build trained; fails unless the three command-stream and signal
-# checksums agree, and prints the M4's instructions per step of each stage.
+# The longer board check (issue 18): the experiment-1 and experiment-2
+# agents replayed through the library alone for STEPS frames (default 3000)
+# on x86-64, on aarch64 under qemu-user and on the emulated Cortex-M4
+# (mps2-an386), from the states the native build trained; fails unless the
+# three command-stream and signal checksums agree, and prints the M4's
+# instructions per step of each stage.
 # scripts/test.sh runs the short version (300 frames, pinned checksums).
 # Usage: scripts/board-check.sh [STEPS]; build folders NATIVE (build),
 # AARCH64 (build-aarch64), M4 (build-m4), configured here if missing.
@@ -15,7 +16,7 @@ native=${NATIVE:-build} aarch64=${AARCH64:-build-aarch64} m4=${M4:-build-m4}
 states="$PWD/$native/test"
 
 [ -f "$native/build.ninja" ] || meson_configure "$native" -Dtests=bitexact -Dtools=false
-ninja -C "$native" test/agent_replay test/exp1_state.bin >/dev/null
+ninja -C "$native" test/agent_replay test/exp1_state.bin test/exp2_state.bin >/dev/null
 [ -f "$aarch64/build.ninja" ] || meson_configure "$aarch64" --cross-file cross/aarch64-linux-gnu.ini -Dtests=bitexact \
   -Dtools=false -Dreplay_states="$states"
 ninja -C "$aarch64" test/agent_replay >/dev/null
@@ -25,21 +26,26 @@ ninja -C "$m4" test/agent_replay.elf >/dev/null
 
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-run=(exp1 run "$states/exp1_state.bin" --steps "$steps")
-"$native/test/agent_replay" "${run[@]}" >"$out/x86-64.json"
-qemu-aarch64 -L /usr/aarch64-linux-gnu "$aarch64/test/agent_replay" "${run[@]}" >"$out/aarch64.json"
-semihosting="enable=on,target=native,arg=agent_replay$(printf ',arg=%s' "${run[@]}")"
-qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none -icount shift=0 \
-  -semihosting-config "$semihosting" -kernel "$m4/test/agent_replay.elf" >"$out/cortex-m4.json"
-python3 - "$out"/x86-64.json "$out"/aarch64.json "$out"/cortex-m4.json <<'PY'
+status=0
+for agent in exp1 exp2; do
+  run=("$agent" run "$states/${agent}_state.bin" --steps "$steps")
+  "$native/test/agent_replay" "${run[@]}" >"$out/x86-64.json"
+  qemu-aarch64 -L /usr/aarch64-linux-gnu "$aarch64/test/agent_replay" "${run[@]}" >"$out/aarch64.json"
+  semihosting="enable=on,target=native,arg=agent_replay$(printf ',arg=%s' "${run[@]}")"
+  qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none -icount shift=0 \
+    -semihosting-config "$semihosting" -kernel "$m4/test/agent_replay.elf" >"$out/cortex-m4.json"
+  python3 - "$out"/x86-64.json "$out"/aarch64.json "$out"/cortex-m4.json <<'PY' || status=1
 import json, os, sys
 runs = {os.path.basename(p)[:-5]: json.load(open(p)) for p in sys.argv[1:]}
+agent = runs["x86-64"]["agent"]
 for name, r in runs.items():
-    print(f"  {name:10s} {r['steps']} steps: commands {r['commands']}, signals {r['signals']}, "
+    print(f"  {agent} {name:10s} {r['steps']} steps: commands {r['commands']}, signals {r['signals']}, "
           f"{r['categories']} categories, arena {r['arena_bytes']} bytes")
 ips = runs["cortex-m4"]["instructions_per_step"]
-print("  cortex-m4 instructions per step: " + ", ".join(f"{k} {v}" for k, v in ips.items()))
+print(f"  {agent} cortex-m4 instructions per step: " + ", ".join(f"{k} {v}" for k, v in ips.items()))
 same = len({(r["commands"], r["signals"]) for r in runs.values()}) == 1
-print("board-check: " + ("the three platforms agree" if same else "MISMATCH between platforms"))
+print(f"board-check: {agent}: " + ("the three platforms agree" if same else "MISMATCH between platforms"))
 sys.exit(0 if same else 1)
 PY
+done
+exit $status

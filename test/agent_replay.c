@@ -1,19 +1,26 @@
-/* The experiment-1 agent replayed through the library alone (no daemon, no
- * LCM) on the frames of test/replay_world, closed loop: each step's gaze
- * targets place the next frame's window. The same source runs on x86-64,
- * aarch64 (qemu-user) and the emulated Cortex-M4 (cross/board), fixed build:
- * equal command-stream checksums there prove the board computes what the
- * host computes.
+/* The experiment-1 and experiment-2 agents replayed through the library
+ * alone (no daemon, no LCM) on the frames of test/replay_world, closed loop.
+ * The same source runs on x86-64, aarch64 (qemu-user) and the emulated
+ * Cortex-M4 (cross/board), fixed build: equal command-stream checksums there
+ * prove the board computes what the host computes.
+ *   exp1: the agent of config/nets/exp1.ini; each step's gaze targets place
+ *         the next frame's window; boards A, B, A as in §5.1.
+ *   exp2: the agent of test/exp2_agent (preset best) on the 4 right-arm
+ *         joints; each step's movement, integrated (idra_profile_integrate),
+ *         gives the next joint state, whose first two joints place the
+ *         window on board C.
  *
- *   agent_replay exp1 train STATE   trains the agent (ICA on REPLAY_TRAIN views
- *                                   of board A at uniformly random gazes) and
- *                                   writes its saved state (a host does this)
- *   agent_replay exp1 run STATE     loads STATE into an agent in run storage,
- *                                   replays REPLAY_STEPS frames (boards A, B, A
- *                                   as in §5.1), prints one JSON line (the
- *                                   checksums; on a board the instructions per
- *                                   step of each stage) and fails unless the
- *                                   checksums are the pinned x86-64 ones
+ *   agent_replay AGENT train STATE  trains the agent (every module and the
+ *                                   motor on REPLAY_TRAIN samples; exp1's ICA
+ *                                   on views of board A at uniformly random
+ *                                   gazes) and writes its saved state (a host
+ *                                   does this)
+ *   agent_replay AGENT run STATE    loads STATE into an agent in run storage,
+ *                                   replays REPLAY_STEPS frames, prints one JSON
+ *                                   line (the checksums; on a board the
+ *                                   instructions per step of each stage) and
+ *                                   fails unless the checksums are the pinned
+ *                                   x86-64 ones
  *   ... run STATE --print           prints only, whatever the checksums
  *   ... run STATE --steps N         N frames instead (implies --print: the
  *                                   pinned checksums are REPLAY_STEPS's)
@@ -23,10 +30,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "exp2_agent.h"
+#include "fnv.h"
 #include "idra/agent.h"
 #include "idra/gaze.h"
+#include "idra/profile.h"
 #include "idra/rng.h"
-#include "fnv.h"
 #include "replay_world.h"
 
 #if !IDRA_SCALAR_FIXED
@@ -38,17 +47,15 @@
 
 enum { REPLAY_TRAIN = 500, REPLAY_STEPS = 300 };
 
-/* Pinned on x86-64 (agent_replay exp1 run STATE --print after a deliberate
- * change of a fixed-point result or of the replay). */
-#define EXP1_COMMANDS 0x868bcf76u
-#define EXP1_SIGNALS 0x0861e7bfu
-
+/* Pinned on x86-64 (agent_replay AGENT run STATE --print after a deliberate
+ * change of a fixed-point result or of the replay): commands, signals. */
+static const uint32_t pinned[2][2] = {{0x868bcf76u, 0x0861e7bfu}, {0xc77e0db2u, 0x0b6dd758u}};
 
 /* The experiment-1 agent of config/nets/exp1.ini as a static description
  * (the daemon fills the same from INI): log-polar gray and saturation, the
  * saturation instinct, one module on gray (idra_im_default_params: the
- * experiment-1 settings, REPLAY_TRAIN samples instead of 2,000), Hebbian
- * source relevant, the gaze walk in the NAO head box. */
+ * experiment-1 settings), Hebbian source relevant, the gaze walk in the NAO
+ * head box. */
 static void exp1_desc(idra_agent_desc *d, idra_net_module_desc *m) {
   memset(d, 0, sizeof *d);
   memset(m, 0, sizeof *m);
@@ -60,7 +67,6 @@ static void exp1_desc(idra_agent_desc *d, idra_net_module_desc *m) {
   m->n_inputs = 1;
   m->inputs[0] = (idra_net_input){IDRA_NET_FROM_FILTER, IDRA_FILTER_LOGPOLAR_GRAY, 1024, 0};
   m->params = idra_im_default_params(1024);
-  m->params.train_samples = REPLAY_TRAIN;
   m->params.ica.seed = 1;
   d->net.n_modules = 1;
   d->net.modules = m;
@@ -77,6 +83,36 @@ static void exp1_desc(idra_agent_desc *d, idra_net_module_desc *m) {
   g->lo[1] = IDRA_NAO_HEAD_PITCH_MIN, g->hi[1] = IDRA_NAO_HEAD_PITCH_MAX;
   g->gaze = idra_gaze_default_params();
   d->motor.n_behaviors = 1;
+}
+
+/* The NAO's right arm (RShoulderPitch, RShoulderRoll, RElbowYaw, RElbowRoll), rad (NOTES.md). */
+static const idra_s arm_lo[4] = {IDRA_C(-2.0857), IDRA_C(-1.3265), IDRA_C(-2.0857), IDRA_C(0.0349)};
+static const idra_s arm_hi[4] = {IDRA_C(2.0857), IDRA_C(0.3142), IDRA_C(2.0857), IDRA_C(1.5446)};
+
+typedef struct replay {
+  int exp;               /* 1 or 2 */
+  exp2_desc d;           /* exp1 uses d.agent and d.modules[0] */
+  idra_agent ag;
+  replay_world world[2]; /* exp1: boards A and B; exp2: board C (world[0]) */
+  idra_s yaw, pitch;     /* exp1: the head's targets, rad */
+  idra_s q[4];           /* exp2: the arm's joints, rad */
+  uint8_t frame[REPLAY_W * REPLAY_H * 3];
+} replay;
+
+static replay R;
+
+static void desc_make(replay *r) {
+  if (r->exp == 1) {
+    exp1_desc(&r->d.agent, r->d.modules);
+    r->d.modules[0].params.train_samples = REPLAY_TRAIN;
+    replay_world_make(&r->world[0], 'A', 1);
+    replay_world_make(&r->world[1], 'B', 2);
+  } else {
+    exp2_desc_make(&r->d, IDRA_PRESET_BEST, 0, arm_lo, arm_hi);
+    for (int k = 0; k < 3; k++) r->d.modules[k].params.train_samples = REPLAY_TRAIN;
+    r->d.agent.motor.train_samples = REPLAY_TRAIN;
+    replay_world_make(&r->world[0], 'C', 3);
+  }
 }
 
 /* malloc'ed and 16-byte aligned (the library's arenas ask for it); never freed: the process ends. */
@@ -111,43 +147,61 @@ static void stage_done(void *ctx, idra_agent_stage done) {
   c->last = now;
 }
 
-typedef struct replay {
-  idra_agent_desc desc;
-  idra_net_module_desc modules[1];
-  idra_agent ag;
-  replay_world a, b;
-  uint8_t frame[REPLAY_W * REPLAY_H * 3];
-} replay;
-
-static replay R;
-
 static int init_agent(replay *r, idra_im_storage storage, int training, size_t *arena_bytes) {
-  exp1_desc(&r->desc, r->modules);
-  replay_world_make(&r->a, 'A', 1);
-  replay_world_make(&r->b, 'B', 2);
+  desc_make(r);
+  const idra_agent_desc *d = &r->d.agent;
   size_t bytes = 0, ws_bytes = 0;
-  int rc = idra_agent_bytes(&r->desc, storage, &bytes);
-  if (rc == IDRA_OK && training) rc = idra_agent_workspace_bytes(&r->desc, &ws_bytes);
+  int rc = idra_agent_bytes(d, storage, &bytes);
+  if (rc == IDRA_OK && training) rc = idra_agent_workspace_bytes(d, &ws_bytes);
   if (rc != IDRA_OK) return fail("sizes", rc);
   static idra_arena arena, ws;
   void *buf = alloc16(bytes), *ws_buf = training ? alloc16(ws_bytes) : NULL;
   if (!buf || (training && !ws_buf)) return fail("memory", IDRA_ENOMEM);
   if (idra_arena_init(&arena, buf, bytes) != IDRA_OK || (training && idra_arena_init(&ws, ws_buf, ws_bytes) != IDRA_OK))
     return fail("arena", IDRA_EINVAL);
-  rc = idra_agent_init(&r->ag, &r->desc, storage, &arena, training ? &ws : NULL, NULL);
+  rc = idra_agent_init(&r->ag, d, storage, &arena, training ? &ws : NULL, NULL);
   if (rc != IDRA_OK) return fail("init", rc);
+  for (int a = 0; a < 4; a++) r->q[a] = idra_div_int(idra_add(arm_lo[a], arm_hi[a]), 2);
+  const idra_gaze_params *g = &d->motor.behaviors[0].gaze;
+  r->yaw = g->yaw0, r->pitch = g->pitch0;
   *arena_bytes = bytes;
   return 0;
 }
 
-static int step_at(replay *r, const replay_world *w, idra_s yaw, idra_s pitch, idra_motor_output *out) {
-  const idra_gaze_params *g = &r->desc.motor.behaviors[0].gaze;
+/* One step on world w: the frame where the head (exp1) or the arm's first
+ * two joints (exp2) point, then the agent. */
+static int step_on(replay *r, const replay_world *w, idra_motor_output *out) {
   int x0, y0;
-  replay_window(yaw, pitch, g->yaw_min, g->yaw_max, g->pitch_min, g->pitch_max, &x0, &y0);
+  if (r->exp == 1) {
+    const idra_gaze_params *g = &r->d.agent.motor.behaviors[0].gaze;
+    replay_window(r->yaw, r->pitch, g->yaw_min, g->yaw_max, g->pitch_min, g->pitch_max, &x0, &y0);
+  } else {
+    replay_window(r->q[0], r->q[1], arm_lo[0], arm_hi[0], arm_lo[1], arm_hi[1], &x0, &y0);
+  }
   replay_world_render(w, x0, y0, r->frame);
   idra_image img = idra_image_packed(r->frame, REPLAY_W, REPLAY_H, IDRA_PIXEL_RGB8);
-  idra_agent_input in = {&img, NULL};
+  idra_agent_input in = {&img, r->q};
   return idra_agent_step(&r->ag, &in, out);
+}
+
+/* The command's effect: new head targets, or the arm where the movement ends.
+ * Returns the commands checksum h updated with what was commanded. */
+static uint32_t apply(replay *r, const idra_motor_output *out, uint32_t h) {
+  const idra_motor_command *c = &out->commands[0];
+  if (r->exp == 1) {
+    r->yaw = c->targets[0], r->pitch = c->targets[1];
+    return fnv(fnv(h, r->yaw), r->pitch);
+  }
+  h = fnv(fnv(h, c->movement), c->motor_state);
+  for (uint32_t a = 0; a < c->n_actuators; a++) {
+    idra_s traj[EXP2_SAMPLES];
+    const idra_s *prof = c->profiles + a * c->samples;
+    for (uint32_t k = 0; k < c->samples; k++) h = fnv(h, prof[k]);
+    if (c->samples <= EXP2_SAMPLES &&
+        idra_profile_integrate(prof, c->samples, c->stroke, r->q[c->actuators[a]], c->lo[a], c->hi[a], traj) == IDRA_OK)
+      r->q[c->actuators[a]] = traj[c->samples - 1];
+  }
+  return h;
 }
 
 /* Trained: in RUN, or (a gaze-only motor has nothing to collect) past
@@ -161,20 +215,23 @@ static int trained(const idra_agent *ag) {
 static int train(const char *path) {
   size_t bytes;
   if (init_agent(&R, IDRA_IM_STORAGE_TRAINING, 1, &bytes)) return 1;
-  const idra_gaze_params *g = &R.desc.motor.behaviors[0].gaze;
+  const idra_gaze_params *g = &R.d.agent.motor.behaviors[0].gaze;
   idra_rng rng;
   idra_rng_seed(&rng, 1, 11);
   idra_motor_output out;
   for (int i = 0; !trained(&R.ag); i++) {
-    if (i > 2 * REPLAY_TRAIN) return fail("training did not end", IDRA_ESTATE);
-    idra_s yaw = idra_rng_uniform(&rng, g->yaw_min, g->yaw_max);
-    idra_s pitch = idra_rng_uniform(&rng, g->pitch_min, g->pitch_max);
-    int rc = step_at(&R, &R.a, yaw, pitch, &out);
+    if (i > 8 * REPLAY_TRAIN) return fail("training did not end", IDRA_ESTATE);
+    if (R.exp == 1) { /* ICA samples at uniformly random gazes (DESIGN §6), not along the walk */
+      R.yaw = idra_rng_uniform(&rng, g->yaw_min, g->yaw_max);
+      R.pitch = idra_rng_uniform(&rng, g->pitch_min, g->pitch_max);
+    }
+    int rc = step_on(&R, &R.world[0], &out);
     if (rc != IDRA_OK && rc != IDRA_ENOCONV) return fail("training step", rc);
+    if (R.exp == 2) (void)apply(&R, &out, 0);
   }
   size_t cap = idra_agent_save_bytes(&R.ag), len;
   uint8_t *blob = malloc(cap);
-  const idra_persist_origin origin = {.config_hash = 1, .tag = "agent_replay"};
+  const idra_persist_origin origin = {.config_hash = (uint64_t)R.exp, .tag = "agent_replay"};
   int rc = blob ? idra_agent_save(&R.ag, &origin, blob, cap, &len) : IDRA_ENOMEM;
   if (rc != IDRA_OK) return fail("save", rc);
   FILE *f = fopen(path, "wb");
@@ -182,7 +239,7 @@ static int train(const char *path) {
     printf("agent_replay: cannot write %s\n", path);
     return 1;
   }
-  printf("agent_replay: trained, %lu bytes of state in %s\n", (unsigned long)len, path);
+  printf("agent_replay: exp%d trained, %lu bytes of state in %s\n", R.exp, (unsigned long)len, path);
   return 0;
 }
 
@@ -216,26 +273,25 @@ static int run(const char *path, int steps, int print_only) {
   static stage_clock clk;
   R.ag.probe = stage_done;
   R.ag.probe_ctx = &clk;
-  const idra_gaze_params *g = &R.desc.motor.behaviors[0].gaze;
-  idra_s yaw = g->yaw0, pitch = g->pitch0;
   uint32_t commands = FNV_INIT, signals = FNV_INIT;
   idra_motor_output out;
   int fired = 0; /* steps whose instinct fired (> 0.5): the replay exercises learning */
   for (int t = 0; t < steps; t++) {
-    const replay_world *w = t >= steps / 3 && t < 2 * steps / 3 ? &R.b : &R.a;
+    const replay_world *w = R.exp == 1 && t >= steps / 3 && t < 2 * steps / 3 ? &R.world[1] : &R.world[0];
     clk.last = clock_now();
-    rc = step_at(&R, w, yaw, pitch, &out);
+    rc = step_on(&R, w, &out);
     if (rc != IDRA_OK) return fail("step", rc);
-    yaw = out.commands[0].targets[0], pitch = out.commands[0].targets[1];
-    commands = fnv(fnv(commands, yaw), pitch);
+    commands = apply(&R, &out, commands);
     idra_s phy, rel;
     idra_agent_signals(&R.ag, &phy, &rel);
     signals = fnv(fnv(signals, phy), rel);
     fired += phy > IDRA_HALF;
   }
-  printf("{\"agent\": \"exp1\", \"steps\": %d, \"commands\": \"0x%08x\", \"signals\": \"0x%08x\", \"instinct_steps\": %d, "
+  uint32_t categories = 0;
+  for (uint32_t k = 0; k < R.ag.net.n_modules; k++) categories += R.ag.net.modules[k].kmeans.count;
+  printf("{\"agent\": \"exp%d\", \"steps\": %d, \"commands\": \"0x%08x\", \"signals\": \"0x%08x\", \"instinct_steps\": %d, "
          "\"categories\": %u, \"arena_bytes\": %lu",
-         steps, (unsigned)commands, (unsigned)signals, fired, (unsigned)R.ag.net.modules[0].kmeans.count, (unsigned long)bytes);
+         R.exp, steps, (unsigned)commands, (unsigned)signals, fired, (unsigned)categories, (unsigned long)bytes);
 #ifdef BOARD_CPU_HZ
   static const char *const names[IDRA_AGENT_STAGE_COUNT] = {"filters", "phylogenetic", "net", "motor"};
   uint64_t sum = 0;
@@ -248,14 +304,16 @@ static int run(const char *path, int steps, int print_only) {
 #endif
   printf("}\n");
   if (print_only) return 0;
-  int ok = commands == EXP1_COMMANDS && signals == EXP1_SIGNALS;
-  if (!ok) printf("agent_replay: MISMATCH, pinned commands 0x%08x, signals 0x%08x\n", EXP1_COMMANDS, EXP1_SIGNALS);
+  const uint32_t *pin = pinned[R.exp - 1];
+  int ok = commands == pin[0] && signals == pin[1];
+  if (!ok) printf("agent_replay: MISMATCH, pinned commands 0x%08x, signals 0x%08x\n", (unsigned)pin[0], (unsigned)pin[1]);
   return ok ? 0 : 1;
 }
 
 int main(int argc, char **argv) {
-  if (argc >= 4 && strcmp(argv[1], "exp1") == 0 && strcmp(argv[2], "train") == 0) return train(argv[3]);
-  if (argc >= 4 && strcmp(argv[1], "exp1") == 0 && strcmp(argv[2], "run") == 0) {
+  R.exp = argc >= 2 && strcmp(argv[1], "exp1") == 0 ? 1 : argc >= 2 && strcmp(argv[1], "exp2") == 0 ? 2 : 0;
+  if (R.exp && argc >= 4 && strcmp(argv[2], "train") == 0) return train(argv[3]);
+  if (R.exp && argc >= 4 && strcmp(argv[2], "run") == 0) {
     int steps = REPLAY_STEPS, print_only = 0;
     for (int i = 4; i < argc; i++) {
       if (strcmp(argv[i], "--print") == 0) {
@@ -269,6 +327,6 @@ int main(int argc, char **argv) {
     }
     return run(argv[3], steps, print_only);
   }
-  printf("usage: agent_replay exp1 train STATE | agent_replay exp1 run STATE [--print] [--steps N]\n");
+  printf("usage: agent_replay exp1|exp2 train STATE | agent_replay exp1|exp2 run STATE [--print] [--steps N]\n");
   return 2;
 }

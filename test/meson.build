@@ -14,11 +14,12 @@ else
   test('bitexact_fixed', bitexact_exe, suite : 'core')
 endif
 
-# The experiment-1 agent replayed through the library alone (agent_replay.c):
-# a native build trains it (exp1_state.bin at build time); the native build,
-# and a cross build given that state (-Dreplay_states=DIR), replay it and
-# check the command-stream checksums pinned on x86-64.
-replay_sources = files('agent_replay.c', 'replay_world.c')
+# The experiment-1 and -2 agents replayed through the library alone
+# (agent_replay.c): a native build trains them (test/exp*_state.bin, at build
+# time); the native build, and a cross build given those states
+# (-Dreplay_states=DIR), replay them and check the command-stream checksums
+# pinned on x86-64.
+replay_sources = files('agent_replay.c', 'replay_world.c', 'exp2_agent.c')
 if host_machine.system() == 'none'
   replay_exe = executable('agent_replay', replay_sources, name_suffix : 'elf',
     dependencies : [idra_dep['fixed'], board_dep['mps2-an386']])
@@ -26,18 +27,21 @@ else
   replay_exe = executable('agent_replay', replay_sources, dependencies : idra_dep['fixed'])
 endif
 replay_states = get_option('replay_states')
-if not meson.is_cross_build()
-  exp1_state = custom_target('exp1_state', output : 'exp1_state.bin', build_by_default : true,
-    command : [replay_exe, 'exp1', 'train', '@OUTPUT@'])
-  test('replay_exp1_fixed', replay_exe, args : ['exp1', 'run', exp1_state], suite : 'core')
-elif replay_states != '' and host_machine.system() == 'none'
-  test('replay_exp1_fixed', qemu_system_arm, suite : 'core', timeout : 300,
-    args : board_qemu['mps2-an386'] + ['-semihosting-config',
-      board_semihosting + ',arg=agent_replay,arg=exp1,arg=run,arg=' + replay_states / 'exp1_state.bin',
-      '-kernel', replay_exe])
-elif replay_states != ''
-  test('replay_exp1_fixed', replay_exe, args : ['exp1', 'run', replay_states / 'exp1_state.bin'], suite : 'core')
-endif
+foreach agent : ['exp1', 'exp2']
+  if not meson.is_cross_build()
+    state = custom_target(agent + '_state', output : agent + '_state.bin', build_by_default : true,
+      command : [replay_exe, agent, 'train', '@OUTPUT@'])
+    test('replay_' + agent + '_fixed', replay_exe, args : [agent, 'run', state], suite : 'core')
+  elif replay_states != '' and host_machine.system() == 'none'
+    test('replay_' + agent + '_fixed', qemu_system_arm, suite : 'core', timeout : 300,
+      args : board_qemu['mps2-an386'] + ['-semihosting-config',
+        board_semihosting + ',arg=agent_replay,arg=' + agent + ',arg=run,arg=' + replay_states / agent + '_state.bin',
+        '-kernel', replay_exe])
+  elif replay_states != ''
+    test('replay_' + agent + '_fixed', replay_exe, args : [agent, 'run', replay_states / agent + '_state.bin'],
+      suite : 'core')
+  endif
+endforeach
 
 if get_option('tests') == 'full'
   cmocka_dep = dependency('cmocka')

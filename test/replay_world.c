@@ -16,7 +16,7 @@ void replay_world_make(replay_world *w, char board, uint32_t seed) {
     /* one shape per cell of a 7 x 2 grid, jittered: shapes do not overlap */
     p->x = (int16_t)(46 + (i % 7) * 91 + (int)(next(&s) % 21) - 10);
     p->y = (int16_t)(60 + (i / 7) * 120 + (int)(next(&s) % 41) - 20);
-    if (board == 'B') {
+    if (board == 'B' || (board == 'C' && i % 3 == 0)) {
       p->kind = REPLAY_STAR;
       memcpy(p->rgb, saturated[next(&s) % 4], 3);
     } else {

@@ -5,7 +5,7 @@
  * doubles), so a frame is the same bytes wherever it is drawn; no panorama
  * buffer (a frame is drawn from the shape list), so a board needs only the
  * frame. Boards as in experiment 1 (thesis §5.1): A = black shapes of three
- * kinds, B = saturated stars. */
+ * kinds, B = saturated stars; C mixes them (experiment 2's view). */
 #ifndef IDRA_TEST_REPLAY_WORLD_H
 #define IDRA_TEST_REPLAY_WORLD_H
 
@@ -27,8 +27,8 @@ typedef struct replay_world {
   replay_shape shapes[REPLAY_SHAPES];
 } replay_world;
 
-/* Board 'A' (black squares, discs, diamonds) or 'B' (saturated stars), laid
- * out from seed. */
+/* Board 'A' (black squares, discs, diamonds), 'B' (saturated stars) or 'C'
+ * (A with every third shape a saturated star), laid out from seed. */
 void replay_world_make(replay_world *w, char board, uint32_t seed);
 
 /* The window's top-left corner for head targets (rad) in the box
