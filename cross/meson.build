@@ -27,3 +27,11 @@ board_semihosting = 'enable=on,target=native'
 test('board_exit_status', qemu_system_arm, suite : 'core', should_fail : true,
   args : board_qemu['mps2-an386'] + ['-semihosting-config', board_semihosting, '-kernel', executable('exit_status', 'exit_status.c', name_suffix : 'elf',
                                                 dependencies : board_dep['mps2-an386'])])
+
+# M4 instructions per call of the hot kernels (deterministic under -icount):
+# meson test -C build-m4 --benchmark --verbose
+benchmark('kernel_budget', qemu_system_arm, timeout : 120,
+  args : board_qemu['mps2-an386'] + ['-semihosting-config', board_semihosting, '-kernel',
+    executable('kernel_budget', 'kernel_budget.c', '../test/replay_world.c', name_suffix : 'elf',
+      include_directories : include_directories('../test'),
+      dependencies : [idra_dep['fixed'], board_dep['mps2-an386']])])

@@ -101,6 +101,28 @@ typedef struct replay {
 
 static replay R;
 
+/* Where each stage's instructions go (board only; zero on a host). The
+ * count starts once the frame is drawn (step_on). */
+typedef struct stage_clock {
+  uint64_t last, total[IDRA_AGENT_STAGE_COUNT];
+} stage_clock;
+static stage_clock clk;
+
+static uint64_t clock_now(void) {
+#ifdef BOARD_CPU_HZ
+  return icount_now();
+#else
+  return 0;
+#endif
+}
+
+static void stage_done(void *ctx, idra_agent_stage done) {
+  stage_clock *c = ctx;
+  uint64_t now = clock_now();
+  c->total[done] += now - c->last;
+  c->last = now;
+}
+
 static void desc_make(replay *r) {
   if (r->exp == 1) {
     exp1_desc(&r->d.agent, r->d.modules);
@@ -125,26 +147,6 @@ static void *alloc16(size_t n) {
 static int fail(const char *what, int rc) {
   printf("agent_replay: %s: %s\n", what, idra_strerror(rc));
   return 1;
-}
-
-/* Where each stage's instructions go (board only; zero on a host). */
-typedef struct stage_clock {
-  uint64_t last, total[IDRA_AGENT_STAGE_COUNT];
-} stage_clock;
-
-static uint64_t clock_now(void) {
-#ifdef BOARD_CPU_HZ
-  return icount_now();
-#else
-  return 0;
-#endif
-}
-
-static void stage_done(void *ctx, idra_agent_stage done) {
-  stage_clock *c = ctx;
-  uint64_t now = clock_now();
-  c->total[done] += now - c->last;
-  c->last = now;
 }
 
 static int init_agent(replay *r, idra_im_storage storage, int training, size_t *arena_bytes) {
@@ -181,6 +183,7 @@ static int step_on(replay *r, const replay_world *w, idra_motor_output *out) {
   replay_world_render(w, x0, y0, r->frame);
   idra_image img = idra_image_packed(r->frame, REPLAY_W, REPLAY_H, IDRA_PIXEL_RGB8);
   idra_agent_input in = {&img, r->q};
+  clk.last = clock_now();
   return idra_agent_step(&r->ag, &in, out);
 }
 
@@ -270,7 +273,6 @@ static int run(const char *path, int steps, int print_only) {
   if (rc != IDRA_OK) return fail("load", rc);
   free(blob);
   if (!trained(&R.ag)) return fail("the state is not a trained agent's", IDRA_ESTATE);
-  static stage_clock clk;
   R.ag.probe = stage_done;
   R.ag.probe_ctx = &clk;
   uint32_t commands = FNV_INIT, signals = FNV_INIT;
@@ -278,7 +280,6 @@ static int run(const char *path, int steps, int print_only) {
   int fired = 0; /* steps whose instinct fired (> 0.5): the replay exercises learning */
   for (int t = 0; t < steps; t++) {
     const replay_world *w = R.exp == 1 && t >= steps / 3 && t < 2 * steps / 3 ? &R.world[1] : &R.world[0];
-    clk.last = clock_now();
     rc = step_on(&R, w, &out);
     if (rc != IDRA_OK) return fail("step", rc);
     commands = apply(&R, &out, commands);
