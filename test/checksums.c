@@ -209,6 +209,37 @@ static uint32_t net_checksum(void) {
   return h;
 }
 
+/* The spectrum of single-channel input, which takes its own path: min(R, G,
+ * B) with nao_sim.ini's recentring and size cut on the RGB frame, and luma of
+ * a gray frame (its green channel). */
+static uint32_t spectrum_single_checksum(const uint8_t *rgb, int w, int h) {
+  static uint8_t gray_frame[160 * 120];
+  static _Alignas(16) uint8_t buf[80 * 1024];
+  static idra_s spec[288], blur[1024];
+  uint32_t hash = FNV_INIT;
+  for (int i = 0; i < w * h && i < 160 * 120; i++) gray_frame[i] = rgb[3 * i + 1];
+  for (int gray = 0; gray < 2; gray++) {
+    idra_arena a;
+    idra_lpspectrum sp;
+    idra_lpspectrum_params p = idra_lpspectrum_default_params((uint16_t)w, (uint16_t)h);
+    if (!gray) {
+      p.channel = IDRA_SPECTRUM_MIN_RGB;
+      p.recentre = IDRA_C(30);
+      p.size_rings = 24;
+      p.size_inside = 18;
+    }
+    idra_image img = gray ? idra_image_packed(gray_frame, (uint16_t)w, (uint16_t)h, IDRA_PIXEL_GRAY8)
+                          : idra_image_packed(rgb, (uint16_t)w, (uint16_t)h, IDRA_PIXEL_RGB8);
+    if (idra_arena_init(&a, buf, sizeof buf) != IDRA_OK || idra_lpspectrum_init(&sp, &p, &a) != IDRA_OK ||
+        idra_logpolar_spectrum(&sp, &img, spec) != IDRA_OK || idra_logpolar_blurred(&sp, &img, blur) != IDRA_OK)
+      return 0;
+    for (size_t i = 0; i < idra_lpspectrum_len(&sp); i++) hash = fnv(hash, spec[i]);
+    for (int i = 0; i < 1024; i++) hash = fnv(hash, blur[i]);
+    hash = fnv(fnv(fnv(hash, sp.shift_u), sp.shift_v), sp.edge);
+  }
+  return hash;
+}
+
 int compute_checksums(checksum_entry *out, int max) {
   int n = 0;
   idra_rng r;
@@ -370,10 +401,12 @@ int compute_checksums(checksum_entry *out, int max) {
   } else {
     h_lp = h_sp = h_ph = 0;
   }
+  uint32_t h_sp1 = spectrum_single_checksum(frame, FW, FH);
   PUT("logpolar", h_lp);
   PUT("spectrum", h_sp);
   PUT("phylo_gaze", h_ph);
   PUT("net_persist", net_checksum());
+  PUT("spectrum_1ch", h_sp1);
 #undef PUT
   return n;
 }
