@@ -6,6 +6,8 @@
  *                   copies on the unit sphere)
  *   gray_saturation idra_logpolar_gray_saturation, 160 x 120 RGB8, 32 x 32 cells
  *   spectrum        idra_logpolar_spectrum with nao_sim.ini's [filter spectrum]
+ *   blurred         idra_logpolar_blurred, the same filter (its first step:
+ *                   half-res image, recentring, every ring's blurred samples)
  *   ica_project     idra_ica_project, 32 x 1,024 (an untrained-shape model)
  * The frames are test/replay_world's board C. Prints one JSON line. */
 #include <stdio.h>
@@ -56,6 +58,7 @@ static int call_gray_saturation(void *f, const idra_image *img) {
   return idra_logpolar_gray_saturation(f, img, out_a, out_b);
 }
 static int call_spectrum(void *f, const idra_image *img) { return idra_logpolar_spectrum(f, img, out_a); }
+static int call_blurred(void *f, const idra_image *img) { return idra_logpolar_blurred(f, img, out_a); }
 
 static uint64_t per_frame(void *filter, filter_call call) {
   replay_world w;
@@ -71,7 +74,7 @@ static uint64_t per_frame(void *filter, filter_call call) {
   return total / FRAMES;
 }
 
-static uint64_t filters(int spectrum) {
+static uint64_t filters(filter_call spectrum) {
   idra_arena a;
   if (idra_arena_init(&a, arena_buf, sizeof arena_buf)) return 0;
   if (!spectrum) {
@@ -85,7 +88,7 @@ static uint64_t filters(int spectrum) {
   p.recentre = IDRA_C(30);
   p.size_rings = 24;
   p.size_inside = 18;
-  return idra_lpspectrum_init(&sp, &p, &a) ? 0 : per_frame(&sp, call_spectrum);
+  return idra_lpspectrum_init(&sp, &p, &a) ? 0 : per_frame(&sp, spectrum);
 }
 
 static uint64_t ica_project(void) {
@@ -102,8 +105,8 @@ static uint64_t ica_project(void) {
 }
 
 int main(void) {
-  printf("{\"kmeans_update\": %lu, \"gray_saturation\": %lu, \"spectrum\": %lu, \"ica_project\": %lu}\n",
-         (unsigned long)kmeans_update(), (unsigned long)filters(0), (unsigned long)filters(1),
-         (unsigned long)ica_project());
+  printf("{\"kmeans_update\": %lu, \"gray_saturation\": %lu, \"spectrum\": %lu, \"blurred\": %lu, \"ica_project\": %lu}\n",
+         (unsigned long)kmeans_update(), (unsigned long)filters(NULL), (unsigned long)filters(call_spectrum),
+         (unsigned long)filters(call_blurred), (unsigned long)ica_project());
   return 0;
 }

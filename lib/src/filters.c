@@ -647,37 +647,54 @@ size_t idra_lpspectrum_len(const idra_lpspectrum *sp) { return sp ? idra_lpspect
 
 static inline int32_t clamp_i32(int32_t v, int32_t lo, int32_t hi) { return v < lo ? lo : v > hi ? hi : v; }
 
+/* Single-channel input (a GRAY8 frame, or min(R, G, B) of an RGB one):
+ * the three packed fields would hold the same value F, so one 32-bit field
+ * carries the sums instead (F <= 255 * 2^10 after both passes) and
+ * luma_packed's result is luma_round(F * LUMA_KSUM): the same values as
+ * the packed path, in 32-bit arithmetic (a Cortex-M4 adds 64 bits in two
+ * instructions). */
+static int single_channel(const idra_lpspectrum *sp, const idra_image *img) {
+  return img->format != IDRA_PIXEL_RGB8 || sp->params.channel == IDRA_SPECTRUM_MIN_RGB;
+}
+
 /* Full-res row y (clamped into the frame) at the columns the decimation
  * needs (clamped), filtered horizontally at stride 2 into dst[0..su):
  * dst[u] is centred on x = 2u + 1/2. The filter is linear, so it runs on
- * packed RGB (a gray pixel is packed into all three fields) and luma is
- * taken once per half-res pixel; fields stay below 255 * 2^10 < 2^21. */
+ * packed RGB and luma is taken once per half-res pixel; fields stay below
+ * 255 * 2^10 < 2^21. Single-channel input: one uint32_t per pixel in dst. */
 static void decimate_row(const idra_lpspectrum *sp, const idra_image *img, int32_t y, uint64_t *dst) {
   const int32_t w1 = sp->params.geometry.width - 1, h1 = sp->params.geometry.height - 1;
-  const int rgb = img->format == IDRA_PIXEL_RGB8, ch = rgb ? 3 : 1;
+  const int rgb = img->format == IDRA_PIXEL_RGB8;
   const uint8_t *row = img->data + (size_t)clamp_i32(y, 0, h1) * img->stride;
-  uint64_t *l = sp->luma_row;
   const int32_t x_first = 2 * sp->u_min - (DECIM_TAPS / 2 - 1), n = 2 * (int32_t)sp->su + DECIM_TAPS - 2;
-  const uint64_t gray_fields = 1 | UINT64_C(1) << PACK_SHIFT | UINT64_C(1) << (2 * PACK_SHIFT);
+  if (single_channel(sp, img)) {
+    uint32_t *l = (uint32_t *)sp->luma_row, *d = (uint32_t *)dst;
+    for (int32_t t = 0; t < n; t++) {
+      int32_t x = clamp_i32(x_first + t, 0, w1);
+      if (rgb) { /* min(R, G, B) is not linear: taken per pixel */
+        const uint8_t *p = row + (size_t)x * 3;
+        uint8_t m = p[0] < p[1] ? p[0] : p[1];
+        l[t] = m < p[2] ? m : p[2];
+      } else {
+        l[t] = row[x];
+      }
+    }
+    for (int32_t u = 0; u < sp->su; u++) {
+      const uint32_t *q = l + 2 * u;
+      d[u] = q[0] + q[5] + 5 * (q[1] + q[4]) + 10 * (q[2] + q[3]);
+    }
+    return;
+  }
+  uint64_t *l = sp->luma_row;
   /* Columns left of, inside and right of the frame: only the edges clamp. */
   int32_t t_in = clamp_i32(-x_first, 0, n), t_out = clamp_i32(w1 + 1 - x_first, t_in, n);
-  if (rgb && sp->params.channel == IDRA_SPECTRUM_MIN_RGB) {
-    /* min(R, G, B) is not linear: taken per pixel, packed into all three
-     * fields like a gray pixel, so the filter and luma_packed below return it. */
-    for (int32_t t = 0; t < n; t++) {
-      const uint8_t *p = row + (size_t)clamp_i32(x_first + t, 0, w1) * 3;
-      uint8_t m = p[0] < p[1] ? p[0] : p[1];
-      l[t] = (m < p[2] ? m : p[2]) * gray_fields;
-    }
-  } else
   for (int32_t t = 0; t < n; t++) {
-    if (t == t_in && rgb) { /* the interior in one straight run */
+    if (t == t_in) { /* the interior in one straight run */
       const uint8_t *p = row + (size_t)(x_first + t) * 3;
       for (; t < t_out; t++, p += 3) l[t] = pack_rgb(p);
       if (t == n) break;
     }
-    const uint8_t *p = row + (size_t)clamp_i32(x_first + t, 0, w1) * (size_t)ch;
-    l[t] = rgb ? pack_rgb(p) : p[0] * gray_fields;
+    l[t] = pack_rgb(row + (size_t)clamp_i32(x_first + t, 0, w1) * 3);
   }
   for (int32_t u = 0; u < sp->su; u++) {
     const uint64_t *q = l + 2 * u;
@@ -692,7 +709,9 @@ static void decimate_row(const idra_lpspectrum *sp, const idra_image *img, int32
  * spectrum turned into false harmonics 4 and 8 on a circle. Q16 luma. */
 static void build_half_res(idra_lpspectrum *sp, const idra_image *img) {
   const size_t su = sp->su;
-  uint64_t *rows = sp->binom_rows; /* slot = (y - y_first) & (DECIM_SLOTS - 1) */
+  const int single = single_channel(sp, img);
+  const size_t row_bytes = su * (single ? sizeof(uint32_t) : sizeof(uint64_t));
+  uint64_t *rows = sp->binom_rows; /* slot = (y - y_first) & (DECIM_SLOTS - 1); row_bytes used of each */
   const int32_t y_first = 2 * sp->v_min - (DECIM_TAPS / 2 - 1);
   const int32_t h1 = sp->params.geometry.height - 1;
   int32_t last_y = INT32_MIN; /* frame row of the slot filled last */
@@ -703,7 +722,7 @@ static void build_half_res(idra_lpspectrum *sp, const idra_image *img) {
     uint64_t *dst_ = rows + (size_t)((rel) & (DECIM_SLOTS - 1)) * su;          \
     int32_t y_ = clamp_i32(y_first + (rel), 0, h1);                            \
     if (y_ == last_y)                                                          \
-      memcpy(dst_, last, su * sizeof *dst_);                                   \
+      memcpy(dst_, last, row_bytes);                                           \
     else                                                                       \
       decimate_row(sp, img, y_, dst_);                                         \
     last_y = y_;                                                               \
@@ -716,9 +735,18 @@ static void build_half_res(idra_lpspectrum *sp, const idra_image *img) {
     for (int32_t t = DECIM_TAPS - 2; t < DECIM_TAPS; t++) FILL_ROW(base + t);
     const uint64_t *r[DECIM_TAPS];
     for (int32_t t = 0; t < DECIM_TAPS; t++) r[t] = rows + (size_t)((base + t) & (DECIM_SLOTS - 1)) * su;
-    for (size_t u = 0; u < su; u++) {
-      uint64_t acc = r[0][u] + r[5][u] + 5 * (r[1][u] + r[4][u]) + 10 * (r[2][u] + r[3][u]);
-      *s++ = luma_packed(acc, 2 * DECIM_SHIFT);
+    if (single) {
+      const uint32_t *r0 = (const uint32_t *)r[0], *r1 = (const uint32_t *)r[1], *r2 = (const uint32_t *)r[2],
+                     *r3 = (const uint32_t *)r[3], *r4 = (const uint32_t *)r[4], *r5 = (const uint32_t *)r[5];
+      for (size_t u = 0; u < su; u++) {
+        uint32_t acc = r0[u] + r5[u] + 5 * (r1[u] + r4[u]) + 10 * (r2[u] + r3[u]);
+        *s++ = luma_round((uint64_t)acc * LUMA_KSUM, 2 * DECIM_SHIFT);
+      }
+    } else {
+      for (size_t u = 0; u < su; u++) {
+        uint64_t acc = r[0][u] + r[5][u] + 5 * (r[1][u] + r[4][u]) + 10 * (r[2][u] + r[3][u]);
+        *s++ = luma_packed(acc, 2 * DECIM_SHIFT);
+      }
     }
   }
 #undef FILL_ROW
