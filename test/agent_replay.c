@@ -5,6 +5,9 @@
  * prove the board computes what the host computes.
  *   exp1: the agent of config/nets/exp1.ini; each step's gaze targets place
  *         the next frame's window; boards A, B, A as in §5.1.
+ *   exp1s: the same with config/nets/exp1_spectrum.ini's module: on
+ *         nao_sim.ini's spectrum filter (min(R, G, B), recentred, 24 rings
+ *         cut about the shape's edge, 9 harmonics: 216 values), width 0.4.
  *   exp2: the agent of test/exp2_agent (preset best) on the 4 right-arm
  *         joints; each step's movement, integrated (idra_profile_integrate),
  *         gives the next joint state, whose first two joints place the
@@ -49,7 +52,7 @@ enum { REPLAY_TRAIN = 500, REPLAY_STEPS = 300 };
 
 /* Pinned on x86-64 (agent_replay AGENT run STATE --print after a deliberate
  * change of a fixed-point result or of the replay): commands, signals. */
-static const uint32_t pinned[2][2] = {{0x868bcf76u, 0x0861e7bfu}, {0xc77e0db2u, 0x0b6dd758u}};
+static const uint32_t pinned[3][2] = {{0x868bcf76u, 0x0861e7bfu}, {0xc77e0db2u, 0x0b6dd758u}, {0x8a8206d4u, 0x853e3418u}};
 
 /* The experiment-1 agent of config/nets/exp1.ini as a static description
  * (the daemon fills the same from INI): log-polar gray and saturation, the
@@ -85,12 +88,30 @@ static void exp1_desc(idra_agent_desc *d, idra_net_module_desc *m) {
   d->motor.n_behaviors = 1;
 }
 
+/* exp1s: the module on nao_sim.ini's [filter spectrum] (exp1_spectrum.ini). */
+static void spectrum_feed(idra_agent_desc *d, idra_net_module_desc *m) {
+  idra_lpspectrum_params *sp = &d->spectrum;
+  *sp = idra_lpspectrum_default_params(REPLAY_W, REPLAY_H);
+  sp->channel = IDRA_SPECTRUM_MIN_RGB;
+  sp->recentre = IDRA_C(30);
+  sp->size_rings = 24;
+  sp->size_inside = 18;
+  const uint32_t len = (uint32_t)idra_lpspectrum_params_len(sp);
+  d->filters = (1u << IDRA_FILTER_LOGPOLAR_SATURATION) | (1u << IDRA_FILTER_LOGPOLAR_SPECTRUM);
+  d->net.filter_len[IDRA_FILTER_LOGPOLAR_GRAY] = 0;
+  d->net.filter_len[IDRA_FILTER_LOGPOLAR_SPECTRUM] = len;
+  m->inputs[0] = (idra_net_input){IDRA_NET_FROM_FILTER, IDRA_FILTER_LOGPOLAR_SPECTRUM, len, 0};
+  m->params = idra_im_default_params(len);
+  m->params.ica.seed = 1;
+  m->params.kmeans.width = IDRA_C(0.4);
+}
+
 /* The NAO's right arm (RShoulderPitch, RShoulderRoll, RElbowYaw, RElbowRoll), rad (NOTES.md). */
 static const idra_s arm_lo[4] = {IDRA_C(-2.0857), IDRA_C(-1.3265), IDRA_C(-2.0857), IDRA_C(0.0349)};
 static const idra_s arm_hi[4] = {IDRA_C(2.0857), IDRA_C(0.3142), IDRA_C(2.0857), IDRA_C(1.5446)};
 
 typedef struct replay {
-  int exp;               /* 1 or 2 */
+  int exp;               /* 1, 2, or 3 for exp1s */
   exp2_desc d;           /* exp1 uses d.agent and d.modules[0] */
   idra_agent ag;
   replay_world world[2]; /* exp1: boards A and B; exp2: board C (world[0]) */
@@ -100,6 +121,7 @@ typedef struct replay {
 } replay;
 
 static replay R;
+static const char *const agent_names[3] = {"exp1", "exp2", "exp1s"};
 
 /* Where each stage's instructions go (board only; zero on a host). The
  * count starts once the frame is drawn (step_on). */
@@ -124,8 +146,9 @@ static void stage_done(void *ctx, idra_agent_stage done) {
 }
 
 static void desc_make(replay *r) {
-  if (r->exp == 1) {
+  if (r->exp != 2) {
     exp1_desc(&r->d.agent, r->d.modules);
+    if (r->exp == 3) spectrum_feed(&r->d.agent, r->d.modules);
     r->d.modules[0].params.train_samples = REPLAY_TRAIN;
     replay_world_make(&r->world[0], 'A', 1);
     replay_world_make(&r->world[1], 'B', 2);
@@ -174,7 +197,7 @@ static int init_agent(replay *r, idra_im_storage storage, int training, size_t *
  * two joints (exp2) point, then the agent. */
 static int step_on(replay *r, const replay_world *w, idra_motor_output *out) {
   int x0, y0;
-  if (r->exp == 1) {
+  if (r->exp != 2) {
     const idra_gaze_params *g = &r->d.agent.motor.behaviors[0].gaze;
     replay_window(r->yaw, r->pitch, g->yaw_min, g->yaw_max, g->pitch_min, g->pitch_max, &x0, &y0);
   } else {
@@ -191,7 +214,7 @@ static int step_on(replay *r, const replay_world *w, idra_motor_output *out) {
  * Returns the commands checksum h updated with what was commanded. */
 static uint32_t apply(replay *r, const idra_motor_output *out, uint32_t h) {
   const idra_motor_command *c = &out->commands[0];
-  if (r->exp == 1) {
+  if (r->exp != 2) {
     r->yaw = c->targets[0], r->pitch = c->targets[1];
     return fnv(fnv(h, r->yaw), r->pitch);
   }
@@ -224,7 +247,7 @@ static int train(const char *path) {
   idra_motor_output out;
   for (int i = 0; !trained(&R.ag); i++) {
     if (i > 8 * REPLAY_TRAIN) return fail("training did not end", IDRA_ESTATE);
-    if (R.exp == 1) { /* ICA samples at uniformly random gazes (DESIGN §6), not along the walk */
+    if (R.exp != 2) { /* ICA samples at uniformly random gazes (DESIGN §6), not along the walk */
       R.yaw = idra_rng_uniform(&rng, g->yaw_min, g->yaw_max);
       R.pitch = idra_rng_uniform(&rng, g->pitch_min, g->pitch_max);
     }
@@ -242,7 +265,7 @@ static int train(const char *path) {
     printf("agent_replay: cannot write %s\n", path);
     return 1;
   }
-  printf("agent_replay: exp%d trained, %lu bytes of state in %s\n", R.exp, (unsigned long)len, path);
+  printf("agent_replay: %s trained, %lu bytes of state in %s\n", agent_names[R.exp - 1], (unsigned long)len, path);
   return 0;
 }
 
@@ -279,7 +302,7 @@ static int run(const char *path, int steps, int print_only) {
   idra_motor_output out;
   int fired = 0; /* steps whose instinct fired (> 0.5): the replay exercises learning */
   for (int t = 0; t < steps; t++) {
-    const replay_world *w = R.exp == 1 && t >= steps / 3 && t < 2 * steps / 3 ? &R.world[1] : &R.world[0];
+    const replay_world *w = R.exp != 2 && t >= steps / 3 && t < 2 * steps / 3 ? &R.world[1] : &R.world[0];
     rc = step_on(&R, w, &out);
     if (rc != IDRA_OK) return fail("step", rc);
     commands = apply(&R, &out, commands);
@@ -290,9 +313,9 @@ static int run(const char *path, int steps, int print_only) {
   }
   uint32_t categories = 0;
   for (uint32_t k = 0; k < R.ag.net.n_modules; k++) categories += R.ag.net.modules[k].kmeans.count;
-  printf("{\"agent\": \"exp%d\", \"steps\": %d, \"commands\": \"0x%08x\", \"signals\": \"0x%08x\", \"instinct_steps\": %d, "
+  printf("{\"agent\": \"%s\", \"steps\": %d, \"commands\": \"0x%08x\", \"signals\": \"0x%08x\", \"instinct_steps\": %d, "
          "\"categories\": %u, \"arena_bytes\": %lu",
-         R.exp, steps, (unsigned)commands, (unsigned)signals, fired, (unsigned)categories, (unsigned long)bytes);
+         agent_names[R.exp - 1], steps, (unsigned)commands, (unsigned)signals, fired, (unsigned)categories, (unsigned long)bytes);
 #ifdef BOARD_CPU_HZ
   static const char *const names[IDRA_AGENT_STAGE_COUNT] = {"filters", "phylogenetic", "net", "motor"};
   uint64_t sum = 0;
@@ -312,7 +335,8 @@ static int run(const char *path, int steps, int print_only) {
 }
 
 int main(int argc, char **argv) {
-  R.exp = argc >= 2 && strcmp(argv[1], "exp1") == 0 ? 1 : argc >= 2 && strcmp(argv[1], "exp2") == 0 ? 2 : 0;
+  for (int k = 0; k < 3 && argc >= 2; k++)
+    if (strcmp(argv[1], agent_names[k]) == 0) R.exp = k + 1;
   if (R.exp && argc >= 4 && strcmp(argv[2], "train") == 0) return train(argv[3]);
   if (R.exp && argc >= 4 && strcmp(argv[2], "run") == 0) {
     int steps = REPLAY_STEPS, print_only = 0;
@@ -328,6 +352,6 @@ int main(int argc, char **argv) {
     }
     return run(argv[3], steps, print_only);
   }
-  printf("usage: agent_replay exp1|exp2 train STATE | agent_replay exp1|exp2 run STATE [--print] [--steps N]\n");
+  printf("usage: agent_replay exp1|exp2|exp1s train STATE | agent_replay exp1|exp2|exp1s run STATE [--print] [--steps N]\n");
   return 2;
 }

@@ -14,11 +14,11 @@ else
   test('bitexact_fixed', bitexact_exe, suite : 'core')
 endif
 
-# The experiment-1 and -2 agents replayed through the library alone
-# (agent_replay.c): a native build trains them (test/exp*_state.bin, at build
-# time); the native build, and a cross build given those states
-# (-Dreplay_states=DIR), replay them and check the command-stream checksums
-# pinned on x86-64.
+# The experiment-1 (gray and spectrum feeds) and -2 agents replayed through
+# the library alone (agent_replay.c): a native build trains them
+# (test/exp*_state.bin, at build time); the native build, and a cross build
+# given those states (-Dreplay_states=DIR), replay them and check the
+# command-stream checksums pinned on x86-64.
 replay_sources = files('agent_replay.c', 'replay_world.c', 'exp2_agent.c')
 if host_machine.system() == 'none'
   replay_exe = executable('agent_replay', replay_sources, name_suffix : 'elf',
@@ -27,7 +27,7 @@ else
   replay_exe = executable('agent_replay', replay_sources, dependencies : idra_dep['fixed'])
 endif
 replay_states = get_option('replay_states')
-foreach agent : ['exp1', 'exp2']
+foreach agent : ['exp1', 'exp2', 'exp1s']
   if not meson.is_cross_build()
     state = custom_target(agent + '_state', output : agent + '_state.bin', build_by_default : true,
       command : [replay_exe, agent, 'train', '@OUTPUT@'])
