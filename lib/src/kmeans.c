@@ -85,9 +85,13 @@ static km_d2 d2_clamped(const idra_s *a, const idra_s *b, uint32_t n) {
 }
 
 /* Elements summed between two checks of the partial-distance search. It
- * pays off in the integer build (about 1.5x at -O2); the float build's
- * vectorised kernel is faster in one piece, so it checks only at the end. */
-#if IDRA_SCALAR_FIXED
+ * pays off in scalar integer code (about 1.5x at -O2, and on a Cortex-M4).
+ * Where the compiler has a vector widening multiply (SSE4.1's pmuldq, so
+ * -march=native on x86-64) the whole vector in one vectorised piece is
+ * faster: 128 x 32 updates went from 0.65x to 0.37x the naive double loop
+ * on AVX2. The float build's vectorised kernel is faster in one piece too.
+ * The sums are exact, so the result is the same either way. */
+#if IDRA_SCALAR_FIXED && !defined(__SSE4_1__)
 #define KM_BLOCK 16u
 #else
 #define KM_BLOCK IDRA_KMEANS_MAX_DIM
