@@ -27,6 +27,11 @@
  *   ... run STATE --print           prints only, whatever the checksums
  *   ... run STATE --steps N         N frames instead (implies --print: the
  *                                   pinned checksums are REPLAY_STEPS's)
+ *   ... run STATE --in-place        the modules in IDRA_IM_STORAGE_IN_PLACE:
+ *                                   the ICA rows are read from the loaded state
+ *   ... run flash                   (board images linked with the state,
+ *                                   REPLAY_STATE_IN_FLASH) the state in flash,
+ *                                   in place
  *
  * The state is read whole (the board reads it over semihosting). */
 #include <stdio.h>
@@ -49,6 +54,11 @@
 #endif
 
 enum { REPLAY_TRAIN = 500, REPLAY_STEPS = 300 };
+
+#ifdef REPLAY_STATE_IN_FLASH
+/* The native build's state, linked into the image (replay_state.S). */
+extern const uint8_t replay_state[], replay_state_end[];
+#endif
 
 /* Pinned on x86-64 (agent_replay AGENT run STATE --print after a deliberate
  * change of a fixed-point result or of the replay): commands, signals. */
@@ -117,10 +127,16 @@ typedef struct replay {
   replay_world world[2]; /* exp1: boards A and B; exp2: board C (world[0]) */
   idra_s yaw, pitch;     /* exp1: the head's targets, rad */
   idra_s q[4];           /* exp2: the arm's joints, rad */
-  uint8_t frame[REPLAY_W * REPLAY_H * 3];
+  uint8_t *frame;        /* REPLAY_W x REPLAY_H RGB8 */
 } replay;
 
 static replay R;
+/* On a board, in the core-only memory (cross/board/sections.ld .ccm): the
+ * SRAM holds the agent's arena (malloc) and the rest. */
+#ifdef BOARD_CPU_HZ
+__attribute__((section(".ccm")))
+#endif
+static uint8_t frame[REPLAY_W * REPLAY_H * 3];
 static const char *const agent_names[3] = {"exp1", "exp2", "exp1s"};
 
 /* Where each stage's instructions go (board only; zero on a host). The
@@ -160,11 +176,26 @@ static void desc_make(replay *r) {
   }
 }
 
-/* malloc'ed and 16-byte aligned (the library's arenas ask for it); never freed: the process ends. */
+#ifdef REPLAY_POOL_BYTES
+/* A small board's arenas come from .bss, so that its linker regions count
+ * them (an agent that does not fit fails the link, not the run). */
+static _Alignas(16) uint8_t pool[REPLAY_POOL_BYTES];
+static size_t pool_used;
+#endif
+
+/* 16-byte aligned (the library's arenas ask for it), from the pool or
+ * malloc; never freed: the process ends. */
 static void *alloc16(size_t n) {
+#ifdef REPLAY_POOL_BYTES
+  n = (n + 15) & ~(size_t)15;
+  if (n > sizeof pool - pool_used) return NULL;
+  pool_used += n;
+  return pool + pool_used - n;
+#else
   uint8_t *p = malloc(n + 16);
   if (!p) return NULL;
   return p + (16 - ((uintptr_t)p & 15));
+#endif
 }
 
 static int fail(const char *what, int rc) {
@@ -284,17 +315,24 @@ static uint8_t *read_file(const char *path, size_t *len) {
   return buf;
 }
 
-static int run(const char *path, int steps, int print_only) {
+static int run(const char *path, int steps, int print_only, int in_place) {
   size_t bytes, len;
-  if (init_agent(&R, IDRA_IM_STORAGE_RUN, 0, &bytes)) return 1;
-  uint8_t *blob = read_file(path, &len);
+  const uint8_t *blob;
+#ifdef REPLAY_STATE_IN_FLASH
+  if (strcmp(path, "flash") == 0) {
+    blob = replay_state;
+    len = (size_t)(replay_state_end - replay_state);
+    in_place = 1;
+  } else
+#endif
+  blob = read_file(path, &len); /* kept: in-place storage reads it */
   if (!blob) {
     printf("agent_replay: cannot read %s\n", path);
     return 1;
   }
+  if (init_agent(&R, in_place ? IDRA_IM_STORAGE_IN_PLACE : IDRA_IM_STORAGE_RUN, 0, &bytes)) return 1;
   int rc = idra_agent_load(&R.ag, blob, len);
   if (rc != IDRA_OK) return fail("load", rc);
-  free(blob);
   if (!trained(&R.ag)) return fail("the state is not a trained agent's", IDRA_ESTATE);
   R.ag.probe = stage_done;
   R.ag.probe_ctx = &clk;
@@ -335,14 +373,17 @@ static int run(const char *path, int steps, int print_only) {
 }
 
 int main(int argc, char **argv) {
+  R.frame = frame;
   for (int k = 0; k < 3 && argc >= 2; k++)
     if (strcmp(argv[1], agent_names[k]) == 0) R.exp = k + 1;
   if (R.exp && argc >= 4 && strcmp(argv[2], "train") == 0) return train(argv[3]);
   if (R.exp && argc >= 4 && strcmp(argv[2], "run") == 0) {
-    int steps = REPLAY_STEPS, print_only = 0;
+    int steps = REPLAY_STEPS, print_only = 0, in_place = 0;
     for (int i = 4; i < argc; i++) {
       if (strcmp(argv[i], "--print") == 0) {
         print_only = 1;
+      } else if (strcmp(argv[i], "--in-place") == 0) {
+        in_place = 1;
       } else if (strcmp(argv[i], "--steps") == 0 && i + 1 < argc && atoi(argv[i + 1]) > 0) {
         steps = atoi(argv[++i]);
         print_only = 1;
@@ -350,8 +391,8 @@ int main(int argc, char **argv) {
         break;
       }
     }
-    return run(argv[3], steps, print_only);
+    return run(argv[3], steps, print_only, in_place);
   }
-  printf("usage: agent_replay exp1|exp2|exp1s train STATE | agent_replay exp1|exp2|exp1s run STATE [--print] [--steps N]\n");
+  printf("usage: agent_replay exp1|exp2|exp1s train STATE | agent_replay exp1|exp2|exp1s run STATE [--print] [--steps N] [--in-place]\n");
   return 2;
 }

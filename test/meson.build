@@ -32,6 +32,7 @@ foreach agent : ['exp1', 'exp2', 'exp1s']
     state = custom_target(agent + '_state', output : agent + '_state.bin', build_by_default : true,
       command : [replay_exe, agent, 'train', '@OUTPUT@'])
     test('replay_' + agent + '_fixed', replay_exe, args : [agent, 'run', state], suite : 'core')
+    test('replay_' + agent + '_in_place', replay_exe, args : [agent, 'run', state, '--in-place'], suite : 'core')
   elif replay_states != '' and host_machine.system() == 'none'
     test('replay_' + agent + '_fixed', qemu_system_arm, suite : 'core', timeout : 300,
       args : board_qemu['mps2-an386'] + ['-semihosting-config',
@@ -42,6 +43,21 @@ foreach agent : ['exp1', 'exp2', 'exp1s']
       suite : 'core')
   endif
 endforeach
+# netduinoplus2 (an STM32F405's memory): the experiment-1 agent with its
+# state linked into flash (cross/board/state_blob.S, assembled here so that a
+# new state reassembles it) and read in place (IDRA_IM_STORAGE_IN_PLACE).
+if replay_states != '' and host_machine.system() == 'none'
+  state_obj = custom_target('exp1_state_flash', output : 'exp1_state_flash.o',
+    input : [files('../cross/board/state_blob.S'), replay_states / 'exp1_state.bin'],
+    command : [meson.get_compiler('c').cmd_array(), '-mcpu=cortex-m4', '-mthumb', '-mfpu=fpv4-sp-d16',
+               '-mfloat-abi=hard', '-DREPLAY_STATE_FILE="@INPUT1@"', '-c', '@INPUT0@', '-o', '@OUTPUT@'])
+  replay_flash_exe = executable('agent_replay_netduinoplus2', replay_sources, state_obj, name_suffix : 'elf',
+    c_args : ['-DREPLAY_STATE_IN_FLASH', '-DREPLAY_POOL_BYTES=81920'], # the agent's 81,731 arena bytes
+    dependencies : [idra_dep['fixed'], board_dep['netduinoplus2']])
+  test('replay_exp1_netduinoplus2', qemu_system_arm, suite : 'core', timeout : 300,
+    args : board_qemu['netduinoplus2'] + ['-semihosting-config',
+      board_semihosting + ',arg=agent_replay,arg=exp1,arg=run,arg=flash', '-kernel', replay_flash_exe])
+endif
 
 if get_option('tests') == 'full'
   cmocka_dep = dependency('cmocka')

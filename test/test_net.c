@@ -1,8 +1,9 @@
 /* The module network: validation of every kind of bad description (with
  * the offending module and link), evaluation order, feedback reading the
  * previous step, signal links, layer-by-layer training and progress, step
- * errors, output and telemetry, sizing. */
+ * errors, output and telemetry, sizing, in-place storage. */
 #include "im_fixture.h"
+#include "idra/persist.h"
 
 enum { DIM = 16, COMPS = 4, CATS = 6, SAMPLES = 120 };
 
@@ -242,6 +243,39 @@ static void layer_by_layer_training(void **state) {
   assert_true(tm.relevant == idra_max(tm.phylogenetic, tm.ontogenetic));
   assert_int_equal(idra_net_telemetry_get(&net, 3, &tm), IDRA_EINVAL);
   assert_int_equal(net.steps, 2 * SAMPLES + 60);
+  /* in-place storage: the ICA rows are read from the loaded blob, which is
+   * then all the model takes beyond a smaller arena; the same steps follow */
+  {
+    static _Alignas(16) uint8_t blob[1 << 16], in_place_buf[1 << 16], run_buf[1 << 18];
+    size_t blob_len = 0, run_bytes = 0, in_place_bytes = 0;
+    assert_int_equal(idra_net_save_blob(&net, blob + 4, sizeof blob - 4, &blob_len), IDRA_OK);
+    assert_int_equal(idra_net_bytes(&d, IDRA_IM_STORAGE_RUN, &run_bytes), IDRA_OK);
+    assert_int_equal(idra_net_bytes(&d, IDRA_IM_STORAGE_IN_PLACE, &in_place_bytes), IDRA_OK);
+    assert_true(in_place_bytes < run_bytes);
+    idra_arena a, ra;
+    static idra_net rom, run;
+    assert_true(run_bytes <= sizeof run_buf);
+    assert_int_equal(idra_arena_init(&a, in_place_buf, in_place_bytes), IDRA_OK);
+    assert_int_equal(idra_arena_init(&ra, run_buf, run_bytes), IDRA_OK);
+    assert_int_equal(idra_net_init(&rom, &d, IDRA_IM_STORAGE_IN_PLACE, &a, NULL), IDRA_OK);
+    assert_int_equal(idra_net_init(&run, &d, IDRA_IM_STORAGE_RUN, &ra, NULL), IDRA_OK);
+    assert_int_equal(idra_net_load_blob(&rom, blob + 4, blob_len), IDRA_OK);
+    assert_int_equal(idra_net_load_blob(&run, blob + 4, blob_len), IDRA_OK);
+    for (uint32_t i = 0; i < 3; i++) {
+      const uint8_t *rows = (const uint8_t *)rom.modules[i].ica.ic;
+      assert_true(rows > blob && rows < blob + 4 + blob_len); /* in place */
+    }
+    fx_source t1 = s1, t2 = s2;
+    for (int t = 0; t < 5; t++) {
+      views_of(&t1, &t2, v);
+      assert_int_equal(idra_net_step(&run, v, S(0.9)), IDRA_OK);
+      assert_int_equal(idra_net_step(&rom, v, S(0.9)), IDRA_OK);
+      assert_memory_equal(run.modules[2].activations, rom.modules[2].activations, CATS * sizeof(idra_s));
+    }
+    /* the rows must be 4-byte aligned where they are read */
+    memmove(blob + 5, blob + 4, blob_len);
+    assert_int_equal(idra_net_load_blob(&rom, blob + 5, blob_len), IDRA_EINVAL);
+  }
   /* step errors change nothing */
   views_of(&s1, &s2, v);
   v[IDRA_FILTER_JOINT_VECTOR].data = NULL;

@@ -1,6 +1,7 @@
 /* Sections of every board image (INCLUDEd by the board's script, which
- * defines the regions FLASH and RAM, and STACK_SIZE). Overflowing a region
- * fails the link. */
+ * defines the regions FLASH, RAM and CCM, and STACK_SIZE). Overflowing a
+ * region fails the link. Section .ccm (zeroed at reset, like .bss) is for
+ * what the core alone touches. */
 ENTRY(Reset_Handler)
 
 SECTIONS
@@ -31,6 +32,13 @@ SECTIONS
     . = ALIGN(8);
     __bss_end = .;
   } > RAM
+
+  .ccm (NOLOAD) : ALIGN(8) {
+    __ccm_start = .;
+    *(.ccm .ccm.*)
+    . = ALIGN(8);
+    __ccm_end = .;
+  } > CCM
 
   /* The stack right above .bss (what --print-memory-usage counts is then
    * .data + .bss + stack); the heap (newlib's malloc, test harness only)

@@ -1,14 +1,16 @@
 /* Cortex-M4 reset: the vector table, C runtime set-up (.data copied from
- * flash, .bss zeroed, FPU enabled: the library's float build and the hard-
- * float ABI need it), then (C has no constructors to run) main(argc, argv) with the semihosting command
- * line, and its return value as QEMU's exit status. */
+ * flash, .bss and .ccm zeroed, FPU enabled: the library's float build and
+ * the hard-float ABI need it), then main(argc, argv) with the semihosting
+ * command line (C has no constructors to run), and its return value as
+ * QEMU's exit status. */
 #include <stdint.h>
 #include <stdlib.h>
 
 #include "icount.h"
 #include "semihost.h"
 
-extern uint32_t __data_load[], __data_start[], __data_end[], __bss_start[], __bss_end[], __stack_top[];
+extern uint32_t __data_load[], __data_start[], __data_end[], __bss_start[], __bss_end[], __ccm_start[], __ccm_end[],
+    __stack_top[];
 int main(int argc, char **argv);
 void Reset_Handler(void);
 void Fault_Handler(void);
@@ -16,6 +18,7 @@ void Fault_Handler(void);
 void Reset_Handler(void) {
   for (uint32_t *s = __data_load, *d = __data_start; d < __data_end;) *d++ = *s++;
   for (uint32_t *d = __bss_start; d < __bss_end;) *d++ = 0;
+  for (uint32_t *d = __ccm_start; d < __ccm_end;) *d++ = 0;
   volatile uint32_t *cpacr = (volatile uint32_t *)0xE000ED88u;
   *cpacr |= 0xFu << 20; /* CP10, CP11: full access */
   __asm__ volatile("dsb\n\tisb" ::: "memory");

@@ -551,34 +551,40 @@ static void *take(take_ctx *t, size_t count, size_t elem) {
   return ptr;
 }
 
-/* The model's arrays, from t. */
-static void model_layout(idra_ica_model *m, const idra_ica_params *p, take_ctx *t) {
+/* The model's arrays, from t (the IC rows unless they live elsewhere). */
+static void model_layout(idra_ica_model *m, const idra_ica_params *p, int in_place, take_ctx *t) {
   m->mean = take(t, p->dim, sizeof(idra_s));
-  m->ic = take(t, (size_t)p->max_components * p->dim, sizeof(idra_s));
+  m->ic = in_place ? NULL : take(t, (size_t)p->max_components * p->dim, sizeof(idra_s));
   m->ic_shift = take(t, p->max_components, sizeof(int32_t));
   m->offset = take(t, p->max_components, sizeof(idra_acc));
 }
 
-int idra_ica_model_bytes(const idra_ica_params *p, size_t *bytes) {
+int idra_ica_model_bytes(const idra_ica_params *p, size_t *bytes) { return idra_ica_model_bytes_in_place(p, 0, bytes); }
+
+int idra_ica_model_bytes_in_place(const idra_ica_params *p, int in_place, size_t *bytes) {
   int rc = idra_ica_params_check(p);
   if (rc != IDRA_OK) return rc;
   if (!bytes) return IDRA_EINVAL;
   take_ctx t = {NULL, 0, 0};
   idra_ica_model m;
-  model_layout(&m, p, &t);
+  model_layout(&m, p, in_place, &t);
   if (t.err) return t.err;
   *bytes = t.total;
   return IDRA_OK;
 }
 
 int idra_ica_model_init(idra_ica_model *m, const idra_ica_params *p, idra_arena *a) {
+  return idra_ica_model_init_in_place(m, p, 0, a);
+}
+
+int idra_ica_model_init_in_place(idra_ica_model *m, const idra_ica_params *p, int in_place, idra_arena *a) {
   int rc = idra_ica_params_check(p);
   if (rc != IDRA_OK) return rc;
   if (!m || !a) return IDRA_EINVAL;
   idra_arena_mark_t mark = idra_arena_mark(a);
   take_ctx t = {a, 0, 0};
   idra_ica_model tmp;
-  model_layout(&tmp, p, &t);
+  model_layout(&tmp, p, in_place, &t);
   if (t.err) {
     idra_arena_reset(a, mark);
     return t.err;

@@ -44,14 +44,21 @@ int idra_im_params_check(const idra_im_params *p) {
   return IDRA_OK;
 }
 
+int idra_im_storage_valid(idra_im_storage storage) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  if (storage == IDRA_IM_STORAGE_IN_PLACE) return 1;
+#endif
+  return storage == IDRA_IM_STORAGE_RUN || storage == IDRA_IM_STORAGE_TRAINING;
+}
+
 int idra_im_bytes(const idra_im_params *p, idra_im_storage storage, size_t *bytes) {
   if (!bytes) return IDRA_EINVAL;
   int rc = idra_im_params_check(p);
   if (rc != IDRA_OK) return rc;
-  if (storage != IDRA_IM_STORAGE_RUN && storage != IDRA_IM_STORAGE_TRAINING) return IDRA_EINVAL;
+  if (!idra_im_storage_valid(storage)) return IDRA_EINVAL;
   idra_im_params d = derived(p);
   size_t total = 0, part = 0;
-  if ((rc = idra_ica_model_bytes(&d.ica, &part)) != IDRA_OK) return rc;
+  if ((rc = idra_ica_model_bytes_in_place(&d.ica, storage == IDRA_IM_STORAGE_IN_PLACE, &part)) != IDRA_OK) return rc;
   if ((rc = idra_arena_size_add(&total, part, 0)) != IDRA_OK) return rc;
   if ((rc = idra_arena_size_add(&total, idra_kmeans_bytes(&d.kmeans), 0)) != IDRA_OK) return rc;
   if ((rc = idra_arena_size_add(&total, idra_ontogenetic_bytes(&d.ontogenetic), 0)) != IDRA_OK) return rc;
@@ -85,7 +92,7 @@ int idra_im_init(idra_im *im, const idra_im_params *p, idra_im_storage storage, 
   im->params = d;
   im->storage = storage;
   im->phase = IDRA_IM_COLLECTING;
-  rc = idra_ica_model_init(&im->ica, &d.ica, a);
+  rc = idra_ica_model_init_in_place(&im->ica, &d.ica, storage == IDRA_IM_STORAGE_IN_PLACE, a);
   if (rc == IDRA_OK) rc = idra_ontogenetic_init(&im->ontogenetic, &d.ontogenetic, a);
   if (rc == IDRA_OK) {
     im->kmeans_block_bytes = idra_kmeans_bytes(&d.kmeans);

@@ -204,7 +204,7 @@ int idra_net_init(idra_net *net, const idra_net_desc *d, idra_im_storage storage
                   idra_net_error *err) {
   int rc = idra_net_validate(d, err);
   if (rc != IDRA_OK) return rc;
-  if (!net || !a || (storage != IDRA_IM_STORAGE_RUN && storage != IDRA_IM_STORAGE_TRAINING)) return IDRA_EINVAL;
+  if (!net || !a || !idra_im_storage_valid(storage)) return IDRA_EINVAL;
   idra_arena_mark_t mark = idra_arena_mark(a);
   memset(net, 0, sizeof *net);
   net->n_modules = d->n_modules;

@@ -439,10 +439,19 @@ static int im_chunk(idra_im *im, idra_persist_chunk *c, int apply) {
   uint32_t k = idra_persist_get_u32(c);
   if (c->err || k == 0 || k > m->capacity) return IDRA_ECORRUPT;
   if (idra_persist_remaining(c) < 4 * d + (size_t)k * (4 * d + 12)) return IDRA_ECORRUPT;
+  /* In-place storage reads the rows where they are: the saved little-endian
+   * words are the target's own (idra_im_storage_valid), if aligned. */
+  const uint8_t *rows = c->data + c->pos + 4 * d;
+  if (im->storage == IDRA_IM_STORAGE_IN_PLACE && ((uintptr_t)rows & 3u) != 0) return IDRA_EINVAL;
   if (apply) {
     m->n_components = k;
     idra_persist_get_s(c, m->mean, d);
-    idra_persist_get_s(c, m->ic, (size_t)k * d);
+    if (im->storage == IDRA_IM_STORAGE_IN_PLACE) {
+      m->ic = (idra_s *)(uintptr_t)rows; /* never written: a module in this storage cannot train */
+      idra_persist_get_s(c, NULL, (size_t)k * d);
+    } else {
+      idra_persist_get_s(c, m->ic, (size_t)k * d);
+    }
   } else {
     for (size_t j = 0; j < d; j++) {
       idra_s v;

@@ -157,11 +157,21 @@ int idra_ica_params_check(const idra_ica_params *p) IDRA_MUST_CHECK;
 /* Arena bytes idra_ica_model_init takes for p (alignment padding included). */
 int idra_ica_model_bytes(const idra_ica_params *p, size_t *bytes) IDRA_MUST_CHECK;
 
+/* The same for a model whose IC rows live outside the arena (in_place = 1:
+ * idra_ica_model_init_in_place; in_place = 0 is idra_ica_model_bytes). */
+int idra_ica_model_bytes_in_place(const idra_ica_params *p, int in_place, size_t *bytes) IDRA_MUST_CHECK;
+
 /* Arena bytes one idra_ica_train call with these params may take as scratch. */
 int idra_ica_workspace_bytes(const idra_ica_params *p, size_t *bytes) IDRA_MUST_CHECK;
 
 /* Takes the model's storage from a (IDRA_ENOMEM if too small); the model is empty (0 components). */
 int idra_ica_model_init(idra_ica_model *m, const idra_ica_params *p, idra_arena *a) IDRA_MUST_CHECK;
+
+/* The same without the IC rows (in_place = 1): m->ic stays NULL until the
+ * caller points it at rows it keeps, e.g. a saved state in a board's flash
+ * (idra/im.h IDRA_IM_STORAGE_IN_PLACE). in_place = 0 is idra_ica_model_init. */
+int idra_ica_model_init_in_place(idra_ica_model *m, const idra_ica_params *p, int in_place, idra_arena *a)
+    IDRA_MUST_CHECK;
 
 /* Trains m on data[n_samples * p->dim] (row-major, not modified), scratch from
  * ws (restored on return). Returns IDRA_OK, IDRA_ENOCONV (model installed from

@@ -79,6 +79,11 @@ typedef enum idra_im_full {
 typedef enum idra_im_storage {
   IDRA_IM_STORAGE_RUN = 0,      /* trained model only (loaded from saved state) */
   IDRA_IM_STORAGE_TRAINING = 1, /* model plus train_samples x input_dim sample storage */
+  IDRA_IM_STORAGE_IN_PLACE = 2, /* run storage whose ICA rows (4 x components x input_dim bytes: 128 KiB
+                                 * in experiment 1) are read in place from the saved state it was loaded
+                                 * from (a board's flash): that blob must be 4-byte aligned and stay
+                                 * unchanged while the module runs; little-endian targets only (the
+                                 * saved byte order), IDRA_EINVAL elsewhere */
 } idra_im_storage;
 
 /* Where a module is in its life. */
@@ -140,6 +145,9 @@ idra_im_params idra_im_default_params(uint32_t input_dim);
 /* Checks every field (size fields of the sub-parameters are ignored):
  * IDRA_OK, IDRA_EINVAL or IDRA_ERANGE (sizes past the capacity limits). */
 int idra_im_params_check(const idra_im_params *p) IDRA_MUST_CHECK;
+
+/* 1 if this build accepts storage (IN_PLACE: little-endian targets only). */
+int idra_im_storage_valid(idra_im_storage storage);
 
 /* Arena bytes idra_im_init takes for p with the given storage. */
 int idra_im_bytes(const idra_im_params *p, idra_im_storage storage, size_t *bytes) IDRA_MUST_CHECK;
