@@ -2,9 +2,10 @@
 # The longer board check (issue 18): the experiment-1 (gray and spectrum
 # feeds) and experiment-2 agents replayed through the library alone for STEPS
 # frames (default 3000) on x86-64, on aarch64 under qemu-user and on the
-# emulated Cortex-M4 (mps2-an386), from the states the native build trained;
-# fails unless the three command-stream and signal checksums agree, and
-# prints the M4's instructions per step of each stage.
+# emulated Cortex-M4 (mps2-an386; experiment 1 also on netduinoplus2, its
+# state in flash), from the states the native build trained; fails unless
+# the command-stream and signal checksums agree, and prints the M4's
+# instructions per step of each stage.
 # scripts/test.sh runs the short version (300 frames, pinned checksums).
 # Usage: scripts/board-check.sh [STEPS]; build folders NATIVE (build),
 # AARCH64 (build-aarch64), M4 (build-m4), configured here if missing.
@@ -22,7 +23,7 @@ ninja -C "$native" test/agent_replay test/exp1_state.bin test/exp1s_state.bin te
 ninja -C "$aarch64" test/agent_replay >/dev/null
 [ -f "$m4/build.ninja" ] || meson_configure "$m4" --cross-file cross/arm-none-eabi.ini -Dtests=bitexact -Dtools=false \
   -Dbuildtype=release -Db_staticpic=false -Dreplay_states="$states"
-ninja -C "$m4" test/agent_replay.elf >/dev/null
+ninja -C "$m4" test/agent_replay.elf test/agent_replay_netduinoplus2.elf >/dev/null
 
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
@@ -34,18 +35,12 @@ for agent in exp1 exp1s exp2; do
   semihosting="enable=on,target=native,arg=agent_replay$(printf ',arg=%s' "${run[@]}")"
   qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none -icount shift=0 \
     -semihosting-config "$semihosting" -kernel "$m4/test/agent_replay.elf" >"$out/cortex-m4.json"
-  python3 - "$out"/x86-64.json "$out"/aarch64.json "$out"/cortex-m4.json <<'PY' || status=1
-import json, os, sys
-runs = {os.path.basename(p)[:-5]: json.load(open(p)) for p in sys.argv[1:]}
-agent = runs["x86-64"]["agent"]
-for name, r in runs.items():
-    print(f"  {agent} {name:10s} {r['steps']} steps: commands {r['commands']}, signals {r['signals']}, "
-          f"{r['categories']} categories, arena {r['arena_bytes']} bytes")
-ips = runs["cortex-m4"]["instructions_per_step"]
-print(f"  {agent} cortex-m4 instructions per step: " + ", ".join(f"{k} {v}" for k, v in ips.items()))
-same = len({(r["commands"], r["signals"]) for r in runs.values()}) == 1
-print(f"board-check: {agent}: " + ("the three platforms agree" if same else "MISMATCH between platforms"))
-sys.exit(0 if same else 1)
-PY
+  rm -f "$out/netduinoplus2.json"
+  if [ "$agent" = exp1 ]; then
+    qemu-system-arm -M netduinoplus2 -nographic -monitor none -serial none -icount shift=0 \
+      -semihosting-config "enable=on,target=native,arg=agent_replay,arg=exp1,arg=run,arg=flash,arg=--steps,arg=$steps" \
+      -kernel "$m4/test/agent_replay_netduinoplus2.elf" >"$out/netduinoplus2.json"
+  fi
+  python3 scripts/lib/replay_compare.py "$out"/*.json || status=1
 done
 exit $status
