@@ -292,7 +292,9 @@ static int train(const char *path) {
   int rc = blob ? idra_agent_save(&R.ag, &origin, blob, cap, &len) : IDRA_ENOMEM;
   if (rc != IDRA_OK) return fail("save", rc);
   FILE *f = fopen(path, "wb");
-  if (!f || fwrite(blob, 1, len, f) != len || fclose(f) != 0) {
+  int written = f && fwrite(blob, 1, len, f) == len;
+  free(blob);
+  if (!f || fclose(f) != 0 || !written) {
     printf("agent_replay: cannot write %s\n", path);
     return 1;
   }
@@ -315,9 +317,11 @@ static uint8_t *read_file(const char *path, size_t *len) {
   return buf;
 }
 
+/* The loaded state, kept for the process (in-place storage reads it). */
+static const uint8_t *blob;
+
 static int run(const char *path, int steps, int print_only, int in_place) {
   size_t bytes, len;
-  const uint8_t *blob;
 #ifdef REPLAY_STATE_IN_FLASH
   if (strcmp(path, "flash") == 0) {
     blob = replay_state;
