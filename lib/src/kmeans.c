@@ -89,7 +89,8 @@ static km_d2 d2_clamped(const idra_s *a, const idra_s *b, uint32_t n) {
  * Where the compiler has a vector widening multiply (SSE4.1's pmuldq, so
  * -march=native on x86-64) the whole vector in one vectorised piece is
  * faster: 128 x 32 updates went from 0.65x to 0.37x the naive double loop
- * on AVX2. The float build's vectorised kernel is faster in one piece too.
+ * on AVX2 (nearest_of then takes four centroids at a time). The float
+ * build's vectorised kernel is faster in one piece too.
  * The sums are exact, so the result is the same either way. */
 #if IDRA_SCALAR_FIXED && !defined(__SSE4_1__)
 #define KM_BLOCK 16u
@@ -229,11 +230,43 @@ void idra_kmeans_clear(idra_kmeans *km) {
 /* Nearest of the first n centroids by squared distance. Ties go to prefer
  * when it is among the nearest (batch: a point keeps its cluster), else to
  * the lowest index; prefer = UINT32_MAX for none. */
+#if IDRA_SCALAR_FIXED && defined(__SSE4_1__)
+/* Squared distances of x to the four consecutive in-range centroids at c:
+ * four sums in one vectorised pass over x (the online update 128 x 32 went
+ * from 0.6x to 0.44x the naive double loop on AVX2). */
+static inline void d2_four(const idra_s *x, const idra_s *c, uint32_t dim, km_d2 d[4]) {
+  uint64_t s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  for (uint32_t j = 0; j < dim; j++) {
+    s0 += square_diff(x[j], c[j]);
+    s1 += square_diff(x[j], c[dim + j]);
+    s2 += square_diff(x[j], c[2 * dim + j]);
+    s3 += square_diff(x[j], c[3 * dim + j]);
+  }
+  d[0] = s0, d[1] = s1, d[2] = s2, d[3] = s3;
+}
+#endif
+
 static uint32_t nearest_of(const idra_s *centroids, uint32_t n, uint32_t dim, const idra_s *x, int fast,
                            uint32_t prefer, km_d2 *best_d2) {
-  uint32_t best = 0;
+  uint32_t best = 0, i = 0;
   km_d2 bd = KM_D2_MAX;
-  for (uint32_t i = 0; i < n; i++) {
+#if IDRA_SCALAR_FIXED && defined(__SSE4_1__)
+  /* Full distances four at a time, taken in index order by the same rule as
+   * below: the same choice (the search below only skips losers early).
+   * GCC 12 vectorises the four sums well only when it knows dim is small:
+   * 0.96x the naive loop without the bound, 0.44x with it. */
+  if (fast && dim <= 64)
+    for (; i + 4 <= n; i += 4) {
+      km_d2 d[4];
+      d2_four(x, centroids + (size_t)i * dim, dim, d);
+      for (uint32_t k = 0; k < 4; k++)
+        if (d[k] < bd || (d[k] == bd && i + k == prefer)) {
+          bd = d[k];
+          best = i + k;
+        }
+    }
+#endif
+  for (; i < n; i++) {
     /* Partial distance search: a centroid is left as soon as its running
      * sum exceeds the best so far (the result is that of a full search). */
     km_d2 d = d2_bounded(x, centroids + (size_t)i * dim, dim, fast, bd);
