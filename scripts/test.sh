@@ -5,9 +5,10 @@
 #   2. an install of the library used by a consumer through pkg-config;
 #   3. the same suites under AddressSanitizer + UndefinedBehaviorSanitizer;
 #   4. the Cortex-M4F cross build and its no-malloc/no-stdio/no-OS link check;
-#   5. the bit-exactness checksums and the experiment-1 agent replay
-#      (command-stream checksums) built for aarch64 and run under qemu-user,
-#      and for the Cortex-M4 and run on an emulated board (qemu-system-arm);
+#   5. the bit-exactness checksums and the replays of the experiment-1 and -2
+#      agents (command-stream checksums) built for aarch64 and run under
+#      qemu-user, and for the Cortex-M4 and run on emulated boards
+#      (qemu-system-arm: mps2-an386, netduinoplus2);
 #   6. the libFuzzer targets of the LCM decoders (clang), each for a fixed
 #      time (FUZZ_SECONDS, default 20 s for what idra-sim receives, half that
 #      for the other types).
@@ -74,7 +75,7 @@ scripts/cross-check.sh build-arm | sed 's/^/  /'
 passed=$((passed + 1))
 
 echo "aarch64 bit-exactness under qemu-user"
-# replay_states: the experiment-1 state the native build trained (test/agent_replay.c).
+# replay_states: the agents' states the native build trained (test/agent_replay.c).
 meson_configure build-aarch64 --cross-file cross/aarch64-linux-gnu.ini -Dtests=bitexact -Dtools=false \
   -Dreplay_states="$PWD/build/test" "${werror[@]}"
 ninja -C build-aarch64 >/dev/null
