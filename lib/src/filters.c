@@ -653,6 +653,11 @@ static inline int32_t clamp_i32(int32_t v, int32_t lo, int32_t hi) { return v < 
  * luma_packed's result is luma_round(F * LUMA_KSUM): the same values as
  * the packed path, in 32-bit arithmetic (a Cortex-M4 adds 64 bits in two
  * instructions). */
+static inline uint32_t min_rgb(const uint8_t *p) {
+  uint8_t m = p[0] < p[1] ? p[0] : p[1];
+  return m < p[2] ? m : p[2];
+}
+
 static int single_channel(const idra_lpspectrum *sp, const idra_image *img) {
   return img->format != IDRA_PIXEL_RGB8 || sp->params.channel == IDRA_SPECTRUM_MIN_RGB;
 }
@@ -667,17 +672,18 @@ static void decimate_row(const idra_lpspectrum *sp, const idra_image *img, int32
   const int rgb = img->format == IDRA_PIXEL_RGB8;
   const uint8_t *row = img->data + (size_t)clamp_i32(y, 0, h1) * img->stride;
   const int32_t x_first = 2 * sp->u_min - (DECIM_TAPS / 2 - 1), n = 2 * (int32_t)sp->su + DECIM_TAPS - 2;
+  /* Columns left of, inside and right of the frame: only the edges clamp. */
+  const int32_t t_in = clamp_i32(-x_first, 0, n), t_out = clamp_i32(w1 + 1 - x_first, t_in, n);
   if (single_channel(sp, img)) {
     uint32_t *l = (uint32_t *)sp->luma_row, *d = (uint32_t *)dst;
     for (int32_t t = 0; t < n; t++) {
-      int32_t x = clamp_i32(x_first + t, 0, w1);
-      if (rgb) { /* min(R, G, B) is not linear: taken per pixel */
-        const uint8_t *p = row + (size_t)x * 3;
-        uint8_t m = p[0] < p[1] ? p[0] : p[1];
-        l[t] = m < p[2] ? m : p[2];
-      } else {
-        l[t] = row[x];
+      if (t == t_in && rgb) { /* the interior in one straight run; min(R, G, B) is not linear: per pixel */
+        const uint8_t *p = row + (size_t)(x_first + t) * 3;
+        for (; t < t_out; t++, p += 3) l[t] = min_rgb(p);
+        if (t == n) break;
       }
+      int32_t x = clamp_i32(x_first + t, 0, w1);
+      l[t] = rgb ? min_rgb(row + (size_t)x * 3) : row[x];
     }
     for (int32_t u = 0; u < sp->su; u++) {
       const uint32_t *q = l + 2 * u;
@@ -686,8 +692,6 @@ static void decimate_row(const idra_lpspectrum *sp, const idra_image *img, int32
     return;
   }
   uint64_t *l = sp->luma_row;
-  /* Columns left of, inside and right of the frame: only the edges clamp. */
-  int32_t t_in = clamp_i32(-x_first, 0, n), t_out = clamp_i32(w1 + 1 - x_first, t_in, n);
   for (int32_t t = 0; t < n; t++) {
     if (t == t_in) { /* the interior in one straight run */
       const uint8_t *p = row + (size_t)(x_first + t) * 3;
