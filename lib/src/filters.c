@@ -737,6 +737,14 @@ static void build_half_res(idra_lpspectrum *sp, const idra_image *img) {
   for (int32_t v = 0; v < sp->sv; v++) {
     int32_t base = 2 * v; /* rows base .. base + 5, relative to y_first */
     for (int32_t t = DECIM_TAPS - 2; t < DECIM_TAPS; t++) FILL_ROW(base + t);
+    /* A row whose taps all read the frame's top (or bottom) row, after
+     * another such: the same values, copied (the recentring reach widens
+     * the box by up to 15 rows on each side). */
+    if (v > 0 && (y_first + base + DECIM_TAPS - 1 <= 0 || y_first + base - 2 >= h1)) {
+      memcpy(s, s - su, su * sizeof *s);
+      s += su;
+      continue;
+    }
     const uint64_t *r[DECIM_TAPS];
     for (int32_t t = 0; t < DECIM_TAPS; t++) r[t] = rows + (size_t)((base + t) & (DECIM_SLOTS - 1)) * su;
     if (single) {
