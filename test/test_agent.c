@@ -61,6 +61,18 @@ static uint32_t world_step(idra_agent *ag, toy_arm *arm, idra_motor_output *out)
   return fnv1a_u32(h, (uint32_t)c->movement);
 }
 
+/* What an idra_agent_probe saw. */
+typedef struct stage_log {
+  int n;
+  idra_agent_stage stages[2 * IDRA_AGENT_STAGE_COUNT];
+} stage_log;
+
+static void log_stage(void *ctx, idra_agent_stage done) {
+  stage_log *l = ctx;
+  if (l->n < 2 * IDRA_AGENT_STAGE_COUNT) l->stages[l->n] = done;
+  l->n++;
+}
+
 static void modes_and_progress(void **state) {
   (void)state;
   idra_rng wr;
@@ -117,6 +129,16 @@ static void modes_and_progress(void **state) {
   assert_int_equal(r.ag.motor.slots[0].table.picks[0] + r.ag.motor.slots[0].table.picks[1] +
                        r.ag.motor.slots[0].table.picks[2],
                    20);
+  /* the stage probe: called once per stage, in order, then not at all when unset */
+  stage_log log = {0, {0}};
+  r.ag.probe = log_stage;
+  r.ag.probe_ctx = &log;
+  world_step(&r.ag, &arm, &out);
+  assert_int_equal(log.n, IDRA_AGENT_STAGE_COUNT);
+  for (int k = 0; k < IDRA_AGENT_STAGE_COUNT; k++) assert_int_equal(log.stages[k], k);
+  r.ag.probe = NULL;
+  world_step(&r.ag, &arm, &out);
+  assert_int_equal(log.n, IDRA_AGENT_STAGE_COUNT);
   rig_free(&r);
 }
 
