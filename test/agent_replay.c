@@ -56,7 +56,7 @@
 enum { REPLAY_TRAIN = 500, REPLAY_STEPS = 300 };
 
 #ifdef REPLAY_STATE_IN_FLASH
-/* The native build's state, linked into the image (replay_state.S). */
+/* The native build's state, linked into the image (cross/board/state_blob.S). */
 extern const uint8_t replay_state[], replay_state_end[];
 #endif
 
