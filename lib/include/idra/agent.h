@@ -136,7 +136,8 @@ typedef struct idra_agent {
 } idra_agent;
 
 /* Arena bytes idra_agent_init takes for desc with the given net storage
- * (TRAINING for an agent that trains, RUN for one loaded from saved state). */
+ * (TRAINING for an agent that trains, RUN for one loaded from saved state,
+ * IN_PLACE for one whose ICA rows stay in the blob it loads: idra/im.h). */
 int idra_agent_bytes(const idra_agent_desc *desc, idra_im_storage storage, size_t *bytes) IDRA_MUST_CHECK;
 
 /* Workspace bytes the training needs (the largest of the net's ICA scratch
