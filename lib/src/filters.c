@@ -804,12 +804,24 @@ static void blur_ring(idra_lpspectrum *sp, uint16_t ring, int32_t *dst) {
     const uint16_t *wy = sp->weights + (size_t)sp->phase[2 * c + 1] * taps;
     int32_t acc = 0;
     if (taps == 9) { /* the default window, written out: -O2 does not unroll */
+#if defined(__SSE4_1__) && defined(__GNUC__) && !defined(__clang__)
+      /* x86 with SSE4.1's pmulld: eight taps of a row in one vectorised
+       * loop (kept a loop: unrolled, it is scalar code), a quarter off the
+       * spectrum; on a Cortex-M4 the written-out row is faster. */
+      for (size_t b = 0; b < 9; b++, s += su) {
+        int32_t row = wx[8] * s[8];
+#pragma GCC unroll 1
+        for (size_t a = 0; a < 8; a++) row += (int32_t)wx[a] * s[a];
+        acc += (int32_t)wy[b] * ((row + BLUR_ONE / 2) >> 12);
+      }
+#else
 #define ROW9(r)                                                                                                   \
   ((wx[0] * (r)[0] + wx[1] * (r)[1] + wx[2] * (r)[2] + wx[3] * (r)[3] + wx[4] * (r)[4] + wx[5] * (r)[5] +          \
     wx[6] * (r)[6] + wx[7] * (r)[7] + wx[8] * (r)[8] + BLUR_ONE / 2) >>                                           \
    12)
       for (size_t b = 0; b < 9; b++, s += su) acc += (int32_t)wy[b] * ROW9(s);
 #undef ROW9
+#endif
     } else {
       for (size_t b = 0; b < taps; b++, s += su) {
         int32_t row = 0;
