@@ -2,9 +2,62 @@
 # _fixed or _float. The bit-exactness test has no CMocka dependency so that
 # cross builds (aarch64 under qemu-user) can run it too.
 
-bitexact_exe = executable('bitexact', 'bitexact.c', 'checksums.c',
-  dependencies : idra_dep['fixed'])
-test('bitexact_fixed', bitexact_exe, suite : 'core')
+if host_machine.system() == 'none'
+  # Cortex-M4: a bare-metal image on the emulated mps2-an386 (cross/meson.build).
+  bitexact_exe = executable('bitexact', 'bitexact.c', 'checksums.c', name_suffix : 'elf',
+    dependencies : [idra_dep['fixed'], board_dep['mps2-an386']])
+  test('bitexact_fixed', qemu_system_arm, suite : 'core', timeout : 120,
+    args : board_qemu['mps2-an386'] + ['-semihosting-config', board_semihosting, '-kernel', bitexact_exe])
+else
+  bitexact_exe = executable('bitexact', 'bitexact.c', 'checksums.c',
+    dependencies : idra_dep['fixed'])
+  test('bitexact_fixed', bitexact_exe, suite : 'core')
+endif
+
+# The experiment-1 (gray and spectrum feeds) and -2 agents replayed through
+# the library alone (agent_replay.c): a native build trains them
+# (test/exp*_state.bin, at build time); the native build, and a cross build
+# given those states (-Dreplay_states=DIR), replay them and check the
+# command-stream checksums pinned on x86-64.
+replay_sources = files('agent_replay.c', 'replay_world.c', 'exp2_agent.c')
+if host_machine.system() == 'none'
+  replay_exe = executable('agent_replay', replay_sources, name_suffix : 'elf',
+    dependencies : [idra_dep['fixed'], board_dep['mps2-an386']])
+else
+  replay_exe = executable('agent_replay', replay_sources, dependencies : idra_dep['fixed'])
+endif
+replay_states = get_option('replay_states')
+foreach agent : ['exp1', 'exp2', 'exp1s']
+  if not meson.is_cross_build()
+    state = custom_target(agent + '_state', output : agent + '_state.bin', build_by_default : true,
+      command : [replay_exe, agent, 'train', '@OUTPUT@'])
+    test('replay_' + agent + '_fixed', replay_exe, args : [agent, 'run', state], suite : 'core')
+    test('replay_' + agent + '_in_place', replay_exe, args : [agent, 'run', state, '--in-place'], suite : 'core')
+  elif replay_states != '' and host_machine.system() == 'none'
+    test('replay_' + agent + '_fixed', qemu_system_arm, suite : 'core', timeout : 300,
+      args : board_qemu['mps2-an386'] + ['-semihosting-config',
+        board_semihosting + ',arg=agent_replay,arg=' + agent + ',arg=run,arg=' + replay_states / agent + '_state.bin',
+        '-kernel', replay_exe])
+  elif replay_states != ''
+    test('replay_' + agent + '_fixed', replay_exe, args : [agent, 'run', replay_states / agent + '_state.bin'],
+      suite : 'core')
+  endif
+endforeach
+# netduinoplus2 (an STM32F405's memory): the experiment-1 agent with its
+# state linked into flash (cross/board/state_blob.S, assembled here so that a
+# new state reassembles it) and read in place (IDRA_IM_STORAGE_IN_PLACE).
+if replay_states != '' and host_machine.system() == 'none'
+  state_obj = custom_target('exp1_state_flash', output : 'exp1_state_flash.o',
+    input : [files('../cross/board/state_blob.S'), replay_states / 'exp1_state.bin'],
+    command : [meson.get_compiler('c').cmd_array(), '-mcpu=cortex-m4', '-mthumb', '-mfpu=fpv4-sp-d16',
+               '-mfloat-abi=hard', '-DREPLAY_STATE_FILE="@INPUT1@"', '-c', '@INPUT0@', '-o', '@OUTPUT@'])
+  replay_flash_exe = executable('agent_replay_netduinoplus2', replay_sources, state_obj, name_suffix : 'elf',
+    c_args : ['-DREPLAY_STATE_IN_FLASH', '-DREPLAY_POOL_BYTES=81920'], # the agent's 81,731 arena bytes
+    dependencies : [idra_dep['fixed'], board_dep['netduinoplus2']])
+  test('replay_exp1_netduinoplus2', qemu_system_arm, suite : 'core', timeout : 300,
+    args : board_qemu['netduinoplus2'] + ['-semihosting-config',
+      board_semihosting + ',arg=agent_replay,arg=exp1,arg=run,arg=flash', '-kernel', replay_flash_exe])
+endif
 
 if get_option('tests') == 'full'
   cmocka_dep = dependency('cmocka')

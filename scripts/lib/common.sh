@@ -1,11 +1,11 @@
-# Shared by the scripts and the test scripts that run lcm-logger (sourced, not run).
+# Shared by the scripts and the test scripts (sourced, not run): packages, meson setup, progress.
 
 # Debian packages the project needs (../shared/NOTES.md lists why each).
 IDRA_PACKAGES=(
   meson ninja-build pkg-config gcc g++ python3
   libode-dev libccd-dev libopencv-dev libglib2.0-dev libosmesa6-dev libinih-dev libcmocka-dev
   liblcm-dev liblcm-bin liblcm-java
-  gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-aarch64-linux-gnu qemu-user
+  gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-aarch64-linux-gnu qemu-user qemu-system-arm
   clang python3-matplotlib iproute2 util-linux
   xvfb x11-apps graphviz default-jdk
 )

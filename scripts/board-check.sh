@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The longer board check (issue 18): the experiment-1 (gray and spectrum
+# feeds) and experiment-2 agents replayed through the library alone for STEPS
+# frames (default 3000) on x86-64, on aarch64 under qemu-user and on the
+# emulated Cortex-M4 (mps2-an386; experiment 1 also on netduinoplus2, its
+# state in flash), from the states the native build trained; fails unless
+# the command-stream and signal checksums agree, and prints the M4's
+# instructions per step of each stage.
+# scripts/test.sh runs the short version (300 frames, pinned checksums).
+# Usage: scripts/board-check.sh [STEPS]; build folders NATIVE (build),
+# AARCH64 (build-aarch64), M4 (build-m4), configured here if missing.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+. scripts/lib/common.sh
+steps=${1:-3000}
+native=${NATIVE:-build} aarch64=${AARCH64:-build-aarch64} m4=${M4:-build-m4}
+states="$PWD/$native/test"
+
+[ -f "$native/build.ninja" ] || meson_configure "$native" -Dtests=bitexact -Dtools=false
+ninja -C "$native" test/agent_replay test/exp1_state.bin test/exp1s_state.bin test/exp2_state.bin >/dev/null
+[ -f "$aarch64/build.ninja" ] || meson_configure "$aarch64" --cross-file cross/aarch64-linux-gnu.ini -Dtests=bitexact \
+  -Dtools=false -Dreplay_states="$states"
+ninja -C "$aarch64" test/agent_replay >/dev/null
+[ -f "$m4/build.ninja" ] || meson_configure "$m4" --cross-file cross/arm-none-eabi.ini -Dtests=bitexact -Dtools=false \
+  -Dbuildtype=release -Db_staticpic=false -Dreplay_states="$states"
+ninja -C "$m4" test/agent_replay.elf test/agent_replay_netduinoplus2.elf >/dev/null
+
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+status=0
+for agent in exp1 exp1s exp2; do
+  run=("$agent" run "$states/${agent}_state.bin" --steps "$steps")
+  "$native/test/agent_replay" "${run[@]}" >"$out/x86-64.json"
+  qemu-aarch64 -L /usr/aarch64-linux-gnu "$aarch64/test/agent_replay" "${run[@]}" >"$out/aarch64.json"
+  semihosting="enable=on,target=native,arg=agent_replay$(printf ',arg=%s' "${run[@]}")"
+  qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none -icount shift=0 \
+    -semihosting-config "$semihosting" -kernel "$m4/test/agent_replay.elf" >"$out/cortex-m4.json"
+  rm -f "$out/netduinoplus2.json"
+  if [ "$agent" = exp1 ]; then
+    qemu-system-arm -M netduinoplus2 -nographic -monitor none -serial none -icount shift=0 \
+      -semihosting-config "enable=on,target=native,arg=agent_replay,arg=exp1,arg=run,arg=flash,arg=--steps,arg=$steps" \
+      -kernel "$m4/test/agent_replay_netduinoplus2.elf" >"$out/netduinoplus2.json"
+  fi
+  python3 scripts/lib/replay_compare.py "$out"/*.json || status=1
+done
+exit $status

@@ -1,0 +1,402 @@
+/* The experiment-1 and experiment-2 agents replayed through the library
+ * alone (no daemon, no LCM) on the frames of test/replay_world, closed loop.
+ * The same source runs on x86-64, aarch64 (qemu-user) and the emulated
+ * Cortex-M4 (cross/board), fixed build: equal command-stream checksums there
+ * prove the board computes what the host computes.
+ *   exp1: the agent of config/nets/exp1.ini; each step's gaze targets place
+ *         the next frame's window; boards A, B, A as in §5.1.
+ *   exp1s: the same with config/nets/exp1_spectrum.ini's module: on
+ *         nao_sim.ini's spectrum filter (min(R, G, B), recentred, 24 rings
+ *         cut about the shape's edge, 9 harmonics: 216 values), width 0.4.
+ *   exp2: the agent of test/exp2_agent (preset best) on the 4 right-arm
+ *         joints; each step's movement, integrated (idra_profile_integrate),
+ *         gives the next joint state, whose first two joints place the
+ *         window on board C.
+ *
+ *   agent_replay AGENT train STATE  trains the agent (every module and the
+ *                                   motor on REPLAY_TRAIN samples; exp1's ICA
+ *                                   on views of board A at uniformly random
+ *                                   gazes) and writes its saved state (a host
+ *                                   does this)
+ *   agent_replay AGENT run STATE    loads STATE into an agent in run storage,
+ *                                   replays REPLAY_STEPS frames, prints one JSON
+ *                                   line (the checksums; on a board the
+ *                                   instructions per step of each stage) and
+ *                                   fails unless the checksums are the pinned
+ *                                   x86-64 ones
+ *   ... run STATE --print           prints only, whatever the checksums
+ *   ... run STATE --steps N         N frames instead (implies --print: the
+ *                                   pinned checksums are REPLAY_STEPS's)
+ *   ... run STATE --in-place        the modules in IDRA_IM_STORAGE_IN_PLACE:
+ *                                   the ICA rows are read from the loaded state
+ *   ... run flash                   (board images linked with the state,
+ *                                   REPLAY_STATE_IN_FLASH) the state in flash,
+ *                                   in place
+ *
+ * The state is read whole (the board reads it over semihosting). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "exp2_agent.h"
+#include "fnv.h"
+#include "idra/agent.h"
+#include "idra/gaze.h"
+#include "idra/profile.h"
+#include "idra/rng.h"
+#include "replay_world.h"
+
+#if !IDRA_SCALAR_FIXED
+#error "agent_replay pins fixed-point results: build it against the fixed library"
+#endif
+#ifdef BOARD_CPU_HZ
+#include "icount.h"
+#endif
+
+enum { REPLAY_TRAIN = 500, REPLAY_STEPS = 300 };
+
+#ifdef REPLAY_STATE_IN_FLASH
+/* The native build's state, linked into the image (cross/board/state_blob.S). */
+extern const uint8_t replay_state[], replay_state_end[];
+#endif
+
+/* Pinned on x86-64 (agent_replay AGENT run STATE --print after a deliberate
+ * change of a fixed-point result or of the replay): commands, signals. */
+static const uint32_t pinned[3][2] = {{0x868bcf76u, 0x0861e7bfu}, {0xc77e0db2u, 0x0b6dd758u}, {0x8a8206d4u, 0x853e3418u}};
+
+/* The experiment-1 agent of config/nets/exp1.ini as a static description
+ * (the daemon fills the same from INI): log-polar gray and saturation, the
+ * saturation instinct, one module on gray (idra_im_default_params: the
+ * experiment-1 settings), Hebbian source relevant, the gaze walk in the NAO
+ * head box. */
+static void exp1_desc(idra_agent_desc *d, idra_net_module_desc *m) {
+  memset(d, 0, sizeof *d);
+  memset(m, 0, sizeof *m);
+  d->filters = (1u << IDRA_FILTER_LOGPOLAR_GRAY) | (1u << IDRA_FILTER_LOGPOLAR_SATURATION);
+  d->logpolar = idra_logpolar_default_params(REPLAY_W, REPLAY_H);
+  d->phylogenetic = idra_phylogenetic_default_params();
+  m->name = "im1";
+  m->layer = 1;
+  m->n_inputs = 1;
+  m->inputs[0] = (idra_net_input){IDRA_NET_FROM_FILTER, IDRA_FILTER_LOGPOLAR_GRAY, 1024, 0};
+  m->params = idra_im_default_params(1024);
+  m->params.ica.seed = 1;
+  d->net.n_modules = 1;
+  d->net.modules = m;
+  d->net.output = 0;
+  d->net.filter_len[IDRA_FILTER_LOGPOLAR_GRAY] = 1024;
+  d->net.filter_len[IDRA_FILTER_LOGPOLAR_SATURATION] = 1024;
+  d->hebbian = IDRA_SIGNAL_RELEVANT;
+  d->motor = idra_motor_default_params(NULL, IDRA_PRIMITIVES_DEFAULT_SAMPLES, 1 * 7919u + 17u);
+  idra_motor_behavior_params *g = &d->motor.behaviors[0];
+  memset(g, 0, sizeof *g);
+  g->kind = IDRA_MOTOR_GAZE;
+  g->n_actuators = 2, g->actuators[0] = 0, g->actuators[1] = 1;
+  g->lo[0] = IDRA_NAO_HEAD_YAW_MIN, g->hi[0] = IDRA_NAO_HEAD_YAW_MAX;
+  g->lo[1] = IDRA_NAO_HEAD_PITCH_MIN, g->hi[1] = IDRA_NAO_HEAD_PITCH_MAX;
+  g->gaze = idra_gaze_default_params();
+  d->motor.n_behaviors = 1;
+}
+
+/* exp1s: the module on nao_sim.ini's [filter spectrum] (exp1_spectrum.ini). */
+static void spectrum_feed(idra_agent_desc *d, idra_net_module_desc *m) {
+  idra_lpspectrum_params *sp = &d->spectrum;
+  *sp = idra_lpspectrum_default_params(REPLAY_W, REPLAY_H);
+  sp->channel = IDRA_SPECTRUM_MIN_RGB;
+  sp->recentre = IDRA_C(30);
+  sp->size_rings = 24;
+  sp->size_inside = 18;
+  const uint32_t len = (uint32_t)idra_lpspectrum_params_len(sp);
+  d->filters = (1u << IDRA_FILTER_LOGPOLAR_SATURATION) | (1u << IDRA_FILTER_LOGPOLAR_SPECTRUM);
+  d->net.filter_len[IDRA_FILTER_LOGPOLAR_GRAY] = 0;
+  d->net.filter_len[IDRA_FILTER_LOGPOLAR_SPECTRUM] = len;
+  m->inputs[0] = (idra_net_input){IDRA_NET_FROM_FILTER, IDRA_FILTER_LOGPOLAR_SPECTRUM, len, 0};
+  m->params = idra_im_default_params(len);
+  m->params.ica.seed = 1;
+  m->params.kmeans.width = IDRA_C(0.4);
+}
+
+/* The NAO's right arm (RShoulderPitch, RShoulderRoll, RElbowYaw, RElbowRoll), rad (NOTES.md). */
+static const idra_s arm_lo[4] = {IDRA_C(-2.0857), IDRA_C(-1.3265), IDRA_C(-2.0857), IDRA_C(0.0349)};
+static const idra_s arm_hi[4] = {IDRA_C(2.0857), IDRA_C(0.3142), IDRA_C(2.0857), IDRA_C(1.5446)};
+
+typedef struct replay {
+  int exp;               /* 1, 2, or 3 for exp1s */
+  exp2_desc d;           /* exp1 uses d.agent and d.modules[0] */
+  idra_agent ag;
+  replay_world world[2]; /* exp1: boards A and B; exp2: board C (world[0]) */
+  idra_s yaw, pitch;     /* exp1: the head's targets, rad */
+  idra_s q[4];           /* exp2: the arm's joints, rad */
+  uint8_t *frame;        /* REPLAY_W x REPLAY_H RGB8 */
+} replay;
+
+static replay R;
+/* On a board, in the core-only memory (cross/board/sections.ld .ccm): the
+ * SRAM holds the agent's arena (malloc) and the rest. */
+#ifdef BOARD_CPU_HZ
+__attribute__((section(".ccm")))
+#endif
+static uint8_t frame[REPLAY_W * REPLAY_H * 3];
+static const char *const agent_names[3] = {"exp1", "exp2", "exp1s"};
+
+/* Where each stage's instructions go (board only; zero on a host). The
+ * count starts once the frame is drawn (step_on). */
+typedef struct stage_clock {
+  uint64_t last, total[IDRA_AGENT_STAGE_COUNT];
+} stage_clock;
+static stage_clock clk;
+
+static uint64_t clock_now(void) {
+#ifdef BOARD_CPU_HZ
+  return icount_now();
+#else
+  return 0;
+#endif
+}
+
+static void stage_done(void *ctx, idra_agent_stage done) {
+  stage_clock *c = ctx;
+  uint64_t now = clock_now();
+  c->total[done] += now - c->last;
+  c->last = now;
+}
+
+static void desc_make(replay *r) {
+  if (r->exp != 2) {
+    exp1_desc(&r->d.agent, r->d.modules);
+    if (r->exp == 3) spectrum_feed(&r->d.agent, r->d.modules);
+    r->d.modules[0].params.train_samples = REPLAY_TRAIN;
+    replay_world_make(&r->world[0], 'A', 1);
+    replay_world_make(&r->world[1], 'B', 2);
+  } else {
+    exp2_desc_make(&r->d, IDRA_PRESET_BEST, 0, arm_lo, arm_hi);
+    for (int k = 0; k < 3; k++) r->d.modules[k].params.train_samples = REPLAY_TRAIN;
+    r->d.agent.motor.train_samples = REPLAY_TRAIN;
+    replay_world_make(&r->world[0], 'C', 3);
+  }
+}
+
+#ifdef REPLAY_POOL_BYTES
+/* A small board's arenas come from .bss, so that its linker regions count
+ * them (an agent that does not fit fails the link, not the run). */
+static _Alignas(16) uint8_t pool[REPLAY_POOL_BYTES];
+static size_t pool_used;
+#endif
+
+/* 16-byte aligned (the library's arenas ask for it), from the pool or
+ * malloc; never freed: the process ends. */
+static void *alloc16(size_t n) {
+#ifdef REPLAY_POOL_BYTES
+  n = (n + 15) & ~(size_t)15;
+  if (n > sizeof pool - pool_used) return NULL;
+  pool_used += n;
+  return pool + pool_used - n;
+#else
+  uint8_t *p = malloc(n + 16);
+  if (!p) return NULL;
+  return p + (16 - ((uintptr_t)p & 15));
+#endif
+}
+
+static int fail(const char *what, int rc) {
+  printf("agent_replay: %s: %s\n", what, idra_strerror(rc));
+  return 1;
+}
+
+static int init_agent(replay *r, idra_im_storage storage, int training, size_t *arena_bytes) {
+  desc_make(r);
+  const idra_agent_desc *d = &r->d.agent;
+  size_t bytes = 0, ws_bytes = 0;
+  int rc = idra_agent_bytes(d, storage, &bytes);
+  if (rc == IDRA_OK && training) rc = idra_agent_workspace_bytes(d, &ws_bytes);
+  if (rc != IDRA_OK) return fail("sizes", rc);
+  static idra_arena arena, ws;
+  void *buf = alloc16(bytes), *ws_buf = training ? alloc16(ws_bytes) : NULL;
+  if (!buf || (training && !ws_buf)) return fail("memory", IDRA_ENOMEM);
+  if (idra_arena_init(&arena, buf, bytes) != IDRA_OK || (training && idra_arena_init(&ws, ws_buf, ws_bytes) != IDRA_OK))
+    return fail("arena", IDRA_EINVAL);
+  rc = idra_agent_init(&r->ag, d, storage, &arena, training ? &ws : NULL, NULL);
+  if (rc != IDRA_OK) return fail("init", rc);
+  for (int a = 0; a < 4; a++) r->q[a] = idra_div_int(idra_add(arm_lo[a], arm_hi[a]), 2);
+  const idra_gaze_params *g = &d->motor.behaviors[0].gaze;
+  r->yaw = g->yaw0, r->pitch = g->pitch0;
+  *arena_bytes = bytes;
+  return 0;
+}
+
+/* One step on world w: the frame where the head (exp1) or the arm's first
+ * two joints (exp2) point, then the agent. */
+static int step_on(replay *r, const replay_world *w, idra_motor_output *out) {
+  int x0, y0;
+  if (r->exp != 2) {
+    const idra_gaze_params *g = &r->d.agent.motor.behaviors[0].gaze;
+    replay_window(r->yaw, r->pitch, g->yaw_min, g->yaw_max, g->pitch_min, g->pitch_max, &x0, &y0);
+  } else {
+    replay_window(r->q[0], r->q[1], arm_lo[0], arm_hi[0], arm_lo[1], arm_hi[1], &x0, &y0);
+  }
+  replay_world_render(w, x0, y0, r->frame);
+  idra_image img = idra_image_packed(r->frame, REPLAY_W, REPLAY_H, IDRA_PIXEL_RGB8);
+  idra_agent_input in = {&img, r->q};
+  clk.last = clock_now();
+  return idra_agent_step(&r->ag, &in, out);
+}
+
+/* The command's effect: new head targets, or the arm where the movement ends.
+ * Returns the commands checksum h updated with what was commanded. */
+static uint32_t apply(replay *r, const idra_motor_output *out, uint32_t h) {
+  const idra_motor_command *c = &out->commands[0];
+  if (r->exp != 2) {
+    r->yaw = c->targets[0], r->pitch = c->targets[1];
+    return fnv(fnv(h, r->yaw), r->pitch);
+  }
+  h = fnv(fnv(h, c->movement), c->motor_state);
+  for (uint32_t a = 0; a < c->n_actuators; a++) {
+    idra_s traj[EXP2_SAMPLES];
+    const idra_s *prof = c->profiles + a * c->samples;
+    for (uint32_t k = 0; k < c->samples; k++) h = fnv(h, prof[k]);
+    if (c->samples <= EXP2_SAMPLES &&
+        idra_profile_integrate(prof, c->samples, c->stroke, r->q[c->actuators[a]], c->lo[a], c->hi[a], traj) == IDRA_OK)
+      r->q[c->actuators[a]] = traj[c->samples - 1];
+  }
+  return h;
+}
+
+/* Trained: in RUN, or (a gaze-only motor has nothing to collect) past
+ * TRAIN_NET, which idra-core's engine counts as running too. */
+static int trained(const idra_agent *ag) {
+  int dynamic = 0;
+  for (uint32_t b = 0; b < ag->motor.params.n_behaviors; b++) dynamic |= ag->motor.params.behaviors[b].kind == IDRA_MOTOR_DYNAMIC;
+  return ag->mode == IDRA_AGENT_RUN || (ag->mode == IDRA_AGENT_TRAIN_MOTOR && !dynamic);
+}
+
+static int train(const char *path) {
+  size_t bytes;
+  if (init_agent(&R, IDRA_IM_STORAGE_TRAINING, 1, &bytes)) return 1;
+  const idra_gaze_params *g = &R.d.agent.motor.behaviors[0].gaze;
+  idra_rng rng;
+  idra_rng_seed(&rng, 1, 11);
+  idra_motor_output out;
+  for (int i = 0; !trained(&R.ag); i++) {
+    if (i > 8 * REPLAY_TRAIN) return fail("training did not end", IDRA_ESTATE);
+    if (R.exp != 2) { /* ICA samples at uniformly random gazes (DESIGN §6), not along the walk */
+      R.yaw = idra_rng_uniform(&rng, g->yaw_min, g->yaw_max);
+      R.pitch = idra_rng_uniform(&rng, g->pitch_min, g->pitch_max);
+    }
+    int rc = step_on(&R, &R.world[0], &out);
+    if (rc != IDRA_OK && rc != IDRA_ENOCONV) return fail("training step", rc);
+    if (R.exp == 2) (void)apply(&R, &out, 0);
+  }
+  size_t cap = idra_agent_save_bytes(&R.ag), len;
+  uint8_t *blob = malloc(cap);
+  const idra_persist_origin origin = {.config_hash = (uint64_t)R.exp, .tag = "agent_replay"};
+  int rc = blob ? idra_agent_save(&R.ag, &origin, blob, cap, &len) : IDRA_ENOMEM;
+  if (rc != IDRA_OK) return fail("save", rc);
+  FILE *f = fopen(path, "wb");
+  int written = f && fwrite(blob, 1, len, f) == len;
+  free(blob);
+  if (!f || fclose(f) != 0 || !written) {
+    printf("agent_replay: cannot write %s\n", path);
+    return 1;
+  }
+  printf("agent_replay: %s trained, %lu bytes of state in %s\n", agent_names[R.exp - 1], (unsigned long)len, path);
+  return 0;
+}
+
+/* Reads a whole file (malloc'ed). */
+static uint8_t *read_file(const char *path, size_t *len) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  size_t cap = 1u << 16, n = 0;
+  uint8_t *buf = malloc(cap);
+  for (size_t got; buf && (got = fread(buf + n, 1, cap - n, f)) > 0;) {
+    n += got;
+    if (n == cap) buf = realloc(buf, cap *= 2);
+  }
+  fclose(f);
+  *len = n;
+  return buf;
+}
+
+/* The loaded state, kept for the process (in-place storage reads it). */
+static const uint8_t *blob;
+
+static int run(const char *path, int steps, int print_only, int in_place) {
+  size_t bytes, len;
+#ifdef REPLAY_STATE_IN_FLASH
+  if (strcmp(path, "flash") == 0) {
+    blob = replay_state;
+    len = (size_t)(replay_state_end - replay_state);
+    in_place = 1;
+  } else
+#endif
+  blob = read_file(path, &len); /* kept: in-place storage reads it */
+  if (!blob) {
+    printf("agent_replay: cannot read %s\n", path);
+    return 1;
+  }
+  if (init_agent(&R, in_place ? IDRA_IM_STORAGE_IN_PLACE : IDRA_IM_STORAGE_RUN, 0, &bytes)) return 1;
+  int rc = idra_agent_load(&R.ag, blob, len);
+  if (rc != IDRA_OK) return fail("load", rc);
+  if (!trained(&R.ag)) return fail("the state is not a trained agent's", IDRA_ESTATE);
+  R.ag.probe = stage_done;
+  R.ag.probe_ctx = &clk;
+  uint32_t commands = FNV_INIT, signals = FNV_INIT;
+  idra_motor_output out;
+  int fired = 0; /* steps whose instinct fired (> 0.5): the replay exercises learning */
+  for (int t = 0; t < steps; t++) {
+    const replay_world *w = R.exp != 2 && t >= steps / 3 && t < 2 * steps / 3 ? &R.world[1] : &R.world[0];
+    rc = step_on(&R, w, &out);
+    if (rc != IDRA_OK) return fail("step", rc);
+    commands = apply(&R, &out, commands);
+    idra_s phy, rel;
+    idra_agent_signals(&R.ag, &phy, &rel);
+    signals = fnv(fnv(signals, phy), rel);
+    fired += phy > IDRA_HALF;
+  }
+  uint32_t categories = 0;
+  for (uint32_t k = 0; k < R.ag.net.n_modules; k++) categories += R.ag.net.modules[k].kmeans.count;
+  printf("{\"agent\": \"%s\", \"steps\": %d, \"commands\": \"0x%08x\", \"signals\": \"0x%08x\", \"instinct_steps\": %d, "
+         "\"categories\": %u, \"arena_bytes\": %lu",
+         agent_names[R.exp - 1], steps, (unsigned)commands, (unsigned)signals, fired, (unsigned)categories, (unsigned long)bytes);
+#ifdef BOARD_CPU_HZ
+  static const char *const names[IDRA_AGENT_STAGE_COUNT] = {"filters", "phylogenetic", "net", "motor"};
+  uint64_t sum = 0;
+  printf(", \"instructions_per_step\": {");
+  for (int s = 0; s < IDRA_AGENT_STAGE_COUNT; s++) {
+    printf("\"%s\": %lu, ", names[s], (unsigned long)(clk.total[s] / (uint64_t)steps));
+    sum += clk.total[s];
+  }
+  printf("\"step\": %lu}", (unsigned long)(sum / (uint64_t)steps));
+#endif
+  printf("}\n");
+  if (print_only) return 0;
+  const uint32_t *pin = pinned[R.exp - 1];
+  int ok = commands == pin[0] && signals == pin[1];
+  if (!ok) printf("agent_replay: MISMATCH, pinned commands 0x%08x, signals 0x%08x\n", (unsigned)pin[0], (unsigned)pin[1]);
+  return ok ? 0 : 1;
+}
+
+int main(int argc, char **argv) {
+  R.frame = frame;
+  for (int k = 0; k < 3 && argc >= 2; k++)
+    if (strcmp(argv[1], agent_names[k]) == 0) R.exp = k + 1;
+  if (R.exp && argc >= 4 && strcmp(argv[2], "train") == 0) return train(argv[3]);
+  if (R.exp && argc >= 4 && strcmp(argv[2], "run") == 0) {
+    int steps = REPLAY_STEPS, print_only = 0, in_place = 0;
+    for (int i = 4; i < argc; i++) {
+      if (strcmp(argv[i], "--print") == 0) {
+        print_only = 1;
+      } else if (strcmp(argv[i], "--in-place") == 0) {
+        in_place = 1;
+      } else if (strcmp(argv[i], "--steps") == 0 && i + 1 < argc && atoi(argv[i + 1]) > 0) {
+        steps = atoi(argv[++i]);
+        print_only = 1;
+      } else {
+        break;
+      }
+    }
+    return run(argv[3], steps, print_only, in_place);
+  }
+  printf("usage: agent_replay exp1|exp2|exp1s train STATE | agent_replay exp1|exp2|exp1s run STATE [--print] [--steps N] [--in-place]\n");
+  return 2;
+}
