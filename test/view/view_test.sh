@@ -5,9 +5,15 @@
 #     the gaze marker of the wall panel at the pixel the logged gaze maps to
 #     (seed0_steps.csv, the layout constants of view_compose.hpp);
 #   window (with "window"): under Xvfb the paused window at step 600,
-#     dumped with xwd, equals the headless frame of that step pixel for pixel.
-# usage: view_test.sh BUILD SRC [headless|window]
+#     dumped with xwd, equals the headless frame of that step pixel for pixel;
+#   live (with "live"): in a private network namespace, idra-sim and
+#     idra-core (300 steps from the post-training state) over udpm and
+#     idra-view --headless on the same group write the frames of the session.
+# usage: view_test.sh BUILD SRC [headless|window|live]
 set -u
+if [ "${3:-}" = live ] && [ "${IDRA_NETNS:-}" != 1 ]; then
+  exec env IDRA_NETNS=1 unshare -rn bash "$0" "$@"
+fi
 build=$(cd "$1" && pwd) src=$(cd "$2" && pwd) what=${3:-headless}
 view=$build/tools/idra-view/idra-view
 tmp=$(mktemp -d); trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
@@ -46,6 +52,23 @@ assert abs(got[0] - r) <= 8 and abs(got[1] - g) <= 8 and abs(got[2] - b) <= 8, f
 print(f"gaze ({gx:.3f}, {gy:.3f}) m at step {at} is marked at pixel ({px}, {py})")
 PY
   [ $? -eq 0 ] && ok "$(cat "$tmp/check")" || { bad "gaze marker"; cat "$tmp/check"; }
+  exit $fail
+fi
+
+if [ "$what" = live ]; then
+  ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "no multicast route in the namespace"; exit 1; }
+  url='udpm://239.255.76.67:7667?ttl=0'
+  # a bigger socket buffer: the viewer is one more reader of every camera frame on a busy machine
+  "$view" --lcm-url "$url&recv_buf_size=4194304" "${cfg[@]}" --headless --out "$tmp/live" --every 50 > "$tmp/view.txt" 2>&1 & vpid=$!
+  for _ in $(seq 1 100); do grep -q 'watching' "$tmp/view.txt" && break; sleep 0.1; done
+  cp -r "$tmp/e/seed0/trained" "$tmp/st"
+  "$build/sim/idra-sim" --scene "$tmp/e/scene_run.ini" --lockstep --session 9 --steps 301 --lcm-url "$url" > /dev/null 2>&1 & simpid=$!
+  "$build/tools/idra-core/idra-core" "${cfg[@]}" --seed 0 --set module:im1.train_samples=500 --state "$tmp/st" --mode run \
+    --steps 300 --lcm-url "$url" > "$tmp/core.txt" 2>&1
+  rc=$?; sleep 0.5; kill $simpid 2>/dev/null; kill -TERM $vpid; wait $vpid; vrc=$?
+  n=$(ls "$tmp/live" 2>/dev/null | wc -l)
+  [ $rc -eq 0 ] && [ $vrc -eq 0 ] && [ "$n" -ge 4 ] && ok "live over udpm: $(tail -1 "$tmp/view.txt")" ||
+    { bad "live viewer (core $rc, viewer $vrc, $n frames)"; cat "$tmp/view.txt"; tail -2 "$tmp/core.txt"; }
   exit $fail
 fi
 

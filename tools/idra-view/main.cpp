@@ -5,6 +5,7 @@
 #include <getopt.h>
 #include <lcm/eventlog.h>
 #include <lcm/lcm.h>
+#include <signal.h>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -98,6 +99,10 @@ struct Writer {
   long steps = 0, written = 0;
   bool failed = false;
   explicit Writer(const Options &opt) : o(opt) {}
+  // Whether the coming step is written (a picture is composed only then).
+  bool wants(const view_model &m) const {
+    return !o.video.empty() || (!o.out.empty() && ((o.every > 0 && steps % o.every == 0) || o.at.count((long long)m.seq)));
+  }
   void step(const view_model &m, const cv::Mat &canvas) {
     bool want = (o.every > 0 && steps % o.every == 0) || o.at.count((long long)m.seq);
     steps++;
@@ -200,11 +205,12 @@ int run_log(const Options &o, view_model &m) {
       if (m.seq < *o.at.begin()) continue;
       waiting = false, keys.paused = o.paused, footer.paused = o.paused;
     }
-    view::compose(m, footer, canvas);
     if (!window) {
-      w.step(m, canvas);
+      if (w.wants(m)) view::compose(m, footer, canvas), w.step(m, canvas);
+      else w.steps++;
       continue;
     }
+    view::compose(m, footer, canvas);
     keys.step_once = false;
     cv::imshow(kWindow, canvas);
     if (!keys.handle(cv::waitKey(1), footer)) break;
@@ -218,33 +224,41 @@ int run_log(const Options &o, view_model &m) {
 }
 
 // Live: LCM's thread fills a bounded queue; the drawing loop empties it.
-// When drawing falls behind, the oldest camera frames are dropped and
-// counted (the robot never waits: the viewer sends nothing).
+// Camera frames are the only large messages: at most kFrames of them wait,
+// and when drawing falls behind the oldest is dropped and counted. The other
+// messages (a few hundred bytes) wait up to kMessages. The robot never
+// waits: the viewer sends nothing.
 struct Queue {
   struct Event {
     std::string channel;
     std::vector<uint8_t> data;
+    bool frame;
   };
-  static constexpr size_t kCapacity = 64;
+  static constexpr size_t kFrames = 8, kMessages = 4096;
   std::mutex mu;
   std::deque<Event> events;
+  size_t frames = 0;
   long long dropped = 0;
   void push(const char *channel, const void *data, size_t len) {
+    size_t n = strlen(channel);
+    bool frame = n >= 6 && !strcmp(channel + n - 6, "CAMERA");
     std::lock_guard<std::mutex> lock(mu);
-    if (events.size() >= kCapacity) {
-      auto camera = std::find_if(events.begin(), events.end(), [](const Event &e) {
-        return e.channel.size() >= 6 && e.channel.compare(e.channel.size() - 6, 6, "CAMERA") == 0;
-      });
-      events.erase(camera != events.end() ? camera : events.begin());
+    if (frame && frames >= kFrames) {
+      events.erase(std::find_if(events.begin(), events.end(), [](const Event &e) { return e.frame; }));
+      frames--, dropped++;
+    } else if (!frame && events.size() - frames >= kMessages) {
+      events.erase(std::find_if(events.begin(), events.end(), [](const Event &e) { return !e.frame; }));
       dropped++;
     }
     const uint8_t *b = static_cast<const uint8_t *>(data);
-    events.push_back({channel, std::vector<uint8_t>(b, b + len)});
+    events.push_back({channel, std::vector<uint8_t>(b, b + len), frame});
+    frames += frame;
   }
   std::deque<Event> take() {
     std::lock_guard<std::mutex> lock(mu);
     std::deque<Event> out;
     out.swap(events);
+    frames = 0;
     return out;
   }
 };
@@ -254,6 +268,7 @@ void on_message(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
 }
 
 std::atomic<bool> g_stop{false};
+void on_stop_signal(int) { g_stop = true; }
 
 int run_live(const Options &o, view_model &m) {
   char why[256];
@@ -263,6 +278,7 @@ int run_live(const Options &o, view_model &m) {
   if (!lcm) return fprintf(stderr, "idra-view: lcm_create(%s) failed\n", o.url.c_str()), 1;
   Queue q;
   lcm_subscribe(lcm, ".*", on_message, &q);
+  fprintf(stderr, "idra-view: watching %s\n", o.url.c_str());
   std::thread receiver([&] {
     while (!g_stop) lcm_handle_timeout(lcm, 100);
   });
@@ -273,15 +289,20 @@ int run_live(const Options &o, view_model &m) {
   cv::Mat canvas;
   if (!o.headless) cv::namedWindow(kWindow, cv::WINDOW_AUTOSIZE | cv::WINDOW_GUI_NORMAL);
   bool running = true;
-  while (running) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_stop_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  while (running && !g_stop) {
     bool step = false;
     for (auto &e : q.take())
       if (view_model_event(&m, e.channel.c_str(), e.data.data(), e.data.size())) {
         step = true;
-        if (o.headless) { // every step is a frame to write
+        if (o.headless) { // the steps to write are composed as they come
           m.dropped_frames = q.dropped;
-          view::compose(m, footer, canvas);
-          w.step(m, canvas);
+          if (w.wants(m)) view::compose(m, footer, canvas), w.step(m, canvas);
+          else w.steps++;
         }
       }
     m.dropped_frames = q.dropped;
@@ -298,6 +319,9 @@ int run_live(const Options &o, view_model &m) {
   g_stop = true;
   receiver.join();
   lcm_destroy(lcm);
+  if (o.headless)
+    printf("idra-view: %ld steps drawn, %ld frames written, %lld messages dropped by the viewer\n", w.steps, w.written,
+           q.dropped);
   return w.failed ? 1 : 0;
 }
 
