@@ -56,6 +56,6 @@ if get_option('sim')
   if is_variable('lcmtypes_jar')
     test('lcm_java_decode', find_program('java_decode_test.sh'),
       args : [meson.project_build_root(), meson.project_source_root(), lcmtypes_jar.full_path()],
-      depends : [lcmtypes_jar, idra_run_exe, idra_report_exe], timeout : 300, is_parallel : false)
+      depends : [lcmtypes_jar, idra_run_exe, idra_report_exe], timeout : 300, is_parallel : false, env : core_test_env)
   endif
 endif
