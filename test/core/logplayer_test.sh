@@ -22,9 +22,12 @@ steps=$("$report" count "$rec" IDRA_STATUS | awk '{print $1}')
 cp -r "$tmp/e/seed0/trained" "$tmp/st"
 url='udpm://239.255.76.67:7667?ttl=0'
 "$core" --robot config/robots/nao_sim.ini --net config/nets/exp1.ini --seed 0 --set module:im1.train_samples=500 \
-  --state "$tmp/st" --mode run --steps "$steps" --lcm-url "$url" --log "$tmp/live.lcmlog" > "$tmp/core.txt" 2>&1 & corepid=$!
+  --state "$tmp/st" --mode run --steps "$steps" --lcm-url "$url&recv_buf_size=4194304" --log "$tmp/live.lcmlog" \
+  > "$tmp/core.txt" 2>&1 & corepid=$!
 sleep 0.5 # idra-core subscribes before the first frame is played
-lcm-logplayer --lcm-url="$url" --regexp='IDRA_(CAMERA|JOINT_STATE)' "$rec" > "$tmp/player.txt" 2>&1
+# UDP drops what a busy reader leaves in its socket: a 4 MB buffer (some 70 frames) and half the recorded
+# pace give idra-core room on a loaded machine; a lost frame shows below as fewer messages accepted
+lcm-logplayer --lcm-url="$url" --speed=0.5 --regexp='IDRA_(CAMERA|JOINT_STATE)' "$rec" > "$tmp/player.txt" 2>&1
 for _ in $(seq 1 50); do kill -0 $corepid 2>/dev/null || break; sleep 0.1; done
 kill -TERM $corepid 2>/dev/null; wait $corepid
 "$report" commands "$rec" > "$tmp/recorded.cmds" && "$report" commands "$tmp/live.lcmlog" > "$tmp/live.cmds"
@@ -33,6 +36,8 @@ if [ "$n" -ge "$steps" ] && cmp -s "$tmp/recorded.cmds" "$tmp/live.cmds"; then
   echo "ok: lcm-logplayer's sensor messages into a live idra-core: its $n commands equal the recorded ones byte for byte"
 else
   echo "FAIL: the live commands differ from the recorded ones ($n recorded, $(wc -l < "$tmp/live.cmds") live)"
+  diff "$tmp/recorded.cmds" "$tmp/live.cmds" | cut -c1-60 | head -6
   tail -3 "$tmp/core.txt"
+  [ -z "${KEEP:-}" ] || cp -r "$tmp" "$KEEP"
   exit 1
 fi
