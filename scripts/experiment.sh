@@ -58,10 +58,11 @@ case $exp in
   "") echo "usage: scripts/experiment.sh FILE|NAME [--short] [--out DIR] [--seed \"S ...\"] [--preset P] [--fast]" >&2; exit 2 ;;
   *) file=config/experiments/$exp.ini ;;
 esac
-core=$root/$build/tools/idra-core/idra-core
-sim=$root/$build/sim/idra-sim
-report=$root/$build/tools/idra-report/idra-report
-runner=$root/$build/tools/idra-run/idra-run
+case $build in /*) bdir=$build ;; *) bdir=$root/$build ;; esac # --build: relative to the checkout, or absolute
+core=$bdir/tools/idra-core/idra-core
+sim=$bdir/sim/idra-sim
+report=$bdir/tools/idra-report/idra-report
+runner=$bdir/tools/idra-run/idra-run
 for p in "$core" "$sim" "$report" $([ $fast = 1 ] && echo "$runner" || true); do
   [ -x "$p" ] || { echo "experiment.sh: $p is not built (ninja -C $build)" >&2; exit 2; }
 done
