@@ -5,7 +5,9 @@
 # emulated Cortex-M4 (mps2-an386; experiment 1 also on netduinoplus2, its
 # state in flash), from the states the native build trained; fails unless
 # the command-stream and signal checksums agree, and prints the M4's
-# instructions per step of each stage.
+# instructions per step of each stage. Then the same agents (experiment 1's)
+# open loop on the camera frames of a recorded experiment-1 log, when the
+# native build has them.
 # scripts/test.sh runs the short version (300 frames, pinned checksums).
 # Usage: scripts/board-check.sh [STEPS]; build folders NATIVE (build),
 # AARCH64 (build-aarch64), M4 (build-m4), configured here if missing.
@@ -28,19 +30,31 @@ ninja -C "$m4" test/agent_replay.elf test/agent_replay_netduinoplus2.elf >/dev/n
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 status=0
-for agent in exp1 exp1s exp2; do
-  run=("$agent" run "$states/${agent}_state.bin" --steps "$steps")
+# compare AGENT OPTION...: AGENT run STATE OPTION... on every platform (exp1
+# also on netduinoplus2, the state in flash), the JSON lines compared.
+compare() {
+  local agent=$1; shift
+  local run=("$agent" run "$states/${agent}_state.bin" "$@")
   "$native/test/agent_replay" "${run[@]}" >"$out/x86-64.json"
   qemu-aarch64 -L /usr/aarch64-linux-gnu "$aarch64/test/agent_replay" "${run[@]}" >"$out/aarch64.json"
-  semihosting="enable=on,target=native,arg=agent_replay$(printf ',arg=%s' "${run[@]}")"
   qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none -icount shift=0 \
-    -semihosting-config "$semihosting" -kernel "$m4/test/agent_replay.elf" >"$out/cortex-m4.json"
+    -semihosting-config "enable=on,target=native,arg=agent_replay$(printf ',arg=%s' "${run[@]}")" \
+    -kernel "$m4/test/agent_replay.elf" >"$out/cortex-m4.json"
   rm -f "$out/netduinoplus2.json"
   if [ "$agent" = exp1 ]; then
     qemu-system-arm -M netduinoplus2 -nographic -monitor none -serial none -icount shift=0 \
-      -semihosting-config "enable=on,target=native,arg=agent_replay,arg=exp1,arg=run,arg=flash,arg=--steps,arg=$steps" \
+      -semihosting-config "enable=on,target=native,arg=agent_replay,arg=exp1,arg=run,arg=flash$(printf ',arg=%s' "$@")" \
       -kernel "$m4/test/agent_replay_netduinoplus2.elf" >"$out/netduinoplus2.json"
   fi
   python3 scripts/lib/replay_compare.py "$out"/*.json || status=1
-done
+}
+for agent in exp1 exp1s exp2; do compare "$agent" --steps "$steps"; done
+# The recorded experiment-1 log's frames (a native build with the simulator
+# writes them, test/meson.build), open loop, every frame of the file.
+frames=$states/exp1_log_frames.bin
+if [ -f "$frames" ]; then
+  for agent in exp1 exp1s; do compare "$agent" --frames "$frames"; done
+else
+  echo "board-check: no $frames (a native build with -Dtools=true -Dsim=true records it): log replay skipped"
+fi
 exit $status

@@ -8,7 +8,9 @@
 #   5. the bit-exactness checksums and the replays of the experiment-1 and -2
 #      agents (command-stream checksums) built for aarch64 and run under
 #      qemu-user, and for the Cortex-M4 and run on emulated boards
-#      (qemu-system-arm: mps2-an386, netduinoplus2);
+#      (qemu-system-arm: mps2-an386, netduinoplus2), among them the
+#      experiment-1 agents on the camera frames of an experiment-1 log the
+#      native build recorded, compared with the native replay's checksums;
 #   6. the libFuzzer targets of the LCM decoders (clang), each for a fixed
 #      time (FUZZ_SECONDS, default 20 s for what idra-sim receives, half that
 #      for the other types).
@@ -87,7 +89,8 @@ scripts/cross-check.sh build-arm | sed 's/^/  /'
 passed=$((passed + 1))
 
 echo "aarch64 bit-exactness under qemu-user ($(elapsed $started) so far)"
-# replay_states: the agents' states the native build trained (test/agent_replay.c).
+# replay_states: the agents' states the native build trained (test/agent_replay.c), and the
+# frames of the experiment-1 log it recorded with the native replay's checksums (test/meson.build).
 meson_configure build-aarch64 --cross-file cross/aarch64-linux-gnu.ini -Dtests=bitexact -Dtools=false \
   -Dreplay_states="$PWD/build/test" "${werror[@]}"
 ninja -C build-aarch64 >/dev/null

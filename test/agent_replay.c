@@ -32,11 +32,24 @@
  *   ... run flash                   (board images linked with the state,
  *                                   REPLAY_STATE_IN_FLASH) the state in flash,
  *                                   in place
+ *   ... run STATE --frames FILE     (exp1, exp1s) open loop on recorded
+ *                                   inputs: the frames of FILE (packed
+ *                                   REPLAY_W x REPLAY_H RGB8, one a step, as
+ *                                   test/log_frames writes them from an LCM
+ *                                   log), whatever the gaze commands; every
+ *                                   frame of FILE unless --steps; prints only,
+ *                                   or with --expect JSON fails unless the
+ *                                   steps, inputs, commands and signals equal
+ *                                   those of JSON (another platform's output).
+ *                                   Exit 77 (skipped) if FILE does not exist.
  *
- * The state is read whole (the board reads it over semihosting). */
+ * The state is read whole (the board reads it over semihosting); the frames
+ * one at a time with open and read (SYS_OPEN, SYS_READ on a board). */
+#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "exp2_agent.h"
 #include "fnv.h"
@@ -45,6 +58,10 @@
 #include "idra/profile.h"
 #include "idra/rng.h"
 #include "replay_world.h"
+
+#ifndef O_BINARY
+#define O_BINARY 0
+#endif
 
 #if !IDRA_SCALAR_FIXED
 #error "agent_replay pins fixed-point results: build it against the fixed library"
@@ -224,6 +241,14 @@ static int init_agent(replay *r, idra_im_storage storage, int training, size_t *
   return 0;
 }
 
+/* The agent's step on the frame in r->frame (the instruction count starts here). */
+static int step_frame(replay *r, idra_motor_output *out) {
+  idra_image img = idra_image_packed(r->frame, REPLAY_W, REPLAY_H, IDRA_PIXEL_RGB8);
+  idra_agent_input in = {&img, r->q};
+  clk.last = clock_now();
+  return idra_agent_step(&r->ag, &in, out);
+}
+
 /* One step on world w: the frame where the head (exp1) or the arm's first
  * two joints (exp2) point, then the agent. */
 static int step_on(replay *r, const replay_world *w, idra_motor_output *out) {
@@ -235,10 +260,7 @@ static int step_on(replay *r, const replay_world *w, idra_motor_output *out) {
     replay_window(r->q[0], r->q[1], arm_lo[0], arm_hi[0], arm_lo[1], arm_hi[1], &x0, &y0);
   }
   replay_world_render(w, x0, y0, r->frame);
-  idra_image img = idra_image_packed(r->frame, REPLAY_W, REPLAY_H, IDRA_PIXEL_RGB8);
-  idra_agent_input in = {&img, r->q};
-  clk.last = clock_now();
-  return idra_agent_step(&r->ag, &in, out);
+  return step_frame(r, out);
 }
 
 /* The command's effect: new head targets, or the arm where the movement ends.
@@ -302,11 +324,11 @@ static int train(const char *path) {
   return 0;
 }
 
-/* Reads a whole file (malloc'ed). */
+/* Reads a whole file (malloc'ed, with room for one more byte). */
 static uint8_t *read_file(const char *path, size_t *len) {
   FILE *f = fopen(path, "rb");
   if (!f) return NULL;
-  size_t cap = 1u << 16, n = 0;
+  size_t cap = 1u << 12, n = 0; /* small: netduinoplus2's heap is a few KiB */
   uint8_t *buf = malloc(cap);
   for (size_t got; buf && (got = fread(buf + n, 1, cap - n, f)) > 0;) {
     n += got;
@@ -320,7 +342,49 @@ static uint8_t *read_file(const char *path, size_t *len) {
 /* The loaded state, kept for the process (in-place storage reads it). */
 static const uint8_t *blob;
 
-static int run(const char *path, int steps, int print_only, int in_place) {
+/* Reads the next frame of fd into frame: 1, or 0 at the end of the file
+ * (a partial frame is an end too: the file holds whole frames). */
+static int read_frame(int fd, uint8_t *dst) {
+  size_t n = 0;
+  while (n < sizeof frame) {
+    int got = (int)read(fd, dst + n, sizeof frame - n);
+    if (got <= 0) return 0;
+    n += (size_t)got;
+  }
+  return 1;
+}
+
+/* The value after "key": in a JSON line agent_replay printed (hex or decimal). */
+static int json_field(const char *json, const char *key, unsigned long *v) {
+  char pat[32];
+  snprintf(pat, sizeof pat, "\"%s\": ", key);
+  const char *at = strstr(json, pat);
+  if (!at) return 0;
+  at += strlen(pat);
+  if (*at == '"') at++;
+  char *end;
+  *v = strtoul(at, &end, 0);
+  return end != at;
+}
+
+typedef struct run_opts {
+  int steps;          /* 0: REPLAY_STEPS, or every frame of frames */
+  int print_only;
+  int in_place;
+  const char *frames; /* recorded inputs, open loop */
+  const char *expect; /* another platform's JSON line */
+} run_opts;
+
+static int run(const char *path, run_opts o) {
+  int steps = o.steps ? o.steps : REPLAY_STEPS, print_only = o.print_only, in_place = o.in_place;
+  int frames_fd = -1;
+  if (o.frames) {
+    if (R.exp == 2) return printf("agent_replay: --frames is for exp1 and exp1s\n"), 2;
+    frames_fd = open(o.frames, O_RDONLY | O_BINARY);
+    if (frames_fd < 0) return printf("agent_replay: no %s: skipped\n", o.frames), 77;
+    steps = o.steps ? o.steps : 1 << 30;
+    print_only = 1;
+  }
   size_t bytes, len;
 #ifdef REPLAY_STATE_IN_FLASH
   if (strcmp(path, "flash") == 0) {
@@ -340,12 +404,24 @@ static int run(const char *path, int steps, int print_only, int in_place) {
   if (!trained(&R.ag)) return fail("the state is not a trained agent's", IDRA_ESTATE);
   R.ag.probe = stage_done;
   R.ag.probe_ctx = &clk;
-  uint32_t commands = FNV_INIT, signals = FNV_INIT;
+  uint32_t commands = FNV_INIT, signals = FNV_INIT, inputs = FNV_INIT;
   idra_motor_output out;
   int fired = 0; /* steps whose instinct fired (> 0.5): the replay exercises learning */
   for (int t = 0; t < steps; t++) {
-    const replay_world *w = R.exp != 2 && t >= steps / 3 && t < 2 * steps / 3 ? &R.world[1] : &R.world[0];
-    rc = step_on(&R, w, &out);
+    if (frames_fd >= 0) {
+      if (!read_frame(frames_fd, R.frame)) {
+        if (o.steps || t == 0) return printf("agent_replay: %s holds %d frames\n", o.frames, t), 1;
+        steps = t;
+        break;
+      }
+      for (size_t k = 0; k < sizeof frame; k += 4) /* the checksum of what was read */
+        inputs = fnv(inputs, (int32_t)((uint32_t)R.frame[k] | (uint32_t)R.frame[k + 1] << 8 |
+                                       (uint32_t)R.frame[k + 2] << 16 | (uint32_t)R.frame[k + 3] << 24));
+      rc = step_frame(&R, &out);
+    } else {
+      const replay_world *w = R.exp != 2 && t >= steps / 3 && t < 2 * steps / 3 ? &R.world[1] : &R.world[0];
+      rc = step_on(&R, w, &out);
+    }
     if (rc != IDRA_OK) return fail("step", rc);
     commands = apply(&R, &out, commands);
     idra_s phy, rel;
@@ -355,9 +431,12 @@ static int run(const char *path, int steps, int print_only, int in_place) {
   }
   uint32_t categories = 0;
   for (uint32_t k = 0; k < R.ag.net.n_modules; k++) categories += R.ag.net.modules[k].kmeans.count;
-  printf("{\"agent\": \"%s\", \"steps\": %d, \"commands\": \"0x%08x\", \"signals\": \"0x%08x\", \"instinct_steps\": %d, "
+  if (frames_fd >= 0) close(frames_fd);
+  printf("{\"agent\": \"%s\", \"steps\": %d, ", agent_names[R.exp - 1], steps);
+  if (frames_fd >= 0) printf("\"inputs\": \"0x%08x\", ", (unsigned)inputs);
+  printf("\"commands\": \"0x%08x\", \"signals\": \"0x%08x\", \"instinct_steps\": %d, "
          "\"categories\": %u, \"arena_bytes\": %lu",
-         agent_names[R.exp - 1], steps, (unsigned)commands, (unsigned)signals, fired, (unsigned)categories, (unsigned long)bytes);
+         (unsigned)commands, (unsigned)signals, fired, (unsigned)categories, (unsigned long)bytes);
 #ifdef BOARD_CPU_HZ
   static const char *const names[IDRA_AGENT_STAGE_COUNT] = {"filters", "phylogenetic", "net", "motor"};
   uint64_t sum = 0;
@@ -369,6 +448,21 @@ static int run(const char *path, int steps, int print_only, int in_place) {
   printf("\"step\": %lu}", (unsigned long)(sum / (uint64_t)steps));
 #endif
   printf("}\n");
+  if (o.expect) {
+    size_t elen;
+    char *json = (char *)read_file(o.expect, &elen);
+    unsigned long e_steps, e_inputs = inputs, e_commands, e_signals;
+    if (json) json[elen] = 0; /* read_file leaves room */
+    if (!json || !json_field(json, "steps", &e_steps) ||
+        !json_field(json, "commands", &e_commands) || !json_field(json, "signals", &e_signals) ||
+        (frames_fd >= 0 && !json_field(json, "inputs", &e_inputs)))
+      return printf("agent_replay: no checksums in %s\n", o.expect), 1;
+    int same = e_steps == (unsigned long)steps && e_inputs == inputs && e_commands == commands && e_signals == signals;
+    if (!same)
+      printf("agent_replay: MISMATCH with %s: steps %lu, inputs 0x%08lx, commands 0x%08lx, signals 0x%08lx\n", o.expect,
+             e_steps, e_inputs, e_commands, e_signals);
+    return same ? 0 : 1;
+  }
   if (print_only) return 0;
   const uint32_t *pin = pinned[R.exp - 1];
   int ok = commands == pin[0] && signals == pin[1];
@@ -382,21 +476,27 @@ int main(int argc, char **argv) {
     if (strcmp(argv[1], agent_names[k]) == 0) R.exp = k + 1;
   if (R.exp && argc >= 4 && strcmp(argv[2], "train") == 0) return train(argv[3]);
   if (R.exp && argc >= 4 && strcmp(argv[2], "run") == 0) {
-    int steps = REPLAY_STEPS, print_only = 0, in_place = 0;
-    for (int i = 4; i < argc; i++) {
+    run_opts o = {0};
+    int i = 4;
+    for (; i < argc; i++) {
       if (strcmp(argv[i], "--print") == 0) {
-        print_only = 1;
+        o.print_only = 1;
       } else if (strcmp(argv[i], "--in-place") == 0) {
-        in_place = 1;
+        o.in_place = 1;
       } else if (strcmp(argv[i], "--steps") == 0 && i + 1 < argc && atoi(argv[i + 1]) > 0) {
-        steps = atoi(argv[++i]);
-        print_only = 1;
+        o.steps = atoi(argv[++i]);
+        o.print_only = 1;
+      } else if (strcmp(argv[i], "--frames") == 0 && i + 1 < argc) {
+        o.frames = argv[++i];
+      } else if (strcmp(argv[i], "--expect") == 0 && i + 1 < argc) {
+        o.expect = argv[++i];
       } else {
         break;
       }
     }
-    return run(argv[3], steps, print_only, in_place);
+    if (i == argc) return run(argv[3], o);
   }
-  printf("usage: agent_replay exp1|exp2|exp1s train STATE | agent_replay exp1|exp2|exp1s run STATE [--print] [--steps N] [--in-place]\n");
+  printf("usage: agent_replay exp1|exp2|exp1s train STATE | agent_replay exp1|exp2|exp1s run STATE [--print] [--steps N] "
+         "[--in-place] [--frames FILE] [--expect JSON]\n");
   return 2;
 }

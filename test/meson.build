@@ -27,10 +27,12 @@ else
   replay_exe = executable('agent_replay', replay_sources, dependencies : idra_dep['fixed'])
 endif
 replay_states = get_option('replay_states')
+replay_state_files = {}
 foreach agent : ['exp1', 'exp2', 'exp1s']
   if not meson.is_cross_build()
     state = custom_target(agent + '_state', output : agent + '_state.bin', build_by_default : true,
       command : [replay_exe, agent, 'train', '@OUTPUT@'])
+    replay_state_files += {agent : state}
     test('replay_' + agent + '_fixed', replay_exe, args : [agent, 'run', state], suite : 'core')
     test('replay_' + agent + '_in_place', replay_exe, args : [agent, 'run', state, '--in-place'], suite : 'core')
   elif replay_states != '' and host_machine.system() == 'none'
@@ -43,6 +45,44 @@ foreach agent : ['exp1', 'exp2', 'exp1s']
       suite : 'core')
   endif
 endforeach
+# The experiment-1 agents (gray and spectrum feeds) open loop on the inputs
+# of a recorded log (issue 18's host parity): a native build with the
+# simulator records `scripts/experiment.sh exp1 --fast --short --seed 0` at
+# build time (record_exp1_frames.sh, 4 s) and keeps 300 of its camera frames,
+# every 4th step of the phases A, B, A (test/log_frames:
+# exp1_log_frames.bin, 17 MB), then replays them (AGENT_log.json: the x86-64
+# checksums of the inputs, the command stream and the signals). Each
+# platform replays the same frames (--frames; a board reads them over
+# semihosting) and fails unless its checksums equal x86-64's (--expect).
+# Sanitized builds skip the recording.
+replay_log_frames = 'exp1_log_frames.bin'
+if not meson.is_cross_build() and get_option('tools') and get_option('sim') and get_option('b_sanitize') == 'none'
+  log_frames_exe = executable('log_frames', 'log_frames.c', dependencies : idra_msgs_dep)
+  log_frames = custom_target('exp1_log_frames', output : replay_log_frames, build_by_default : true,
+    depends : [idra_run_exe, idra_core_exe, idra_sim_exe, idra_report_exe],
+    depend_files : files('../scripts/experiment.sh', '../config/experiments/exp1.ini', '../config/robots/nao_sim.ini',
+                         '../config/nets/exp1.ini', '../config/scenes/exp1.ini'),
+    command : [find_program('record_exp1_frames.sh'), meson.project_source_root(), meson.project_build_root(),
+               log_frames_exe, '@OUTPUT@', '300', '4'])
+  foreach agent : ['exp1', 'exp1s']
+    log_json = custom_target(agent + '_log_json', output : agent + '_log.json', build_by_default : true,
+      capture : true, command : [replay_exe, agent, 'run', replay_state_files[agent], '--frames', log_frames])
+    test('replay_' + agent + '_log_in_place', replay_exe, suite : 'core',
+      args : [agent, 'run', replay_state_files[agent], '--in-place', '--frames', log_frames, '--expect', log_json])
+  endforeach
+elif replay_states != ''
+  foreach agent : ['exp1', 'exp1s']
+    log_args = [agent, 'run', replay_states / agent + '_state.bin', '--frames', replay_states / replay_log_frames,
+                '--expect', replay_states / agent + '_log.json']
+    if host_machine.system() == 'none'
+      test('replay_' + agent + '_log_fixed', qemu_system_arm, suite : 'core', timeout : 300,
+        args : board_qemu['mps2-an386'] + ['-semihosting-config',
+          board_semihosting + ',arg=agent_replay,arg=' + ',arg='.join(log_args), '-kernel', replay_exe])
+    else
+      test('replay_' + agent + '_log_fixed', replay_exe, args : log_args, suite : 'core')
+    endif
+  endforeach
+endif
 # netduinoplus2 (an STM32F405's memory): the experiment-1 agent with its
 # state linked into flash (cross/board/state_blob.S, assembled here so that a
 # new state reassembles it) and read in place (IDRA_IM_STORAGE_IN_PLACE).
@@ -57,6 +97,11 @@ if replay_states != '' and host_machine.system() == 'none'
   test('replay_exp1_netduinoplus2', qemu_system_arm, suite : 'core', timeout : 300,
     args : board_qemu['netduinoplus2'] + ['-semihosting-config',
       board_semihosting + ',arg=agent_replay,arg=exp1,arg=run,arg=flash', '-kernel', replay_flash_exe])
+  test('replay_exp1_log_netduinoplus2', qemu_system_arm, suite : 'core', timeout : 300,
+    args : board_qemu['netduinoplus2'] + ['-semihosting-config',
+      board_semihosting + ',arg=agent_replay,arg=exp1,arg=run,arg=flash,arg=--frames,arg=' +
+      replay_states / replay_log_frames + ',arg=--expect,arg=' + replay_states / 'exp1_log.json',
+      '-kernel', replay_flash_exe])
 endif
 
 if get_option('tests') == 'full'
