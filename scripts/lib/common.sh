@@ -7,7 +7,7 @@ IDRA_PACKAGES=(
   liblcm-dev liblcm-bin liblcm-java
   gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-aarch64-linux-gnu qemu-user qemu-system-arm
   clang python3-matplotlib iproute2 util-linux
-  xvfb x11-apps graphviz default-jdk
+  xvfb x11-apps xdotool graphviz default-jdk
 )
 
 # Installs whatever of IDRA_PACKAGES is missing: apt-get as root, sudo otherwise.

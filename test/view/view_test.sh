@@ -5,7 +5,8 @@
 #     the gaze marker of the wall panel at the pixel the logged gaze maps to
 #     (seed0_steps.csv, the layout constants of view_compose.hpp);
 #   window (with "window"): under Xvfb the paused window at step 600,
-#     dumped with xwd, equals the headless frame of that step pixel for pixel;
+#     dumped with xwd, equals the headless frame of that step pixel for pixel,
+#     and so do the pictures after the keys n (one step) and + (speed x2);
 #   live (with "live"): in a private network namespace, idra-sim and
 #     idra-core (300 steps from the post-training state) over udpm and
 #     idra-view --headless on the same group write the frames of the session.
@@ -73,7 +74,8 @@ if [ "$what" = live ]; then
 fi
 
 # window: Xvfb with a screen larger than the window
-command -v Xvfb > /dev/null && command -v xwd > /dev/null || { echo "FAIL: Xvfb or xwd missing (xvfb, x11-apps)"; exit 1; }
+command -v Xvfb > /dev/null && command -v xwd > /dev/null && command -v xdotool > /dev/null ||
+  { echo "FAIL: Xvfb, xwd or xdotool missing (xvfb, x11-apps, xdotool)"; exit 1; }
 for d in $(seq 90 120); do [ -e /tmp/.X11-unix/X$d ] || [ -e /tmp/.X$d-lock ] || break; done
 Xvfb :$d -screen 0 1400x900x24 -nolisten tcp > "$tmp/xvfb.txt" 2>&1 & xpid=$!
 export DISPLAY=:$d XDG_RUNTIME_DIR=$tmp
@@ -83,8 +85,18 @@ for _ in $(seq 1 100); do # the window exists once xwd finds it; then give it ti
   if xwd -name idra-view -silent -out "$tmp/shot.xwd" 2> /dev/null; then sleep 1.5; xwd -name idra-view -silent -out "$tmp/shot.xwd" && shot=1; break; fi
   sleep 0.2
 done
-kill $vpid $xpid 2>/dev/null; wait $vpid $xpid 2>/dev/null
 [ -n "$shot" ] || { bad "no idra-view window under Xvfb"; cat "$tmp/win.txt" "$tmp/xvfb.txt"; exit 1; }
 "$py" test/view/screenshot_matches.py "$tmp/shot.xwd" "$frame" > "$tmp/cmp" 2>&1 &&
   ok "the paused window at step $at equals its headless frame ($(cat "$tmp/cmp"))" || { bad "window and frame differ"; cat "$tmp/cmp"; }
+# keys (xdotool: the pointer over the window gives it the keyboard, no window manager here): n steps once,
+# + doubles the speed; each picture equals the headless frame of that step and speed
+xdotool mousemove 600 400
+for k in "n:$((at + 1)):1" "plus n:$((at + 2)):2"; do
+  IFS=: read -r keys step speed <<< "$k"
+  xdotool key $keys && sleep 1 && xwd -name idra-view -silent -out "$tmp/key.xwd" || { bad "keys '$keys'"; continue; }
+  "$view" --log "$log" "${cfg[@]}" --headless --out "$tmp/k" --at $step --paused --speed $speed > /dev/null 2>&1
+  "$py" test/view/screenshot_matches.py "$tmp/key.xwd" "$tmp/k/frame_$(printf %06d $step).png" > "$tmp/cmp" 2>&1 &&
+    ok "keys '$keys': the window shows step $step at ${speed}x, as the headless frame" || { bad "keys '$keys'"; cat "$tmp/cmp"; }
+done
+kill $vpid $xpid 2>/dev/null; wait $vpid $xpid 2>/dev/null
 exit $fail
