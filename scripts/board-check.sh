@@ -6,8 +6,9 @@
 # state in flash), from the states the native build trained; fails unless
 # the command-stream and signal checksums agree, and prints the M4's
 # instructions per step of each stage. Then the same agents (experiment 1's)
-# open loop on the camera frames of a recorded experiment-1 log, when the
-# native build has them.
+# open loop on the camera frames of a recorded experiment-1 log, and the
+# experiment-2 agent on the camera frames and arm joints of a recorded
+# experiment-2 session, when the native build has them.
 # scripts/test.sh runs the short version (300 frames, pinned checksums).
 # Usage: scripts/board-check.sh [STEPS]; build folders NATIVE (build),
 # AARCH64 (build-aarch64), M4 (build-m4), configured here if missing.
@@ -56,5 +57,11 @@ if [ -f "$frames" ]; then
   for agent in exp1 exp1s; do compare "$agent" --frames "$frames"; done
 else
   echo "board-check: no $frames (a native build with -Dtools=true -Dsim=true records it): log replay skipped"
+fi
+frames=$states/exp2_log_frames.bin joints=$states/exp2_log_joints.bin
+if [ -f "$frames" ] && [ -f "$joints" ]; then
+  compare exp2 --frames "$frames" --joints "$joints"
+else
+  echo "board-check: no $frames or $joints (a native build with -Dtools=true -Dsim=true records them): exp2 log replay skipped"
 fi
 exit $status

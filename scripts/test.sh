@@ -9,8 +9,10 @@
 #      agents (command-stream checksums) built for aarch64 and run under
 #      qemu-user, and for the Cortex-M4 and run on emulated boards
 #      (qemu-system-arm: mps2-an386, netduinoplus2), among them the
-#      experiment-1 agents on the camera frames of an experiment-1 log the
-#      native build recorded, compared with the native replay's checksums;
+#      experiment-1 agents on the camera frames of an experiment-1 log and
+#      the experiment-2 agent on the frames and arm joints of an
+#      experiment-2 session the native build recorded, compared with the
+#      native replay's checksums;
 #   6. the libFuzzer targets of the LCM decoders (clang), each for a fixed
 #      time (FUZZ_SECONDS, default 20 s for what idra-sim receives, half that
 #      for the other types).
@@ -90,7 +92,7 @@ passed=$((passed + 1))
 
 echo "aarch64 bit-exactness under qemu-user ($(elapsed $started) so far)"
 # replay_states: the agents' states the native build trained (test/agent_replay.c), and the
-# frames of the experiment-1 log it recorded with the native replay's checksums (test/meson.build).
+# inputs of the experiment-1 and -2 logs it recorded with the native replay's checksums (test/meson.build).
 meson_configure build-aarch64 --cross-file cross/aarch64-linux-gnu.ini -Dtests=bitexact -Dtools=false \
   -Dreplay_states="$PWD/build/test" "${werror[@]}"
 ninja -C build-aarch64 >/dev/null

@@ -42,9 +42,18 @@
  *                                   steps, inputs, commands and signals equal
  *                                   those of JSON (another platform's output).
  *                                   Exit 77 (skipped) if FILE does not exist.
+ *   ... run STATE --frames FILE --joints JFILE
+ *                                   (exp2) the same, each step's arm joints
+ *                                   (the agent's q, whatever the movements)
+ *                                   read from JFILE: 4 little-endian int32
+ *                                   idra_s a step (RShoulderPitch,
+ *                                   RShoulderRoll, RElbowYaw, RElbowRoll, as
+ *                                   test/log_frames --joints writes them);
+ *                                   the inputs checksum covers them too.
  *
  * The state is read whole (the board reads it over semihosting); the frames
- * one at a time with open and read (SYS_OPEN, SYS_READ on a board). */
+ * and joints one at a time with open and read (SYS_OPEN, SYS_READ on a
+ * board). */
 #include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -342,12 +351,13 @@ static uint8_t *read_file(const char *path, size_t *len) {
 /* The loaded state, kept for the process (in-place storage reads it). */
 static const uint8_t *blob;
 
-/* Reads the next frame of fd into frame: 1, or 0 at the end of the file
- * (a partial frame is an end too: the file holds whole frames). */
-static int read_frame(int fd, uint8_t *dst) {
+/* Reads the next len bytes of fd into dst (a frame, a step's joints): 1, or
+ * 0 at the end of the file (a partial record is an end too: the file holds
+ * whole ones). */
+static int read_record(int fd, uint8_t *dst, size_t len) {
   size_t n = 0;
-  while (n < sizeof frame) {
-    int got = (int)read(fd, dst + n, sizeof frame - n);
+  while (n < len) {
+    int got = (int)read(fd, dst + n, len - n);
     if (got <= 0) return 0;
     n += (size_t)got;
   }
@@ -372,16 +382,20 @@ typedef struct run_opts {
   int print_only;
   int in_place;
   const char *frames; /* recorded inputs, open loop */
+  const char *joints; /* exp2: the recorded arm joints of those steps */
   const char *expect; /* another platform's JSON line */
 } run_opts;
 
 static int run(const char *path, run_opts o) {
   int steps = o.steps ? o.steps : REPLAY_STEPS, print_only = o.print_only, in_place = o.in_place;
-  int frames_fd = -1;
+  int frames_fd = -1, joints_fd = -1;
   if (o.frames) {
-    if (R.exp == 2) return printf("agent_replay: --frames is for exp1 and exp1s\n"), 2;
+    if ((R.exp == 2) != (o.joints != NULL))
+      return printf("agent_replay: --frames takes --joints for exp2 (and only for exp2)\n"), 2;
     frames_fd = open(o.frames, O_RDONLY | O_BINARY);
     if (frames_fd < 0) return printf("agent_replay: no %s: skipped\n", o.frames), 77;
+    if (o.joints && (joints_fd = open(o.joints, O_RDONLY | O_BINARY)) < 0)
+      return printf("agent_replay: no %s: skipped\n", o.joints), 77;
     steps = o.steps ? o.steps : 1 << 30;
     print_only = 1;
   }
@@ -409,7 +423,7 @@ static int run(const char *path, run_opts o) {
   int fired = 0; /* steps whose instinct fired (> 0.5): the replay exercises learning */
   for (int t = 0; t < steps; t++) {
     if (frames_fd >= 0) {
-      if (!read_frame(frames_fd, R.frame)) {
+      if (!read_record(frames_fd, R.frame, sizeof frame)) {
         if (o.steps || t == 0) return printf("agent_replay: %s holds %d frames\n", o.frames, t), 1;
         steps = t;
         break;
@@ -417,6 +431,15 @@ static int run(const char *path, run_opts o) {
       for (size_t k = 0; k < sizeof frame; k += 4) /* the checksum of what was read */
         inputs = fnv(inputs, (int32_t)((uint32_t)R.frame[k] | (uint32_t)R.frame[k + 1] << 8 |
                                        (uint32_t)R.frame[k + 2] << 16 | (uint32_t)R.frame[k + 3] << 24));
+      if (joints_fd >= 0) {
+        uint8_t le[16];
+        if (!read_record(joints_fd, le, sizeof le)) return printf("agent_replay: %s holds %d steps\n", o.joints, t), 1;
+        for (int a = 0; a < 4; a++) {
+          const uint8_t *b = le + 4 * a;
+          R.q[a] = (idra_s)(int32_t)((uint32_t)b[0] | (uint32_t)b[1] << 8 | (uint32_t)b[2] << 16 | (uint32_t)b[3] << 24);
+          inputs = fnv(inputs, R.q[a]);
+        }
+      }
       rc = step_frame(&R, &out);
     } else {
       const replay_world *w = R.exp != 2 && t >= steps / 3 && t < 2 * steps / 3 ? &R.world[1] : &R.world[0];
@@ -432,6 +455,7 @@ static int run(const char *path, run_opts o) {
   uint32_t categories = 0;
   for (uint32_t k = 0; k < R.ag.net.n_modules; k++) categories += R.ag.net.modules[k].kmeans.count;
   if (frames_fd >= 0) close(frames_fd);
+  if (joints_fd >= 0) close(joints_fd);
   printf("{\"agent\": \"%s\", \"steps\": %d, ", agent_names[R.exp - 1], steps);
   if (frames_fd >= 0) printf("\"inputs\": \"0x%08x\", ", (unsigned)inputs);
   printf("\"commands\": \"0x%08x\", \"signals\": \"0x%08x\", \"instinct_steps\": %d, "
@@ -456,7 +480,8 @@ static int run(const char *path, run_opts o) {
     if (!json || !json_field(json, "steps", &e_steps) ||
         !json_field(json, "commands", &e_commands) || !json_field(json, "signals", &e_signals) ||
         (frames_fd >= 0 && !json_field(json, "inputs", &e_inputs)))
-      return printf("agent_replay: no checksums in %s\n", o.expect), 1;
+      return free(json), printf("agent_replay: no checksums in %s\n", o.expect), 1;
+    free(json);
     int same = e_steps == (unsigned long)steps && e_inputs == inputs && e_commands == commands && e_signals == signals;
     if (!same)
       printf("agent_replay: MISMATCH with %s: steps %lu, inputs 0x%08lx, commands 0x%08lx, signals 0x%08lx\n", o.expect,
@@ -488,6 +513,8 @@ int main(int argc, char **argv) {
         o.print_only = 1;
       } else if (strcmp(argv[i], "--frames") == 0 && i + 1 < argc) {
         o.frames = argv[++i];
+      } else if (strcmp(argv[i], "--joints") == 0 && i + 1 < argc) {
+        o.joints = argv[++i];
       } else if (strcmp(argv[i], "--expect") == 0 && i + 1 < argc) {
         o.expect = argv[++i];
       } else {
@@ -497,6 +524,6 @@ int main(int argc, char **argv) {
     if (i == argc) return run(argv[3], o);
   }
   printf("usage: agent_replay exp1|exp2|exp1s train STATE | agent_replay exp1|exp2|exp1s run STATE [--print] [--steps N] "
-         "[--in-place] [--frames FILE] [--expect JSON]\n");
+         "[--in-place] [--frames FILE [--joints JFILE]] [--expect JSON]\n");
   return 2;
 }

@@ -54,10 +54,17 @@ endforeach
 # checksums of the inputs, the command stream and the signals). Each
 # platform replays the same frames (--frames; a board reads them over
 # semihosting) and fails unless its checksums equal x86-64's (--expect).
+# The experiment-2 agent likewise on a recorded experiment-2 session's
+# camera frames and right-arm joint states, step by step
+# (record_exp2_inputs.sh, 8 s: idra-run trains seed 0 as `experiment.sh
+# exp2 --fast` does but on fewer samples, then runs 300 steps in run mode
+# logging every channel; log_frames --joints: exp2_log_frames.bin, 17 MB, and
+# exp2_log_joints.bin, 4 idra_s a step; exp2 does not fit netduinoplus2).
 # Sanitized builds skip the recording.
 replay_log_frames = 'exp1_log_frames.bin'
+replay_log_exp2 = ['exp2_log_frames.bin', 'exp2_log_joints.bin']
 if not meson.is_cross_build() and get_option('tools') and get_option('sim') and get_option('b_sanitize') == 'none'
-  log_frames_exe = executable('log_frames', 'log_frames.c', dependencies : idra_msgs_dep)
+  log_frames_exe = executable('log_frames', 'log_frames.c', dependencies : [idra_msgs_dep, idra_dep['fixed']])
   log_frames = custom_target('exp1_log_frames', output : replay_log_frames, build_by_default : true,
     depends : [idra_run_exe, idra_core_exe, idra_sim_exe, idra_report_exe],
     depend_files : files('../scripts/experiment.sh', '../config/experiments/exp1.ini', '../config/robots/nao_sim.ini',
@@ -70,10 +77,25 @@ if not meson.is_cross_build() and get_option('tools') and get_option('sim') and 
     test('replay_' + agent + '_log_in_place', replay_exe, suite : 'core',
       args : [agent, 'run', replay_state_files[agent], '--in-place', '--frames', log_frames, '--expect', log_json])
   endforeach
+  exp2_inputs = custom_target('exp2_log_inputs', output : replay_log_exp2, build_by_default : true,
+    depends : [idra_run_exe, idra_core_exe, idra_sim_exe],
+    depend_files : files('../config/experiments/exp2.ini', '../config/robots/nao_sim.ini',
+                         '../config/nets/exp2.ini', '../config/scenes/exp2.ini'),
+    command : [find_program('record_exp2_inputs.sh'), meson.project_source_root(), meson.project_build_root(),
+               log_frames_exe, '@OUTPUT0@', '@OUTPUT1@', '300'])
+  exp2_json = custom_target('exp2_log_json', output : 'exp2_log.json', build_by_default : true, capture : true,
+    command : [replay_exe, 'exp2', 'run', replay_state_files['exp2'], '--frames', exp2_inputs[0], '--joints', exp2_inputs[1]])
+  test('replay_exp2_log_in_place', replay_exe, suite : 'core',
+    args : ['exp2', 'run', replay_state_files['exp2'], '--in-place', '--frames', exp2_inputs[0], '--joints', exp2_inputs[1],
+            '--expect', exp2_json])
 elif replay_states != ''
-  foreach agent : ['exp1', 'exp1s']
-    log_args = [agent, 'run', replay_states / agent + '_state.bin', '--frames', replay_states / replay_log_frames,
-                '--expect', replay_states / agent + '_log.json']
+  foreach agent : ['exp1', 'exp1s', 'exp2']
+    log_args = [agent, 'run', replay_states / agent + '_state.bin', '--frames',
+                replay_states / (agent == 'exp2' ? replay_log_exp2[0] : replay_log_frames)]
+    if agent == 'exp2'
+      log_args += ['--joints', replay_states / replay_log_exp2[1]]
+    endif
+    log_args += ['--expect', replay_states / agent + '_log.json']
     if host_machine.system() == 'none'
       test('replay_' + agent + '_log_fixed', qemu_system_arm, suite : 'core', timeout : 300,
         args : board_qemu['mps2-an386'] + ['-semihosting-config',

@@ -10,5 +10,9 @@ MEMORY
   RAM (rwx)  : ORIGIN = 0x20000000, LENGTH = 128K
   CCM (rw)   : ORIGIN = 0x20020000, LENGTH = 64K
 }
-STACK_SIZE = 8K;
+/* The experiment-1 replay (test/agent_replay.c, the state in flash) uses
+ * 13,468 bytes of stack (measured by painting the stack before the run):
+ * the earlier 8 KiB let it run into the top of .bss, newlib's malloc
+ * variables and the replay's structs, and passed by luck of the layout. */
+STACK_SIZE = 16K;
 INCLUDE sections.ld

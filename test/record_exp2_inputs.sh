@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Records an experiment-2 log and keeps its camera frames and right-arm joint
+# states, the inputs of the replay test replay_exp2_log (test/meson.build):
+# the sessions of `scripts/experiment.sh exp2 --fast --seed 0` up to a
+# trained state (idra-run train-net, then train-motor: session 1000, seed 0),
+# shortened to stay cheap at build time (each module and the motor on 500
+# samples, im1 on 1,100 as its 1,024 inputs need: 2,100 steps, about 6 s,
+# instead of the experiment's 6,000 steps, 13 s), then a run-mode session of
+# STEPS steps from it (session 2000) logging every channel (the experiment's
+# run logs omit IDRA_CAMERA); test/log_frames --joints writes each step's
+# frame to OUT and its 4 arm joints to JOUT. The log and the state are
+# removed.
+# usage: record_exp2_inputs.sh SOURCE_ROOT BUILD_ROOT LOG_FRAMES OUT JOUT STEPS
+set -euo pipefail
+src=$1 build=$2 log_frames=$3 out=$4 jout=$5 steps=$6
+tmp=$(mktemp -d "$build/exp2_log.XXXXXX")
+trap 'rm -rf "$tmp"' EXIT
+run=("$build/tools/idra-run/idra-run" --scene "$src/config/scenes/exp2.ini" --robot "$src/config/robots/nao_sim.ini"
+     --net "$src/config/nets/exp2.ini" --set module:im1.train_samples=1100 --set module:im2.train_samples=500
+     --set module:im3.train_samples=500 --set behavior:right_arm.train_samples=500 --seed 0 --state "$tmp/state")
+for m in train-net train-motor; do
+  "${run[@]}" --session 1000 --mode $m > "$tmp/run_$m.log" 2>&1 || { cat "$tmp/run_$m.log" >&2; exit 1; }
+done
+"${run[@]}" --session 2000 --mode run --steps "$steps" --log "$tmp/run.lcmlog" > "$tmp/run_run.log" 2>&1 ||
+  { cat "$tmp/run_run.log" >&2; exit 1; }
+"$log_frames" --joints "$jout" "$tmp/run.lcmlog" "$out" "$steps" 1
