@@ -92,26 +92,25 @@ int parse(int argc, char **argv, Options &o) {
   return 0;
 }
 
-// Writes the headless outputs of one drawn step.
+// Writes the headless outputs: every step to the video, every N-th step and
+// each --at step as a PNG. A picture is composed only for a step written.
 struct Writer {
   const Options &o;
   cv::VideoWriter video;
   long steps = 0, written = 0;
   bool failed = false;
   explicit Writer(const Options &opt) : o(opt) {}
-  // Whether the coming step is written (a picture is composed only then).
-  bool wants(const view_model &m) const {
-    return !o.video.empty() || (!o.out.empty() && ((o.every > 0 && steps % o.every == 0) || o.at.count((long long)m.seq)));
-  }
-  void step(const view_model &m, const cv::Mat &canvas) {
-    bool want = (o.every > 0 && steps % o.every == 0) || o.at.count((long long)m.seq);
+  void take(const view_model &m, const view::Footer &footer, cv::Mat &canvas) {
+    bool png = !o.out.empty() && ((o.every > 0 && steps % o.every == 0) || o.at.count((long long)m.seq));
     steps++;
+    if (!png && o.video.empty()) return;
+    view::compose(m, footer, canvas);
     if (!o.video.empty()) {
       if (!video.isOpened() && !video.open(o.video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, canvas.size()))
         failed = true;
       else video.write(canvas);
     }
-    if (!want || o.out.empty()) return;
+    if (!png) return;
     char path[1200];
     snprintf(path, sizeof path, "%s/frame_%06lld.png", o.out.c_str(), (long long)m.seq);
     if (!cv::imwrite(path, canvas)) failed = true;
@@ -206,8 +205,7 @@ int run_log(const Options &o, view_model &m) {
       waiting = false, keys.paused = o.paused, footer.paused = o.paused;
     }
     if (!window) {
-      if (w.wants(m)) view::compose(m, footer, canvas), w.step(m, canvas);
-      else w.steps++;
+      w.take(m, footer, canvas);
       continue;
     }
     view::compose(m, footer, canvas);
@@ -301,8 +299,7 @@ int run_live(const Options &o, view_model &m) {
         step = true;
         if (o.headless) { // the steps to write are composed as they come
           m.dropped_frames = q.dropped;
-          if (w.wants(m)) view::compose(m, footer, canvas), w.step(m, canvas);
-          else w.steps++;
+          w.take(m, footer, canvas);
         }
       }
     m.dropped_frames = q.dropped;

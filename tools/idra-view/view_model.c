@@ -10,7 +10,6 @@ int view_model_init(view_model *m, const char *prefix, const view_filter_spec *f
   memset(m, 0, sizeof *m);
   snprintf(m->prefix, sizeof m->prefix, "%s", prefix);
   m->filter.spec = *filter;
-  m->pick = -1;
   m->rgb = malloc(VIEW_MAX_PIXELS * 3);
   return m->rgb ? 0 : -1;
 }
@@ -49,7 +48,7 @@ static void take_image(view_model *m, const idra_image_t *im) {
 static void take_truth(view_model *m, const idra_sim_truth_t *t) {
   snprintf(m->board, sizeof m->board, "%s", t->board);
   m->phase = t->phase, m->gaze_valid = t->gaze_valid;
-  m->ball_visible = t->ball_visible, m->ball_in_front = t->ball_in_front;
+  m->ball_in_front = t->ball_in_front;
   memcpy(m->gaze, t->gaze, sizeof m->gaze);
   memcpy(m->hand, t->hand, sizeof m->hand);
   memcpy(m->ball_image, t->ball_image, sizeof m->ball_image);
@@ -71,7 +70,7 @@ static void top_activations(view_module *v, const idra_im_status_t *s) {
 }
 
 static void take_status(view_model *m, const idra_status_t *s) {
-  m->seq = s->seq, m->session = s->session, m->utime = s->utime;
+  m->seq = s->seq, m->session = s->session;
   m->mode = s->mode, m->progress = s->training_progress;
   m->n_modules = s->num_modules < VIEW_MODULES ? s->num_modules : VIEW_MODULES;
   for (int i = 0; i < m->n_modules; i++) {
@@ -84,7 +83,6 @@ static void take_status(view_model *m, const idra_status_t *s) {
     v->winner = x->winner, v->winner_weight = x->winner_weight, v->winner_fixed = x->winner_fixed;
   }
   m->states = s->behavior_states, m->movements = s->behavior_movements;
-  m->pick = s->behavior_pick, m->pick_kind = s->behavior_pick_kind;
   m->dropped_messages = s->dropped_messages, m->stale_messages = s->stale_messages;
   const view_module *out = m->n_modules ? &m->modules[m->n_modules - 1] : NULL;
   int h = m->history_head;
@@ -92,16 +90,15 @@ static void take_status(view_model *m, const idra_status_t *s) {
   m->history[1][h] = out ? out->ontogenetic : 0;
   m->history[2][h] = out ? out->relevant : 0;
   m->picks[h] = (int8_t)(m->movements == 0 && m->states == 0 ? -1
-                         : m->pick < 0                       ? VIEW_PICK_RANDOM
-                         : m->pick_kind >= 0 && m->pick_kind < VIEW_PICK_RANDOM ? m->pick_kind
-                                                                                : VIEW_PICK_RANDOM);
+                         : s->behavior_pick >= 0 && s->behavior_pick_kind >= 0 && s->behavior_pick_kind < VIEW_PICK_RANDOM
+                             ? s->behavior_pick_kind
+                             : VIEW_PICK_RANDOM);
   m->history_head = (h + 1) % VIEW_HISTORY;
   if (m->history_n < VIEW_HISTORY) m->history_n++;
   /* the hand at this step, marked when the instinct was high (DESIGN §7: > 0.8) */
   if (m->have_truth && m->states + m->movements > 0)
     trail_add(&m->hand_trail, (float)m->hand[0], (float)m->hand[1], (float)m->hand[2],
               out && out->phylogenetic > 0.8f ? 1.0f : 0.0f);
-  m->have_status = 1;
 }
 
 int view_model_event(view_model *m, const char *channel, const void *data, size_t len) {
@@ -114,14 +111,6 @@ int view_model_event(view_model *m, const char *channel, const void *data, size_
     if (idra_msg_decode_image(data, len, &lim, &x) != IDRA_MSG_OK) return m->undecodable++, 0;
     take_image(m, &x);
     idra_image_t_decode_cleanup(&x);
-  } else if (!strcmp(name, "JOINT_STATE")) {
-    idra_joint_state_t x;
-    if (idra_msg_decode_joint_state(data, len, &lim, &x) != IDRA_MSG_OK) return m->undecodable++, 0;
-    for (int k = 0; k < x.num_joints; k++) {
-      if (!strcmp(x.name[k], "HeadYaw")) m->yaw = x.position[k];
-      if (!strcmp(x.name[k], "HeadPitch")) m->pitch = x.position[k];
-    }
-    idra_joint_state_t_decode_cleanup(&x);
   } else if (!strcmp(name, "SIM_TRUTH")) {
     idra_sim_truth_t x;
     if (idra_msg_decode_sim_truth(data, len, &lim, &x) != IDRA_MSG_OK) return m->undecodable++, 0;

@@ -48,17 +48,14 @@ typedef struct view_model {
   int64_t frame_seq;
   uint8_t *rgb;        /* width * height * 3 (owned) */
   view_filter filter;  /* the map of the last frame */
-  /* head joints */
-  double yaw, pitch;
   /* ground truth */
   int have_truth;
   char board[64];
-  int phase, gaze_valid, ball_visible, ball_in_front;
+  int phase, gaze_valid, ball_in_front;
   double gaze[2], hand[3], ball_image[2];
   view_trail gaze_trail, hand_trail; /* hand: flag = high instinct at that step */
   /* status */
-  int have_status;
-  int64_t seq, session, utime;
+  int64_t seq, session;
   int mode;
   float progress;
   int n_modules;
@@ -66,7 +63,7 @@ typedef struct view_model {
   float history[3][VIEW_HISTORY]; /* output module: phylogenetic, ontogenetic, relevant */
   int8_t picks[VIEW_HISTORY];     /* VIEW_PICK_*, -1 = no dynamic behavior that step */
   int history_n, history_head;
-  int states, movements, pick, pick_kind;
+  int states, movements;
   long long dropped_messages, stale_messages;
   /* the viewer's own counters */
   long long events, undecodable, dropped_frames;
