@@ -147,20 +147,22 @@ exp1_seed_result exp1_run_phases(const exp1_feed *feed, uint64_t seed, const exp
   /* Three phases; the gaze walk is driven by the previous step's relevant signal. */
   idra_gaze g;
   idra_gaze_params gp = toy_gaze_params();
+  gp.return_gain = feed->return_gain, gp.return_after = feed->return_after;
   assert_int_equal(idra_gaze_init(&g, &gp, seed), IDRA_OK);
   exp1_step *steps = calloc(3 * EXP1_PHASE_STEPS, sizeof *steps);
   assert_non_null(steps);
-  idra_s relevant = 0;
+  idra_s relevant = 0, learned = 0, instinct = 0;
   exp1_seed_result res = {.max_phylogenetic_a = 0};
   for (int t = 0; t < 3 * EXP1_PHASE_STEPS; t++) {
     int phase = 1 + t / EXP1_PHASE_STEPS;
     const toy_world *w = phase == 2 ? b : a;
     idra_s yaw, pitch;
-    assert_int_equal(idra_gaze_step(&g, relevant, &yaw, &pitch), IDRA_OK);
+    assert_int_equal(idra_gaze_step_goal(&g, relevant, learned, instinct, &yaw, &pitch), IDRA_OK);
     idra_s phylo = rig_step(r, feed, w, D(yaw), D(pitch));
     idra_net_telemetry tm;
     assert_int_equal(idra_net_telemetry_get(&r->net, 0, &tm), IDRA_OK);
     idra_net_output(&r->net, NULL, NULL, &relevant);
+    learned = tm.ontogenetic, instinct = phylo;
     assert_true(relevant == tm.relevant && tm.relevant == idra_max(phylo, tm.ontogenetic));
     steps[t] = (exp1_step){phase, fovea_of(w, target, D(yaw), D(pitch)), D(phylo), D(tm.ontogenetic), tm.categories};
     if (phase != 2) res.max_phylogenetic_a = fmax(res.max_phylogenetic_a, D(phylo));

@@ -36,6 +36,8 @@ typedef struct exp1_feed {
   idra_lpspectrum_params spectrum; /* the spectrum filter (built either way: the net is told its length) */
   idra_im_params im;               /* the module; the rig sets input_dim (the filter's length),
                                     * train_samples (EXP1_TRAIN_VIEWS) and ica.seed (seed + 1) */
+  idra_s return_gain;              /* the net's [behavior gaze] return_gain (0: the thesis walk) */
+  uint32_t return_after;           /* and its return_after */
 } exp1_feed;
 
 /* What one seed gave. */

@@ -324,7 +324,7 @@ static void motor_modes_and_errors(void **state) {
   assert_int_equal(idra_motor_fit(&m, &w), IDRA_ESTATE);
 
   idra_s x[3] = {0, 0, 0};
-  idra_motor_input in = {{x, NULL}, IDRA_C(0.5), IDRA_C(0.2), NULL, 0};
+  idra_motor_input in = {{x, NULL}, IDRA_C(0.5), IDRA_C(0.2), NULL, 0, 0};
   idra_motor_output out;
   assert_int_equal(idra_motor_step(&m, &in, &out), IDRA_OK);
   assert_int_equal(out.n_behaviors, 2);
@@ -339,7 +339,7 @@ static void motor_modes_and_errors(void **state) {
   assert_true(out.commands[1].targets[0] >= IDRA_NAO_HEAD_YAW_MIN && out.commands[1].targets[0] <= IDRA_NAO_HEAD_YAW_MAX);
 
   assert_int_equal(idra_motor_set_mode(&m, IDRA_MOTOR_COLLECT), IDRA_OK);
-  idra_motor_input none = {{NULL, NULL}, 0, 0, NULL, 0};
+  idra_motor_input none = {{NULL, NULL}, 0, 0, NULL, 0, 0};
   assert_int_equal(idra_motor_step(&m, &none, &out), IDRA_EINVAL);
   idra_rng r;
   idra_rng_seed(&r, 9, 9);
@@ -458,6 +458,51 @@ static void motor_modes_and_errors(void **state) {
   assert_int_equal(bp.policy.cell_rule, IDRA_CELL_MEAN);
 }
 
+/* A returning gaze walk (return_gain > 0) saves the view it would return
+ * to: a motor loaded mid-walk continues with the same targets, and a kept
+ * signal outside [0, 1] is refused as corrupt. */
+static void returning_gaze_saves_its_kept_view(void **state) {
+  (void)state;
+  idra_motor_params p = idra_motor_default_params(NULL, 20, 5);
+  memset(&p.behaviors[0], 0, sizeof p.behaviors[0]);
+  p.behaviors[0].kind = IDRA_MOTOR_GAZE;
+  p.behaviors[0].n_actuators = 2;
+  p.behaviors[0].gaze = idra_gaze_default_params();
+  p.behaviors[0].gaze.return_gain = IDRA_C(3);
+  p.n_behaviors = 1;
+  static idra_motor m, m2;
+  idra_arena a, a2;
+  static uint8_t buf2[1 << 16];
+  assert_int_equal(idra_arena_init(&a, mbuf, sizeof mbuf), IDRA_OK);
+  assert_int_equal(idra_arena_init(&a2, buf2, sizeof buf2), IDRA_OK);
+  assert_int_equal(idra_motor_init(&m, &p, &a), IDRA_OK);
+  assert_int_equal(idra_motor_init(&m2, &p, &a2), IDRA_OK);
+  idra_motor_input in;
+  memset(&in, 0, sizeof in);
+  idra_motor_output out, out2;
+  for (int t = 0; t < 50; t++) { /* a learned signal that comes and goes, no instinct */
+    in.learned = in.relevant = IDRA_C(0.1) * (t % 9);
+    assert_int_equal(idra_motor_step(&m, &in, &out), IDRA_OK);
+  }
+  assert_true(m.slots[0].gaze.has_kept);
+  uint8_t blob[256];
+  size_t len;
+  assert_int_equal(idra_motor_save(&m, blob, sizeof blob, &len), IDRA_OK);
+  assert_int_equal(len, idra_motor_save_bytes(&m));
+  assert_int_equal(idra_motor_load(&m2, blob, len), IDRA_OK);
+  for (int t = 0; t < 200; t++) {
+    in.learned = in.relevant = IDRA_C(0.1) * (t % 7);
+    assert_int_equal(idra_motor_step(&m, &in, &out), IDRA_OK);
+    assert_int_equal(idra_motor_step(&m2, &in, &out2), IDRA_OK);
+    assert_memory_equal(out.commands[0].targets, out2.commands[0].targets, sizeof out.commands[0].targets);
+  }
+  /* the kept learned signal is the blob's last scalar */
+  assert_int_equal(idra_motor_save(&m, blob, sizeof blob, &len), IDRA_OK);
+  idra_s over = IDRA_ONE + 1;
+  memcpy(blob + len - sizeof over, &over, sizeof over);
+  assert_int_equal(idra_motor_load(&m2, blob, len), IDRA_ECORRUPT);
+}
+
 static void agent_bad_descriptions(void **state) {
   (void)state;
   idra_rng wr;
@@ -528,6 +573,7 @@ int main(void) {
       cmocka_unit_test(save_load_continues),
       cmocka_unit_test(training_cut_short_resumes_exactly),
       cmocka_unit_test(motor_modes_and_errors),
+      cmocka_unit_test(returning_gaze_saves_its_kept_view),
       cmocka_unit_test(agent_bad_descriptions),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -66,6 +66,9 @@ static exp1_feed toy_feed_default(void) {
   f.im.ontogenetic.learning_rate = IDRA_C(0.1);
   f.im.ontogenetic.fix_threshold = IDRA_C(0.8);
   f.im.hebbian = IDRA_SIGNAL_RELEVANT;
+  /* exp1_spectrum.ini [behavior gaze] */
+  f.return_gain = IDRA_C(3.0);
+  f.return_after = 20;
   return f;
 }
 

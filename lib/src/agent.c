@@ -268,6 +268,7 @@ int idra_agent_step(idra_agent *ag, const idra_agent_input *in, idra_motor_outpu
   memset(&mi, 0, sizeof mi);
   mi.relevant = ag->relevant;
   mi.phylogenetic = ag->phylo;
+  mi.learned = ag->net.modules[ag->net.output].ontogenetic_signal;
   if (ag->filters & BIT(IDRA_FILTER_JOINT_VECTOR)) { /* the readings tell a movement that did not move (motor.h) */
     mi.joints = in->joints;
     mi.n_joints = ag->joints.count;

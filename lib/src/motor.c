@@ -247,7 +247,8 @@ int idra_motor_step(idra_motor *m, const idra_motor_input *in, idra_motor_output
     c->movement = -1;
     int rc;
     if (b->kind == IDRA_MOTOR_GAZE)
-      rc = idra_gaze_step(&m->slots[i].gaze, in->relevant, &c->targets[0], &c->targets[1]);
+      rc = idra_gaze_step_goal(&m->slots[i].gaze, in->relevant, in->learned, in->phylogenetic, &c->targets[0],
+                               &c->targets[1]);
     else
       rc = step_dynamic(m, i, in, c);
     if (rc != IDRA_OK) return rc;
@@ -402,6 +403,14 @@ static void write_state(const idra_motor *m, writer *w) {
       put_s(w, s->gaze.yaw);
       put_s(w, s->gaze.pitch);
       put_s(w, s->gaze.delta);
+      if (b->gaze.return_gain > 0) { /* only then: a thesis walk's state is as before */
+        put_u32(w, s->gaze.has_kept);
+        put_u32(w, s->gaze.silent);
+        put_s(w, s->gaze.kept_yaw);
+        put_s(w, s->gaze.kept_pitch);
+        put_s(w, s->gaze.kept_relevant);
+        put_s(w, s->gaze.kept_learned);
+      }
       continue;
     }
     const idra_behavior *t = &s->table;
@@ -500,6 +509,19 @@ static int read_state(idra_motor *m, reader *r, int apply) {
       g.yaw = get_s(r);
       g.pitch = get_s(r);
       g.delta = get_s(r);
+      if (b->gaze.return_gain > 0) {
+        uint32_t has = get_u32(r);
+        g.silent = get_u32(r);
+        g.kept_yaw = get_s(r);
+        g.kept_pitch = get_s(r);
+        g.kept_relevant = get_s(r);
+        g.kept_learned = get_s(r);
+        CHECK(r->ok && has <= 1 && g.kept_yaw >= g.params.yaw_min && g.kept_yaw <= g.params.yaw_max &&
+                  g.kept_pitch >= g.params.pitch_min && g.kept_pitch <= g.params.pitch_max && g.kept_relevant >= 0 &&
+                  g.kept_relevant <= IDRA_ONE && g.kept_learned >= 0 && g.kept_learned <= IDRA_ONE,
+              IDRA_ECORRUPT);
+        g.has_kept = (uint8_t)has;
+      }
       CHECK(r->ok, IDRA_ECORRUPT);
       CHECK((g.rng.inc & 1u) && g.yaw >= g.params.yaw_min && g.yaw <= g.params.yaw_max &&
                 g.pitch >= g.params.pitch_min && g.pitch <= g.params.pitch_max,

@@ -179,6 +179,19 @@ const key_table param_gaze_keys = KEY_TABLE("behavior", "the gaze walk of a robo
                                             idra_gaze_params, gaze_defaults, param_behavior_kind_names,
                                             BIT(PARAM_BEHAVIOR_GAZE));
 
+/* How a net uses the robot's walk: a net key, so the thesis's net keeps eq. 5.1 on the same robot. */
+static const key_def gaze_net_rows[] = {
+    {"return_gain", GZ(return_gain), KEY_SCALAR, 0, 100, NULL, 0, 0, NULL,
+     "beyond the thesis: while the instinct is silent, a view of lower learned signal l is kept with probability "
+     "exp(g (l - l_kept)), else the walk steps from the kept view again (0: eq. 5.1; idra_gaze_step_goal)",
+     NULL},
+    {"return_after", GZ(return_after), KEY_U32, 0, 1000000, NULL, 0, 0, NULL,
+     "steps the instinct stays silent before the walk returns (the instinct has the right of way)", NULL},
+};
+const key_table param_gaze_net_keys = KEY_TABLE("behavior", "a net's use of a gaze walk (idra_gaze_params)", gaze_net_rows,
+                                                idra_gaze_params, gaze_defaults, param_behavior_kind_names,
+                                                BIT(PARAM_BEHAVIOR_GAZE));
+
 /* ---- dynamic behaviors: idra_motor_behavior_params ---- */
 
 idra_motor_behavior_params param_motor_behavior_defaults(uint32_t n_actuators) {

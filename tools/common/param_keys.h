@@ -43,6 +43,7 @@ extern const key_table param_logpolar_keys;
 extern const key_table param_instinct_keys;
 /* [behavior NAME] of the robot, gaze: idra_gaze_params. */
 extern const key_table param_gaze_keys;
+extern const key_table param_gaze_net_keys;
 /* [behavior NAME] of the robot, dynamic: idra_motor_behavior_params (movement execution). */
 extern const key_table param_motor_robot_keys;
 /* [behavior NAME] of the robot, dynamic: idra_primitives_params. */

@@ -156,7 +156,7 @@ static const cfg_section_tables SECTIONS[] = {
     {"net", 0, {&net_keys, &param_agent_keys}, 2},
     {"phylogenetic", 0, {&phylo_keys, &param_phylogenetic_keys}, 2},
     {"module", 0, {&module_keys, &param_im_keys}, 2},
-    {"behavior", 0, {&nbehavior_keys, &param_motor_net_keys, &param_motor_training_keys}, 3},
+    {"behavior", 0, {&nbehavior_keys, &param_gaze_net_keys, &param_motor_net_keys, &param_motor_training_keys}, 4},
 };
 #define N_SECTIONS (sizeof SECTIONS / sizeof SECTIONS[0])
 
@@ -201,6 +201,7 @@ void *cfg_table_base(cfg_all *cfg, const key_table *t, int i) {
   if (t == &module_keys) return &n->modules[i];
   if (t == &param_im_keys) return &n->modules[i].p;
   if (t == &nbehavior_keys) return &n->behaviors[i];
+  if (t == &param_gaze_net_keys) return &n->behaviors[i].gaze;
   if (t == &param_motor_net_keys) return &n->behaviors[i].motor;
   if (t == &param_motor_training_keys) return &n->behaviors[i].training;
   return NULL;
@@ -637,6 +638,7 @@ static void load_nbehavior(cfg_all *cfg, ini_section *s, ini_errors *errs) {
   b->signal_module = net->output, b->state_module = -1;
   /* the robot's movement execution, the library's preset, then this section's keys */
   b->motor = rb->motor;
+  b->gaze = rb->gaze;
   b->training = idra_motor_default_params(NULL, 1, 0);
   if (rb->kind == PARAM_BEHAVIOR_DYNAMIC) {
     keys_read(&nbehavior_keys, "preset", s, b, errs);

@@ -155,6 +155,7 @@ typedef struct cfg_net_behavior {
   int robot_behavior;              /* index into robot behaviors (same name) */
   const char *signal_text;
   int signal_module;               /* whose relevant signal drives it (gaze) */
+  idra_gaze_params gaze;           /* gaze only: the robot's walk, then the net's keys */
   /* dynamic only */
   int preset;                      /* idra_motor_preset_id */
   const char *state_text;          /* network, joints or a module's name */

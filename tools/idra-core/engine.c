@@ -167,7 +167,7 @@ int engine_desc_build(const cfg_all *cfg, idra_net_module_desc *md, idra_agent_d
         mb->lo[a] = idra_from_double(r->actuators[rb->actuators[a]].min);
         mb->hi[a] = idra_from_double(r->actuators[rb->actuators[a]].max);
       }
-      mb->gaze = rb->gaze;
+      mb->gaze = nb->gaze;
     } else {
       if (rb->joints_filter < 0)
         return fail(why, n, "[behavior %s] needs a joints_filter (the arm state and the still-movement rule)", rb->name);

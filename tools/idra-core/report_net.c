@@ -129,10 +129,15 @@ int report_net_check(const cfg_all *cfg, const engine_sizes *sz, FILE *out, FILE
     for (int k = 0; k < rb->n_actuators; k++) fprintf(out, " %s", r->actuators[rb->actuators[k]].name);
     fprintf(out, " on %s%s\n", r->prefix, rb->channel);
     if (rb->kind == PARAM_BEHAVIOR_GAZE) {
-      const idra_gaze_params *g = &rb->gaze;
-      fprintf(out, "  driven by %s's relevant signal; c1 %g c2 %g c3 %g; box yaw [%g, %g] pitch [%g, %g] rad\n",
+      const idra_gaze_params *g = &b->gaze;
+      fprintf(out, "  driven by %s's relevant signal; c1 %g c2 %g c3 %g; box yaw [%g, %g] pitch [%g, %g] rad; ",
               net->modules[b->signal_module].name, sd(g->c1), sd(g->c2), sd(g->c3), sd(g->yaw_min), sd(g->yaw_max),
               sd(g->pitch_min), sd(g->pitch_max));
+      if (g->return_gain > 0)
+        fprintf(out, "returns to its learned goal, gain %g, after %u silent steps\n", sd(g->return_gain),
+                g->return_after);
+      else
+        fputs("the thesis walk\n", out);
     } else {
       const idra_motor_behavior_params *mb = &b->motor;
       const idra_behavior_params *pol = &mb->policy;
@@ -237,7 +242,7 @@ int report_net_dot(const cfg_all *cfg, FILE *out) {
     const cfg_robot_behavior *rb = &r->behaviors[b->robot_behavior];
     fprintf(out, "  \"b_%s\" [shape=hexagon, label=\"%s\\n%s\"", b->name, b->name,
             rb->kind == PARAM_BEHAVIOR_GAZE ? "gaze" : key_value_name(idra_motor_preset_names, b->preset));
-    if (rb->kind == PARAM_BEHAVIOR_GAZE) dot_tooltip(out, &param_gaze_keys, &rb->gaze, rb->kind);
+    if (rb->kind == PARAM_BEHAVIOR_GAZE) dot_tooltip(out, &param_gaze_keys, &b->gaze, rb->kind);
     else dot_tooltip(out, &param_motor_net_keys, &b->motor, rb->kind);
     fputs("];\n", out);
     fprintf(out, "  \"m_%s\" -> \"b_%s\" [color=blue, label=\"relevant\"];\n", net->modules[b->signal_module].name, b->name);

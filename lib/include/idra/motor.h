@@ -175,6 +175,7 @@ typedef struct idra_motor_input {
   const idra_s *joints;                          /* joint readings, rad, indexed by actuator index (not owned),
                                                     or NULL: every movement is then credited with its signal */
   uint32_t n_joints;                             /* elements of joints */
+  idra_s learned;                                /* the output module's ontogenetic signal, [0, 1] (gaze return) */
 } idra_motor_input;
 
 /* One behavior's command (pointers owned by the motor, valid until the next step). */
