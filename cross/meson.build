@@ -13,7 +13,8 @@ board_dep = {}
 board_qemu = {}
 foreach machine, hz : board_machines
   board_dep += {machine : declare_dependency(
-    sources : files('board/startup.c', 'board/semihost.c', 'board/syscalls.c', 'board/icount.c'),
+    sources : files('board/startup.c', 'board/semihost.c', 'board/syscalls.c', 'board/icount.c',
+                       'board/stack_paint.c'),
     include_directories : include_directories('board'),
     compile_args : '-DBOARD_CPU_HZ=@0@u'.format(hz),
     link_args : ['-nostartfiles', '--specs=nano.specs', '-L' + board_dir, '-T' + machine + '.ld',

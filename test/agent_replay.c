@@ -77,6 +77,7 @@
 #endif
 #ifdef BOARD_CPU_HZ
 #include "icount.h"
+#include "stack_paint.h"
 #endif
 
 enum { REPLAY_TRAIN = 500, REPLAY_STEPS = 300 };
@@ -418,6 +419,11 @@ static int run(const char *path, run_opts o) {
   if (!trained(&R.ag)) return fail("the state is not a trained agent's", IDRA_ESTATE);
   R.ag.probe = stage_done;
   R.ag.probe_ctx = &clk;
+#ifdef BOARD_CPU_HZ
+  /* the stack's peak so far (sizing, init, load), then painted again for the steps' own */
+  const size_t stack_init = stack_peak_bytes();
+  stack_paint();
+#endif
   uint32_t commands = FNV_INIT, signals = FNV_INIT, inputs = FNV_INIT;
   idra_motor_output out;
   int fired = 0; /* steps whose instinct fired (> 0.5): the replay exercises learning */
@@ -470,6 +476,7 @@ static int run(const char *path, run_opts o) {
     sum += clk.total[s];
   }
   printf("\"step\": %lu}", (unsigned long)(sum / (uint64_t)steps));
+  printf(", \"stack_bytes\": {\"init\": %lu, \"steps\": %lu}", (unsigned long)stack_init, (unsigned long)stack_peak_bytes());
 #endif
   printf("}\n");
   if (o.expect) {

@@ -44,6 +44,7 @@ SECTIONS
    * .data + .bss + stack); the heap (newlib's malloc, test harness only)
    * is what is left of RAM above it. */
   .stack (NOLOAD) : ALIGN(8) { . = . + STACK_SIZE; } > RAM
+  __stack_bottom = ADDR(.stack);
   __stack_top = ADDR(.stack) + SIZEOF(.stack);
   __heap_start = __stack_top;
   __heap_end = ORIGIN(RAM) + LENGTH(RAM);

@@ -1,13 +1,14 @@
-/* Cortex-M4 reset: the vector table, C runtime set-up (.data copied from
- * flash, .bss and .ccm zeroed, FPU enabled: the library's float build and
- * the hard-float ABI need it), then main(argc, argv) with the semihosting
- * command line (C has no constructors to run), and its return value as
- * QEMU's exit status. */
+/* Cortex-M4 reset: the vector table, C runtime set-up (the stack painted
+ * for stack_paint.h, .data copied from flash, .bss and .ccm zeroed, FPU
+ * enabled: the library's float build and the hard-float ABI need it), then
+ * main(argc, argv) with the semihosting command line (C has no constructors
+ * to run), and its return value as QEMU's exit status. */
 #include <stdint.h>
 #include <stdlib.h>
 
 #include "icount.h"
 #include "semihost.h"
+#include "stack_paint.h"
 
 extern uint32_t __data_load[], __data_start[], __data_end[], __bss_start[], __bss_end[], __ccm_start[], __ccm_end[],
     __stack_top[];
@@ -16,6 +17,7 @@ void Reset_Handler(void);
 void Fault_Handler(void);
 
 void Reset_Handler(void) {
+  stack_paint();
   for (uint32_t *s = __data_load, *d = __data_start; d < __data_end;) *d++ = *s++;
   for (uint32_t *d = __bss_start; d < __bss_end;) *d++ = 0;
   for (uint32_t *d = __ccm_start; d < __ccm_end;) *d++ = 0;

@@ -75,8 +75,12 @@ static int sizing_net_desc(const idra_agent_desc *desc, size_t *bytes, idra_net_
   return agent_net_desc(desc, mods, nd);
 }
 
-int idra_agent_bytes(const idra_agent_desc *desc, idra_im_storage storage, size_t *bytes) {
-  idra_net_module_desc mods[IDRA_NET_MAX_MODULES];
+/* idra_agent_bytes with mods (IDRA_NET_MAX_MODULES entries, overwritten)
+ * as the scratch of the derived net description: idra_agent_init passes the
+ * agent's own array, so that init does not hold two 5 KiB copies of it on
+ * the stack (a board's stack was 13 KiB for that alone). */
+static int agent_bytes_in(const idra_agent_desc *desc, idra_im_storage storage, size_t *bytes,
+                          idra_net_module_desc *mods) {
   idra_net_desc nd;
   int rc = sizing_net_desc(desc, bytes, mods, &nd);
   if (rc != IDRA_OK) return rc;
@@ -108,6 +112,11 @@ int idra_agent_bytes(const idra_agent_desc *desc, idra_im_storage storage, size_
   return IDRA_OK;
 }
 
+int idra_agent_bytes(const idra_agent_desc *desc, idra_im_storage storage, size_t *bytes) {
+  idra_net_module_desc mods[IDRA_NET_MAX_MODULES];
+  return agent_bytes_in(desc, storage, bytes, mods);
+}
+
 int idra_agent_workspace_bytes(const idra_agent_desc *desc, size_t *bytes) {
   idra_net_module_desc mods[IDRA_NET_MAX_MODULES];
   idra_net_desc nd;
@@ -134,16 +143,21 @@ int idra_agent_init(idra_agent *ag, const idra_agent_desc *desc, idra_im_storage
                     idra_arena *workspace, idra_net_error *err) {
   if (!ag || !arena || !desc_valid(desc)) return IDRA_EINVAL;
   size_t need;
-  int rc = idra_agent_bytes(desc, storage, &need);
+  /* ag->modules is the scratch of both sizing and validation (ag is rebuilt below). */
+  int rc = agent_bytes_in(desc, storage, &need, ag->modules);
   if (rc != IDRA_OK) {
     if (err && desc->net.modules) {
-      idra_net_module_desc mods[IDRA_NET_MAX_MODULES];
       idra_net_desc nd;
-      if (agent_net_desc(desc, mods, &nd) == IDRA_OK && idra_net_validate(&nd, err) == IDRA_OK) err->kind = IDRA_NET_ERR_NONE;
+      if (agent_net_desc(desc, ag->modules, &nd) == IDRA_OK && idra_net_validate(&nd, err) == IDRA_OK)
+        err->kind = IDRA_NET_ERR_NONE;
     }
+    memset(ag, 0, sizeof *ag);
     return rc;
   }
-  if (idra_arena_remaining(arena) < need) return IDRA_ENOMEM;
+  if (idra_arena_remaining(arena) < need) {
+    memset(ag, 0, sizeof *ag);
+    return IDRA_ENOMEM;
+  }
   idra_arena_mark_t mark = idra_arena_mark(arena);
   memset(ag, 0, sizeof *ag);
   ag->filters = desc->filters;

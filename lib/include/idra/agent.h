@@ -148,7 +148,7 @@ int idra_agent_workspace_bytes(const idra_agent_desc *desc, size_t *bytes) IDRA_
  * bad net description is wrong); workspace is kept for training (NULL: the
  * agent cannot train, IDRA_ESTATE when it would need to). Mode TRAIN_NET.
  * IDRA_EINVAL for a bad description, IDRA_ENOMEM for a short arena (arena
- * left as it was). */
+ * left as it was); on failure *ag is zeroed. */
 int idra_agent_init(idra_agent *ag, const idra_agent_desc *desc, idra_im_storage storage, idra_arena *arena,
                     idra_arena *workspace, idra_net_error *err) IDRA_MUST_CHECK;
 
