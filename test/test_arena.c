@@ -107,6 +107,49 @@ static void sizing_helpers_bound_the_real_use_and_refuse_overflow(void **state) 
   assert_int_equal(idra_size_mul(NULL, 1, 1), IDRA_EINVAL);
 }
 
+/* A split arena: the first buffer until a request does not fit, then the
+ * second; a mark is one position over both, and a reset before the move
+ * returns to the first buffer. */
+static void a_split_arena_continues_in_its_second_buffer(void **state) {
+  (void)state;
+  _Alignas(16) uint8_t sram[64], ccm[96];
+  idra_arena a;
+  assert_int_equal(idra_arena_init_split(&a, sram, sizeof sram, ccm, sizeof ccm), IDRA_OK);
+  assert_int_equal(idra_arena_remaining(&a), 160);
+  uint8_t *p1 = idra_arena_alloc(&a, 40, 16);
+  assert_ptr_equal(p1, sram);
+  idra_arena_mark_t before_move = idra_arena_mark(&a);
+  uint8_t *p2 = idra_arena_alloc(&a, 32, 16); /* 24 left in sram: moves to ccm */
+  assert_ptr_equal(p2, ccm);
+  assert_int_equal(a.used, 64 + 32);
+  uint8_t *p3 = idra_arena_alloc(&a, 8, 16); /* stays in ccm: sram's rest is not reused */
+  assert_ptr_equal(p3, ccm + 32);
+  assert_int_equal(idra_arena_remaining(&a), 96 - 40);
+  idra_arena_mark_t in_ccm = idra_arena_mark(&a);
+  assert_null(idra_arena_alloc(&a, 57, 1)); /* a failure leaves it unchanged */
+  assert_int_equal(idra_arena_mark(&a), in_ccm);
+  assert_non_null(idra_arena_alloc(&a, 56, 1));
+  assert_int_equal(idra_arena_remaining(&a), 0);
+  idra_arena_reset(&a, in_ccm);
+  assert_ptr_equal(idra_arena_alloc(&a, 8, 8), ccm + 40);
+  idra_arena_reset(&a, before_move);
+  assert_ptr_equal(idra_arena_alloc(&a, 24, 1), sram + 40); /* back in sram */
+  assert_int_equal(idra_arena_remaining(&a), 96);
+  /* a request larger than either buffer fails, whatever the sum */
+  idra_arena_reset(&a, 0);
+  assert_null(idra_arena_alloc(&a, 100, 1));
+  assert_int_equal(a.used, 0);
+  /* bad arguments */
+  assert_int_equal(idra_arena_init_split(&a, sram, 8, NULL, 8), IDRA_EINVAL);
+  assert_int_equal(idra_arena_init_split(&a, sram, SIZE_MAX, ccm, 2), IDRA_EINVAL);
+  assert_int_equal(idra_arena_init_split(NULL, sram, 8, ccm, 8), IDRA_EINVAL);
+  /* no second buffer: a plain arena */
+  assert_int_equal(idra_arena_init_split(&a, sram, sizeof sram, NULL, 0), IDRA_OK);
+  assert_non_null(idra_arena_alloc(&a, 64, 1));
+  assert_null(idra_arena_alloc(&a, 1, 1));
+  assert_non_null(idra_arena_alloc(&a, 0, 1));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(allocations_are_aligned_even_in_a_misaligned_buffer),
@@ -115,6 +158,7 @@ int main(void) {
     cmocka_unit_test(zalloc_clears),
     cmocka_unit_test(bad_arguments_are_refused),
     cmocka_unit_test(sizing_helpers_bound_the_real_use_and_refuse_overflow),
+    cmocka_unit_test(a_split_arena_continues_in_its_second_buffer),
   };
   return cmocka_run_group_tests_name("arena_" IDRA_SCALAR_NAME, tests, NULL, NULL);
 }

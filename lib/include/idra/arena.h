@@ -20,11 +20,16 @@ extern "C" {
 #define IDRA_ARENA_ALIGN 16u
 #endif
 
-/* An arena: base and size are the caller's buffer; used grows with each alloc. */
+/* An arena: base and size are the caller's buffer; used grows with each
+ * alloc. A split arena (idra_arena_init_split) continues in a second buffer,
+ * next: its bytes count as if they followed the first buffer's, so used
+ * (and a mark) is one position over both. */
 typedef struct idra_arena {
-  uint8_t *base; /* caller's buffer (not owned) */
-  size_t size;   /* bytes in the buffer */
-  size_t used;   /* bytes handed out so far, including padding */
+  uint8_t *base;    /* caller's buffer (not owned) */
+  size_t size;      /* bytes in the buffer */
+  size_t used;      /* bytes handed out so far, including padding; above size once in next */
+  uint8_t *next;    /* the second buffer of a split arena (not owned), or NULL */
+  size_t next_size; /* bytes in next */
 } idra_arena;
 
 /* A position in an arena, for scratch use: mark, allocate, reset to the mark. */
@@ -32,6 +37,15 @@ typedef size_t idra_arena_mark_t;
 
 /* Starts an empty arena over buf[0..size). buf may be NULL only if size is 0. */
 int idra_arena_init(idra_arena *a, void *buf, size_t size) IDRA_MUST_CHECK;
+
+/* Starts an empty arena over two buffers, as over buf[0..size) followed by
+ * next[0..next_size): allocations come from buf until one does not fit,
+ * then from next (what buf had left stays unused, unless a reset returns
+ * before it). For memory in two pieces, such as an STM32F4's 128 KiB SRAM
+ * and 64 KiB core-coupled RAM: one agent's storage can span both. Either
+ * buffer may be NULL only if its size is 0; IDRA_EINVAL if the sizes'
+ * sum overflows. */
+int idra_arena_init_split(idra_arena *a, void *buf, size_t size, void *next, size_t next_size) IDRA_MUST_CHECK;
 
 /* Returns bytes aligned to align (a power of two, or 0 for IDRA_ARENA_ALIGN),
  * or NULL when the arena cannot hold them (the arena is then unchanged).
@@ -47,7 +61,8 @@ idra_arena_mark_t idra_arena_mark(const idra_arena *a);
 /* Releases everything allocated since mark (mark must come from this arena). */
 void idra_arena_reset(idra_arena *a, idra_arena_mark_t mark);
 
-/* Bytes still free, ignoring future alignment padding. */
+/* Bytes still free, ignoring future alignment padding (in both buffers of a
+ * split arena: one request can take at most the larger part). */
 size_t idra_arena_remaining(const idra_arena *a);
 
 /* For *_bytes() functions: adds the worst case of one idra_arena_alloc(bytes,
