@@ -782,6 +782,76 @@ static void cartesian_and_joints(void **state) {
   assert_int_equal(idra_joint_vector(&jv, NULL, v), IDRA_EINVAL);
 }
 
+/* An RGB565 frame (little-endian words), read in place, gives exactly what
+ * its RGB8 widening gives, in every filter: log-polar gray, saturation and
+ * both at once (also with a row stride past the pixels), the spectrum (luma
+ * and min(R, G, B) with recentring), cartesian_rgb. */
+static void rgb565_frames_give_their_rgb8_widening(void **state) {
+  (void)state;
+  enum { PAD = 6, ST565 = W * 2 + PAD };
+  static uint8_t f565[ST565 * H], wide[W * H * 3], cart[W * H * 3];
+  static const uint16_t white = 0xFFFF;
+  for (int seed = 0; seed < 4; seed++) {
+    if (seed & 1)
+      smooth_frame(frame, W, H, 90 + (uint64_t)seed);
+    else
+      shapes_frame(frame, W, H, 90 + (uint64_t)seed);
+    for (int i = 0; i < W * H; i++) {
+      const uint8_t *c = frame + 3 * i;
+      uint16_t v = (uint16_t)((c[0] >> 3) << 11 | (c[1] >> 2) << 5 | c[2] >> 3);
+      if (seed == 0 && i == 0) v = white;
+      uint8_t *o = f565 + (i / W) * ST565 + 2 * (i % W);
+      o[0] = (uint8_t)(v & 0xFF), o[1] = (uint8_t)(v >> 8);
+    }
+    /* the reference: each channel's top bits repeated, within 1 of v * 255 / max */
+    for (int i = 0; i < W * H; i++) {
+      const uint8_t *o = f565 + (i / W) * ST565 + 2 * (i % W);
+      uint32_t v = (uint32_t)o[0] | (uint32_t)o[1] << 8, r = v >> 11, g = (v >> 5) & 63, b = v & 31;
+      uint8_t *c = wide + 3 * i;
+      c[0] = (uint8_t)(r << 3 | r >> 2), c[1] = (uint8_t)(g << 2 | g >> 4), c[2] = (uint8_t)(b << 3 | b >> 2);
+      assert_true(abs((int)c[0] - (int)((r * 255 + 15) / 31)) <= 1 && abs((int)c[1] - (int)((g * 255 + 31) / 63)) <= 1 &&
+                  abs((int)c[2] - (int)((b * 255 + 15) / 31)) <= 1);
+    }
+    idra_image img565 = {f565, W, H, ST565, IDRA_PIXEL_RGB565};
+    idra_image img8 = idra_image_packed(wide, W, H, IDRA_PIXEL_RGB8);
+    idra_arena a;
+    idra_logpolar lp;
+    default_map(&a, &lp);
+    static idra_s g8[1024], s8[1024], g565[1024], s565[1024];
+    assert_int_equal(idra_logpolar_gray_saturation(&lp, &img8, g8, s8), IDRA_OK);
+    assert_int_equal(idra_logpolar_gray_saturation(&lp, &img565, g565, s565), IDRA_OK);
+    assert_memory_equal(g8, g565, sizeof g8);
+    assert_memory_equal(s8, s565, sizeof s8);
+    memset(g565, 0, sizeof g565);
+    memset(s565, 0, sizeof s565);
+    assert_int_equal(idra_logpolar_gray(&lp, &img565, g565), IDRA_OK);
+    assert_int_equal(idra_logpolar_saturation(&lp, &img565, s565), IDRA_OK);
+    assert_memory_equal(g8, g565, sizeof g8);
+    assert_memory_equal(s8, s565, sizeof s8);
+    for (int ch = 0; ch < 2; ch++) {
+      idra_lpspectrum_params p = idra_lpspectrum_default_params(W, H);
+      if (ch) p.channel = IDRA_SPECTRUM_MIN_RGB, p.recentre = IDRA_C(30);
+      idra_lpspectrum sp;
+      spectrum_setup_with(&sp, &p);
+      static idra_s sp8[32 * 9], sp565[32 * 9];
+      assert_int_equal(idra_logpolar_spectrum(&sp, &img8, sp8), IDRA_OK);
+      assert_int_equal(idra_logpolar_spectrum(&sp, &img565, sp565), IDRA_OK);
+      assert_memory_equal(sp8, sp565, sizeof sp8);
+    }
+    assert_int_equal(idra_cartesian_rgb(&img565, cart, sizeof cart), IDRA_OK);
+    assert_memory_equal(cart, wide, sizeof wide);
+  }
+  /* a short stride is refused as for the other formats */
+  idra_arena a;
+  idra_logpolar lp;
+  default_map(&a, &lp);
+  static idra_s out[1024];
+  idra_image bad = {f565, W, H, 2 * W - 1, IDRA_PIXEL_RGB565};
+  assert_int_equal(idra_logpolar_gray(&lp, &bad, out), IDRA_EINVAL);
+  idra_image packed = idra_image_packed(f565, W, H, IDRA_PIXEL_RGB565);
+  assert_int_equal(packed.stride, 2 * W);
+}
+
 static void errors_are_reported(void **state) {
   (void)state;
   idra_arena a;
@@ -878,6 +948,7 @@ int main(void) {
     cmocka_unit_test(spectrum_recentres_on_the_ink),
     cmocka_unit_test(spectrum_size_normalises),
     cmocka_unit_test(cartesian_and_joints),
+    cmocka_unit_test(rgb565_frames_give_their_rgb8_widening),
     cmocka_unit_test(errors_are_reported),
   };
   return cmocka_run_group_tests_name("filters_" IDRA_SCALAR_NAME, tests, NULL, NULL);

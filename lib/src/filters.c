@@ -59,6 +59,40 @@ static inline uint32_t luma_sum(const uint8_t *p) {
   return (uint32_t)p[0] * LUMA_KR + (uint32_t)p[1] * LUMA_KG + (uint32_t)p[2] * LUMA_KB;
 }
 
+/* An RGB565 pixel (little-endian word: R bits 15-11, G 10-5, B 4-0) widened
+ * to 8-bit channels by repeating the top bits (0 -> 0, 31 -> 255, 63 ->
+ * 255), so that every filter gives on a 565 frame exactly what it gives on
+ * the RGB8 frame that widening makes (test_filters pins that). */
+static inline void rgb565_widen(const uint8_t *p, uint8_t *c) {
+  const uint32_t v = (uint32_t)p[0] | (uint32_t)p[1] << 8;
+  const uint32_t r = v >> 11, g = (v >> 5) & 63u, b = v & 31u;
+  c[0] = (uint8_t)(r << 3 | r >> 2);
+  c[1] = (uint8_t)(g << 2 | g >> 4);
+  c[2] = (uint8_t)(b << 3 | b >> 2);
+}
+
+/* The RGB helpers above on a colour pixel of either format: is565 is a
+ * constant at every call, so each pass compiles into one loop per format
+ * and the RGB8 loop stays as it was. */
+static inline uint64_t pack_px(const uint8_t *p, int is565) {
+  uint8_t c[3];
+  if (!is565) return pack_rgb(p);
+  rgb565_widen(p, c);
+  return pack_rgb(c);
+}
+static inline int32_t saturation_px(const uint8_t *p, const uint32_t *recip, int is565) {
+  uint8_t c[3];
+  if (!is565) return saturation_rgb(p, recip);
+  rgb565_widen(p, c);
+  return saturation_rgb(c, recip);
+}
+static inline uint32_t luma_sum_px(const uint8_t *p, int is565) {
+  uint8_t c[3];
+  if (!is565) return luma_sum(p);
+  rgb565_widen(p, c);
+  return luma_sum(c);
+}
+
 /* v / 2^s rounded to nearest, ties away from zero, for either sign. */
 static inline int64_t rshift_round(int64_t v, int s) {
   uint64_t u = v >= 0 ? (uint64_t)v : -(uint64_t)v;
@@ -77,7 +111,10 @@ static inline idra_s from_q16(int32_t q) {
 #endif
 }
 
-static int channels_of(idra_pixel_format f) { return f == IDRA_PIXEL_RGB8 ? 3 : f == IDRA_PIXEL_GRAY8 ? 1 : 0; }
+/* Bytes per pixel of a format, 0 for an unknown one. */
+static int channels_of(idra_pixel_format f) {
+  return f == IDRA_PIXEL_RGB8 ? 3 : f == IDRA_PIXEL_GRAY8 ? 1 : f == IDRA_PIXEL_RGB565 ? 2 : 0;
+}
 
 idra_image idra_image_packed(const uint8_t *data, uint16_t width, uint16_t height, idra_pixel_format format) {
   idra_image img = {data, width, height, (size_t)width * (size_t)(channels_of(format) ? channels_of(format) : 1),
@@ -293,9 +330,10 @@ static void contrast_minmax(idra_s *out, size_t n, idra_s floor) {
 #define TAP_PIXEL(t, step) (img->data + (size_t)(t)->y0 * st + (size_t)(t)->x0 * (step))
 
 /* Interpolated luma of one cell of an RGB frame, Q16. */
-static inline int32_t gray_cell(const idra_logpolar_tap *t, const uint8_t *p, size_t st) {
-  uint64_t acc = t->w[0] * pack_rgb(p) + t->w[1] * pack_rgb(p + 3) + t->w[2] * pack_rgb(p + st) +
-                 t->w[3] * pack_rgb(p + st + 3);
+static inline int32_t gray_cell(const idra_logpolar_tap *t, const uint8_t *p, size_t st, int is565) {
+  const size_t px = is565 ? 2 : 3;
+  uint64_t acc = t->w[0] * pack_px(p, is565) + t->w[1] * pack_px(p + px, is565) + t->w[2] * pack_px(p + st, is565) +
+                 t->w[3] * pack_px(p + st + px, is565);
   return luma_packed(acc, BILINEAR_BITS);
 }
 
@@ -311,26 +349,28 @@ static void gray_pass_gray(const idra_logpolar *lp, const idra_image *img, idra_
 
 /* Saturation is not linear: per tap, then interpolated (as OpenCV's
  * cvtColor followed by warpPolar). Sums below 2^12 * 2^16. */
-static inline int32_t sat_cell(const idra_logpolar_tap *t, const uint8_t *p, size_t st, const uint32_t *recip) {
-  int32_t acc = t->w[0] * saturation_rgb(p, recip) + t->w[1] * saturation_rgb(p + 3, recip) +
-                t->w[2] * saturation_rgb(p + st, recip) + t->w[3] * saturation_rgb(p + st + 3, recip);
+static inline int32_t sat_cell(const idra_logpolar_tap *t, const uint8_t *p, size_t st, const uint32_t *recip,
+                               int is565) {
+  const size_t px = is565 ? 2 : 3;
+  int32_t acc = t->w[0] * saturation_px(p, recip, is565) + t->w[1] * saturation_px(p + px, recip, is565) +
+                t->w[2] * saturation_px(p + st, recip, is565) + t->w[3] * saturation_px(p + st + px, recip, is565);
   return (acc + BILINEAR_ONE / 2) >> BILINEAR_BITS;
 }
 
 /* Luma sum and saturation of every box pixel (saturation only if asked). */
-static void box_fill(const idra_logpolar *lp, const idra_image *img, int want_sat) {
+static inline void box_fill(const idra_logpolar *lp, const idra_image *img, int want_sat, int is565) {
   const uint32_t *recip = lp->sat_recip;
-  const size_t w = lp->box_w, h = lp->box_h, st = img->stride;
-  const uint8_t *row = img->data + (size_t)lp->box_y * st + (size_t)lp->box_x * 3;
+  const size_t w = lp->box_w, h = lp->box_h, st = img->stride, px = is565 ? 2 : 3;
+  const uint8_t *row = img->data + (size_t)lp->box_y * st + (size_t)lp->box_x * px;
   uint32_t *v = lp->box;
   for (size_t y = 0; y < h; y++, row += st, v += 2 * w) {
     if (want_sat)
       for (size_t x = 0; x < w; x++) {
-        v[2 * x] = luma_sum(row + 3 * x);
-        v[2 * x + 1] = (uint32_t)saturation_rgb(row + 3 * x, recip);
+        v[2 * x] = luma_sum_px(row + px * x, is565);
+        v[2 * x + 1] = (uint32_t)saturation_px(row + px * x, recip, is565);
       }
     else
-      for (size_t x = 0; x < w; x++) v[2 * x] = luma_sum(row + 3 * x);
+      for (size_t x = 0; x < w; x++) v[2 * x] = luma_sum_px(row + px * x, is565);
   }
 }
 
@@ -338,14 +378,15 @@ static void box_fill(const idra_logpolar *lp, const idra_image *img, int want_sa
  * cells from the converted box pixels, the rest from their own taps. Both
  * give exactly the values of the per-tap formulas above. The map's fields
  * are read into locals first: the output stores could alias them. */
-static void rgb_pass(idra_logpolar *lp, const idra_image *img, idra_s *gray, idra_s *sat) {
-  const size_t cells = idra_logpolar_len(lp), st = img->stride, inner = lp->box_cells;
+static inline __attribute__((always_inline)) void rgb_pass_of(idra_logpolar *lp, const idra_image *img, idra_s *gray,
+                                                               idra_s *sat, const int is565) {
+  const size_t cells = idra_logpolar_len(lp), st = img->stride, inner = lp->box_cells, px = is565 ? 2 : 3;
   const idra_logpolar_tap *taps = lp->taps;
   const uint32_t *recip = lp->sat_recip;
   const uint8_t *data = img->data;
   size_t c = 0;
   if (inner) {
-    box_fill(lp, img, sat != NULL);
+    box_fill(lp, img, sat != NULL, is565);
     const uint32_t *box = lp->box;
     const size_t bw = lp->box_w, row = 2 * bw, origin = (size_t)lp->box_y * bw + lp->box_x;
     for (; c < inner; c++) {
@@ -364,10 +405,18 @@ static void rgb_pass(idra_logpolar *lp, const idra_image *img, idra_s *gray, idr
   }
   for (; c < cells; c++) {
     const idra_logpolar_tap t = taps[c];
-    const uint8_t *p = data + (size_t)t.y0 * st + (size_t)t.x0 * 3;
-    if (gray) gray[c] = from_q16(gray_cell(&t, p, st));
-    if (sat) sat[c] = from_q16(sat_cell(&t, p, st, recip));
+    const uint8_t *p = data + (size_t)t.y0 * st + (size_t)t.x0 * px;
+    if (gray) gray[c] = from_q16(gray_cell(&t, p, st, is565));
+    if (sat) sat[c] = from_q16(sat_cell(&t, p, st, recip, is565));
   }
+}
+
+/* The pass of an RGB8 or RGB565 frame. */
+static void rgb_pass(idra_logpolar *lp, const idra_image *img, idra_s *gray, idra_s *sat) {
+  if (img->format == IDRA_PIXEL_RGB565)
+    rgb_pass_of(lp, img, gray, sat, 1);
+  else
+    rgb_pass_of(lp, img, gray, sat, 0);
 }
 
 int idra_logpolar_gray(idra_logpolar *lp, const idra_image *img, idra_s *out) {
@@ -375,10 +424,10 @@ int idra_logpolar_gray(idra_logpolar *lp, const idra_image *img, idra_s *out) {
   int rc = check_image(img, lp->params.width, lp->params.height);
   if (rc != IDRA_OK) return rc;
   const size_t cells = idra_logpolar_len(lp);
-  if (img->format == IDRA_PIXEL_RGB8)
-    rgb_pass(lp, img, out, NULL);
-  else
+  if (img->format == IDRA_PIXEL_GRAY8)
     gray_pass_gray(lp, img, out);
+  else
+    rgb_pass(lp, img, out, NULL);
   if (lp->params.contrast == IDRA_CONTRAST_MINMAX) contrast_minmax(out, cells, lp->params.contrast_floor);
   return IDRA_OK;
 }
@@ -657,9 +706,15 @@ static inline uint32_t min_rgb(const uint8_t *p) {
   uint8_t m = p[0] < p[1] ? p[0] : p[1];
   return m < p[2] ? m : p[2];
 }
+static inline uint32_t min_px(const uint8_t *p, int is565) {
+  uint8_t c[3];
+  if (!is565) return min_rgb(p);
+  rgb565_widen(p, c);
+  return min_rgb(c);
+}
 
 static int single_channel(const idra_lpspectrum *sp, const idra_image *img) {
-  return img->format != IDRA_PIXEL_RGB8 || sp->params.channel == IDRA_SPECTRUM_MIN_RGB;
+  return img->format == IDRA_PIXEL_GRAY8 || sp->params.channel == IDRA_SPECTRUM_MIN_RGB;
 }
 
 /* Full-res row y (clamped into the frame) at the columns the decimation
@@ -667,9 +722,11 @@ static int single_channel(const idra_lpspectrum *sp, const idra_image *img) {
  * dst[u] is centred on x = 2u + 1/2. The filter is linear, so it runs on
  * packed RGB and luma is taken once per half-res pixel; fields stay below
  * 255 * 2^10 < 2^21. Single-channel input: one uint32_t per pixel in dst. */
-static void decimate_row(const idra_lpspectrum *sp, const idra_image *img, int32_t y, uint64_t *dst) {
+static inline __attribute__((always_inline)) void decimate_row_of(const idra_lpspectrum *sp, const idra_image *img,
+                                                                   int32_t y, uint64_t *dst, const int is565) {
   const int32_t w1 = sp->params.geometry.width - 1, h1 = sp->params.geometry.height - 1;
-  const int rgb = img->format == IDRA_PIXEL_RGB8;
+  const int rgb = img->format != IDRA_PIXEL_GRAY8;
+  const size_t px = is565 ? 2 : 3;
   const uint8_t *row = img->data + (size_t)clamp_i32(y, 0, h1) * img->stride;
   const int32_t x_first = 2 * sp->u_min - (DECIM_TAPS / 2 - 1), n = 2 * (int32_t)sp->su + DECIM_TAPS - 2;
   /* Columns left of, inside and right of the frame: only the edges clamp. */
@@ -678,12 +735,12 @@ static void decimate_row(const idra_lpspectrum *sp, const idra_image *img, int32
     uint32_t *l = (uint32_t *)sp->luma_row, *d = (uint32_t *)dst;
     for (int32_t t = 0; t < n; t++) {
       if (t == t_in && rgb) { /* the interior in one straight run; min(R, G, B) is not linear: per pixel */
-        const uint8_t *p = row + (size_t)(x_first + t) * 3;
-        for (; t < t_out; t++, p += 3) l[t] = min_rgb(p);
+        const uint8_t *p = row + (size_t)(x_first + t) * px;
+        for (; t < t_out; t++, p += px) l[t] = min_px(p, is565);
         if (t == n) break;
       }
       int32_t x = clamp_i32(x_first + t, 0, w1);
-      l[t] = rgb ? min_rgb(row + (size_t)x * 3) : row[x];
+      l[t] = rgb ? min_px(row + (size_t)x * px, is565) : row[x];
     }
     for (int32_t u = 0; u < sp->su; u++) {
       const uint32_t *q = l + 2 * u;
@@ -694,16 +751,24 @@ static void decimate_row(const idra_lpspectrum *sp, const idra_image *img, int32
   uint64_t *l = sp->luma_row;
   for (int32_t t = 0; t < n; t++) {
     if (t == t_in) { /* the interior in one straight run */
-      const uint8_t *p = row + (size_t)(x_first + t) * 3;
-      for (; t < t_out; t++, p += 3) l[t] = pack_rgb(p);
+      const uint8_t *p = row + (size_t)(x_first + t) * px;
+      for (; t < t_out; t++, p += px) l[t] = pack_px(p, is565);
       if (t == n) break;
     }
-    l[t] = pack_rgb(row + (size_t)clamp_i32(x_first + t, 0, w1) * 3);
+    l[t] = pack_px(row + (size_t)clamp_i32(x_first + t, 0, w1) * px, is565);
   }
   for (int32_t u = 0; u < sp->su; u++) {
     const uint64_t *q = l + 2 * u;
     dst[u] = q[0] + q[5] + 5 * (q[1] + q[4]) + 10 * (q[2] + q[3]);
   }
+}
+
+/* One decimated row of an RGB8, GRAY8 or RGB565 frame. */
+static void decimate_row(const idra_lpspectrum *sp, const idra_image *img, int32_t y, uint64_t *dst) {
+  if (img->format == IDRA_PIXEL_RGB565)
+    decimate_row_of(sp, img, y, dst, 1);
+  else
+    decimate_row_of(sp, img, y, dst, 0);
 }
 
 /* The half-res luma image over the windows' bounding box (the edge
@@ -938,6 +1003,8 @@ int idra_cartesian_rgb(const idra_image *img, uint8_t *out, size_t out_size) {
     uint8_t *dst = out + (size_t)y * row;
     if (img->format == IDRA_PIXEL_RGB8) {
       memcpy(dst, src, row);
+    } else if (img->format == IDRA_PIXEL_RGB565) {
+      for (uint16_t x = 0; x < img->width; x++) rgb565_widen(src + 2 * x, dst + 3 * x);
     } else {
       for (uint16_t x = 0; x < img->width; x++) dst[3 * x] = dst[3 * x + 1] = dst[3 * x + 2] = src[x];
     }

@@ -92,6 +92,11 @@ typedef struct idra_filter_view {
 typedef enum idra_pixel_format {
   IDRA_PIXEL_RGB8 = 0,  /* 3 bytes per pixel, R G B */
   IDRA_PIXEL_GRAY8 = 1, /* 1 byte per pixel */
+  /* 2 bytes per pixel, a little-endian 16-bit word: R bits 15-11, G 10-5,
+   * B 4-0 (a camera's DMA buffer, read in place). Every filter widens each
+   * pixel to 8-bit channels (r << 3 | r >> 2, g << 2 | g >> 4, b as r) and
+   * gives exactly what it gives on the RGB8 frame so widened. */
+  IDRA_PIXEL_RGB565 = 2,
 } idra_pixel_format;
 
 /* A camera frame owned by the caller. */
@@ -99,7 +104,7 @@ typedef struct idra_image {
   const uint8_t *data;      /* row-major pixels, row y starts at data + y * stride */
   uint16_t width, height;   /* px */
   size_t stride;            /* bytes between rows, >= width * channels */
-  idra_pixel_format format; /* RGB8 or GRAY8 */
+  idra_pixel_format format; /* RGB8, GRAY8 or RGB565 */
 } idra_image;
 
 /* A packed frame: stride = width * channels. */
