@@ -11,14 +11,19 @@ board_machines = {'mps2-an386' : 25000000, 'netduinoplus2' : 168000000}
 board_dir = meson.current_source_dir() / 'board'
 board_dep = {}
 board_qemu = {}
-foreach machine, hz : board_machines
+# Layouts linked but not run: the real STM32F405 (QEMU has no CCM), 168 MHz.
+board_layouts = board_machines + {'stm32f405' : 168000000}
+foreach machine, hz : board_layouts
   board_dep += {machine : declare_dependency(
     sources : files('board/startup.c', 'board/semihost.c', 'board/syscalls.c', 'board/icount.c',
-                       'board/stack_paint.c'),
+               'board/stack_paint.c'),
     include_directories : include_directories('board'),
     compile_args : '-DBOARD_CPU_HZ=@0@u'.format(hz),
     link_args : ['-nostartfiles', '--specs=nano.specs', '-L' + board_dir, '-T' + machine + '.ld',
                  '-Wl,--gc-sections', '-Wl,--print-memory-usage', '-Wl,--no-warn-rwx-segments'])}
+  if not board_machines.has_key(machine)
+    continue
+  endif
   # -icount shift=0: one instruction per virtual nanosecond (board/icount.h).
   board_qemu += {machine : ['-M', machine, '-nographic', '-monitor', 'none', '-serial', 'none',
                             '-icount', 'shift=0']}

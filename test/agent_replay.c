@@ -42,6 +42,12 @@
  *                                   steps, inputs, commands and signals equal
  *                                   those of JSON (another platform's output).
  *                                   Exit 77 (skipped) if FILE does not exist.
+ *   ... run STATE --rgb565          the frames arrive as RGB565 (replay_world
+ *                                   packs each pixel, --frames packs what it
+ *                                   reads) in a camera's double buffer, frame
+ *                                   t in buffer t & 1, and the filters read
+ *                                   them in place (IDRA_PIXEL_RGB565): what a
+ *                                   board's camera DMA gives; pinned for exp1
  *   ... run STATE --frames FILE --joints JFILE
  *                                   (exp2) the same, each step's arm joints
  *                                   (the agent's q, whatever the movements)
@@ -90,6 +96,8 @@ extern const uint8_t replay_state[], replay_state_end[];
 /* Pinned on x86-64 (agent_replay AGENT run STATE --print after a deliberate
  * change of a fixed-point result or of the replay): commands, signals. */
 static const uint32_t pinned[3][2] = {{0x868bcf76u, 0x0861e7bfu}, {0xc77e0db2u, 0x0b6dd758u}, {0x8a8206d4u, 0x853e3418u}};
+/* The same with --rgb565 (exp1 only; 0: not pinned). */
+static const uint32_t pinned_rgb565[3][2] = {{0xc72d89fau, 0xbeae288fu}, {0u, 0u}, {0u, 0u}};
 
 /* The experiment-1 agent of config/nets/exp1.ini as a static description
  * (the daemon fills the same from INI): log-polar gray and saturation, the
@@ -154,16 +162,20 @@ typedef struct replay {
   replay_world world[2]; /* exp1: boards A and B; exp2: board C (world[0]) */
   idra_s yaw, pitch;     /* exp1: the head's targets, rad */
   idra_s q[4];           /* exp2: the arm's joints, rad */
-  uint8_t *frame;        /* REPLAY_W x REPLAY_H RGB8 */
+  int rgb565;            /* frames in the camera's double buffer (--rgb565), not in frame */
+  uint32_t t;            /* frames delivered so far: frame t is in camera[t & 1] */
 } replay;
 
 static replay R;
-/* On a board, in the core-only memory (cross/board/sections.ld .ccm): the
- * SRAM holds the agent's arena (malloc) and the rest. */
-#ifdef BOARD_CPU_HZ
-__attribute__((section(".ccm")))
-#endif
+#ifndef REPLAY_CAMERA_ONLY
+/* REPLAY_W x REPLAY_H RGB8 (a board image of the real part's memory has no
+ * room for it: REPLAY_CAMERA_ONLY, --rgb565 only). */
 static uint8_t frame[REPLAY_W * REPLAY_H * 3];
+#endif
+/* The camera's double buffer (--rgb565): the DMA writes one frame while the
+ * agent reads the other. In .bss, i.e. SRAM on a board, where DMA reaches
+ * (the CCM is the core's only). */
+static _Alignas(4) uint8_t camera[2][REPLAY_W * REPLAY_H * 2];
 static const char *const agent_names[3] = {"exp1", "exp2", "exp1s"};
 
 /* Where each stage's instructions go (board only; zero on a host). The
@@ -212,6 +224,14 @@ static size_t pool_used;
 
 /* 16-byte aligned (the library's arenas ask for it), from the pool or
  * malloc; never freed: the process ends. */
+#ifdef REPLAY_POOL_CCM_BYTES
+/* The second part of a run-storage arena, in the core-coupled memory: the
+ * agent's storage comes from what is left of pool until a piece does not
+ * fit, then from here (idra_arena_init_split): the SRAM keeps room for the
+ * camera's buffers. */
+__attribute__((section(".ccm"))) static _Alignas(16) uint8_t pool_ccm[REPLAY_POOL_CCM_BYTES];
+#endif
+
 static void *alloc16(size_t n) {
 #ifdef REPLAY_POOL_BYTES
   n = (n + 15) & ~(size_t)15;
@@ -225,6 +245,9 @@ static void *alloc16(size_t n) {
 #endif
 }
 
+/* The agent's storage. */
+static idra_arena agent_arena;
+
 static int fail(const char *what, int rc) {
   printf("agent_replay: %s: %s\n", what, idra_strerror(rc));
   return 1;
@@ -237,12 +260,21 @@ static int init_agent(replay *r, idra_im_storage storage, int training, size_t *
   int rc = idra_agent_bytes(d, storage, &bytes);
   if (rc == IDRA_OK && training) rc = idra_agent_workspace_bytes(d, &ws_bytes);
   if (rc != IDRA_OK) return fail("sizes", rc);
-  static idra_arena arena, ws;
-  void *buf = alloc16(bytes), *ws_buf = training ? alloc16(ws_bytes) : NULL;
-  if (!buf || (training && !ws_buf)) return fail("memory", IDRA_ENOMEM);
-  if (idra_arena_init(&arena, buf, bytes) != IDRA_OK || (training && idra_arena_init(&ws, ws_buf, ws_bytes) != IDRA_OK))
-    return fail("arena", IDRA_EINVAL);
-  rc = idra_agent_init(&r->ag, d, storage, &arena, training ? &ws : NULL, NULL);
+  static idra_arena ws;
+#ifdef REPLAY_POOL_CCM_BYTES
+  if (!training) {
+    if (idra_arena_init_split(&agent_arena, pool + pool_used, sizeof pool - pool_used, pool_ccm, sizeof pool_ccm) != IDRA_OK)
+      return fail("arena", IDRA_EINVAL);
+  } else
+#endif
+  {
+    void *buf = alloc16(bytes), *ws_buf = training ? alloc16(ws_bytes) : NULL;
+    if (!buf || (training && !ws_buf)) return fail("memory", IDRA_ENOMEM);
+    if (idra_arena_init(&agent_arena, buf, bytes) != IDRA_OK ||
+        (training && idra_arena_init(&ws, ws_buf, ws_bytes) != IDRA_OK))
+      return fail("arena", IDRA_EINVAL);
+  }
+  rc = idra_agent_init(&r->ag, d, storage, &agent_arena, training ? &ws : NULL, NULL);
   if (rc != IDRA_OK) return fail("init", rc);
   for (int a = 0; a < 4; a++) r->q[a] = idra_div_int(idra_add(arm_lo[a], arm_hi[a]), 2);
   const idra_gaze_params *g = &d->motor.behaviors[0].gaze;
@@ -251,12 +283,21 @@ static int init_agent(replay *r, idra_im_storage storage, int training, size_t *
   return 0;
 }
 
-/* The agent's step on the frame in r->frame (the instruction count starts here). */
+/* The agent's step on the frame just delivered (frame, or camera[t & 1]),
+ * then the next frame goes to the other buffer. The instruction count
+ * starts here. */
 static int step_frame(replay *r, idra_motor_output *out) {
-  idra_image img = idra_image_packed(r->frame, REPLAY_W, REPLAY_H, IDRA_PIXEL_RGB8);
+#ifdef REPLAY_CAMERA_ONLY
+  idra_image img = idra_image_packed(camera[r->t & 1], REPLAY_W, REPLAY_H, IDRA_PIXEL_RGB565);
+#else
+  idra_image img = r->rgb565 ? idra_image_packed(camera[r->t & 1], REPLAY_W, REPLAY_H, IDRA_PIXEL_RGB565)
+                             : idra_image_packed(frame, REPLAY_W, REPLAY_H, IDRA_PIXEL_RGB8);
+#endif
   idra_agent_input in = {&img, r->q};
   clk.last = clock_now();
-  return idra_agent_step(&r->ag, &in, out);
+  int rc = idra_agent_step(&r->ag, &in, out);
+  r->t++;
+  return rc;
 }
 
 /* One step on world w: the frame where the head (exp1) or the arm's first
@@ -269,7 +310,12 @@ static int step_on(replay *r, const replay_world *w, idra_motor_output *out) {
   } else {
     replay_window(r->q[0], r->q[1], arm_lo[0], arm_hi[0], arm_lo[1], arm_hi[1], &x0, &y0);
   }
-  replay_world_render(w, x0, y0, r->frame);
+#ifndef REPLAY_CAMERA_ONLY
+  if (!r->rgb565)
+    replay_world_render(w, x0, y0, frame);
+  else
+#endif
+    replay_world_render_rgb565(w, x0, y0, camera[r->t & 1]);
   return step_frame(r, out);
 }
 
@@ -338,7 +384,7 @@ static int train(const char *path) {
 static uint8_t *read_file(const char *path, size_t *len) {
   FILE *f = fopen(path, "rb");
   if (!f) return NULL;
-  size_t cap = 1u << 12, n = 0; /* small: netduinoplus2's heap is a few KiB */
+  size_t cap = 1u << 9, n = 0; /* small: netduinoplus2's heap is 2 KiB and more */
   uint8_t *buf = malloc(cap);
   for (size_t got; buf && (got = fread(buf + n, 1, cap - n, f)) > 0;) {
     n += got;
@@ -365,6 +411,28 @@ static int read_record(int fd, uint8_t *dst, size_t len) {
   return 1;
 }
 
+/* Reads the next frame of fd (REPLAY_W x REPLAY_H RGB8) into frame, or
+ * packed to RGB565 into camera[t & 1] a row at a time (a board without room
+ * for the RGB8 frame), and updates *sum with the bytes read: 1, or 0 at the
+ * end of the file. */
+static int read_frame(replay *r, int fd, uint32_t *sum) {
+  static uint8_t row[REPLAY_W * 3];
+  for (int y = 0; y < REPLAY_H; y++) {
+#ifdef REPLAY_CAMERA_ONLY
+    uint8_t *dst = row;
+#else
+    uint8_t *dst = r->rgb565 ? row : frame + (size_t)y * sizeof row;
+#endif
+    if (!read_record(fd, dst, sizeof row)) return 0;
+    for (size_t k = 0; k < sizeof row; k += 4) /* rows are whole words: the checksum of the frame's bytes */
+      *sum = fnv(*sum, (int32_t)((uint32_t)dst[k] | (uint32_t)dst[k + 1] << 8 | (uint32_t)dst[k + 2] << 16 |
+                                 (uint32_t)dst[k + 3] << 24));
+    if (r->rgb565)
+      for (int x = 0; x < REPLAY_W; x++) replay_rgb565_pack(dst + 3 * x, camera[r->t & 1] + 2 * ((size_t)y * REPLAY_W + x));
+  }
+  return 1;
+}
+
 /* The value after "key": in a JSON line agent_replay printed (hex or decimal). */
 static int json_field(const char *json, const char *key, unsigned long *v) {
   char pat[32];
@@ -382,6 +450,7 @@ typedef struct run_opts {
   int steps;          /* 0: REPLAY_STEPS, or every frame of frames */
   int print_only;
   int in_place;
+  int rgb565;         /* the camera's RGB565 double buffer */
   const char *frames; /* recorded inputs, open loop */
   const char *joints; /* exp2: the recorded arm joints of those steps */
   const char *expect; /* another platform's JSON line */
@@ -400,6 +469,10 @@ static int run(const char *path, run_opts o) {
     steps = o.steps ? o.steps : 1 << 30;
     print_only = 1;
   }
+  R.rgb565 = o.rgb565;
+#ifdef REPLAY_CAMERA_ONLY
+  if (!R.rgb565) return printf("agent_replay: this image reads its frames from the camera's buffers only: --rgb565\n"), 2;
+#endif
   size_t bytes, len;
 #ifdef REPLAY_STATE_IN_FLASH
   if (strcmp(path, "flash") == 0) {
@@ -429,14 +502,11 @@ static int run(const char *path, run_opts o) {
   int fired = 0; /* steps whose instinct fired (> 0.5): the replay exercises learning */
   for (int t = 0; t < steps; t++) {
     if (frames_fd >= 0) {
-      if (!read_record(frames_fd, R.frame, sizeof frame)) {
+      if (!read_frame(&R, frames_fd, &inputs)) {
         if (o.steps || t == 0) return printf("agent_replay: %s holds %d frames\n", o.frames, t), 1;
         steps = t;
         break;
       }
-      for (size_t k = 0; k < sizeof frame; k += 4) /* the checksum of what was read */
-        inputs = fnv(inputs, (int32_t)((uint32_t)R.frame[k] | (uint32_t)R.frame[k + 1] << 8 |
-                                       (uint32_t)R.frame[k + 2] << 16 | (uint32_t)R.frame[k + 3] << 24));
       if (joints_fd >= 0) {
         uint8_t le[16];
         if (!read_record(joints_fd, le, sizeof le)) return printf("agent_replay: %s holds %d steps\n", o.joints, t), 1;
@@ -476,6 +546,10 @@ static int run(const char *path, run_opts o) {
     sum += clk.total[s];
   }
   printf("\"step\": %lu}", (unsigned long)(sum / (uint64_t)steps));
+  if (agent_arena.next) /* where the split arena's bytes went (the first part's unused tail counted) */
+    printf(", \"arena_sram_bytes\": %lu, \"arena_ccm_bytes\": %lu",
+           (unsigned long)(agent_arena.used < agent_arena.size ? agent_arena.used : agent_arena.size),
+           (unsigned long)(agent_arena.used > agent_arena.size ? agent_arena.used - agent_arena.size : 0));
   printf(", \"stack_bytes\": {\"init\": %lu, \"steps\": %lu}", (unsigned long)stack_init, (unsigned long)stack_peak_bytes());
 #endif
   printf("}\n");
@@ -496,14 +570,14 @@ static int run(const char *path, run_opts o) {
     return same ? 0 : 1;
   }
   if (print_only) return 0;
-  const uint32_t *pin = pinned[R.exp - 1];
+  const uint32_t *pin = (R.rgb565 ? pinned_rgb565 : pinned)[R.exp - 1];
+  if (!pin[0] && !pin[1]) return printf("agent_replay: no pinned checksums for this replay: --print or --expect\n"), 1;
   int ok = commands == pin[0] && signals == pin[1];
   if (!ok) printf("agent_replay: MISMATCH, pinned commands 0x%08x, signals 0x%08x\n", (unsigned)pin[0], (unsigned)pin[1]);
   return ok ? 0 : 1;
 }
 
 int main(int argc, char **argv) {
-  R.frame = frame;
   for (int k = 0; k < 3 && argc >= 2; k++)
     if (strcmp(argv[1], agent_names[k]) == 0) R.exp = k + 1;
   if (R.exp && argc >= 4 && strcmp(argv[2], "train") == 0) return train(argv[3]);
@@ -515,6 +589,8 @@ int main(int argc, char **argv) {
         o.print_only = 1;
       } else if (strcmp(argv[i], "--in-place") == 0) {
         o.in_place = 1;
+      } else if (strcmp(argv[i], "--rgb565") == 0) {
+        o.rgb565 = 1;
       } else if (strcmp(argv[i], "--steps") == 0 && i + 1 < argc && atoi(argv[i + 1]) > 0) {
         o.steps = atoi(argv[++i]);
         o.print_only = 1;
@@ -531,6 +607,6 @@ int main(int argc, char **argv) {
     if (i == argc) return run(argv[3], o);
   }
   printf("usage: agent_replay exp1|exp2|exp1s train STATE | agent_replay exp1|exp2|exp1s run STATE [--print] [--steps N] "
-         "[--in-place] [--frames FILE [--joints JFILE]] [--expect JSON]\n");
+         "[--in-place] [--rgb565] [--frames FILE [--joints JFILE]] [--expect JSON]\n");
   return 2;
 }

@@ -18,7 +18,8 @@ endif
 # the library alone (agent_replay.c): a native build trains them
 # (test/exp*_state.bin, at build time); the native build, and a cross build
 # given those states (-Dreplay_states=DIR), replay them and check the
-# command-stream checksums pinned on x86-64.
+# command-stream checksums pinned on x86-64. exp1 also with --rgb565: its
+# frames in a camera's RGB565 double buffer, read in place (pinned too).
 replay_sources = files('agent_replay.c', 'replay_world.c', 'exp2_agent.c')
 if host_machine.system() == 'none'
   replay_exe = executable('agent_replay', replay_sources, name_suffix : 'elf',
@@ -35,14 +36,22 @@ foreach agent : ['exp1', 'exp2', 'exp1s']
     replay_state_files += {agent : state}
     test('replay_' + agent + '_fixed', replay_exe, args : [agent, 'run', state], suite : 'core')
     test('replay_' + agent + '_in_place', replay_exe, args : [agent, 'run', state, '--in-place'], suite : 'core')
-  elif replay_states != '' and host_machine.system() == 'none'
-    test('replay_' + agent + '_fixed', qemu_system_arm, suite : 'core', timeout : 300,
-      args : board_qemu['mps2-an386'] + ['-semihosting-config',
-        board_semihosting + ',arg=agent_replay,arg=' + agent + ',arg=run,arg=' + replay_states / agent + '_state.bin',
-        '-kernel', replay_exe])
+    if agent == 'exp1'
+      test('replay_exp1_rgb565', replay_exe, args : [agent, 'run', state, '--rgb565'], suite : 'core')
+      test('replay_exp1_rgb565_in_place', replay_exe, args : [agent, 'run', state, '--rgb565', '--in-place'],
+        suite : 'core')
+    endif
   elif replay_states != ''
-    test('replay_' + agent + '_fixed', replay_exe, args : [agent, 'run', replay_states / agent + '_state.bin'],
-      suite : 'core')
+    foreach variant : agent == 'exp1' ? ['', '_rgb565'] : ['']
+      run_args = [agent, 'run', replay_states / agent + '_state.bin'] + (variant == '' ? [] : ['--rgb565'])
+      if host_machine.system() == 'none'
+        test('replay_' + agent + variant + '_fixed', qemu_system_arm, suite : 'core', timeout : 300,
+          args : board_qemu['mps2-an386'] + ['-semihosting-config',
+            board_semihosting + ',arg=agent_replay,arg=' + ',arg='.join(run_args), '-kernel', replay_exe])
+      else
+        test('replay_' + agent + variant + '_fixed', replay_exe, args : run_args, suite : 'core')
+      endif
+    endforeach
   endif
 endforeach
 # The experiment-1 agents (gray and spectrum feeds) open loop on the inputs
@@ -77,6 +86,12 @@ if not meson.is_cross_build() and get_option('tools') and get_option('sim') and 
     test('replay_' + agent + '_log_in_place', replay_exe, suite : 'core',
       args : [agent, 'run', replay_state_files[agent], '--in-place', '--frames', log_frames, '--expect', log_json])
   endforeach
+  # the same frames packed to RGB565 in the camera's double buffer (what netduinoplus2 replays)
+  log_rgb565_json = custom_target('exp1_log_rgb565_json', output : 'exp1_log_rgb565.json', build_by_default : true,
+    capture : true, command : [replay_exe, 'exp1', 'run', replay_state_files['exp1'], '--rgb565', '--frames', log_frames])
+  test('replay_exp1_log_rgb565_in_place', replay_exe, suite : 'core',
+    args : ['exp1', 'run', replay_state_files['exp1'], '--in-place', '--rgb565', '--frames', log_frames,
+            '--expect', log_rgb565_json])
   exp2_inputs = custom_target('exp2_log_inputs', output : replay_log_exp2, build_by_default : true,
     depends : [idra_run_exe, idra_core_exe, idra_sim_exe],
     depend_files : files('../config/experiments/exp2.ini', '../config/robots/nao_sim.ini',
@@ -89,40 +104,53 @@ if not meson.is_cross_build() and get_option('tools') and get_option('sim') and 
     args : ['exp2', 'run', replay_state_files['exp2'], '--in-place', '--frames', exp2_inputs[0], '--joints', exp2_inputs[1],
             '--expect', exp2_json])
 elif replay_states != ''
-  foreach agent : ['exp1', 'exp1s', 'exp2']
+  # test name: agent, the native build's JSON line, extra arguments
+  log_replays = {
+    'replay_exp1_log_fixed' : ['exp1', 'exp1_log.json', []],
+    'replay_exp1s_log_fixed' : ['exp1s', 'exp1s_log.json', []],
+    'replay_exp2_log_fixed' : ['exp2', 'exp2_log.json', ['--joints', replay_states / replay_log_exp2[1]]],
+    'replay_exp1_log_rgb565_fixed' : ['exp1', 'exp1_log_rgb565.json', ['--rgb565']],
+  }
+  foreach name, r : log_replays
+    agent = r[0]
     log_args = [agent, 'run', replay_states / agent + '_state.bin', '--frames',
                 replay_states / (agent == 'exp2' ? replay_log_exp2[0] : replay_log_frames)]
-    if agent == 'exp2'
-      log_args += ['--joints', replay_states / replay_log_exp2[1]]
-    endif
-    log_args += ['--expect', replay_states / agent + '_log.json']
+    log_args += r[2] + ['--expect', replay_states / r[1]]
     if host_machine.system() == 'none'
-      test('replay_' + agent + '_log_fixed', qemu_system_arm, suite : 'core', timeout : 300,
+      test(name, qemu_system_arm, suite : 'core', timeout : 300,
         args : board_qemu['mps2-an386'] + ['-semihosting-config',
           board_semihosting + ',arg=agent_replay,arg=' + ',arg='.join(log_args), '-kernel', replay_exe])
     else
-      test('replay_' + agent + '_log_fixed', replay_exe, args : log_args, suite : 'core')
+      test(name, replay_exe, args : log_args, suite : 'core')
     endif
   endforeach
 endif
-# netduinoplus2 (an STM32F405's memory): the experiment-1 agent with its
-# state linked into flash (cross/board/state_blob.S, assembled here so that a
-# new state reassembles it) and read in place (IDRA_IM_STORAGE_IN_PLACE).
+# An STM32F405's memory (cross/board/stm32f405-layout.ld): the experiment-1
+# agent with its state linked into flash (cross/board/state_blob.S,
+# assembled here so that a new state reassembles it) and read in place
+# (IDRA_IM_STORAGE_IN_PLACE); the camera's RGB565 double buffer (2 x 38,400
+# B) in SRAM, read in place; the arena split between the SRAM left (30 KiB)
+# and the CCM (52 KiB; the stack takes the CCM's other 12 KiB). Linked for
+# the real part (stm32f405.ld: overflowing it fails the build) and for
+# QEMU's netduinoplus2 (netduinoplus2.ld, the same layout), which runs it.
 if replay_states != '' and host_machine.system() == 'none'
   state_obj = custom_target('exp1_state_flash', output : 'exp1_state_flash.o',
     input : [files('../cross/board/state_blob.S'), replay_states / 'exp1_state.bin'],
     command : [meson.get_compiler('c').cmd_array(), '-mcpu=cortex-m4', '-mthumb', '-mfpu=fpv4-sp-d16',
                '-mfloat-abi=hard', '-DREPLAY_STATE_FILE="@INPUT1@"', '-c', '@INPUT0@', '-o', '@OUTPUT@'])
+  stm32f405_args = ['-DREPLAY_STATE_IN_FLASH', '-DREPLAY_CAMERA_ONLY', '-DREPLAY_POOL_BYTES=30720',
+                    '-DREPLAY_POOL_CCM_BYTES=53248']
+  executable('agent_replay_stm32f405', replay_sources, state_obj, name_suffix : 'elf', build_by_default : true,
+    c_args : stm32f405_args, dependencies : [idra_dep['fixed'], board_dep['stm32f405']])
   replay_flash_exe = executable('agent_replay_netduinoplus2', replay_sources, state_obj, name_suffix : 'elf',
-    c_args : ['-DREPLAY_STATE_IN_FLASH', '-DREPLAY_POOL_BYTES=81920'], # the agent's 81,731 arena bytes
-    dependencies : [idra_dep['fixed'], board_dep['netduinoplus2']])
+    c_args : stm32f405_args, dependencies : [idra_dep['fixed'], board_dep['netduinoplus2']])
   test('replay_exp1_netduinoplus2', qemu_system_arm, suite : 'core', timeout : 300,
     args : board_qemu['netduinoplus2'] + ['-semihosting-config',
-      board_semihosting + ',arg=agent_replay,arg=exp1,arg=run,arg=flash', '-kernel', replay_flash_exe])
+      board_semihosting + ',arg=agent_replay,arg=exp1,arg=run,arg=flash,arg=--rgb565', '-kernel', replay_flash_exe])
   test('replay_exp1_log_netduinoplus2', qemu_system_arm, suite : 'core', timeout : 300,
     args : board_qemu['netduinoplus2'] + ['-semihosting-config',
-      board_semihosting + ',arg=agent_replay,arg=exp1,arg=run,arg=flash,arg=--frames,arg=' +
-      replay_states / replay_log_frames + ',arg=--expect,arg=' + replay_states / 'exp1_log.json',
+      board_semihosting + ',arg=agent_replay,arg=exp1,arg=run,arg=flash,arg=--rgb565,arg=--frames,arg=' +
+      replay_states / replay_log_frames + ',arg=--expect,arg=' + replay_states / 'exp1_log_rgb565.json',
       '-kernel', replay_flash_exe])
 endif
 

@@ -53,12 +53,25 @@ static int inside(replay_kind kind, int dx, int dy) {
   }
 }
 
-void replay_world_render(const replay_world *w, int x0, int y0, uint8_t *rgb) {
+void replay_rgb565_pack(const uint8_t *rgb, uint8_t *out) {
+  const uint32_t v = (uint32_t)(rgb[0] >> 3) << 11 | (uint32_t)(rgb[1] >> 2) << 5 | (uint32_t)(rgb[2] >> 3);
+  out[0] = (uint8_t)v, out[1] = (uint8_t)(v >> 8);
+}
+
+/* One pixel in the output's format: RGB8 as is, or packed to RGB565. */
+static void put(uint8_t *out, int i, const uint8_t *rgb, int is565) {
+  if (is565)
+    replay_rgb565_pack(rgb, out + 2 * i);
+  else
+    memcpy(out + 3 * i, rgb, 3);
+}
+
+static void render(const replay_world *w, int x0, int y0, uint8_t *out, int is565) {
   for (int y = 0; y < REPLAY_H; y++)
     for (int x = 0; x < REPLAY_W; x++) {
-      uint8_t *p = rgb + 3 * (y * REPLAY_W + x);
       int v = 196 + (((x0 + x) * 7 + (y0 + y) * 13) & 15); /* a faint texture, no saturation */
-      p[0] = (uint8_t)v, p[1] = (uint8_t)v, p[2] = (uint8_t)(v - 6);
+      const uint8_t bg[3] = {(uint8_t)v, (uint8_t)v, (uint8_t)(v - 6)};
+      put(out, y * REPLAY_W + x, bg, is565);
     }
   for (int i = 0; i < REPLAY_SHAPES; i++) {
     const replay_shape *s = &w->shapes[i];
@@ -67,8 +80,11 @@ void replay_world_render(const replay_world *w, int x0, int y0, uint8_t *rgb) {
     for (int y = cy - 20; y <= cy + 20; y++) {
       if (y < 0 || y >= REPLAY_H) continue;
       for (int x = cx - 20; x <= cx + 20; x++)
-        if (x >= 0 && x < REPLAY_W && inside((replay_kind)s->kind, x - cx, y - cy))
-          memcpy(rgb + 3 * (y * REPLAY_W + x), s->rgb, 3);
+        if (x >= 0 && x < REPLAY_W && inside((replay_kind)s->kind, x - cx, y - cy)) put(out, y * REPLAY_W + x, s->rgb, is565);
     }
   }
 }
+
+void replay_world_render(const replay_world *w, int x0, int y0, uint8_t *rgb) { render(w, x0, y0, rgb, 0); }
+
+void replay_world_render_rgb565(const replay_world *w, int x0, int y0, uint8_t *rgb565) { render(w, x0, y0, rgb565, 1); }

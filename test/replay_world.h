@@ -39,4 +39,12 @@ void replay_window(idra_s yaw, idra_s pitch, idra_s yaw_min, idra_s yaw_max, idr
 /* Draws the window at (x0, y0) into rgb[REPLAY_W * REPLAY_H * 3]. */
 void replay_world_render(const replay_world *w, int x0, int y0, uint8_t *rgb);
 
+/* The same window as RGB565 (idra/filters.h's IDRA_PIXEL_RGB565), what a
+ * camera's DMA would write, into rgb565[REPLAY_W * REPLAY_H * 2]: each pixel
+ * of replay_world_render's frame packed by replay_rgb565_pack. */
+void replay_world_render_rgb565(const replay_world *w, int x0, int y0, uint8_t *rgb565);
+
+/* One RGB8 pixel as a little-endian RGB565 word (the channels' top bits). */
+void replay_rgb565_pack(const uint8_t *rgb, uint8_t *out);
+
 #endif

@@ -1,7 +1,7 @@
 /* Sections of every board image (INCLUDEd by the board's script, which
- * defines the regions FLASH, RAM and CCM, and STACK_SIZE). Overflowing a
- * region fails the link. Section .ccm (zeroed at reset, like .bss) is for
- * what the core alone touches. */
+ * defines the regions FLASH, RAM and CCM, STACK (an alias of RAM or CCM),
+ * STACK_SIZE and HEAP_MIN). Overflowing a region fails the link. Section
+ * .ccm (zeroed at reset, like .bss) is for what the core alone touches. */
 ENTRY(Reset_Handler)
 
 SECTIONS
@@ -40,12 +40,13 @@ SECTIONS
     __ccm_end = .;
   } > CCM
 
-  /* The stack right above .bss (what --print-memory-usage counts is then
-   * .data + .bss + stack); the heap (newlib's malloc, test harness only)
-   * is what is left of RAM above it. */
-  .stack (NOLOAD) : ALIGN(8) { . = . + STACK_SIZE; } > RAM
+  /* The stack reserve in STACK (right above .bss or .ccm, so that
+   * --print-memory-usage counts it); the heap (newlib's malloc, test
+   * harness only) is what is left of RAM above .bss and the stack, at
+   * least HEAP_MIN bytes. */
+  .stack (NOLOAD) : ALIGN(8) { . = . + STACK_SIZE; } > STACK
   __stack_bottom = ADDR(.stack);
   __stack_top = ADDR(.stack) + SIZEOF(.stack);
-  __heap_start = __stack_top;
+  .heap (NOLOAD) : ALIGN(8) { __heap_start = .; . = . + HEAP_MIN; } > RAM
   __heap_end = ORIGIN(RAM) + LENGTH(RAM);
 }

@@ -106,7 +106,8 @@ int _fstat(int fd, struct stat *st) {
   return 0;
 }
 
-/* The heap: from the end of .bss up to the bottom of the stack reserve. */
+/* The heap: from the end of .bss (and of the stack reserve, when that is in
+ * RAM) to the end of RAM (cross/board/sections.ld). */
 void *_sbrk(ptrdiff_t incr);
 void *_sbrk(ptrdiff_t incr) {
   extern uint8_t __heap_start[], __heap_end[];
