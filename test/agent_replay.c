@@ -39,7 +39,8 @@
  *                                   log), whatever the gaze commands; every
  *                                   frame of FILE unless --steps; prints only,
  *                                   or with --expect JSON fails unless the
- *                                   steps, inputs, commands and signals equal
+ *                                   steps, inputs, commands, signals and
+ *                                   instinct steps (when JSON has them) equal
  *                                   those of JSON (another platform's output).
  *                                   Exit 77 (skipped) if FILE does not exist.
  *   ... run STATE --rgb565          the frames arrive as RGB565 (replay_world
@@ -56,6 +57,9 @@
  *                                   RShoulderRoll, RElbowYaw, RElbowRoll, as
  *                                   test/log_frames --joints writes them);
  *                                   the inputs checksum covers them too.
+ *   ... --min-instinct-steps N      fails unless the instinct fired on at
+ *                                   least N steps (a recording meant to
+ *                                   exercise the instinct-gated learning)
  *
  * The state is read whole (the board reads it over semihosting); the frames
  * and joints one at a time with open and read (SYS_OPEN, SYS_READ on a
@@ -454,6 +458,7 @@ typedef struct run_opts {
   const char *frames; /* recorded inputs, open loop */
   const char *joints; /* exp2: the recorded arm joints of those steps */
   const char *expect; /* another platform's JSON line */
+  int min_instinct;   /* steps on which the instinct must fire */
 } run_opts;
 
 static int run(const char *path, run_opts o) {
@@ -556,19 +561,24 @@ static int run(const char *path, run_opts o) {
   if (o.expect) {
     size_t elen;
     char *json = (char *)read_file(o.expect, &elen);
-    unsigned long e_steps, e_inputs = inputs, e_commands, e_signals;
+    unsigned long e_steps, e_inputs = inputs, e_commands, e_signals, e_fired = (unsigned long)fired;
     if (json) json[elen] = 0; /* read_file leaves room */
     if (!json || !json_field(json, "steps", &e_steps) ||
         !json_field(json, "commands", &e_commands) || !json_field(json, "signals", &e_signals) ||
         (frames_fd >= 0 && !json_field(json, "inputs", &e_inputs)))
       return free(json), printf("agent_replay: no checksums in %s\n", o.expect), 1;
+    (void)json_field(json, "instinct_steps", &e_fired);
     free(json);
-    int same = e_steps == (unsigned long)steps && e_inputs == inputs && e_commands == commands && e_signals == signals;
+    int same = e_steps == (unsigned long)steps && e_inputs == inputs && e_commands == commands && e_signals == signals &&
+               e_fired == (unsigned long)fired;
     if (!same)
-      printf("agent_replay: MISMATCH with %s: steps %lu, inputs 0x%08lx, commands 0x%08lx, signals 0x%08lx\n", o.expect,
-             e_steps, e_inputs, e_commands, e_signals);
-    return same ? 0 : 1;
+      printf("agent_replay: MISMATCH with %s: steps %lu, inputs 0x%08lx, commands 0x%08lx, signals 0x%08lx, "
+             "instinct steps %lu\n", o.expect, e_steps, e_inputs, e_commands, e_signals, e_fired);
+    if (fired < o.min_instinct)
+      printf("agent_replay: the instinct fired on %d steps, fewer than %d\n", fired, o.min_instinct);
+    return same && fired >= o.min_instinct ? 0 : 1;
   }
+  if (fired < o.min_instinct) return printf("agent_replay: the instinct fired on %d steps, fewer than %d\n", fired, o.min_instinct), 1;
   if (print_only) return 0;
   const uint32_t *pin = (R.rgb565 ? pinned_rgb565 : pinned)[R.exp - 1];
   if (!pin[0] && !pin[1]) return printf("agent_replay: no pinned checksums for this replay: --print or --expect\n"), 1;
@@ -600,6 +610,8 @@ int main(int argc, char **argv) {
         o.joints = argv[++i];
       } else if (strcmp(argv[i], "--expect") == 0 && i + 1 < argc) {
         o.expect = argv[++i];
+      } else if (strcmp(argv[i], "--min-instinct-steps") == 0 && i + 1 < argc && atoi(argv[i + 1]) > 0) {
+        o.min_instinct = atoi(argv[++i]);
       } else {
         break;
       }
@@ -607,6 +619,6 @@ int main(int argc, char **argv) {
     if (i == argc) return run(argv[3], o);
   }
   printf("usage: agent_replay exp1|exp2|exp1s train STATE | agent_replay exp1|exp2|exp1s run STATE [--print] [--steps N] "
-         "[--in-place] [--rgb565] [--frames FILE [--joints JFILE]] [--expect JSON]\n");
+         "[--in-place] [--rgb565] [--frames FILE [--joints JFILE]] [--expect JSON] [--min-instinct-steps N]\n");
   return 2;
 }

@@ -97,12 +97,12 @@ if not meson.is_cross_build() and get_option('tools') and get_option('sim') and 
     depend_files : files('../config/experiments/exp2.ini', '../config/robots/nao_sim.ini',
                          '../config/nets/exp2.ini', '../config/scenes/exp2.ini'),
     command : [find_program('record_exp2_inputs.sh'), meson.project_source_root(), meson.project_build_root(),
-               log_frames_exe, '@OUTPUT0@', '@OUTPUT1@', '300'])
+               log_frames_exe, '@OUTPUT0@', '@OUTPUT1@', '300', files('exp2_ball_in_view.ini')])
   exp2_json = custom_target('exp2_log_json', output : 'exp2_log.json', build_by_default : true, capture : true,
     command : [replay_exe, 'exp2', 'run', replay_state_files['exp2'], '--frames', exp2_inputs[0], '--joints', exp2_inputs[1]])
   test('replay_exp2_log_in_place', replay_exe, suite : 'core',
     args : ['exp2', 'run', replay_state_files['exp2'], '--in-place', '--frames', exp2_inputs[0], '--joints', exp2_inputs[1],
-            '--expect', exp2_json])
+            '--expect', exp2_json, '--min-instinct-steps', '10'])
 elif replay_states != ''
   # test name: agent, the native build's JSON line, extra arguments
   log_replays = {
