@@ -2,8 +2,10 @@
 # The longer board check (issue 18): the experiment-1 (gray and spectrum
 # feeds) and experiment-2 agents replayed through the library alone for STEPS
 # frames (default 3000) on x86-64, on aarch64 under qemu-user and on the
-# emulated Cortex-M4 (mps2-an386; experiment 1 also on netduinoplus2, its
-# state in flash), from the states the native build trained; fails unless
+# emulated Cortex-M4 (mps2-an386; experiment 1 also with its frames in the
+# camera's RGB565 buffers, --rgb565, there and on netduinoplus2 in the
+# STM32F405's memory layout, its state in flash), from the states the
+# native build trained; fails unless
 # the command-stream and signal checksums agree, and prints the M4's
 # instructions per step of each stage. Then the same agents (experiment 1's)
 # open loop on the camera frames of a recorded experiment-1 log, and the
@@ -26,13 +28,14 @@ ninja -C "$native" test/agent_replay test/exp1_state.bin test/exp1s_state.bin te
 ninja -C "$aarch64" test/agent_replay >/dev/null
 [ -f "$m4/build.ninja" ] || meson_configure "$m4" --cross-file cross/arm-none-eabi.ini -Dtests=bitexact -Dtools=false \
   -Dbuildtype=release -Db_staticpic=false -Dreplay_states="$states"
-ninja -C "$m4" test/agent_replay.elf test/agent_replay_netduinoplus2.elf >/dev/null
+ninja -C "$m4" test/agent_replay.elf test/agent_replay_netduinoplus2.elf test/agent_replay_stm32f405.elf >/dev/null
 
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 status=0
 # compare AGENT OPTION...: AGENT run STATE OPTION... on every platform (exp1
-# also on netduinoplus2, the state in flash), the JSON lines compared.
+# with --rgb565 also on netduinoplus2, the state in flash), the JSON lines
+# compared.
 compare() {
   local agent=$1; shift
   local run=("$agent" run "$states/${agent}_state.bin" "$@")
@@ -42,7 +45,7 @@ compare() {
     -semihosting-config "enable=on,target=native,arg=agent_replay$(printf ',arg=%s' "${run[@]}")" \
     -kernel "$m4/test/agent_replay.elf" >"$out/cortex-m4.json"
   rm -f "$out/netduinoplus2.json"
-  if [ "$agent" = exp1 ]; then
+  if [ "$agent" = exp1 ] && [[ " $* " == *" --rgb565 "* ]]; then
     qemu-system-arm -M netduinoplus2 -nographic -monitor none -serial none -icount shift=0 \
       -semihosting-config "enable=on,target=native,arg=agent_replay,arg=exp1,arg=run,arg=flash$(printf ',arg=%s' "$@")" \
       -kernel "$m4/test/agent_replay_netduinoplus2.elf" >"$out/netduinoplus2.json"
@@ -50,11 +53,13 @@ compare() {
   python3 scripts/lib/replay_compare.py "$out"/*.json || status=1
 }
 for agent in exp1 exp1s exp2; do compare "$agent" --steps "$steps"; done
+compare exp1 --rgb565 --steps "$steps"
 # The recorded experiment-1 log's frames (a native build with the simulator
 # writes them, test/meson.build), open loop, every frame of the file.
 frames=$states/exp1_log_frames.bin
 if [ -f "$frames" ]; then
   for agent in exp1 exp1s; do compare "$agent" --frames "$frames"; done
+  compare exp1 --rgb565 --frames "$frames"
 else
   echo "board-check: no $frames (a native build with -Dtools=true -Dsim=true records it): log replay skipped"
 fi
