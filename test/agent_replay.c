@@ -261,17 +261,22 @@ static int init_agent(replay *r, idra_im_storage storage, int training, size_t *
   desc_make(r);
   const idra_agent_desc *d = &r->d.agent;
   size_t bytes = 0, ws_bytes = 0;
-  int rc = idra_agent_bytes(d, storage, &bytes);
-  if (rc == IDRA_OK && training) rc = idra_agent_workspace_bytes(d, &ws_bytes);
-  if (rc != IDRA_OK) return fail("sizes", rc);
+  int rc;
   static idra_arena ws;
 #ifdef REPLAY_POOL_CCM_BYTES
+  /* Static pools sized at build time, as firmware sizes them: no sizing
+   * query here (idra_agent_bytes holds a 5 KiB copy of the module table on
+   * the stack; init sizes in the agent's own). Pools too small fail the
+   * init. */
   if (!training) {
     if (idra_arena_init_split(&agent_arena, pool + pool_used, sizeof pool - pool_used, pool_ccm, sizeof pool_ccm) != IDRA_OK)
       return fail("arena", IDRA_EINVAL);
   } else
 #endif
   {
+    rc = idra_agent_bytes(d, storage, &bytes);
+    if (rc == IDRA_OK && training) rc = idra_agent_workspace_bytes(d, &ws_bytes);
+    if (rc != IDRA_OK) return fail("sizes", rc);
     void *buf = alloc16(bytes), *ws_buf = training ? alloc16(ws_bytes) : NULL;
     if (!buf || (training && !ws_buf)) return fail("memory", IDRA_ENOMEM);
     if (idra_arena_init(&agent_arena, buf, bytes) != IDRA_OK ||
@@ -280,6 +285,7 @@ static int init_agent(replay *r, idra_im_storage storage, int training, size_t *
   }
   rc = idra_agent_init(&r->ag, d, storage, &agent_arena, training ? &ws : NULL, NULL);
   if (rc != IDRA_OK) return fail("init", rc);
+  if (!bytes) bytes = agent_arena.used; /* the static pools: what init took */
   for (int a = 0; a < 4; a++) r->q[a] = idra_div_int(idra_add(arm_lo[a], arm_hi[a]), 2);
   const idra_gaze_params *g = &d->motor.behaviors[0].gaze;
   r->yaw = g->yaw0, r->pitch = g->pitch0;

@@ -129,8 +129,9 @@ endif
 # agent with its state linked into flash (cross/board/state_blob.S,
 # assembled here so that a new state reassembles it) and read in place
 # (IDRA_IM_STORAGE_IN_PLACE); the camera's RGB565 double buffer (2 x 38,400
-# B) in SRAM, read in place; the arena split between the SRAM left (30 KiB)
-# and the CCM (52 KiB; the stack takes the CCM's other 12 KiB). Linked for
+# B) in SRAM, read in place; the arena split between the SRAM left (25 KiB:
+# the log-polar tables and outputs) and the CCM (56 KiB: the ICA's and
+# k-means' state and the rest; the stack takes the CCM's other 8 KiB). Linked for
 # the real part (stm32f405.ld: overflowing it fails the build) and for
 # QEMU's netduinoplus2 (netduinoplus2.ld, the same layout), which runs it.
 if replay_states != '' and host_machine.system() == 'none'
@@ -138,10 +139,11 @@ if replay_states != '' and host_machine.system() == 'none'
     input : [files('../cross/board/state_blob.S'), replay_states / 'exp1_state.bin'],
     command : [meson.get_compiler('c').cmd_array(), '-mcpu=cortex-m4', '-mthumb', '-mfpu=fpv4-sp-d16',
                '-mfloat-abi=hard', '-DREPLAY_STATE_FILE="@INPUT1@"', '-c', '@INPUT0@', '-o', '@OUTPUT@'])
-  stm32f405_args = ['-DREPLAY_STATE_IN_FLASH', '-DREPLAY_CAMERA_ONLY', '-DREPLAY_POOL_BYTES=30720',
-                    '-DREPLAY_POOL_CCM_BYTES=53248']
+  stm32f405_args = ['-DREPLAY_STATE_IN_FLASH', '-DREPLAY_CAMERA_ONLY', '-DREPLAY_POOL_BYTES=25600',
+                    '-DREPLAY_POOL_CCM_BYTES=57344']
   executable('agent_replay_stm32f405', replay_sources, state_obj, name_suffix : 'elf', build_by_default : true,
-    c_args : stm32f405_args, dependencies : [idra_dep['fixed'], board_dep['stm32f405']])
+    c_args : stm32f405_args, dependencies : [idra_dep['fixed'], board_dep['stm32f405']],
+    link_args : '-Wl,-Map=' + meson.current_build_dir() / 'agent_replay_stm32f405.map')
   replay_flash_exe = executable('agent_replay_netduinoplus2', replay_sources, state_obj, name_suffix : 'elf',
     c_args : stm32f405_args, dependencies : [idra_dep['fixed'], board_dep['netduinoplus2']])
   test('replay_exp1_netduinoplus2', qemu_system_arm, suite : 'core', timeout : 300,
