@@ -103,8 +103,10 @@ static int idra_motor_probe(void) {
 static uint8_t frame[32 * 24 * 3];
 static _Alignas(16) uint8_t filter_buf[16 * 1024];
 static int idra_filters_probe(void) {
-  idra_arena a;
-  if (idra_arena_init(&a, filter_buf, sizeof filter_buf) != IDRA_OK) return 1;
+  idra_arena a; /* in two parts, as a board's SRAM and CCM */
+  if (idra_arena_init_split(&a, filter_buf, sizeof filter_buf / 2, filter_buf + sizeof filter_buf / 2,
+                            sizeof filter_buf / 2) != IDRA_OK)
+    return 1;
   idra_logpolar lp;
   idra_logpolar_params lpp = idra_logpolar_default_params(32, 24);
   lpp.rings = lpp.wedges = 8;
@@ -120,6 +122,8 @@ static int idra_filters_probe(void) {
       idra_logpolar_gray_saturation(&lp, &img, gray, sat) || idra_logpolar_spectrum(&sp, &img, spec) ||
       idra_logpolar_blurred(&sp, &img, blur) || idra_cartesian_rgb(&img, filter_buf, sizeof filter_buf))
     return 4;
+  idra_image camera = idra_image_packed(frame, 32, 24, IDRA_PIXEL_RGB565); /* a DMA buffer, read in place */
+  if (idra_logpolar_gray_saturation(&lp, &camera, gray, sat) || idra_logpolar_spectrum(&sp, &camera, spec)) return 4;
   idra_jointvec jv;
   idra_s lo[2] = {-IDRA_ONE, 0}, hi[2] = {IDRA_ONE, IDRA_ONE}, q[2] = {0, IDRA_HALF}, jout[2];
   if (idra_jointvec_init(&jv, 2, lo, hi) || idra_joint_vector(&jv, q, jout)) return 5;

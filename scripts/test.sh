@@ -8,7 +8,8 @@
 #   5. the bit-exactness checksums and the replays of the experiment-1 and -2
 #      agents (command-stream checksums) built for aarch64 and run under
 #      qemu-user, and for the Cortex-M4 and run on emulated boards
-#      (qemu-system-arm: mps2-an386, netduinoplus2), among them the
+#      (qemu-system-arm: mps2-an386, and netduinoplus2 in the STM32F405's
+#      memory layout, whose link for the real part must fit too), among them the
 #      experiment-1 agents on the camera frames of an experiment-1 log and
 #      the experiment-2 agent on the frames and arm joints of an
 #      experiment-2 session the native build recorded, compared with the
