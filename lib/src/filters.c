@@ -406,8 +406,18 @@ static inline __attribute__((always_inline)) void rgb_pass_of(idra_logpolar *lp,
   for (; c < cells; c++) {
     const idra_logpolar_tap t = taps[c];
     const uint8_t *p = data + (size_t)t.y0 * st + (size_t)t.x0 * px;
-    if (gray) gray[c] = from_q16(gray_cell(&t, p, st, is565));
-    if (sat) sat[c] = from_q16(sat_cell(&t, p, st, recip, is565));
+    if (is565) {
+      /* both from the pixels before either store: a store through an output
+       * could alias the frame's bytes, and the pixels would be widened again
+       * (RGB8 is faster the other way round: 141k against 147k M4
+       * instructions a frame; RGB565 165k against 172k) */
+      const int32_t g = gray ? gray_cell(&t, p, st, 1) : 0, v = sat ? sat_cell(&t, p, st, recip, 1) : 0;
+      if (gray) gray[c] = from_q16(g);
+      if (sat) sat[c] = from_q16(v);
+    } else {
+      if (gray) gray[c] = from_q16(gray_cell(&t, p, st, 0));
+      if (sat) sat[c] = from_q16(sat_cell(&t, p, st, recip, 0));
+    }
   }
 }
 
