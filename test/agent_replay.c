@@ -226,8 +226,6 @@ static _Alignas(16) uint8_t pool[REPLAY_POOL_BYTES];
 static size_t pool_used;
 #endif
 
-/* 16-byte aligned (the library's arenas ask for it), from the pool or
- * malloc; never freed: the process ends. */
 #ifdef REPLAY_POOL_CCM_BYTES
 /* The second part of a run-storage arena, in the core-coupled memory: the
  * agent's storage comes from what is left of pool until a piece does not
@@ -236,6 +234,8 @@ static size_t pool_used;
 __attribute__((section(".ccm"))) static _Alignas(16) uint8_t pool_ccm[REPLAY_POOL_CCM_BYTES];
 #endif
 
+/* 16-byte aligned (the library's arenas ask for it), from the pool or
+ * malloc; never freed: the process ends. */
 static void *alloc16(size_t n) {
 #ifdef REPLAY_POOL_BYTES
   n = (n + 15) & ~(size_t)15;
@@ -394,7 +394,7 @@ static int train(const char *path) {
 static uint8_t *read_file(const char *path, size_t *len) {
   FILE *f = fopen(path, "rb");
   if (!f) return NULL;
-  size_t cap = 1u << 9, n = 0; /* small: netduinoplus2's heap is 2 KiB and more */
+  size_t cap = 1u << 9, n = 0; /* small: netduinoplus2's heap is 4 KiB and more (stm32f405-layout.ld) */
   uint8_t *buf = malloc(cap);
   for (size_t got; buf && (got = fread(buf + n, 1, cap - n, f)) > 0;) {
     n += got;
