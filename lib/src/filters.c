@@ -330,10 +330,9 @@ static void contrast_minmax(idra_s *out, size_t n, idra_s floor) {
 #define TAP_PIXEL(t, step) (img->data + (size_t)(t)->y0 * st + (size_t)(t)->x0 * (step))
 
 /* Interpolated luma of one cell of an RGB frame, Q16. */
-static inline int32_t gray_cell(const idra_logpolar_tap *t, const uint8_t *p, size_t st, int is565) {
-  const size_t px = is565 ? 2 : 3;
-  uint64_t acc = t->w[0] * pack_px(p, is565) + t->w[1] * pack_px(p + px, is565) + t->w[2] * pack_px(p + st, is565) +
-                 t->w[3] * pack_px(p + st + px, is565);
+static inline int32_t gray_cell(const idra_logpolar_tap *t, const uint8_t *p, size_t st) {
+  uint64_t acc = t->w[0] * pack_rgb(p) + t->w[1] * pack_rgb(p + 3) + t->w[2] * pack_rgb(p + st) +
+                 t->w[3] * pack_rgb(p + st + 3);
   return luma_packed(acc, BILINEAR_BITS);
 }
 
@@ -349,7 +348,80 @@ static void gray_pass_gray(const idra_logpolar *lp, const idra_image *img, idra_
 
 /* Saturation is not linear: per tap, then interpolated (as OpenCV's
  * cvtColor followed by warpPolar). Sums below 2^12 * 2^16. */
-static inline int32_t sat_cell(const idra_logpolar_tap *t, const uint8_t *p, size_t st, const uint32_t *recip,
+static inline int32_t sat_cell(const idra_logpolar_tap *t, const uint8_t *p, size_t st, const uint32_t *recip) {
+  int32_t acc = t->w[0] * saturation_rgb(p, recip) + t->w[1] * saturation_rgb(p + 3, recip) +
+                t->w[2] * saturation_rgb(p + st, recip) + t->w[3] * saturation_rgb(p + st + 3, recip);
+  return (acc + BILINEAR_ONE / 2) >> BILINEAR_BITS;
+}
+
+/* Luma sum and saturation of every box pixel (saturation only if asked). */
+static void box_fill(const idra_logpolar *lp, const idra_image *img, int want_sat) {
+  const uint32_t *recip = lp->sat_recip;
+  const size_t w = lp->box_w, h = lp->box_h, st = img->stride;
+  const uint8_t *row = img->data + (size_t)lp->box_y * st + (size_t)lp->box_x * 3;
+  uint32_t *v = lp->box;
+  for (size_t y = 0; y < h; y++, row += st, v += 2 * w) {
+    if (want_sat)
+      for (size_t x = 0; x < w; x++) {
+        v[2 * x] = luma_sum(row + 3 * x);
+        v[2 * x + 1] = (uint32_t)saturation_rgb(row + 3 * x, recip);
+      }
+    else
+      for (size_t x = 0; x < w; x++) v[2 * x] = luma_sum(row + 3 * x);
+  }
+}
+
+/* Gray and/or saturation (either may be NULL) of an RGB frame: the box's
+ * cells from the converted box pixels, the rest from their own taps. Both
+ * give exactly the values of the per-tap formulas above. The map's fields
+ * are read into locals first: the output stores could alias them. */
+static void rgb8_pass(idra_logpolar *lp, const idra_image *img, idra_s *gray, idra_s *sat) {
+  const size_t cells = idra_logpolar_len(lp), st = img->stride, inner = lp->box_cells;
+  const idra_logpolar_tap *taps = lp->taps;
+  const uint32_t *recip = lp->sat_recip;
+  const uint8_t *data = img->data;
+  size_t c = 0;
+  if (inner) {
+    box_fill(lp, img, sat != NULL);
+    const uint32_t *box = lp->box;
+    const size_t bw = lp->box_w, row = 2 * bw, origin = (size_t)lp->box_y * bw + lp->box_x;
+    for (; c < inner; c++) {
+      const idra_logpolar_tap t = taps[c];
+      const uint32_t *a = box + 2 * ((size_t)t.y0 * bw + t.x0 - origin), *b = a + row;
+      if (gray) {
+        uint64_t y = (uint64_t)t.w[0] * a[0] + (uint64_t)t.w[1] * a[2] + (uint64_t)t.w[2] * b[0] +
+                     (uint64_t)t.w[3] * b[2];
+        gray[c] = from_q16(luma_round(y, BILINEAR_BITS));
+      }
+      if (sat) {
+        uint32_t q = t.w[0] * a[1] + t.w[1] * a[3] + t.w[2] * b[1] + t.w[3] * b[3];
+        sat[c] = from_q16((int32_t)((q + BILINEAR_ONE / 2) >> BILINEAR_BITS));
+      }
+    }
+  }
+  for (; c < cells; c++) {
+    const idra_logpolar_tap t = taps[c];
+    const uint8_t *p = data + (size_t)t.y0 * st + (size_t)t.x0 * 3;
+    if (gray) gray[c] = from_q16(gray_cell(&t, p, st));
+    if (sat) sat[c] = from_q16(sat_cell(&t, p, st, recip));
+  }
+}
+
+/* The same passes on an RGB565 frame, each pixel widened (rgb565_widen):
+ * one generic copy whose is565 is a constant at every call. The RGB8 pass
+ * keeps its own plain functions above: at -O0 (debug and sanitizer
+ * builds) the generic copy ran the RGB8 pass at half speed. */
+/* Interpolated luma of one cell, Q16. */
+static inline int32_t gray_cell_px(const idra_logpolar_tap *t, const uint8_t *p, size_t st, int is565) {
+  const size_t px = is565 ? 2 : 3;
+  uint64_t acc = t->w[0] * pack_px(p, is565) + t->w[1] * pack_px(p + px, is565) + t->w[2] * pack_px(p + st, is565) +
+                 t->w[3] * pack_px(p + st + px, is565);
+  return luma_packed(acc, BILINEAR_BITS);
+}
+
+/* Saturation is not linear: per tap, then interpolated (as OpenCV's
+ * cvtColor followed by warpPolar). Sums below 2^12 * 2^16. */
+static inline int32_t sat_cell_px(const idra_logpolar_tap *t, const uint8_t *p, size_t st, const uint32_t *recip,
                                int is565) {
   const size_t px = is565 ? 2 : 3;
   int32_t acc = t->w[0] * saturation_px(p, recip, is565) + t->w[1] * saturation_px(p + px, recip, is565) +
@@ -358,7 +430,7 @@ static inline int32_t sat_cell(const idra_logpolar_tap *t, const uint8_t *p, siz
 }
 
 /* Luma sum and saturation of every box pixel (saturation only if asked). */
-static inline void box_fill(const idra_logpolar *lp, const idra_image *img, int want_sat, int is565) {
+static inline void box_fill_px(const idra_logpolar *lp, const idra_image *img, int want_sat, int is565) {
   const uint32_t *recip = lp->sat_recip;
   const size_t w = lp->box_w, h = lp->box_h, st = img->stride, px = is565 ? 2 : 3;
   const uint8_t *row = img->data + (size_t)lp->box_y * st + (size_t)lp->box_x * px;
@@ -386,7 +458,7 @@ static inline __attribute__((always_inline)) void rgb_pass_of(idra_logpolar *lp,
   const uint8_t *data = img->data;
   size_t c = 0;
   if (inner) {
-    box_fill(lp, img, sat != NULL, is565);
+    box_fill_px(lp, img, sat != NULL, is565);
     const uint32_t *box = lp->box;
     const size_t bw = lp->box_w, row = 2 * bw, origin = (size_t)lp->box_y * bw + lp->box_x;
     for (; c < inner; c++) {
@@ -406,18 +478,13 @@ static inline __attribute__((always_inline)) void rgb_pass_of(idra_logpolar *lp,
   for (; c < cells; c++) {
     const idra_logpolar_tap t = taps[c];
     const uint8_t *p = data + (size_t)t.y0 * st + (size_t)t.x0 * px;
-    if (is565) {
-      /* both from the pixels before either store: a store through an output
-       * could alias the frame's bytes, and the pixels would be widened again
-       * (RGB8 is faster the other way round: 141k against 147k M4
-       * instructions a frame; RGB565 165k against 172k) */
-      const int32_t g = gray ? gray_cell(&t, p, st, 1) : 0, v = sat ? sat_cell(&t, p, st, recip, 1) : 0;
-      if (gray) gray[c] = from_q16(g);
-      if (sat) sat[c] = from_q16(v);
-    } else {
-      if (gray) gray[c] = from_q16(gray_cell(&t, p, st, 0));
-      if (sat) sat[c] = from_q16(sat_cell(&t, p, st, recip, 0));
-    }
+    /* both from the pixels before either store: a store through an output
+     * could alias the frame's bytes, and the pixels would be widened again
+     * (172k against 166k M4 instructions a frame; RGB8 runs faster in the
+     * other order) */
+    const int32_t g = gray ? gray_cell_px(&t, p, st, is565) : 0, v = sat ? sat_cell_px(&t, p, st, recip, is565) : 0;
+    if (gray) gray[c] = from_q16(g);
+    if (sat) sat[c] = from_q16(v);
   }
 }
 
@@ -426,7 +493,7 @@ static void rgb_pass(idra_logpolar *lp, const idra_image *img, idra_s *gray, idr
   if (img->format == IDRA_PIXEL_RGB565)
     rgb_pass_of(lp, img, gray, sat, 1);
   else
-    rgb_pass_of(lp, img, gray, sat, 0);
+    rgb8_pass(lp, img, gray, sat);
 }
 
 int idra_logpolar_gray(idra_logpolar *lp, const idra_image *img, idra_s *out) {
@@ -773,12 +840,52 @@ static inline __attribute__((always_inline)) void decimate_row_of(const idra_lps
   }
 }
 
-/* One decimated row of an RGB8, GRAY8 or RGB565 frame. */
+static void decimate_row_rgb8(const idra_lpspectrum *sp, const idra_image *img, int32_t y, uint64_t *dst) {
+  const int32_t w1 = sp->params.geometry.width - 1, h1 = sp->params.geometry.height - 1;
+  const int rgb = img->format == IDRA_PIXEL_RGB8;
+  const uint8_t *row = img->data + (size_t)clamp_i32(y, 0, h1) * img->stride;
+  const int32_t x_first = 2 * sp->u_min - (DECIM_TAPS / 2 - 1), n = 2 * (int32_t)sp->su + DECIM_TAPS - 2;
+  /* Columns left of, inside and right of the frame: only the edges clamp. */
+  const int32_t t_in = clamp_i32(-x_first, 0, n), t_out = clamp_i32(w1 + 1 - x_first, t_in, n);
+  if (single_channel(sp, img)) {
+    uint32_t *l = (uint32_t *)sp->luma_row, *d = (uint32_t *)dst;
+    for (int32_t t = 0; t < n; t++) {
+      if (t == t_in && rgb) { /* the interior in one straight run; min(R, G, B) is not linear: per pixel */
+        const uint8_t *p = row + (size_t)(x_first + t) * 3;
+        for (; t < t_out; t++, p += 3) l[t] = min_rgb(p);
+        if (t == n) break;
+      }
+      int32_t x = clamp_i32(x_first + t, 0, w1);
+      l[t] = rgb ? min_rgb(row + (size_t)x * 3) : row[x];
+    }
+    for (int32_t u = 0; u < sp->su; u++) {
+      const uint32_t *q = l + 2 * u;
+      d[u] = q[0] + q[5] + 5 * (q[1] + q[4]) + 10 * (q[2] + q[3]);
+    }
+    return;
+  }
+  uint64_t *l = sp->luma_row;
+  for (int32_t t = 0; t < n; t++) {
+    if (t == t_in) { /* the interior in one straight run */
+      const uint8_t *p = row + (size_t)(x_first + t) * 3;
+      for (; t < t_out; t++, p += 3) l[t] = pack_rgb(p);
+      if (t == n) break;
+    }
+    l[t] = pack_rgb(row + (size_t)clamp_i32(x_first + t, 0, w1) * 3);
+  }
+  for (int32_t u = 0; u < sp->su; u++) {
+    const uint64_t *q = l + 2 * u;
+    dst[u] = q[0] + q[5] + 5 * (q[1] + q[4]) + 10 * (q[2] + q[3]);
+  }
+}
+
+/* One decimated row of an RGB8, GRAY8 or RGB565 frame (RGB8 and GRAY8 in
+ * their own plain function, as the log-polar pass). */
 static void decimate_row(const idra_lpspectrum *sp, const idra_image *img, int32_t y, uint64_t *dst) {
   if (img->format == IDRA_PIXEL_RGB565)
     decimate_row_of(sp, img, y, dst, 1);
   else
-    decimate_row_of(sp, img, y, dst, 0);
+    decimate_row_rgb8(sp, img, y, dst);
 }
 
 /* The half-res luma image over the windows' bounding box (the edge
