@@ -40,25 +40,26 @@ static void rig_free(rig *r) {
   free(r->ws_buf);
 }
 
+/* Executes the first command on the arm; returns a hash of its bits. */
+static uint32_t execute_and_hash(toy_arm *arm, const idra_motor_output *out) {
+  const idra_motor_command *c = &out->commands[0];
+  toy_arm_execute(arm, c->profiles, c->samples, c->stroke);
+  uint32_t h = FNV_INIT;
+  for (uint32_t k = 0; k < c->n_actuators * c->samples; k++) {
+    uint32_t u;
+    memcpy(&u, &c->profiles[k], 4);
+    h = fnv1a_u32(h, u);
+  }
+  return fnv1a_u32(h, (uint32_t)c->movement);
+}
+
 /* One world step: render, agent step, execute; returns a hash of the command. */
 static uint32_t world_step(idra_agent *ag, toy_arm *arm, idra_motor_output *out) {
   toy_arm_render(arm, frame);
   idra_image img = idra_image_packed(frame, TOY2_W, TOY2_H, IDRA_PIXEL_RGB8);
   idra_agent_input in = {&img, arm->q};
   assert_int_equal(idra_agent_step(ag, &in, out), IDRA_OK);
-  const idra_motor_command *c = &out->commands[0];
-  toy_arm_execute(arm, c->profiles, c->samples, c->stroke);
-  uint32_t h = FNV_INIT;
-  for (uint32_t k = 0; k < c->n_actuators * c->samples; k++) {
-#if IDRA_SCALAR_FIXED
-    h = fnv1a_u32(h, (uint32_t)c->profiles[k]);
-#else
-    uint32_t u;
-    memcpy(&u, &c->profiles[k], 4);
-    h = fnv1a_u32(h, u);
-#endif
-  }
-  return fnv1a_u32(h, (uint32_t)c->movement);
+  return execute_and_hash(arm, out);
 }
 
 /* What an idra_agent_probe saw. */
@@ -272,6 +273,96 @@ static void training_cut_short_resumes_exactly(void **state) {
   free(bb);
   rig_free(&a);
   rig_free(&b);
+  rig_free(&r);
+}
+
+/* ---- an agent split over nodes ---- */
+
+/* One step of an agent split over n nodes (module i on node owner[i], the
+ * phylogenetic module on node phylo_at, the behaviors on node act_at): the
+ * link values go from node to node as the daemon's messages carry them.
+ * Returns the command hash as world_step does. */
+static uint32_t split_step(rig *nodes, uint32_t n, const uint32_t owner[3], uint32_t phylo_at, uint32_t act_at,
+                           toy_arm *arm, idra_motor_output *out) {
+  toy_arm_render(arm, frame);
+  idra_image img = idra_image_packed(frame, TOY2_W, TOY2_H, IDRA_PIXEL_RGB8);
+  idra_agent_input in = {&img, arm->q};
+  for (uint32_t k = 0; k < n; k++) assert_int_equal(idra_agent_sense(&nodes[k].ag, &in), IDRA_OK);
+  for (uint32_t k = 0; k < n; k++)
+    if (k != phylo_at) idra_agent_phylogenetic_set(&nodes[k].ag, nodes[phylo_at].ag.phylo);
+  const idra_net *whole = &nodes[0].ag.net;
+  for (uint32_t o = 0; o < whole->n_modules; o++) {
+    const uint32_t i = whole->order[o];
+    idra_agent *own = &nodes[owner[i]].ag;
+    assert_int_equal(idra_agent_step_module(own, i), IDRA_OK);
+    const idra_im *im = &own->net.modules[i];
+    for (uint32_t k = 0; k < n; k++)
+      if (k != owner[i])
+        assert_int_equal(idra_agent_link_set(&nodes[k].ag, i, im->activations, idra_im_output_len(&im->params),
+                                             im->relevant, im->phase),
+                         IDRA_OK);
+  }
+  idra_motor_output none;
+  for (uint32_t k = 0; k < n; k++) {
+    assert_int_equal(idra_agent_act(&nodes[k].ag, &in, k == act_at ? out : &none), IDRA_OK);
+    if (k != act_at) assert_int_equal(none.n_behaviors, 0);
+  }
+  return execute_and_hash(arm, out);
+}
+
+/* The experiment-2 agent (IM1, IM2 in layer 1, IM3 in layer 2, one
+ * behavior) in one process and split over two and three nodes gives the
+ * same commands at every step, through net training, motor training and
+ * running; each node filters only what its part reads. */
+static void split_agent_commands_are_identical(void **state) {
+  (void)state;
+  static const struct {
+    uint32_t n, owner[3], phylo_at, act_at;
+  } splits[] = {{2, {0, 1, 1}, 0, 1}, {3, {0, 1, 2}, 1, 2}};
+  for (size_t sp = 0; sp < sizeof splits / sizeof splits[0]; sp++) {
+    idra_rng wr;
+    idra_rng_seed(&wr, 21, 2);
+    toy_arm arm;
+    toy_arm_init(&arm, &wr);
+    toy_arm arm_split = arm;
+    static rig whole, nodes[3];
+    rig_init(&whole, IDRA_PRESET_BEST, &arm, IDRA_IM_STORAGE_TRAINING);
+    for (uint32_t k = 0; k < splits[sp].n; k++) {
+      rig_init(&nodes[k], IDRA_PRESET_BEST, &arm, IDRA_IM_STORAGE_TRAINING);
+      idra_agent_placement pl = {0, k == splits[sp].phylo_at, k == splits[sp].act_at};
+      for (uint32_t i = 0; i < 3; i++) pl.modules |= (uint32_t)(splits[sp].owner[i] == k) << i;
+      assert_int_equal(idra_agent_place(&nodes[k].ag, &pl), IDRA_OK);
+    }
+    /* IM2 reads the joints only: its node does not touch the camera filters */
+    assert_int_equal(nodes[1].ag.sense_filters & (1u << IDRA_FILTER_LOGPOLAR_GRAY),
+                     splits[sp].phylo_at == 1 ? (1u << IDRA_FILTER_LOGPOLAR_GRAY) : 0);
+    idra_motor_output a, b;
+    int steps = 0, run_steps = 0;
+    while (run_steps < 40) {
+      uint32_t ha = world_step(&whole.ag, &arm, &a);
+      uint32_t hb = split_step(nodes, splits[sp].n, splits[sp].owner, splits[sp].phylo_at, splits[sp].act_at,
+                               &arm_split, &b);
+      assert_int_equal(ha, hb);
+      assert_int_equal(nodes[splits[sp].act_at].ag.mode, whole.ag.mode);
+      steps++;
+      run_steps += whole.ag.mode == IDRA_AGENT_RUN;
+      assert_true(steps < 6 * SMALL);
+    }
+    assert_true(steps > 3 * SMALL); /* two layers and the motor were trained on the way */
+    for (uint32_t k = 0; k < splits[sp].n; k++) assert_int_equal(nodes[k].ag.mode, IDRA_AGENT_RUN);
+    rig_free(&whole);
+    for (uint32_t k = 0; k < splits[sp].n; k++) rig_free(&nodes[k]);
+  }
+  /* a module bit past the net's modules */
+  idra_rng wr;
+  idra_rng_seed(&wr, 1, 2);
+  toy_arm arm;
+  toy_arm_init(&arm, &wr);
+  static rig r;
+  rig_init(&r, IDRA_PRESET_BEST, &arm, IDRA_IM_STORAGE_TRAINING);
+  idra_agent_placement bad = {1u << 3, 1, 1};
+  assert_int_equal(idra_agent_place(&r.ag, &bad), IDRA_EINVAL);
+  assert_int_equal(idra_agent_place(&r.ag, NULL), IDRA_EINVAL);
   rig_free(&r);
 }
 
@@ -529,6 +620,7 @@ int main(void) {
       cmocka_unit_test(training_cut_short_resumes_exactly),
       cmocka_unit_test(motor_modes_and_errors),
       cmocka_unit_test(agent_bad_descriptions),
+      cmocka_unit_test(split_agent_commands_are_identical),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -339,12 +339,117 @@ static void feedback_reads_the_previous_step(void **state) {
   }
 }
 
+/* A network split over nets that each step a part of it (as the nodes of a
+ * distributed network do), every module's outputs copied into the other
+ * nets as a link would carry them, computes the bits of the whole network
+ * stepped at once: through layer-1 training, layer-2 training and running,
+ * with a feedback signal link from layer 2 back to layer 1. */
+static void split_nets_compute_the_same_bits(void **state) {
+  (void)state;
+  idra_net_module_desc m[3];
+  idra_net_desc d;
+  three_modules(m, &d);
+  m[0].n_signals = 1;
+  m[0].signals[0] = (idra_net_signal){2, 1}; /* IM.3's relevant of the step before */
+  static _Alignas(16) uint8_t bufs[4][1 << 20], wsb[1 << 20];
+  static idra_net nets[4]; /* [0] the whole network; [1..3] its parts */
+  /* owners of IM.1, IM.2, IM.3: two parts (IM.1 and IM.3 together), then three */
+  static const uint32_t splits[2][3] = {{1, 2, 1}, {1, 2, 3}};
+  for (int sp = 0; sp < 2; sp++) {
+    const uint32_t *owner = splits[sp];
+    for (int k = 0; k < 4; k++) {
+      idra_arena a;
+      size_t bytes;
+      assert_int_equal(idra_net_bytes(&d, IDRA_IM_STORAGE_TRAINING, &bytes), IDRA_OK);
+      assert_true(bytes <= sizeof bufs[k]);
+      assert_int_equal(idra_arena_init(&a, bufs[k], bytes), IDRA_OK);
+      assert_int_equal(idra_net_init(&nets[k], &d, IDRA_IM_STORAGE_TRAINING, &a, NULL), IDRA_OK);
+      if (k == 0) continue;
+      uint32_t local = 0;
+      for (uint32_t i = 0; i < 3; i++) local |= (owner[i] == (uint32_t)k) << i;
+      assert_int_equal(idra_net_set_local(&nets[k], local), IDRA_OK);
+    }
+    idra_arena ws;
+    assert_int_equal(idra_arena_init(&ws, wsb, sizeof wsb), IDRA_OK);
+    fx_source s1, s2;
+    fx_source_init(&s1, DIM, 5);
+    fx_source_init(&s2, DIM, 6);
+    idra_filter_view v[IDRA_FILTER_KIND_COUNT];
+    for (int t = 0; t < 3 * SAMPLES + 40; t++) {
+      views_of(&s1, &s2, v);
+      const idra_s phylo = (t % 4 == 0) ? S(0.9) : S(0.2);
+      assert_int_equal(idra_net_step(&nets[0], v, phylo), IDRA_OK);
+      for (uint32_t o = 0; o < 3; o++) {
+        const uint32_t i = nets[0].order[o];
+        idra_net *own = &nets[owner[i]];
+        assert_int_equal(idra_net_step_module(own, i, v, phylo), IDRA_OK);
+        const idra_im *im = &own->modules[i];
+        for (uint32_t k = 1; k < 4; k++)
+          if (k != owner[i])
+            assert_int_equal(idra_net_link_set(&nets[k], i, im->activations, CATS, im->relevant, im->phase), IDRA_OK);
+        assert_memory_equal(im->activations, nets[0].modules[i].activations, CATS * sizeof(idra_s));
+        assert_true(im->relevant == nets[0].modules[i].relevant);
+        assert_int_equal(im->collected, nets[0].modules[i].collected);
+        assert_int_equal(im->phase, nets[0].modules[i].phase);
+      }
+      for (uint32_t k = 0; k < 4; k++) {
+        if (k) idra_net_step_end(&nets[k]);
+        uint32_t trained;
+        assert_int_equal(idra_net_train(&nets[k], &ws, &trained), IDRA_OK);
+      }
+      /* every part knows when the whole network is trained */
+      for (uint32_t k = 1; k < 4; k++)
+        if (k <= 2 || sp == 1) assert_int_equal(idra_net_trained(&nets[k]), idra_net_trained(&nets[0]));
+    }
+    assert_true(idra_net_trained(&nets[0]));
+    assert_true(idra_im_categories(&nets[0].modules[2]) > 0);
+    idra_net_progress pr;
+    idra_net_progress_get(&nets[owner[0] == 1 ? 2 : 1], &pr);
+    assert_int_equal(pr.trained, 3);
+  }
+  /* misuse: a local module's link, another length, a remote module's step, a bad mask */
+  idra_s zeros[CATS + 1] = {0};
+  idra_filter_view v[IDRA_FILTER_KIND_COUNT];
+  fx_source s1, s2;
+  fx_source_init(&s1, DIM, 7);
+  fx_source_init(&s2, DIM, 8);
+  views_of(&s1, &s2, v);
+  idra_net *n3 = &nets[3]; /* holds IM.3 only */
+  assert_int_equal(idra_net_link_set(n3, 2, zeros, CATS, 0, IDRA_IM_TRAINED), IDRA_EINVAL);
+  assert_int_equal(idra_net_link_set(n3, 0, zeros, CATS + 1, 0, IDRA_IM_TRAINED), IDRA_EMISMATCH);
+  assert_int_equal(idra_net_link_set(n3, 0, NULL, CATS, 0, IDRA_IM_TRAINED), IDRA_EINVAL);
+  assert_int_equal(idra_net_link_set(n3, 0, zeros, CATS, 0, (idra_im_phase)3), IDRA_EINVAL);
+  assert_int_equal(idra_net_link_set(n3, 3, zeros, CATS, 0, IDRA_IM_TRAINED), IDRA_EINVAL);
+  assert_int_equal(idra_net_step_module(n3, 0, v, 0), IDRA_EINVAL);
+  assert_int_equal(idra_net_step_module(n3, 3, v, 0), IDRA_EINVAL);
+  assert_int_equal(idra_net_set_local(n3, 1u << 3), IDRA_EINVAL);
+  /* a part checks only the views its modules read: IM.3 reads none */
+  idra_filter_view none[IDRA_FILTER_KIND_COUNT];
+  memset(none, 0, sizeof none);
+  assert_int_equal(idra_net_step_module(n3, 2, none, 0), IDRA_OK);
+  assert_int_equal(idra_net_step(n3, none, 0), IDRA_OK);
+  idra_net *n1 = &nets[1]; /* IM.1 */
+  assert_int_equal(idra_net_step_module(n1, 0, none, 0), IDRA_EINVAL);
+  v[IDRA_FILTER_LOGPOLAR_GRAY].len = DIM - 1;
+  assert_int_equal(idra_net_step_module(n1, 0, v, 0), IDRA_EMISMATCH);
+  /* a remote module's phase is its link's; READY counts as trained for the whole */
+  assert_int_equal(idra_net_set_local(n3, 1u << 2), IDRA_OK);
+  assert_int_equal(idra_net_module_phase(n3, 0), IDRA_IM_COLLECTING);
+  assert_false(idra_net_trained(n3));
+  assert_int_equal(idra_net_link_set(n3, 0, zeros, CATS, 0, IDRA_IM_READY), IDRA_OK);
+  assert_int_equal(idra_net_link_set(n3, 1, zeros, CATS, 0, IDRA_IM_TRAINED), IDRA_OK);
+  assert_int_equal(idra_net_module_phase(n3, 0), IDRA_IM_READY);
+  assert_true(idra_net_trained(n3));
+  assert_int_equal(idra_net_module_phase(n3, 9), IDRA_IM_COLLECTING);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
     cmocka_unit_test(every_bad_description_is_named),
     cmocka_unit_test(order_and_sizes),
     cmocka_unit_test(layer_by_layer_training),
     cmocka_unit_test(feedback_reads_the_previous_step),
+    cmocka_unit_test(split_nets_compute_the_same_bits),
   };
   return cmocka_run_group_tests_name("net_" IDRA_SCALAR_NAME, tests, NULL, NULL);
 }

@@ -182,6 +182,9 @@ int idra_agent_init(idra_agent *ag, const idra_agent_desc *desc, idra_im_storage
     memset(ag, 0, sizeof *ag);
     return rc;
   }
+  ag->sense_filters = ag->filters;
+  ag->phylogenetic_here = 1;
+  ag->behaviors_here = 1;
   ag->mode = IDRA_AGENT_TRAIN_NET;
   if (idra_net_trained(&ag->net)) {
     ag->mode = IDRA_AGENT_TRAIN_MOTOR;
@@ -194,22 +197,23 @@ int idra_agent_init(idra_agent *ag, const idra_agent_desc *desc, idra_im_storage
 static int run_filters(idra_agent *ag, const idra_agent_input *in) {
   memset(ag->views, 0, sizeof ag->views);
   int rc = IDRA_OK;
-  if (ag->filters & (CAMERA_FILTERS | BIT(IDRA_FILTER_LOGPOLAR_SPECTRUM))) {
+  const uint32_t filters = ag->sense_filters;
+  if (filters & (CAMERA_FILTERS | BIT(IDRA_FILTER_LOGPOLAR_SPECTRUM))) {
     if (!in->image) return IDRA_EINVAL;
   }
-  if (ag->filters & CAMERA_FILTERS) {
+  if (filters & CAMERA_FILTERS) {
     rc = idra_logpolar_gray_saturation(&ag->logpolar, in->image, ag->gray, ag->sat);
     if (rc != IDRA_OK) return rc;
     size_t n = idra_logpolar_len(&ag->logpolar);
-    if (ag->filters & BIT(IDRA_FILTER_LOGPOLAR_GRAY)) set_views(ag, IDRA_FILTER_LOGPOLAR_GRAY, ag->gray, n);
-    if (ag->filters & BIT(IDRA_FILTER_LOGPOLAR_SATURATION)) set_views(ag, IDRA_FILTER_LOGPOLAR_SATURATION, ag->sat, n);
+    if (filters & BIT(IDRA_FILTER_LOGPOLAR_GRAY)) set_views(ag, IDRA_FILTER_LOGPOLAR_GRAY, ag->gray, n);
+    if (filters & BIT(IDRA_FILTER_LOGPOLAR_SATURATION)) set_views(ag, IDRA_FILTER_LOGPOLAR_SATURATION, ag->sat, n);
   }
-  if (ag->filters & BIT(IDRA_FILTER_LOGPOLAR_SPECTRUM)) {
+  if (filters & BIT(IDRA_FILTER_LOGPOLAR_SPECTRUM)) {
     rc = idra_logpolar_spectrum(&ag->spectrum, in->image, ag->spec);
     if (rc != IDRA_OK) return rc;
     set_views(ag, IDRA_FILTER_LOGPOLAR_SPECTRUM, ag->spec, idra_lpspectrum_len(&ag->spectrum));
   }
-  if (ag->filters & BIT(IDRA_FILTER_JOINT_VECTOR)) {
+  if (filters & BIT(IDRA_FILTER_JOINT_VECTOR)) {
     if (!in->joints) return IDRA_EINVAL;
     rc = idra_joint_vector(&ag->joints, in->joints, ag->jvec);
     if (rc != IDRA_OK) return rc;
@@ -223,7 +227,7 @@ static int advance(idra_agent *ag) {
   if (ag->mode == IDRA_AGENT_TRAIN_NET) {
     for (uint32_t o = 0; o < ag->net.n_modules; o++) {
       idra_im *im = &ag->net.modules[ag->net.order[o]];
-      if (im->phase != IDRA_IM_READY) continue;
+      if (im->phase != IDRA_IM_READY || !(ag->net.local >> ag->net.order[o] & 1u)) continue;
       if (!ag->workspace) return IDRA_ESTATE;
       idra_ica_report rep;
       memset(&rep, 0, sizeof rep);
@@ -237,6 +241,8 @@ static int advance(idra_agent *ag) {
       if (rc != IDRA_OK) return rc;
       ag->mode = IDRA_AGENT_TRAIN_MOTOR;
     }
+  } else if (ag->mode == IDRA_AGENT_TRAIN_MOTOR && !ag->behaviors_here) {
+    ag->mode = IDRA_AGENT_RUN; /* the motor clusters are built on the behaviors' node */
   } else if (ag->mode == IDRA_AGENT_TRAIN_MOTOR && idra_motor_collect_done(&ag->motor)) {
     if (!ag->workspace) return IDRA_ESTATE;
     int rc = idra_motor_fit(&ag->motor, ag->workspace);
@@ -251,17 +257,36 @@ static void probe(const idra_agent *ag, idra_agent_stage done) {
   if (ag->probe) ag->probe(ag->probe_ctx, done);
 }
 
-int idra_agent_step(idra_agent *ag, const idra_agent_input *in, idra_motor_output *out) {
-  if (!ag || !in || !out) return IDRA_EINVAL;
+int idra_agent_sense(idra_agent *ag, const idra_agent_input *in) {
+  if (!ag || !in) return IDRA_EINVAL;
   int rc = run_filters(ag, in);
   if (rc != IDRA_OK) return rc;
   probe(ag, IDRA_AGENT_STAGE_FILTERS);
-  rc = idra_phylogenetic_step(&ag->phylogenetic, ag->views, &ag->phylo);
-  if (rc != IDRA_OK) return rc;
+  if (ag->phylogenetic_here) {
+    rc = idra_phylogenetic_step(&ag->phylogenetic, ag->views, &ag->phylo);
+    if (rc != IDRA_OK) return rc;
+  }
   probe(ag, IDRA_AGENT_STAGE_PHYLOGENETIC);
-  rc = idra_net_step(&ag->net, ag->views, ag->phylo);
-  if (rc != IDRA_OK) return rc;
-  probe(ag, IDRA_AGENT_STAGE_NET);
+  return IDRA_OK;
+}
+
+void idra_agent_phylogenetic_set(idra_agent *ag, idra_s phylogenetic) {
+  if (ag) ag->phylo = phylogenetic;
+}
+
+int idra_agent_link_set(idra_agent *ag, uint32_t module, const idra_s *values, uint32_t len, idra_s relevant,
+                        idra_im_phase phase) {
+  if (!ag) return IDRA_EINVAL;
+  return idra_net_link_set(&ag->net, module, values, len, relevant, phase);
+}
+
+int idra_agent_step_module(idra_agent *ag, uint32_t module) {
+  if (!ag) return IDRA_EINVAL;
+  return idra_net_step_module(&ag->net, module, ag->views, ag->phylo);
+}
+
+/* The behaviors' step on this step's network outputs. */
+static int run_behaviors(idra_agent *ag, const idra_agent_input *in, idra_motor_output *out) {
   const idra_s *ia;
   idra_net_output(&ag->net, &ia, NULL, &ag->relevant);
   idra_motor_input mi;
@@ -289,12 +314,54 @@ int idra_agent_step(idra_agent *ag, const idra_agent_input *in, idra_motor_outpu
       break;
     }
   }
-  rc = idra_motor_step(&ag->motor, &mi, out);
-  if (rc != IDRA_OK) return rc;
+  return idra_motor_step(&ag->motor, &mi, out);
+}
+
+int idra_agent_act(idra_agent *ag, const idra_agent_input *in, idra_motor_output *out) {
+  if (!ag || !in || !out) return IDRA_EINVAL;
+  idra_net_step_end(&ag->net);
+  probe(ag, IDRA_AGENT_STAGE_NET);
+  int rc;
+  if (ag->behaviors_here) {
+    if ((rc = run_behaviors(ag, in, out)) != IDRA_OK) return rc;
+  } else {
+    idra_net_output(&ag->net, NULL, NULL, &ag->relevant);
+    memset(out, 0, sizeof *out);
+  }
   ag->steps++;
   rc = advance(ag);
   probe(ag, IDRA_AGENT_STAGE_MOTOR);
   return rc;
+}
+
+int idra_agent_step(idra_agent *ag, const idra_agent_input *in, idra_motor_output *out) {
+  if (!ag || !in || !out) return IDRA_EINVAL;
+  int rc = idra_agent_sense(ag, in);
+  if (rc != IDRA_OK) return rc;
+  for (uint32_t o = 0; o < ag->net.n_modules; o++) {
+    const uint32_t i = ag->net.order[o];
+    if (!(ag->net.local >> i & 1u)) continue;
+    if ((rc = idra_net_step_module(&ag->net, i, ag->views, ag->phylo)) != IDRA_OK) return rc;
+  }
+  return idra_agent_act(ag, in, out);
+}
+
+int idra_agent_place(idra_agent *ag, const idra_agent_placement *p) {
+  if (!ag || !p) return IDRA_EINVAL;
+  int rc = idra_net_set_local(&ag->net, p->modules);
+  if (rc != IDRA_OK) return rc;
+  ag->phylogenetic_here = p->phylogenetic != 0;
+  ag->behaviors_here = p->behaviors != 0;
+  uint32_t need = 0;
+  for (uint32_t i = 0; i < ag->net.n_modules; i++)
+    if (p->modules >> i & 1u) need |= ag->net.filter_mask[i];
+  if (ag->phylogenetic_here)
+    for (uint32_t k = 0; k < ag->phylogenetic.params.count; k++) need |= BIT(ag->phylogenetic.params.instincts[k].filter);
+  if (ag->behaviors_here) need |= ag->filters & BIT(IDRA_FILTER_JOINT_VECTOR); /* JOINTS states, still movements */
+  /* one log-polar map computes gray and saturation together */
+  if (need & CAMERA_FILTERS) need |= ag->filters & CAMERA_FILTERS;
+  ag->sense_filters = need & ag->filters;
+  return IDRA_OK;
 }
 
 void idra_agent_progress_get(const idra_agent *ag, idra_agent_progress *p) {

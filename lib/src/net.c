@@ -221,7 +221,8 @@ int idra_net_init(idra_net *net, const idra_net_desc *d, idra_im_storage storage
     memcpy(nd->signals, m->signals, m->n_signals * sizeof m->signals[0]);
     nd->feeds_back = (uint8_t)vector_fed_back(d, i);
     for (uint32_t l = 0; l < m->n_inputs; l++)
-      if (m->inputs[l].from == IDRA_NET_FROM_FILTER) net->filter_used |= 1u << m->inputs[l].index;
+      if (m->inputs[l].from == IDRA_NET_FROM_FILTER) net->filter_mask[i] |= 1u << m->inputs[l].index;
+    net->filter_used |= net->filter_mask[i];
     rc = idra_im_init(&net->modules[i], &m->params, storage, a);
     if (rc == IDRA_OK && nd->feeds_back) {
       net->prev_out[i] = idra_arena_zalloc(a, idra_im_output_len(&m->params) * sizeof(idra_s), 0);
@@ -238,6 +239,7 @@ int idra_net_init(idra_net *net, const idra_net_desc *d, idra_im_storage storage
     memset(net, 0, sizeof *net);
     return rc;
   }
+  net->local = d->n_modules == 32 ? UINT32_MAX : (1u << d->n_modules) - 1u;
   if (d->output != IDRA_NET_NONE) {
     net->output = d->output;
   } else {
@@ -247,15 +249,22 @@ int idra_net_init(idra_net *net, const idra_net_desc *d, idra_im_storage storage
   return IDRA_OK;
 }
 
+static int is_local(const idra_net *net, uint32_t i) { return (int)(net->local >> i & 1u); }
+
+idra_im_phase idra_net_module_phase(const idra_net *net, uint32_t i) {
+  if (!net || i >= net->n_modules) return IDRA_IM_COLLECTING;
+  return is_local(net, i) ? net->modules[i].phase : net->link_phase[i];
+}
+
 /* 1 when every forward module source of module i is trained. */
 static int sources_trained(const idra_net *net, uint32_t i) {
   const idra_net_node *nd = &net->nodes[i];
   for (uint32_t l = 0; l < nd->n_inputs; l++)
     if (nd->inputs[l].from == IDRA_NET_FROM_MODULE && !nd->inputs[l].feedback &&
-        net->modules[nd->inputs[l].index].phase != IDRA_IM_TRAINED)
+        idra_net_module_phase(net, nd->inputs[l].index) != IDRA_IM_TRAINED)
       return 0;
   for (uint32_t s = 0; s < nd->n_signals; s++)
-    if (!nd->signals[s].feedback && net->modules[nd->signals[s].module].phase != IDRA_IM_TRAINED) return 0;
+    if (!nd->signals[s].feedback && idra_net_module_phase(net, nd->signals[s].module) != IDRA_IM_TRAINED) return 0;
   return 1;
 }
 
@@ -266,45 +275,80 @@ static const idra_s *input_data(const idra_net *net, const idra_net_input *in,
   return in->feedback ? net->prev_out[in->index] : net->modules[in->index].activations;
 }
 
-int idra_net_step(idra_net *net, const idra_filter_view views[IDRA_FILTER_KIND_COUNT], idra_s phylogenetic) {
-  if (!net || !views || net->n_modules == 0) return IDRA_EINVAL;
+/* The filters the modules of bit mask `modules` read: present, of their length. */
+static int views_check(const idra_net *net, uint32_t modules, const idra_filter_view views[IDRA_FILTER_KIND_COUNT]) {
+  uint32_t used = 0;
+  for (uint32_t i = 0; i < net->n_modules; i++)
+    if (modules >> i & 1u) used |= net->filter_mask[i];
   for (uint32_t k = 0; k < IDRA_FILTER_KIND_COUNT; k++) {
-    if (!(net->filter_used >> k & 1u)) continue;
+    if (!(used >> k & 1u)) continue;
     if (!views[k].data) return IDRA_EINVAL;
     if (views[k].len != net->filter_len[k]) return IDRA_EMISMATCH;
   }
+  return IDRA_OK;
+}
+
+static idra_s clamp_phylogenetic(idra_s phylogenetic) {
 #if !IDRA_SCALAR_FIXED
   if (!(phylogenetic == phylogenetic)) phylogenetic = 0;
 #endif
-  phylogenetic = idra_clamp(phylogenetic, 0, IDRA_ONE);
-  net->phylogenetic = phylogenetic;
-  for (uint32_t o = 0; o < net->n_modules; o++) {
-    const uint32_t i = net->order[o];
-    const idra_net_node *nd = &net->nodes[i];
-    idra_im *im = &net->modules[i];
-    const idra_s *x;
-    if (nd->n_inputs == 1) {
-      x = input_data(net, &nd->inputs[0], views);
-    } else {
-      size_t at = 0;
-      for (uint32_t l = 0; l < nd->n_inputs; l++) {
-        memcpy(net->input + at, input_data(net, &nd->inputs[l], views), nd->inputs[l].len * sizeof(idra_s));
-        at += nd->inputs[l].len;
-      }
-      x = net->input;
+  return idra_clamp(phylogenetic, 0, IDRA_ONE);
+}
+
+/* Module i's step on checked views. */
+static int step_one(idra_net *net, uint32_t i, const idra_filter_view views[IDRA_FILTER_KIND_COUNT],
+                    idra_s phylogenetic) {
+  const idra_net_node *nd = &net->nodes[i];
+  idra_im *im = &net->modules[i];
+  const idra_s *x;
+  if (nd->n_inputs == 1) {
+    x = input_data(net, &nd->inputs[0], views);
+  } else {
+    size_t at = 0;
+    for (uint32_t l = 0; l < nd->n_inputs; l++) {
+      memcpy(net->input + at, input_data(net, &nd->inputs[l], views), nd->inputs[l].len * sizeof(idra_s));
+      at += nd->inputs[l].len;
     }
-    idra_s ph = phylogenetic;
-    for (uint32_t s = 0; s < nd->n_signals; s++) {
-      uint32_t src = nd->signals[s].module;
-      ph = idra_max(ph, nd->signals[s].feedback ? net->prev_relevant[src] : net->modules[src].relevant);
-    }
-    if (im->phase == IDRA_IM_COLLECTING && im->samples && sources_trained(net, i)) {
-      int rc = idra_im_collect(im, x);
-      if (rc != IDRA_OK) return rc;
-    }
-    int rc = idra_im_step(im, x, ph);
+    x = net->input;
+  }
+  idra_s ph = phylogenetic;
+  for (uint32_t s = 0; s < nd->n_signals; s++) {
+    uint32_t src = nd->signals[s].module;
+    ph = idra_max(ph, nd->signals[s].feedback ? net->prev_relevant[src] : net->modules[src].relevant);
+  }
+  if (im->phase == IDRA_IM_COLLECTING && im->samples && sources_trained(net, i)) {
+    int rc = idra_im_collect(im, x);
     if (rc != IDRA_OK) return rc;
   }
+  return idra_im_step(im, x, ph);
+}
+
+int idra_net_step(idra_net *net, const idra_filter_view views[IDRA_FILTER_KIND_COUNT], idra_s phylogenetic) {
+  if (!net || !views || net->n_modules == 0) return IDRA_EINVAL;
+  int rc = views_check(net, net->local, views);
+  if (rc != IDRA_OK) return rc;
+  phylogenetic = clamp_phylogenetic(phylogenetic);
+  net->phylogenetic = phylogenetic;
+  for (uint32_t o = 0; o < net->n_modules; o++) {
+    if (!is_local(net, net->order[o])) continue;
+    if ((rc = step_one(net, net->order[o], views, phylogenetic)) != IDRA_OK) return rc;
+  }
+  idra_net_step_end(net);
+  return IDRA_OK;
+}
+
+int idra_net_step_module(idra_net *net, uint32_t i, const idra_filter_view views[IDRA_FILTER_KIND_COUNT],
+                         idra_s phylogenetic) {
+  if (!net || !views || i >= net->n_modules || !is_local(net, i)) return IDRA_EINVAL;
+  int rc = views_check(net, 1u << i, views);
+  if (rc != IDRA_OK) return rc;
+  phylogenetic = clamp_phylogenetic(phylogenetic);
+  net->phylogenetic = phylogenetic;
+  return step_one(net, i, views, phylogenetic);
+}
+
+void idra_net_step_end(idra_net *net) {
+  if (!net) return;
   for (uint32_t i = 0; i < net->n_modules; i++) {
     net->prev_relevant[i] = net->modules[i].relevant;
     if (net->prev_out[i])
@@ -312,6 +356,26 @@ int idra_net_step(idra_net *net, const idra_filter_view views[IDRA_FILTER_KIND_C
              idra_im_output_len(&net->modules[i].params) * sizeof(idra_s));
   }
   net->steps++;
+}
+
+int idra_net_set_local(idra_net *net, uint32_t local) {
+  if (!net || net->n_modules == 0) return IDRA_EINVAL;
+  if (net->n_modules < 32 && (local >> net->n_modules) != 0) return IDRA_EINVAL;
+  net->local = local;
+  for (uint32_t i = 0; i < net->n_modules; i++)
+    if (!is_local(net, i)) net->link_phase[i] = IDRA_IM_COLLECTING;
+  return IDRA_OK;
+}
+
+int idra_net_link_set(idra_net *net, uint32_t i, const idra_s *values, uint32_t len, idra_s relevant,
+                      idra_im_phase phase) {
+  if (!net || !values || i >= net->n_modules || is_local(net, i) || (unsigned)phase > IDRA_IM_TRAINED)
+    return IDRA_EINVAL;
+  idra_im *im = &net->modules[i];
+  if (len != idra_im_output_len(&im->params)) return IDRA_EMISMATCH;
+  memcpy(im->activations, values, len * sizeof(idra_s));
+  im->relevant = clamp_phylogenetic(relevant);
+  net->link_phase[i] = phase;
   return IDRA_OK;
 }
 
@@ -360,15 +424,16 @@ void idra_net_progress_get(const idra_net *net, idra_net_progress *p) {
   for (uint32_t o = 0; o < net->n_modules; o++) {
     uint32_t i = net->order[o];
     const idra_im *im = &net->modules[i];
-    if (im->phase == IDRA_IM_TRAINED) {
+    const idra_im_phase phase = idra_net_module_phase(net, i);
+    if (phase == IDRA_IM_TRAINED) {
       p->trained++;
       continue;
     }
-    p->ready += im->phase == IDRA_IM_READY;
+    p->ready += phase == IDRA_IM_READY;
     if (p->module == IDRA_NET_NONE) {
       p->module = i;
-      p->phase = im->phase;
-      p->collecting = im->phase == IDRA_IM_COLLECTING && im->samples && sources_trained(net, i);
+      p->phase = phase;
+      p->collecting = is_local(net, i) && phase == IDRA_IM_COLLECTING && im->samples && sources_trained(net, i);
       p->collected = im->collected;
       p->required = im->params.train_samples;
     }
@@ -377,7 +442,9 @@ void idra_net_progress_get(const idra_net *net, idra_net_progress *p) {
 
 int idra_net_trained(const idra_net *net) {
   if (!net || net->n_modules == 0) return 0;
-  for (uint32_t i = 0; i < net->n_modules; i++)
-    if (net->modules[i].phase != IDRA_IM_TRAINED) return 0;
+  for (uint32_t i = 0; i < net->n_modules; i++) {
+    idra_im_phase ph = idra_net_module_phase(net, i);
+    if (ph != IDRA_IM_TRAINED && (is_local(net, i) || ph != IDRA_IM_READY)) return 0;
+  }
   return 1;
 }

@@ -39,7 +39,21 @@
  * training scratch (ICA, motor batch k-means) from a second, workspace arena
  * (idra_agent_workspace_bytes) that the caller may free once the agent is in
  * RUN. In RUN storage (IDRA_IM_STORAGE_RUN) the net holds no sample storage:
- * that is the size of an agent loaded from saved state. */
+ * that is the size of an agent loaded from saved state.
+ *
+ * Part of an agent (distribution, DESIGN.md §8): idra_agent_place makes the
+ * agent run only the modules, the phylogenetic module and the behaviors
+ * placed on its node. A node's step is then
+ *     idra_agent_sense      the filters its part reads, the phylogenetic
+ *                           signal if placed here
+ *     idra_agent_phylogenetic_set   (not placed here: its node's value)
+ *     idra_agent_link_set / idra_agent_step_module   in evaluation order,
+ *                           remote modules' outputs in before their readers
+ *     idra_agent_act        the behaviors placed here, then the training due
+ * and idra_agent_step is that sequence with everything placed here: a
+ * single process and a set of nodes compute the same bits. In this version
+ * the behaviors are placed all together (they share the Motor System's
+ * generator). */
 #ifndef IDRA_AGENT_H
 #define IDRA_AGENT_H
 
@@ -133,7 +147,17 @@ typedef struct idra_agent {
   uint64_t steps;
   idra_agent_probe probe;                /* NULL (init's default), or set by the caller after init */
   void *probe_ctx;                       /* the probe's first argument */
+  uint32_t sense_filters;                /* filter kinds idra_agent_sense computes (init: filters) */
+  uint8_t phylogenetic_here;             /* 1: idra_agent_sense computes the phylogenetic signal (init: 1) */
+  uint8_t behaviors_here;                /* 1: idra_agent_act runs the behaviors (init: 1) */
 } idra_agent;
+
+/* What of an agent runs on one node (idra_agent_place). */
+typedef struct idra_agent_placement {
+  uint32_t modules;     /* bit i: net module i steps here */
+  uint8_t phylogenetic; /* 1: the phylogenetic signal is computed here */
+  uint8_t behaviors;    /* 1: every behavior runs here, 0: none does */
+} idra_agent_placement;
 
 /* Arena bytes idra_agent_init takes for desc with the given net storage
  * (TRAINING for an agent that trains, RUN for one loaded from saved state,
@@ -208,6 +232,31 @@ int idra_agent_rank_cmp(const idra_agent_rank *a, const idra_agent_rank *b);
  * exactly as it was. It does not judge the origin: a caller that cares
  * (another configuration's state) checks it with idra_persist_peek first. */
 int idra_agent_load(idra_agent *ag, const void *buf, size_t len) IDRA_MUST_CHECK;
+
+/* Makes the agent run only what p places here (see the file comment); the
+ * filters it computes become those its part reads. Call it after init (or
+ * load). IDRA_EINVAL for a module bit past the net's modules. */
+int idra_agent_place(idra_agent *ag, const idra_agent_placement *p) IDRA_MUST_CHECK;
+
+/* The step's first stage: the filters of this node's part on in, and the
+ * phylogenetic signal if it is placed here. Errors as idra_agent_step's. */
+int idra_agent_sense(idra_agent *ag, const idra_agent_input *in) IDRA_MUST_CHECK;
+
+/* This step's phylogenetic signal, computed on another node. */
+void idra_agent_phylogenetic_set(idra_agent *ag, idra_s phylogenetic);
+
+/* A remote module's outputs of this step (idra_net_link_set). */
+int idra_agent_link_set(idra_agent *ag, uint32_t module, const idra_s *values, uint32_t len, idra_s relevant,
+                        idra_im_phase phase) IDRA_MUST_CHECK;
+
+/* Steps local module `module` on this step's views (idra_net_step_module). */
+int idra_agent_step_module(idra_agent *ag, uint32_t module) IDRA_MUST_CHECK;
+
+/* The step's last stage: ends the net's step, runs the behaviors if they
+ * are placed here (out->n_behaviors 0 otherwise; in->joints as
+ * idra_agent_step reads them), then the training that became due. Errors
+ * as idra_agent_step's. */
+int idra_agent_act(idra_agent *ag, const idra_agent_input *in, idra_motor_output *out) IDRA_MUST_CHECK;
 
 /* This step's phylogenetic and network relevant signals (either may be NULL). */
 void idra_agent_signals(const idra_agent *ag, idra_s *phylogenetic, idra_s *relevant);

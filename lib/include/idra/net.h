@@ -37,7 +37,17 @@
  * trains every READY module (the host calls it between steps: it is the
  * expensive part). A module fed only by filters collects from the first
  * step. idra_net_progress says which module is collecting or waiting to
- * train and how far it is. */
+ * train and how far it is.
+ *
+ * Part of a network (distribution, DESIGN.md §8): a node of a network spread
+ * over processes holds the whole description but steps only the modules
+ * placed on it (idra_net_set_local); every other module's outputs arrive
+ * from its node and are written in with idra_net_link_set before a module
+ * that reads them steps. idra_net_step is exactly, in evaluation order,
+ * idra_net_step_module for every local module, then idra_net_step_end: a
+ * single process and a set of nodes compute the same bits. A remote
+ * module's training phase (from its link) decides, as a local module's
+ * would, when its readers start collecting. */
 #ifndef IDRA_NET_H
 #define IDRA_NET_H
 
@@ -160,6 +170,9 @@ typedef struct idra_net {
   idra_s prev_relevant[IDRA_NET_MAX_MODULES]; /* previous step's relevant signal of every module */
   idra_s phylogenetic;             /* last step's broadcast phylogenetic signal */
   uint64_t steps;                  /* idra_net_step calls since init */
+  uint32_t filter_mask[IDRA_NET_MAX_MODULES]; /* bit k set when module i reads filter kind k */
+  uint32_t local;                  /* bit i set when module i steps here (init: every module) */
+  idra_im_phase link_phase[IDRA_NET_MAX_MODULES]; /* a remote module's phase, as its last link said */
 } idra_net;
 
 /* One module's telemetry after a step (pointers into the net, valid until the next step). */
@@ -233,8 +246,38 @@ int idra_net_telemetry_get(const idra_net *net, uint32_t i, idra_net_telemetry *
 /* Training progress (see idra_net_progress). */
 void idra_net_progress_get(const idra_net *net, idra_net_progress *p);
 
-/* 1 when every module is trained. */
+/* 1 when every module is trained. A remote module whose link said READY
+ * counts as trained: its node trains it right after the step that filled
+ * it, as idra_agent_step does in one process. */
 int idra_net_trained(const idra_net *net);
+
+/* Makes the modules of bit mask `local` the ones this net steps; the others
+ * are remote (their outputs come from idra_net_link_set; their phase starts
+ * COLLECTING). IDRA_EINVAL for a bit past n_modules. */
+int idra_net_set_local(idra_net *net, uint32_t local) IDRA_MUST_CHECK;
+
+/* Writes remote module i's outputs of this step, as its node computed them:
+ * its category vector (len = its output length), relevant signal and
+ * phase. IDRA_EINVAL for a local module, i out of range, NULL values or a
+ * phase out of range; IDRA_EMISMATCH for another length. */
+int idra_net_link_set(idra_net *net, uint32_t i, const idra_s *values, uint32_t len, idra_s relevant,
+                      idra_im_phase phase) IDRA_MUST_CHECK;
+
+/* Steps local module i alone (collecting, in training storage, as
+ * idra_net_step does): its sources' outputs of this step must be in (local
+ * modules stepped before it, remote ones set by idra_net_link_set).
+ * IDRA_EINVAL for a remote or unknown module or a missing view,
+ * IDRA_EMISMATCH for a view of another length. */
+int idra_net_step_module(idra_net *net, uint32_t i, const idra_filter_view views[IDRA_FILTER_KIND_COUNT],
+                         idra_s phylogenetic) IDRA_MUST_CHECK;
+
+/* Ends a step taken module by module: keeps every module's outputs (local
+ * and remote) for the feedback links of the next step. */
+void idra_net_step_end(idra_net *net);
+
+/* Module i's phase as this net sees it: its own for a local module, its
+ * link's for a remote one (IDRA_IM_COLLECTING for i out of range). */
+idra_im_phase idra_net_module_phase(const idra_net *net, uint32_t i);
 
 #ifdef __cplusplus
 }
