@@ -112,6 +112,38 @@ grep -q "\[behavior right_arm\] epsilon = 0.25  (--set behavior:right_arm.epsilo
   grep -q "\[net\] hebbian = phylogenetic  (preset faithful)" "$tmp/out" &&
   grep -q "explore epsilon (random untried), select > 0.8, K 5 / 0.3, epsilon 0.25" "$tmp/out" &&
   echo "ok: preset values and an override, with their sources" || { echo "FAIL: preset override:"; cat "$tmp/out"; fail=1; }
+# Placement on nodes (issue 16): a placed net binds, --check lists each node's part and the links
+# between nodes, --dot draws a cluster per node; a part left unplaced, two nodes for the behaviors,
+# a bad node name and an unknown --node are refused with exit 2 and file:line: [section] node.
+placed=${base/inputs = gray/inputs = gray
+node = eye}
+placed=${placed/instincts = saturation/instincts = saturation
+node = eye}
+placed="$placed
+node = body"
+printf '%s\n' "$placed" > "$tmp/placed.ini"
+"$core" --check --robot "$robot" --net "$tmp/placed.ini" > "$tmp/out" 2>&1 && grep -q '^placement: 2 node(s)' "$tmp/out" &&
+  grep -q '^  node eye: \[module im1\] \[phylogenetic\]; receives 0 link(s)' "$tmp/out" &&
+  grep -q '^  node body: \[behavior gaze\]; receives 2 link(s), 520 payload bytes a step' "$tmp/out" &&
+  echo "ok: a placed net binds and --check lists its nodes" || { echo "FAIL: placed net --check:"; cat "$tmp/out"; fail=1; }
+"$core" --dot --robot "$robot" --net "$tmp/placed.ini" > "$tmp/out" 2>&1 && grep -q 'subgraph "cluster_node_eye"' "$tmp/out" &&
+  grep -q 'subgraph "cluster_node_body"' "$tmp/out" && ! grep -q cluster_layer "$tmp/out" &&
+  echo "ok: --dot of a placed net: one cluster per node" || { echo "FAIL: placed net --dot:"; cat "$tmp/out"; fail=1; }
+"$core" --check --robot "$robot" --net "$src/config/nets/exp1.ini" 2>&1 | grep -q '^placement: not placed' &&
+  echo "ok: an unplaced net says so" || { echo "FAIL: unplaced net placement line"; fail=1; }
+check unplaced_part "${placed/node = body/}" "unplaced_part.ini:9: [behavior gaze] node: the net places its parts on nodes ([behavior gaze] is not placed)"
+check bad_node_name "${placed/node = body/node = a.b}" "bad_node_name.ini:11: [behavior gaze] node: 'a.b': a node name is letters, digits, '_' and '-'"
+check duplicate_node_key "${placed/node = body/node = body
+node = eye}" "duplicate_node_key.ini:12: [behavior gaze] node: duplicate key (first at line 11)"
+check exp2_partly_placed "$(sed 's/^\[behavior right_arm\]/&\nnode = a/' "$src/config/nets/exp2.ini")" \
+  "the net places its parts on nodes ([module im1] is not placed)"
+"$core" --check --robot "$robot" --net "$tmp/placed.ini" --node nose > "$tmp/out" 2>&1
+rc=$?
+[ $rc -eq 2 ] && grep -q "placed.ini:0: --node nose: no part of the net is placed on this node" "$tmp/out" &&
+  grep -q "the net's nodes: eye, body" "$tmp/out" && echo "ok: --node nose refused" || { echo "FAIL: --node nose (exit $rc):"; cat "$tmp/out"; fail=1; }
+"$core" --check --robot "$robot" --net "$src/config/nets/exp1.ini" --node eye > "$tmp/out" 2>&1
+[ $? -eq 2 ] && grep -q -- "--node eye: the net is not placed on nodes" "$tmp/out" && echo "ok: --node on an unplaced net refused" ||
+  { echo "FAIL: --node on an unplaced net:"; cat "$tmp/out"; fail=1; }
 # The README's configuration reference is the key tables' (idra-core --reference).
 "$core" --reference > "$tmp/ref.md"
 awk '/<!-- keys:begin/{f=1;next} /<!-- keys:end/{f=0} f' "$src/README.md" > "$tmp/readme.md"

@@ -1,4 +1,5 @@
 #include "config.h"
+#include "placement.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -117,6 +118,8 @@ static const key_table net_keys = KEY_TABLE("net", "the net", net_rows, cfg_net,
 
 static const key_def phylo_rows[] = {
     {"instincts", NT(instincts_text), KEY_TEXT, 0, 0, NULL, 0, 0, NULL, "the robot's instincts it combines", NULL},
+    {"node", NT(phylogenetic_node), KEY_CHARS, 0, 0, NULL, 0, 0, NULL,
+     "the node that computes it (idra-core --node NAME); placing one part places every part", "not placed: one process"},
 };
 static const key_table phylo_keys = KEY_TABLE("phylogenetic", "the instincts used", phylo_rows, cfg_net, NULL, NULL, 0);
 
@@ -130,6 +133,8 @@ static const key_def module_rows[] = {
     {"signals", MD(signals_text), KEY_TEXT, 0, 0, NULL, 0, 0, NULL,
      "modules whose relevant signal joins the phylogenetic input", NULL},
     {"feedback_signals", MD(feedback_signals_text), KEY_TEXT, 0, 0, NULL, 0, 0, NULL, "the same, previous step's", NULL},
+    {"node", MD(node), KEY_CHARS, 0, 0, NULL, 0, 0, NULL, "the node it runs on (with the filters it reads)",
+     "not placed: one process"},
 };
 static const key_table module_keys =
     KEY_TABLE("module", "an Intentional Module's links", module_rows, cfg_module, module_defaults, NULL, 0);
@@ -142,6 +147,8 @@ static const key_def nbehavior_rows[] = {
      "the library's motor preset (idra_motor_preset_get); keys below override it", NULL},
     {"state", NB(state_text), KEY_TEXT, 0, 0, NULL, BIT(PARAM_BEHAVIOR_DYNAMIC), 0, NULL,
      "what the motor clusters see: network, joints or a module", "the preset's"},
+    {"node", NB(node), KEY_CHARS, 0, 0, NULL, 0, 0, NULL, "the node it runs on (every behavior on one node)",
+     "not placed: one process"},
 };
 static const key_table nbehavior_keys = KEY_TABLE("behavior", "a robot behavior the net uses", nbehavior_rows,
                                                   cfg_net_behavior, NULL, param_behavior_kind_names, 0);
@@ -780,6 +787,7 @@ static void load_net(cfg_all *cfg, ini_doc *doc, ini_errors *errs) {
     x->used = 1;
     load_nbehavior(cfg, x, errs);
   }
+  placement_resolve(net, doc, errs);
   /* The Hebbian source: [net] hebbian, else the first dynamic behavior's preset. */
   for (int i = 0; i < net->n_behaviors; i++) {
     cfg_net_behavior *b = &net->behaviors[i];

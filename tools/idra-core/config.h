@@ -45,6 +45,7 @@
 #define CFG_MAX_JOINTS IDRA_JOINTS_MAX
 #define CFG_MAX_LAYERS IDRA_NET_MAX_LAYERS
 #define CFG_MAX_SETS 64 /* --set arguments one command line may give */
+#define CFG_MAX_NODES IDRA_NET_MAX_MODULES /* nodes a net is placed on: at most one module each is useful */
 
 typedef enum cfg_sensor_type { CFG_SENSOR_CAMERA = 0, CFG_SENSOR_JOINT_STATE = 1 } cfg_sensor_type;
 extern const key_name cfg_sensor_type_names[];
@@ -145,6 +146,7 @@ typedef struct cfg_module {
   int signals[CFG_MAX_SIGNALS];
   int signal_feedback[CFG_MAX_SIGNALS]; /* 1: previous step's value */
   idra_im_params p;                /* ICA, categories, Hebbian (input_dim, seed and hebbian filled by engine_desc_build) */
+  char node[CFG_NAME_MAX];         /* the node it runs on ("": not placed) */
 } cfg_module;
 
 typedef enum cfg_state { CFG_STATE_NETWORK = 0, CFG_STATE_MODULE = 1, CFG_STATE_JOINTS = 2 } cfg_state;
@@ -162,7 +164,18 @@ typedef struct cfg_net_behavior {
   idra_motor_behavior_params motor; /* the robot's execution, the preset, then the net's keys */
   idra_motor_params training;      /* train_samples, kmeans_max_iter */
   size_t state_dim;                /* dimension the motor clusters see */
+  char node[CFG_NAME_MAX];         /* the node it runs on ("": not placed) */
 } cfg_net_behavior;
+
+/* Where the parts of a net run (placement.c): resolved from the node keys
+ * of [module], [phylogenetic] and [behavior] sections. */
+typedef struct cfg_placement {
+  int n_nodes;                              /* 0: not placed, one process runs everything */
+  char nodes[CFG_MAX_NODES][CFG_NAME_MAX];  /* in order of first mention */
+  int module_node[CFG_MAX_MODULES];         /* node index of each module */
+  int phylogenetic_node;                    /* node index of the phylogenetic module */
+  int behavior_node;                        /* node index of the behaviors (all on one node) */
+} cfg_placement;
 
 /* A net file. */
 typedef struct cfg_net {
@@ -183,6 +196,8 @@ typedef struct cfg_net {
   cfg_module modules[CFG_MAX_MODULES];
   cfg_net_behavior behaviors[CFG_MAX_BEHAVIORS];
   int order[CFG_MAX_MODULES];      /* evaluation order (layer, then forward links) */
+  char phylogenetic_node[CFG_NAME_MAX]; /* [phylogenetic] node ("": not placed) */
+  cfg_placement placement;
 } cfg_net;
 
 /* Everything idra-core was configured with. */

@@ -23,6 +23,7 @@
  * idra-core and idra-run take, plus idra-core's own). */
 typedef struct core_options {
   const char *robot, *net, *state, *lcm_url, *replay, *out;
+  const char *node;               /* --node: the part of a placed net this process runs (NULL: all of it) */
   const char *sets[CFG_MAX_SETS]; /* --set arguments (borrowed), --seed's among them */
   int n_sets;
   char seed_set[64];              /* storage of --seed's "net.seed=S" */

@@ -13,6 +13,7 @@
 #include "core_app.h"
 #include "dump_state.h"
 #include "lcm_url.h"
+#include "placement.h"
 #include "report_net.h"
 
 static const char usage[] =
@@ -22,7 +23,9 @@ static const char usage[] =
     "  --set S.K=V         override a configuration value (repeatable; named sections as kind:name,\n"
     "                      e.g. module:im1.gate=0.5), checked like the file\n"
     "  --check             bind robot and net, print the network and its memory, exit 0 (or 2)\n"
-    "  --dot               print the network as Graphviz DOT and exit\n"
+    "  --dot               print the network as Graphviz DOT and exit (a placed net: one cluster per node)\n"
+    "  --node NAME         run the part of a placed net on node NAME (its modules, the phylogenetic module,\n"
+    "                      the behaviors placed there); the nodes exchange link messages (README, Distribution)\n"
     "  --reference         print every configuration key (Markdown, the README's reference) and exit\n"
     "  --dump-state DIR    print the learned state saved in DIR as JSON (categories, weights, tables) and exit\n"
     "  --state DIR         saved state folder (DIR/state.bin, DIR/state.bin.prev); loaded when present\n"
@@ -53,7 +56,7 @@ static int parse_args(int argc, char **argv, core_options *o) {
       {"replay", required_argument, 0, 'R'},  {"out", required_argument, 0, 'o'},
       {"reference", no_argument, 0, 'K'},     {"help", no_argument, 0, 'h'},
       {"log", required_argument, 0, 'l'},     {"log-channels", required_argument, 0, 'L'},
-      {"dump-state", required_argument, 0, 'D'},
+      {"dump-state", required_argument, 0, 'D'}, {"node", required_argument, 0, 'P'},
       {0, 0, 0, 0}};
   int c;
   while ((c = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -69,6 +72,7 @@ static int parse_args(int argc, char **argv, core_options *o) {
     case 'o': o->out = optarg; break;
     case 'l': log_path = optarg; break;
     case 'D': dump_dir = optarg; break;
+    case 'P': o->node = optarg; break;
     case 'L': log_channels = optarg; break;
     case 'h': fputs(usage, stdout); exit(0);
     case 'K': { /* the configuration reference, from the key tables (README) */
@@ -116,12 +120,26 @@ int main(int argc, char **argv) {
   engine_sizes sz;
   if (core_app_load(&a, &sz)) return 2;
   char why[512];
+  if (a.opt.node && placement_node(&a.cfg.net, a.opt.node) < 0) {
+    char nodes[512];
+    placement_node_list(&a.cfg.net, nodes, sizeof nodes);
+    fprintf(stderr, "%s:0: --node %s: %s\n", a.cfg.net.file, a.opt.node,
+            a.cfg.net.placement.n_nodes ? "no part of the net is placed on this node" : "the net is not placed on nodes");
+    if (a.cfg.net.placement.n_nodes) fprintf(stderr, "  the net's nodes: %s\n", nodes);
+    cfg_free(&a.cfg);
+    return 2;
+  }
   if (a.opt.check || a.opt.dot) {
     int rc = a.opt.dot ? report_net_dot(&a.cfg, stdout) : report_net_check(&a.cfg, &sz, stdout, stderr);
     cfg_free(&a.cfg);
     return rc;
   }
   if (dump_dir) return dump_state(&a);
+  if (a.opt.node) { /* placement is checked and drawn; the link transport is the next step (README, Distribution) */
+    fprintf(stderr, "idra-core: --node runs only with --check or --dot in this version\n");
+    cfg_free(&a.cfg);
+    return 2;
+  }
   const char *url = a.opt.lcm_url ? a.opt.lcm_url : a.cfg.robot.lcm_url;
   char url_buf[1200];
   if (a.opt.replay) {

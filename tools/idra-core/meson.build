@@ -3,7 +3,7 @@
 # test (test/core/test_config_keys.c) runs on both; the program links -Dscalar's.
 idra_core_host_deps = {}
 foreach variant : ['fixed', 'float']
-  lib = static_library('idra_core_host_' + variant, 'config.c', 'engine.c', 'report_net.c',
+  lib = static_library('idra_core_host_' + variant, 'config.c', 'engine.c', 'placement.c', 'report_net.c',
     dependencies : [host_keys_dep[variant], m_dep])
   idra_core_host_deps += {variant : declare_dependency(link_with : lib, include_directories : include_directories('.'),
     dependencies : [host_keys_dep[variant], m_dep])}

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "keys.h"
+#include "placement.h"
 
 static const char *const STATE_NAMES[] = {"network", "module", "joints"};
 
@@ -152,6 +153,7 @@ int report_net_check(const cfg_all *cfg, const engine_sizes *sz, FILE *out, FILE
               sd(rb->primitives.sigma), rb->primitives.samples, sd(rb->motor.duration), sd(rb->motor.policy.stroke));
     }
   }
+  placement_report(cfg, out);
   fprintf(out, "keys (value, where it came from):\n");
   print_keys((cfg_all *)cfg, (ini_doc *)&cfg->robot_doc, 1, out);
   print_keys((cfg_all *)cfg, (ini_doc *)&cfg->net_doc, 0, out);
@@ -205,10 +207,22 @@ int report_net_dot(const cfg_all *cfg, FILE *out) {
     const cfg_instinct *in = &r->instincts[net->instincts[i]];
     fprintf(out, "  \"f_%s\" -> phylo [color=red, label=\"%s\"];\n", r->filters[in->filter].name, in->name);
   }
-  for (int layer = 1; layer <= net->n_layers; layer++) {
-    fprintf(out, "  subgraph cluster_layer%d {\n    label=\"layer %d\";\n", layer, layer);
+  /* Clusters: one per node of a placed net (layers in the labels), else one per layer. */
+  const cfg_placement *pl = &net->placement;
+  const int placed = pl->n_nodes > 0, n_clusters = placed ? pl->n_nodes : net->n_layers;
+  for (int c = 0; c < n_clusters; c++) {
+    if (placed) fprintf(out, "  subgraph \"cluster_node_%s\" {\n    label=\"node %s\";\n", pl->nodes[c], pl->nodes[c]);
+    else fprintf(out, "  subgraph cluster_layer%d {\n    label=\"layer %d\";\n", c + 1, c + 1);
+    if (placed && pl->phylogenetic_node == c) fprintf(out, "    phylo;\n");
+    for (int b = 0; placed && pl->behavior_node == c && b < net->n_behaviors; b++)
+      fprintf(out, "    \"b_%s\";\n", net->behaviors[b].name);
     for (int m = 0; m < net->n_modules; m++)
-      if (net->modules[m].layer == layer) {
+      if (placed ? pl->module_node[m] == c : net->modules[m].layer == c + 1) {
+        if (placed)
+          fprintf(out, "    \"m_%s\" [shape=ellipse, label=\"%s\\nlayer %d, %zu -> %u\"%s", net->modules[m].name,
+                  net->modules[m].name, net->modules[m].layer, net->modules[m].dim, net->modules[m].p.kmeans.max_clusters,
+                  m == net->output ? ", peripheries=2" : "");
+        else
         fprintf(out, "    \"m_%s\" [shape=ellipse, label=\"%s\\n%zu -> %u\"%s", net->modules[m].name,
                 net->modules[m].name, net->modules[m].dim, net->modules[m].p.kmeans.max_clusters,
                 m == net->output ? ", peripheries=2" : "");

@@ -1,0 +1,123 @@
+#include "placement.h"
+
+#include <string.h>
+
+#include "config.h"
+
+/* The node index of name, adding it if new; -1 when there are too many. */
+static int node_index(cfg_placement *p, const char *name) {
+  for (int i = 0; i < p->n_nodes; i++)
+    if (!strcmp(p->nodes[i], name)) return i;
+  if (p->n_nodes == CFG_MAX_NODES) return -1;
+  snprintf(p->nodes[p->n_nodes], CFG_NAME_MAX, "%s", name);
+  return p->n_nodes++;
+}
+
+int placement_node(const cfg_net *net, const char *name) {
+  for (int i = 0; i < net->placement.n_nodes; i++)
+    if (!strcmp(net->placement.nodes[i], name)) return i;
+  return -1;
+}
+
+void placement_node_list(const cfg_net *net, char *buf, size_t n) {
+  size_t at = 0;
+  buf[0] = '\0';
+  for (int i = 0; i < net->placement.n_nodes && at < n; i++)
+    at += (size_t)snprintf(buf + at, n - at, "%s%s", i ? ", " : "", net->placement.nodes[i]);
+}
+
+/* Node of one part: its key's value resolved, or an error naming the section. */
+static int place(cfg_net *net, ini_doc *doc, const char *kind, const char *name, const char *node, ini_errors *errs) {
+  ini_section *s = ini_doc_find(doc, kind, name);
+  const char *file = s ? s->file : net->file;
+  int line = s ? s->line : 0;
+  const ini_entry *e = ini_doc_entry(doc, kind, name, "node");
+  if (e) file = e->file, line = e->line;
+  if (!node[0]) {
+    ini_errorf(errs, file, line, s, "node",
+               "the net places its parts on nodes ([%s%s%s] is not placed): give every module, the phylogenetic "
+               "module and every behavior a node",
+               kind, name[0] ? " " : "", name);
+    return -1;
+  }
+  for (const char *c = node; *c; c++)
+    if (!(*c == '_' || *c == '-' || (*c >= '0' && *c <= '9') || (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z'))) {
+      ini_errorf(errs, file, line, s, "node", "'%s': a node name is letters, digits, '_' and '-'", node);
+      return -1;
+    }
+  int k = node_index(&net->placement, node);
+  if (k < 0) ini_errorf(errs, file, line, s, "node", "more than %d nodes", CFG_MAX_NODES);
+  return k;
+}
+
+void placement_resolve(cfg_net *net, ini_doc *doc, ini_errors *errs) {
+  cfg_placement *p = &net->placement;
+  memset(p, 0, sizeof *p);
+  p->phylogenetic_node = p->behavior_node = -1;
+  int any = net->phylogenetic_node[0] != 0;
+  for (int i = 0; i < net->n_modules; i++) any |= net->modules[i].node[0] != 0;
+  for (int b = 0; b < net->n_behaviors; b++) any |= net->behaviors[b].node[0] != 0;
+  if (!any) return;
+  for (int i = 0; i < net->n_modules; i++)
+    p->module_node[i] = place(net, doc, "module", net->modules[i].name, net->modules[i].node, errs);
+  if (ini_doc_find(doc, "phylogenetic", ""))
+    p->phylogenetic_node = place(net, doc, "phylogenetic", "", net->phylogenetic_node, errs);
+  for (int b = 0; b < net->n_behaviors; b++) {
+    int k = place(net, doc, "behavior", net->behaviors[b].name, net->behaviors[b].node, errs);
+    if (k < 0) continue;
+    if (p->behavior_node >= 0 && k != p->behavior_node) {
+      const ini_entry *e = ini_doc_entry(doc, "behavior", net->behaviors[b].name, "node");
+      ini_errorf(errs, e ? e->file : net->file, e ? e->line : 0, ini_doc_find(doc, "behavior", net->behaviors[b].name),
+                 "node", "every behavior runs on one node (they share one generator): node %s, not %s",
+                 p->nodes[p->behavior_node], net->behaviors[b].node);
+      continue;
+    }
+    p->behavior_node = k;
+  }
+  /* No [phylogenetic] section: no instinct, a zero signal; its node is the behaviors' (or the first). */
+  if (p->phylogenetic_node < 0) p->phylogenetic_node = p->behavior_node >= 0 ? p->behavior_node : 0;
+}
+
+/* Bytes a link message of module i carries per step beyond its header: its
+ * category vector and relevant signal, 4 bytes a value. */
+static size_t link_payload(const cfg_net *net, int i) { return 4 * ((size_t)net->modules[i].p.kmeans.max_clusters + 1); }
+
+void placement_report(const cfg_all *cfg, FILE *out) {
+  const cfg_net *net = &cfg->net;
+  const cfg_placement *p = &net->placement;
+  if (p->n_nodes == 0) {
+    fprintf(out, "placement: not placed (one process runs the whole net)\n");
+    return;
+  }
+  fprintf(out, "placement: %d node(s)\n", p->n_nodes);
+  for (int k = 0; k < p->n_nodes; k++) {
+    fprintf(out, "  node %s:", p->nodes[k]);
+    for (int i = 0; i < net->n_modules; i++)
+      if (p->module_node[i] == k) fprintf(out, " [module %s]", net->modules[i].name);
+    if (p->phylogenetic_node == k) fprintf(out, " [phylogenetic]");
+    for (int b = 0; b < net->n_behaviors; b++)
+      if (p->behavior_node == k) fprintf(out, " [behavior %s]", net->behaviors[b].name);
+    /* what it receives: every other node's modules and the phylogenetic signal (see core_node.h) */
+    size_t in = 0;
+    int links = 0;
+    for (int i = 0; i < net->n_modules; i++)
+      if (p->module_node[i] != k) in += link_payload(net, i), links++;
+    if (p->phylogenetic_node != k) in += 4, links++;
+    fprintf(out, "; receives %d link(s), %zu payload bytes a step\n", links, in);
+  }
+  for (int i = 0; i < net->n_modules; i++) {
+    const cfg_module *m = &net->modules[i];
+    for (int j = 0; j < m->n_inputs; j++) {
+      const cfg_input *in = &m->inputs[j];
+      if (in->is_module && p->module_node[in->index] != p->module_node[i])
+        fprintf(out, "  link %s -> %s%s: node %s -> node %s, %zu values\n", net->modules[in->index].name, m->name,
+                in->feedback ? " (feedback)" : "", p->nodes[p->module_node[in->index]], p->nodes[p->module_node[i]],
+                in->len);
+    }
+    for (int j = 0; j < m->n_signals; j++)
+      if (p->module_node[m->signals[j]] != p->module_node[i])
+        fprintf(out, "  signal %s -> %s%s: node %s -> node %s\n", net->modules[m->signals[j]].name, m->name,
+                m->signal_feedback[j] ? " (feedback)" : "", p->nodes[p->module_node[m->signals[j]]],
+                p->nodes[p->module_node[i]]);
+  }
+}
