@@ -126,6 +126,8 @@ int64_t idra_msg_fingerprint_joint_command(void) { return __idra_joint_command_t
 int64_t idra_msg_fingerprint_scene_command(void) { return __idra_scene_command_t_get_hash(); }
 int64_t idra_msg_fingerprint_sim_truth(void) { return __idra_sim_truth_t_get_hash(); }
 int64_t idra_msg_fingerprint_status(void) { return __idra_status_t_get_hash(); }
+int64_t idra_msg_fingerprint_module_link(void) { return __idra_module_link_t_get_hash(); }
+int64_t idra_msg_fingerprint_node_step(void) { return __idra_node_step_t_get_hash(); }
 
 int idra_msg_check_image(const void *buf, size_t len, const idra_msg_limits *limits) {
   cursor c;
@@ -212,6 +214,35 @@ int idra_msg_check_status(const void *buf, size_t len, const idra_msg_limits *li
   return end(&c);
 }
 
+int idra_msg_check_module_link(const void *buf, size_t len, const idra_msg_limits *limits) {
+  cursor c;
+  idra_msg_limits d;
+  begin(&c, buf, len, limits, idra_msg_fingerprint_module_link(), &d);
+  get_string(&c); /* node */
+  get_string(&c); /* module */
+  int32_t phase = (int8_t)get_be(&c, 1);
+  int32_t scalar = (int8_t)get_be(&c, 1);
+  skip(&c, 4); /* relevant */
+  int32_t n = get_len(&c, 0, c.lim->max_categories);
+  if (!c.err && (phase < IDRA_MODULE_LINK_T_PHASE_COLLECTING || phase > IDRA_MODULE_LINK_T_PHASE_TRAINED ||
+                 (scalar != IDRA_MODULE_LINK_T_SCALAR_FIXED && scalar != IDRA_MODULE_LINK_T_SCALAR_FLOAT)))
+    fail(&c, IDRA_MSG_EVALUE);
+  skip_array(&c, n, 4);
+  return end(&c);
+}
+
+int idra_msg_check_node_step(const void *buf, size_t len, const idra_msg_limits *limits) {
+  cursor c;
+  idra_msg_limits d;
+  begin(&c, buf, len, limits, idra_msg_fingerprint_node_step(), &d);
+  get_string(&c);
+  int32_t state = (int8_t)get_be(&c, 1);
+  int32_t heard = get_i32(&c);
+  if (!c.err && (state < IDRA_NODE_STEP_T_STATE_READY || state > IDRA_NODE_STEP_T_STATE_ENDED || heard < 0))
+    fail(&c, IDRA_MSG_EVALUE);
+  return end(&c);
+}
+
 /* Check, then run the generated decoder; it must consume every byte. */
 #define DEFINE_DECODE(short_name, type)                                                                   \
   int idra_msg_decode_##short_name(const void *buf, size_t len, const idra_msg_limits *limits, type *out) { \
@@ -234,3 +265,5 @@ DEFINE_DECODE(joint_command, idra_joint_command_t)
 DEFINE_DECODE(scene_command, idra_scene_command_t)
 DEFINE_DECODE(sim_truth, idra_sim_truth_t)
 DEFINE_DECODE(status, idra_status_t)
+DEFINE_DECODE(module_link, idra_module_link_t)
+DEFINE_DECODE(node_step, idra_node_step_t)

@@ -142,6 +142,52 @@ static void test_other_types(void **state) {
   assert_string_equal(idra_msg_error_name(IDRA_MSG_ESTRING), "bad string");
 }
 
+/* The link messages of a placed net (issue 16): a real one round-trips; a
+ * negative or huge length, a phase or scalar code out of range, truncation
+ * and a trailing byte are refused with their reason. */
+static void test_link_types(void **state) {
+  (void)state;
+  int32_t vals[3] = {0, 65536, -1};
+  idra_module_link_t m = {.seq = 5, .node = "eye", .module = "im1", .phase = IDRA_MODULE_LINK_T_PHASE_READY,
+                          .scalar = IDRA_MODULE_LINK_T_SCALAR_FIXED, .relevant = 32768, .num_values = 3, .values = vals};
+  int n = idra_module_link_t_encode(buf, 0, sizeof buf, &m);
+  idra_module_link_t d;
+  assert_int_equal(idra_msg_decode_module_link(buf, (size_t)n, NULL, &d), IDRA_MSG_OK);
+  assert_true(d.seq == 5 && d.num_values == 3 && d.values[2] == -1 && !strcmp(d.module, "im1"));
+  idra_module_link_t_decode_cleanup(&d);
+  assert_int_equal(idra_msg_check_module_link(buf, (size_t)n - 1, NULL), IDRA_MSG_ETRUNCATED);
+  assert_int_equal(idra_msg_check_module_link(buf, (size_t)n + 1, NULL), IDRA_MSG_ETRAILING);
+  /* header 32, node "eye" (4 + 4), module "im1" (4 + 4): phase at 48, scalar 49, relevant 50, num_values 54 */
+  const size_t at_phase = 48, at_num = 54;
+  put_i32(buf + at_num, -3);
+  assert_int_equal(idra_msg_check_module_link(buf, (size_t)n, NULL), IDRA_MSG_ELENGTH);
+  put_i32(buf + at_num, 1 << 30);
+  assert_int_equal(idra_msg_check_module_link(buf, (size_t)n, NULL), IDRA_MSG_ELENGTH);
+  put_i32(buf + at_num, 3);
+  buf[at_phase] = 7;
+  assert_int_equal(idra_msg_check_module_link(buf, (size_t)n, NULL), IDRA_MSG_EVALUE);
+  buf[at_phase] = 1, buf[at_phase + 1] = 2;
+  assert_int_equal(idra_msg_check_module_link(buf, (size_t)n, NULL), IDRA_MSG_EVALUE);
+  buf[at_phase + 1] = 0;
+  assert_int_equal(idra_msg_check_module_link(buf, (size_t)n, NULL), IDRA_MSG_OK);
+  buf[0] ^= 1;
+  assert_int_equal(idra_msg_check_module_link(buf, (size_t)n, NULL), IDRA_MSG_EFINGERPRINT);
+
+  idra_node_step_t st = {.seq = -1, .node = "body", .state = IDRA_NODE_STEP_T_STATE_READY, .nodes_heard = 1};
+  n = idra_node_step_t_encode(buf, 0, sizeof buf, &st);
+  idra_node_step_t sd;
+  assert_int_equal(idra_msg_decode_node_step(buf, (size_t)n, NULL, &sd), IDRA_MSG_OK);
+  assert_string_equal(sd.node, "body");
+  idra_node_step_t_decode_cleanup(&sd);
+  buf[n - 5] = 9; /* state */
+  assert_int_equal(idra_msg_check_node_step(buf, (size_t)n, NULL), IDRA_MSG_EVALUE);
+  buf[n - 5] = 1;
+  put_i32(buf + n - 4, -1); /* nodes_heard */
+  assert_int_equal(idra_msg_check_node_step(buf, (size_t)n, NULL), IDRA_MSG_EVALUE);
+  put_i32(buf + 32, 1 << 20); /* the node's string length */
+  assert_int_equal(idra_msg_check_node_step(buf, (size_t)n, NULL), IDRA_MSG_ETRUNCATED);
+}
+
 static void test_urls(void **state) {
   (void)state;
   char err[200];
@@ -167,6 +213,7 @@ static void test_urls(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {cmocka_unit_test(test_motor_command), cmocka_unit_test(test_other_types),
+                                     cmocka_unit_test(test_link_types),
                                      cmocka_unit_test(test_urls)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -30,7 +30,7 @@ static double elapsed_ms(const struct timespec *t0) {
   return (double)(t.tv_sec - t0->tv_sec) * 1e3 + (double)(t.tv_nsec - t0->tv_nsec) / 1e6;
 }
 
-static void pending_clear(core_pending *p) {
+void core_pending_clear(core_pending *p) {
   if (p->have_image) idra_image_t_decode_cleanup(&p->image);
   memset(p, 0, sizeof *p);
 }
@@ -152,8 +152,9 @@ static void publish_status(core_app *a, const engine_output *out, int64_t utime,
     st.behavior_pick = c->movement;
     st.behavior_pick_kind = (int8_t)(c->movement >= 0 ? c->pick : 0);
   }
-  st.dropped_messages = (int64_t)a->counters.dropped;
-  st.stale_messages = a->stale + a->incomplete;
+  const core_node *nd = &a->node; /* link messages count as sensor messages do */
+  st.dropped_messages = (int64_t)a->counters.dropped + nd->links_malformed + nd->links_foreign + nd->links_ahead;
+  st.stale_messages = a->stale + a->incomplete + nd->links_stale;
   int len = idra_status_t_encoded_size(&st);
   uint8_t *buf = xmalloc((size_t)len);
   idra_status_t_encode(buf, 0, len, &st);
@@ -162,35 +163,47 @@ static void publish_status(core_app *a, const engine_output *out, int64_t utime,
   for (uint32_t i = 0; i < net->n_modules; i++) free(acts[i]);
 }
 
-/* Runs one agent step on the assembled sensor set and answers it. */
+/* The camera frame of a sensor set as the core reads it (NULL when the step has none). */
+idra_image *core_pending_image(core_pending *p) {
+  if (!p->have_image) return NULL;
+  p->img.data = p->image.data;
+  p->img.width = (uint16_t)p->image.width;
+  p->img.height = (uint16_t)p->image.height;
+  p->img.stride = (size_t)p->image.row_stride;
+  p->img.format = p->image.pixel_format == IDRA_IMAGE_T_FORMAT_GRAY8 ? IDRA_PIXEL_GRAY8 : IDRA_PIXEL_RGB8;
+  return &p->img;
+}
+
+/* Runs one agent step on the assembled sensor set and answers it (a node
+ * of a placed net steps its part, core_node.c, and answers when done). */
 static void run_step(core_app *a) {
   core_pending *p = &a->cur;
   if (a->answered && p->session == a->last_session && p->seq == a->last_seq) {
     /* The robot repeated a step (it did not get our command): the same answer, no second learning step. */
     if (a->cached_cmd) publish(a, a->cached_chan, a->cached_cmd, a->cached_len, p->utime);
-    pending_clear(p);
+    core_pending_clear(p);
     return;
   }
   if (a->answered && p->session != a->last_session && !a->opt.quiet)
     fprintf(stderr, "idra-core: new robot session %lld at seq %lld (no learning across the gap)\n",
             (long long)p->session, (long long)p->seq);
-  idra_image img, *imgp = NULL;
-  if (a->need_image) {
-    img.data = p->image.data;
-    img.width = (uint16_t)p->image.width;
-    img.height = (uint16_t)p->image.height;
-    img.stride = (size_t)p->image.row_stride;
-    img.format = p->image.pixel_format == IDRA_IMAGE_T_FORMAT_GRAY8 ? IDRA_PIXEL_GRAY8 : IDRA_PIXEL_RGB8;
-    imgp = &img;
+  if (a->node.index >= 0) {
+    core_node_begin(a, p);
+    return;
   }
   engine_output out;
   char why[256];
-  if (engine_step(&a->eng, imgp, a->need_joints ? p->joints : NULL, &out, why, sizeof why)) {
+  if (engine_step(&a->eng, core_pending_image(p), a->need_joints ? p->joints : NULL, &out, why, sizeof why)) {
     fprintf(stderr, "idra-core: step %lld dropped: %s\n", (long long)p->seq, why);
     a->counters.dropped++;
-    pending_clear(p);
+    core_pending_clear(p);
     return;
   }
+  core_app_answer(a, p, &out, why);
+}
+
+void core_app_answer(core_app *a, core_pending *p, const engine_output *outp, const char *why) {
+  const engine_output out = *outp;
   if (out.train_status) { /* this step's commands still go out; then idra-core stops, saving nothing new */
     fprintf(stderr, "idra-core: step %lld: %s\n", (long long)p->seq, why);
     a->fatal = 1;
@@ -254,7 +267,7 @@ static void run_step(core_app *a) {
   publish_status(a, &out, p->utime, p->seq, p->session);
   if (a->cfg.net.save_every && a->steps_done % a->cfg.net.save_every == 0) core_app_save(a, "periodic");
   if (a->opt.steps > 0 && a->steps_done >= a->opt.steps) a->stop = 1;
-  pending_clear(p);
+  core_pending_clear(p);
 }
 
 /* A sensor message of the running session is taken if its seq is the last
@@ -282,7 +295,7 @@ static void sensor_arrived(core_app *a, int64_t seq, int64_t session, int64_t ut
   core_pending *p = &a->cur;
   if (p->active && (p->seq != seq || p->session != session)) {
     a->incomplete++;
-    pending_clear(p);
+    core_pending_clear(p);
   }
   if (!p->active) {
     p->active = 1, p->seq = seq, p->session = session, p->utime = utime;
@@ -292,8 +305,11 @@ static void sensor_arrived(core_app *a, int64_t seq, int64_t session, int64_t ut
 
 static void maybe_complete(core_app *a) {
   core_pending *p = &a->cur;
+  if (a->node.index >= 0 && core_node_busy(a)) return; /* the node's step in progress ends first */
   if (p->active && (!a->need_image || p->have_image) && (!a->need_joints || p->have_joints)) run_step(a);
 }
+
+void core_app_try_step(core_app *a) { maybe_complete(a); }
 
 static void on_camera(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
   core_app *a = user;
@@ -349,6 +365,12 @@ static void on_joints(const lcm_recv_buf_t *rbuf, const char *channel, void *use
   memcpy(a->cur.joints, q, sizeof q);
   a->cur.have_joints = 1;
   maybe_complete(a);
+}
+
+void core_app_feed(core_app *a, const char *channel, const void *data, size_t size, int64_t utime) {
+  lcm_recv_buf_t rbuf = {.data = (void *)data, .data_size = (uint32_t)size, .recv_utime = utime, .lcm = a->lcm};
+  if (a->need_image && !strcmp(channel, a->chan_camera)) on_camera(&rbuf, channel, a);
+  else if (a->need_joints && !strcmp(channel, a->chan_joints)) on_joints(&rbuf, channel, a);
 }
 
 static int add_set(core_options *o, const char *arg) {
@@ -507,6 +529,8 @@ int core_app_prepare(core_app *a) {
             a->opt.mode == ENGINE_RUN ? "run" : a->opt.mode == ENGINE_RANDOM ? "random" : "train-motor");
     return 2;
   }
+  int rc = core_node_prepare(a); /* --node: this process runs its node's part */
+  if (rc) return rc;
   int have = engine_mode_get(&a->eng);
   if ((a->opt.mode == ENGINE_RUN || a->opt.mode == ENGINE_RANDOM) && !engine_net_trained(&a->eng)) {
     fprintf(stderr, "idra-core: %s holds an untrained network; run --mode train-net first\n", a->state_path);
@@ -535,7 +559,7 @@ void core_app_attach(core_app *a, lcm_t *lcm, lcm_eventlog_t *outlog) {
   const cfg_robot *r = &a->cfg.robot;
   for (int k = 0; k < IDRA_FILTER_KIND_COUNT; k++) {
     int fi = a->eng.filter_of_kind[k];
-    if (fi < 0) continue;
+    if (fi < 0 || !(a->eng.ag.sense_filters >> k & 1u)) continue; /* a node reads what its part needs */
     int s = r->filters[fi].sensor;
     if (r->sensors[s].type == CFG_SENSOR_CAMERA) a->need_image = 1, a->camera_sensor = s;
     else a->need_joints = 1, a->joint_sensor = s;
@@ -548,7 +572,8 @@ void core_app_attach(core_app *a, lcm_t *lcm, lcm_eventlog_t *outlog) {
       snprintf(a->chan_joints, sizeof a->chan_joints, "%s%s", r->prefix, x->channel), a->joint_sensor = s;
   }
   /* The gaze needs the head joints only as the robot reports them; it runs on the camera's steps. */
-  snprintf(a->chan_status, sizeof a->chan_status, "%sSTATUS", r->prefix);
+  if (a->node.index >= 0) snprintf(a->chan_status, sizeof a->chan_status, "%sSTATUS_%s", r->prefix, a->opt.node);
+  else snprintf(a->chan_status, sizeof a->chan_status, "%sSTATUS", r->prefix);
   for (int b = 0; b < r->n_behaviors; b++)
     snprintf(r->behaviors[b].kind == PARAM_BEHAVIOR_GAZE ? a->chan_joint_cmd : a->chan_motor_cmd, 96, "%s%s", r->prefix,
              r->behaviors[b].channel);
@@ -564,7 +589,7 @@ void core_app_detach(core_app *a) {
 void core_app_poll(core_app *a) {
   if (a->cur.active && elapsed_ms(&a->cur.started) > a->cfg.robot.sensor_timeout_ms) {
     a->incomplete++;
-    pending_clear(&a->cur);
+    core_pending_clear(&a->cur);
   }
 }
 
@@ -587,12 +612,14 @@ int core_app_finish(core_app *a, int interrupted) {
             "window, %lld incomplete sets\n",
             a->steps_done, (unsigned long long)a->counters.accepted, (unsigned long long)a->counters.dropped, (long long)a->stale,
             (long long)a->out_of_window, (long long)a->incomplete);
+  core_node_summary(a);
   if (lost) fprintf(stderr, "idra-core: the final save failed: exit 1\n");
   return a->fatal || lost ? 1 : 0;
 }
 
 void core_app_free(core_app *a) {
-  pending_clear(&a->cur);
+  core_pending_clear(&a->cur);
+  core_node_free(a);
   free(a->cached_cmd);
   a->cached_cmd = NULL;
   engine_free(&a->eng);

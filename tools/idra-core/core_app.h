@@ -53,7 +53,11 @@ typedef struct core_pending {
   idra_image_t image;
   double joints[CFG_MAX_JOINTS];
   struct timespec started; /* CLOCK_MONOTONIC when the set's first message came */
+  idra_image img;          /* the frame as the core reads it (core_pending_image) */
 } core_pending;
+
+#include "core_node.h"
+
 
 /* The daemon's state; zero it, fill opt, then core_app_load, _prepare, _attach. */
 typedef struct core_app {
@@ -87,7 +91,20 @@ typedef struct core_app {
   int stop;                       /* set by a step: training done, --steps reached, or a fatal step */
   int fatal;
   int training_failed;            /* for good (same samples, same result): the exit saves nothing */
+  core_node node;                 /* the part of a placed net this process runs (index -1: all of it) */
 } core_app;
+
+/* Frees a sensor set's messages and clears it. */
+void core_pending_clear(core_pending *p);
+/* The set's camera frame for the core (NULL when it has none); points into p. */
+idra_image *core_pending_image(core_pending *p);
+/* Answers step p with the engine's output: commands, status, training
+ * transitions, saves, --steps; then clears p. why: a training failure's reason. */
+void core_app_answer(core_app *a, core_pending *p, const engine_output *out, const char *why);
+/* Steps the sensor set being assembled if it is complete (and no node step waits). */
+void core_app_try_step(core_app *a);
+/* Hands a sensor message read from a log (idra-core --node --replay) to its handler; other channels are ignored. */
+void core_app_feed(core_app *a, const char *channel, const void *data, size_t size, int64_t utime);
 
 /* Reads the robot and net files with the --set overrides and sizes the
  * engine into *sz. Returns 0, or 2 (printed). */

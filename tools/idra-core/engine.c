@@ -291,35 +291,44 @@ static void training_gaze(engine *e, uint32_t b, idra_s *yaw, idra_s *pitch) {
   *pitch = idra_rng_uniform(&e->train_rng, gp->pitch_min, gp->pitch_max);
 }
 
-int engine_step(engine *e, const idra_image *img, const double *joints, engine_output *out, char *why, size_t n) {
-  memset(out, 0, sizeof *out);
+int engine_sense(engine *e, const idra_image *img, const double *joints, char *why, size_t n) {
   const cfg_robot *r = &e->cfg->robot;
-  idra_s q[IDRA_JOINTS_MAX] = {0};
-  idra_agent_input in = {img, NULL};
+  memset(e->q, 0, sizeof e->q);
+  e->in = (idra_agent_input){img, NULL};
   int jf = e->filter_of_kind[IDRA_FILTER_JOINT_VECTOR];
-  if (jf >= 0) {
+  if (jf >= 0 && (e->ag.sense_filters & (1u << IDRA_FILTER_JOINT_VECTOR))) {
     if (!joints) return fail(why, n, "no joint state");
     const cfg_filter *f = &r->filters[jf];
-    for (int j = 0; j < f->n_joints; j++) q[j] = idra_from_double(joints[f->joints[j]]);
-    in.joints = q;
+    for (int j = 0; j < f->n_joints; j++) e->q[j] = idra_from_double(joints[f->joints[j]]);
+    e->in.joints = e->q;
   }
-  if ((e->desc.filters & ~(1u << IDRA_FILTER_JOINT_VECTOR)) && !img) return fail(why, n, "no camera frame");
-  int train_net = e->ag.mode == IDRA_AGENT_TRAIN_NET;
-  uint64_t before = e->ag.steps;
-  /* While the net trains the gaze looks at uniformly random points (below)
+  if ((e->ag.sense_filters & ~(1u << IDRA_FILTER_JOINT_VECTOR)) && !img) return fail(why, n, "no camera frame");
+  e->train_net = e->ag.mode == IDRA_AGENT_TRAIN_NET;
+  e->steps_before = e->ag.steps;
+  /* While the net trains the gaze looks at uniformly random points (engine_act)
    * and its walk does not advance: the walk starts when the run does. */
-  idra_gaze walks[IDRA_MOTOR_MAX_BEHAVIORS];
-  for (uint32_t b = 0; b < e->ag.motor.params.n_behaviors; b++) walks[b] = e->ag.motor.slots[b].gaze;
-  int rc = idra_agent_step(&e->ag, &in, &e->out);
-  if (train_net)
+  for (uint32_t b = 0; b < e->ag.motor.params.n_behaviors; b++) e->walks[b] = e->ag.motor.slots[b].gaze;
+  int rc = idra_agent_sense(&e->ag, &e->in);
+  return rc == IDRA_OK ? 0 : fail(why, n, "agent step: %s", idra_strerror(rc));
+}
+
+int engine_step_module(engine *e, uint32_t module, char *why, size_t n) {
+  int rc = idra_agent_step_module(&e->ag, module);
+  return rc == IDRA_OK ? 0 : fail(why, n, "[module %s] step: %s", e->mdesc[module].name, idra_strerror(rc));
+}
+
+int engine_act(engine *e, engine_output *out, char *why, size_t n) {
+  memset(out, 0, sizeof *out);
+  int rc = idra_agent_act(&e->ag, &e->in, &e->out);
+  if (e->train_net)
     for (uint32_t b = 0; b < e->ag.motor.params.n_behaviors; b++)
-      if (e->ag.motor.params.behaviors[b].kind == IDRA_MOTOR_GAZE) e->ag.motor.slots[b].gaze = walks[b];
-  if (rc != IDRA_OK && e->ag.steps == before) return fail(why, n, "agent step: %s", idra_strerror(rc));
+      if (e->ag.motor.params.behaviors[b].kind == IDRA_MOTOR_GAZE) e->ag.motor.slots[b].gaze = e->walks[b];
+  if (rc != IDRA_OK && e->ag.steps == e->steps_before) return fail(why, n, "agent step: %s", idra_strerror(rc));
   if (rc != IDRA_OK) { /* the commands are valid; the training failed for good (same samples, same result) */
     out->train_status = rc;
     idra_net_progress pr;
     idra_net_progress_get(&e->ag.net, &pr);
-    if (train_net && pr.module != IDRA_NET_NONE) {
+    if (e->train_net && pr.module != IDRA_NET_NONE) {
       const idra_im *im = &e->ag.net.modules[pr.module];
       fail(why, n, "training [module %s] failed: %s (%u samples of %u values, %u components asked)",
            e->mdesc[pr.module].name, idra_strerror(rc), im->params.train_samples, im->params.input_dim,
@@ -332,7 +341,7 @@ int engine_step(engine *e, const idra_image *img, const double *joints, engine_o
     const idra_motor_command *c = &e->out.commands[b];
     if (c->kind == IDRA_MOTOR_GAZE) {
       idra_s yaw = c->targets[0], pitch = c->targets[1];
-      if (train_net) training_gaze(e, b, &yaw, &pitch);
+      if (e->train_net) training_gaze(e, b, &yaw, &pitch);
       out->has_gaze = 1;
       out->gaze_behavior = e->net_behavior[b];
       out->yaw = idra_to_double(yaw), out->pitch = idra_to_double(pitch);
@@ -341,6 +350,27 @@ int engine_step(engine *e, const idra_image *img, const double *joints, engine_o
       out->motor[out->n_motor++] = c;
     }
   }
+  return 0;
+}
+
+int engine_step(engine *e, const idra_image *img, const double *joints, engine_output *out, char *why, size_t n) {
+  memset(out, 0, sizeof *out);
+  if (engine_sense(e, img, joints, why, n)) return -1;
+  for (uint32_t o = 0; o < e->ag.net.n_modules; o++)
+    if (e->ag.net.local >> e->ag.net.order[o] & 1u && engine_step_module(e, e->ag.net.order[o], why, n)) return -1;
+  return engine_act(e, out, why, n);
+}
+
+int engine_place(engine *e, int node, char *why, size_t n) {
+  const cfg_placement *p = &e->cfg->net.placement;
+  if (node < 0 || node >= p->n_nodes) return fail(why, n, "no node %d in the placement", node);
+  idra_agent_placement pl = {0, p->phylogenetic_node == node, p->behavior_node == node};
+  for (int i = 0; i < e->cfg->net.n_modules; i++)
+    if (p->module_node[i] == node) pl.modules |= 1u << i;
+  int rc = idra_agent_place(&e->ag, &pl);
+  if (rc != IDRA_OK) return fail(why, n, "placement refused by the core: %s", idra_strerror(rc));
+  /* a node without the behaviors has no dynamic behavior to train (engine_mode_get) */
+  if (!pl.behaviors) e->n_dynamic = 0;
   return 0;
 }
 

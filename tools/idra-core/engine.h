@@ -76,6 +76,12 @@ typedef struct engine {
   int random_baseline;                       /* 1: movements stay random (engine_set_random) */
   idra_rng train_rng;                        /* uniform gazes while the net trains */
   idra_motor_output out;                     /* the last step's commands */
+  /* the step between engine_sense and engine_act */
+  idra_s q[IDRA_JOINTS_MAX];                 /* its joint angles */
+  idra_agent_input in;                       /* its inputs (the frame is the caller's until engine_act) */
+  idra_gaze walks[IDRA_MOTOR_MAX_BEHAVIORS]; /* the gaze walks before it (kept while the net trains) */
+  int train_net;                             /* it began in TRAIN_NET */
+  uint64_t steps_before;                     /* agent steps before it */
 } engine;
 
 /* The agent description cfg builds (md receives the modules d->net points
@@ -106,6 +112,20 @@ int engine_set_random(engine *e, char *why, size_t why_size);
  * Returns 0, or -1 with a reason. */
 int engine_step(engine *e, const idra_image *img, const double *joints, engine_output *out, char *why,
                 size_t why_size);
+
+/* The same step in stages, for a node of a placed net (engine_place):
+ * engine_sense (the filters and, if placed here, the phylogenetic signal of
+ * this node's part), then in evaluation order engine_step_module for each
+ * local module, idra_agent_link_set for each remote one, then engine_act
+ * (the behaviors placed here, training). engine_step is exactly these with
+ * every part local. Each returns 0, or -1 with a reason. */
+int engine_sense(engine *e, const idra_image *img, const double *joints, char *why, size_t why_size);
+int engine_step_module(engine *e, uint32_t module, char *why, size_t why_size);
+int engine_act(engine *e, engine_output *out, char *why, size_t why_size);
+
+/* Makes the engine run only node `node`'s part of the placement (cfg's
+ * net.placement). 0, or -1 with a reason. */
+int engine_place(engine *e, int node, char *why, size_t why_size);
 
 /* 1 when every module of the net is trained. */
 int engine_net_trained(const engine *e);

@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "core_app.h"
@@ -37,7 +38,9 @@ static const char usage[] =
     "  --allow-network     accept ttl > 0 (never used by tests)\n"
     "  --steps N           exit (saving) after N agent steps in this session (default: until SIGINT/SIGTERM)\n"
     "  --seed S            the net's seed (same as --set net.seed=S)\n"
-    "  --replay LOG        read sensor messages from an LCM log as fast as possible (no network)\n"
+    "  --replay LOG        read sensor messages from an LCM log as fast as possible (no network; with --node\n"
+    "                      the links still go over --link-url, and each step waits for every node)\n"
+    "  --link-url URL      with --node: the LCM URL of the link messages (default: the sensors' URL)\n"
     "  --out OUT.lcmlog    with --replay: write commands and status there (time stamps from the sensors)\n"
     "  --log OUT.lcmlog    record the messages this process receives and sends (an LCM event log)\n"
     "  --log-channels RE   the channels --log records (a POSIX extended regex of whole names; default all)\n"
@@ -46,7 +49,7 @@ static const char usage[] =
     "Signals: SIGUSR1 saves now; SIGINT/SIGTERM save and exit (during training too: it resumes).\n"
     "Exit status: 0 done, 1 runtime failure, 2 bad arguments or configuration (nothing started).\n";
 
-static const char *log_path, *log_channels, *dump_dir;
+static const char *log_path, *log_channels, *dump_dir, *link_url;
 
 static int parse_args(int argc, char **argv, core_options *o) {
   static const struct option longopts[] = {
@@ -57,6 +60,7 @@ static int parse_args(int argc, char **argv, core_options *o) {
       {"reference", no_argument, 0, 'K'},     {"help", no_argument, 0, 'h'},
       {"log", required_argument, 0, 'l'},     {"log-channels", required_argument, 0, 'L'},
       {"dump-state", required_argument, 0, 'D'}, {"node", required_argument, 0, 'P'},
+      {"link-url", required_argument, 0, 'U'},
       {0, 0, 0, 0}};
   int c;
   while ((c = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -73,6 +77,7 @@ static int parse_args(int argc, char **argv, core_options *o) {
     case 'l': log_path = optarg; break;
     case 'D': dump_dir = optarg; break;
     case 'P': o->node = optarg; break;
+    case 'U': link_url = optarg; break;
     case 'L': log_channels = optarg; break;
     case 'h': fputs(usage, stdout); exit(0);
     case 'K': { /* the configuration reference, from the key tables (README) */
@@ -90,6 +95,7 @@ static int parse_args(int argc, char **argv, core_options *o) {
   if (o->replay && !o->out) return fprintf(stderr, "idra-core: --replay needs --out\n"), -1;
   if (log_channels && !log_path) return fprintf(stderr, "idra-core: --log-channels needs --log\n"), -1;
   if (dump_dir && o->state) return fprintf(stderr, "idra-core: --dump-state names the state folder: no --state\n"), -1;
+  if (link_url && !o->node) return fprintf(stderr, "idra-core: --link-url needs --node\n"), -1;
   return 0;
 }
 
@@ -108,6 +114,84 @@ static int dump_state(core_app *a) {
   if (rc) return rc;
   rc = dump_state_json(&a->eng, a->state_path, stdout) ? 1 : 0;
   core_app_free(a);
+  return rc;
+}
+
+/* --node NAME: the node's part of a placed net. Sensors come from the
+ * robot's URL, or with --replay from the log, read one step at a time once
+ * every other node has finished the step before (core_node.h); the link
+ * messages go over --link-url. */
+static int run_node(core_app *a) {
+  char why[512];
+  const char *url = link_url ? link_url : a->opt.lcm_url ? a->opt.lcm_url : a->cfg.robot.lcm_url;
+  if (idra_lcm_url_check(url, a->opt.allow_network || a->cfg.robot.allow_network, why, sizeof why))
+    return fprintf(stderr, "idra-core: %s %s: %s\n", link_url ? "--link-url" : "--lcm-url", url, why), 2;
+  lcm_eventlog_t *sensors = NULL;
+  if (a->opt.replay && !(sensors = lcm_eventlog_create(a->opt.replay, "r")))
+    return fprintf(stderr, "idra-core: cannot read %s\n", a->opt.replay), 2;
+  int rc = core_app_prepare(a);
+  if (rc) return rc;
+  lcm_t *lcm = lcm_create(url);
+  if (!lcm) return fprintf(stderr, "idra-core: lcm_create(%s) failed\n", url), 1;
+  lcm_eventlog_t *outlog = NULL;
+  if (a->opt.out && !(outlog = lcm_eventlog_create(a->opt.out, "w")))
+    return fprintf(stderr, "idra-core: cannot write %s\n", a->opt.out), 1;
+  process_log *record = NULL;
+  if (log_path && !(record = process_log_open(log_path, log_channels, why, sizeof why))) {
+    lcm_destroy(lcm);
+    return fprintf(stderr, "idra-core: --log: %s\n", why), 2;
+  }
+  a->record = record;
+  core_app_attach(a, lcm, outlog);
+  core_node_attach(a, lcm);
+  core_signals_install();
+  const int reads_sensors = a->need_image || a->need_joints;
+  if (!a->opt.quiet)
+    fprintf(stderr, "idra-core: node %s of %s on %s, %s, links on %s\n", a->opt.node, a->cfg.net.name, a->cfg.robot.name,
+            !reads_sensors ? "no sensors (steps on its links)" : sensors ? "sensors from the log" : "sensors live", url);
+  int log_left = sensors && reads_sensors, started = 0;
+  struct timespec said = {0, 0};
+  while (!core_stop_signal && !a->stop && !a->fatal) {
+    struct timespec now;
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    if ((now.tv_sec - said.tv_sec) * 1000 + (now.tv_nsec - said.tv_nsec) / 1000000 >= 100) {
+      started |= core_node_announce(a); /* the start handshake: every node subscribed before a link goes out */
+      said = now;
+    }
+    if (started && log_left && !core_node_busy(a) && core_node_others_done(a)) {
+      lcm_eventlog_event_t *ev = lcm_eventlog_read_next_event(sensors);
+      if (!ev) {
+        log_left = 0;
+        core_node_end(a);
+        continue;
+      }
+      core_app_feed(a, ev->channel, ev->data, (size_t)ev->datalen, ev->timestamp);
+      lcm_eventlog_free_event(ev);
+      lcm_handle_timeout(lcm, 0); /* links that came meanwhile */
+      continue;
+    }
+    if (sensors && reads_sensors && started && !log_left && !core_node_busy(a)) break; /* the log's last step is done */
+    if (sensors && !reads_sensors && core_node_all_ended(a)) break;
+    rc = lcm_handle_timeout(lcm, 20);
+    if (rc < 0) {
+      if (errno == EINTR) continue;
+      fprintf(stderr, "idra-core: lcm_handle failed\n");
+      a->fatal = 1;
+      break;
+    }
+    if (!sensors) core_app_poll(a);
+    if (core_save_signal) {
+      core_save_signal = 0;
+      core_app_save(a, "SIGUSR1");
+    }
+  }
+  rc = core_app_finish(a, core_stop_signal || a->stop);
+  core_app_free(a);
+  long long recorded = 0;
+  if (process_log_close(record, &recorded)) rc = 1, fprintf(stderr, "idra-core: writing %s failed\n", log_path);
+  if (outlog) lcm_eventlog_destroy(outlog);
+  if (sensors) lcm_eventlog_destroy(sensors);
+  lcm_destroy(lcm);
   return rc;
 }
 
@@ -135,11 +219,7 @@ int main(int argc, char **argv) {
     return rc;
   }
   if (dump_dir) return dump_state(&a);
-  if (a.opt.node) { /* placement is checked and drawn; the link transport is the next step (README, Distribution) */
-    fprintf(stderr, "idra-core: --node runs only with --check or --dot in this version\n");
-    cfg_free(&a.cfg);
-    return 2;
-  }
+  if (a.opt.node) return run_node(&a);
   const char *url = a.opt.lcm_url ? a.opt.lcm_url : a.cfg.robot.lcm_url;
   char url_buf[1200];
   if (a.opt.replay) {

@@ -10,7 +10,7 @@ foreach variant : ['fixed', 'float']
 endforeach
 idra_core_host_dep = idra_core_host_deps[get_option('scalar')]
 # core_app: the daemon as a step function (idra-core's loop, idra-run's).
-idra_core_app_lib = static_library('idra_core_app', 'core_app.c',
+idra_core_app_lib = static_library('idra_core_app', 'core_app.c', 'core_node.c',
   dependencies : [idra_core_host_dep, idra_msgs_dep])
 idra_core_app_dep = declare_dependency(link_with : idra_core_app_lib, include_directories : include_directories('.'),
   dependencies : [idra_core_host_dep, idra_msgs_dep])

@@ -1,0 +1,337 @@
+/* A node of a placed net: link messages in and out, synchronous stepping
+ * (core_node.h). */
+#define _POSIX_C_SOURCE 200809L
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core_app.h"
+#include "placement.h"
+
+PROCESS_LOG_DEFINE_PUBLISH(idra_module_link_t)
+PROCESS_LOG_DEFINE_PUBLISH(idra_node_step_t)
+
+#if IDRA_SCALAR_FIXED
+#define LINK_SCALAR IDRA_MODULE_LINK_T_SCALAR_FIXED
+#else
+#define LINK_SCALAR IDRA_MODULE_LINK_T_SCALAR_FLOAT
+#endif
+
+/* The raw bits of a scalar and back: a link carries exactly what the sender computed. */
+static int32_t bits_of(idra_s v) {
+  int32_t b;
+  memcpy(&b, &v, sizeof b);
+  return b;
+}
+static idra_s scalar_of(int32_t b) {
+  idra_s v;
+  memcpy(&v, &b, sizeof v);
+  return v;
+}
+
+static int local_module(const core_app *a, uint32_t i) { return (int)(a->eng.ag.net.local >> i & 1u); }
+
+int core_node_prepare(core_app *a) {
+  core_node *n = &a->node;
+  const cfg_net *net = &a->cfg.net;
+  n->index = -1;
+  if (!a->opt.node) return 0;
+  n->index = placement_node(net, a->opt.node);
+  if (n->index < 0) return fprintf(stderr, "idra-core: --node %s: not a node of the net\n", a->opt.node), 2;
+  char why[256];
+  if (engine_place(&a->eng, n->index, why, sizeof why)) return fprintf(stderr, "idra-core: --node %s: %s\n", a->opt.node, why), 2;
+  size_t values = 0;
+  for (int i = 0; i < net->n_modules; i++) {
+    n->remote[i] = net->placement.module_node[i] != n->index;
+    n->len[i] = net->modules[i].p.kmeans.max_clusters;
+    snprintf(n->chan[i], sizeof n->chan[i], "%sLINK_%s", a->cfg.robot.prefix, net->modules[i].name);
+    if (n->remote[i]) values += n->len[i];
+  }
+  n->remote[NODE_PHYLO] = net->placement.phylogenetic_node != n->index;
+  snprintf(n->chan[NODE_PHYLO], sizeof n->chan[NODE_PHYLO], "%sLINK_PHYLOGENETIC", a->cfg.robot.prefix);
+  for (int k = 0; k < net->placement.n_nodes; k++)
+    snprintf(n->done_chan[k], sizeof n->done_chan[k], "%sNODE_%s", a->cfg.robot.prefix, net->placement.nodes[k]);
+  n->store = calloc(values * NODE_WINDOW + 1, sizeof(idra_s));
+  n->pending = calloc(1, sizeof *n->pending);
+  if (!n->store || !n->pending) return fprintf(stderr, "idra-core: out of memory\n"), 1;
+  idra_s *at = n->store;
+  for (int i = 0; i < net->n_modules; i++)
+    if (n->remote[i])
+      for (int w = 0; w < NODE_WINDOW; w++) n->slots[i][w].values = at, at += n->len[i];
+  return 0;
+}
+
+static void on_link(const lcm_recv_buf_t *rbuf, const char *channel, void *user);
+static void on_done(const lcm_recv_buf_t *rbuf, const char *channel, void *user);
+
+void core_node_attach(core_app *a, lcm_t *lcm) {
+  core_node *n = &a->node;
+  n->lcm = lcm;
+  int k = 0;
+  for (int s = 0; s < NODE_SOURCES; s++) {
+    if (!n->remote[s] || (s < NODE_PHYLO && s >= a->cfg.net.n_modules)) continue;
+    n->subs_ctx[k] = (node_sub){a, s};
+    n->subs[k] = lcm_subscribe(lcm, n->chan[s], on_link, &n->subs_ctx[k]);
+    k++;
+  }
+  for (int d = 0; d < a->cfg.net.placement.n_nodes; d++) {
+    if (d == n->index) continue;
+    n->subs_ctx[k] = (node_sub){a, -1 - d};
+    n->subs[k] = lcm_subscribe(lcm, n->done_chan[d], on_done, &n->subs_ctx[k]);
+    k++;
+  }
+}
+
+static void publish_link(core_app *a, int source, const idra_s *values, uint32_t len, idra_s relevant,
+                         idra_im_phase phase) {
+  core_node *n = &a->node;
+  int32_t raw[IDRA_KMEANS_MAX_CLUSTERS];
+  for (uint32_t k = 0; k < len; k++) raw[k] = bits_of(values[k]);
+  idra_module_link_t m = {.utime = n->utime, .seq = n->seq, .session = n->session,
+                          .node = (char *)a->cfg.net.placement.nodes[n->index],
+                          .module = source == NODE_PHYLO ? "" : (char *)a->cfg.net.modules[source].name,
+                          .phase = (int8_t)phase, .scalar = LINK_SCALAR, .relevant = bits_of(relevant),
+                          .num_values = (int32_t)len, .values = raw};
+  if (publish_idra_module_link_t(n->lcm, a->record, n->chan[source], &m) == 0) n->links_sent++;
+}
+
+/* The buffered message of source s for the step in progress, or NULL. */
+static node_slot *slot_of_step(core_node *n, int s) {
+  node_slot *x = &n->slots[s][((n->seq % NODE_WINDOW) + NODE_WINDOW) % NODE_WINDOW];
+  return x->full && x->seq == n->seq && x->session == n->session ? x : NULL;
+}
+
+static int others_heard(const core_app *a) {
+  int h = 0;
+  for (int k = 0; k < a->cfg.net.placement.n_nodes; k++) h += k != a->node.index && a->node.heard[k];
+  return h;
+}
+
+/* Publishes this node's node_step_t. */
+static void say(core_app *a, int8_t state, int64_t seq) {
+  core_node *n = &a->node;
+  idra_node_step_t d = {.utime = state == IDRA_NODE_STEP_T_STATE_READY ? 0 : n->utime, .seq = seq,
+                        .session = n->last_session, .node = (char *)a->cfg.net.placement.nodes[n->index],
+                        .state = state, .nodes_heard = others_heard(a)};
+  publish_idra_node_step_t(n->lcm, a->record, n->done_chan[n->index], &d);
+}
+
+int core_node_announce(core_app *a) {
+  const core_node *n = &a->node;
+  const int others = a->cfg.net.placement.n_nodes - 1;
+  int all_said = 1;
+  for (int k = 0; k < a->cfg.net.placement.n_nodes; k++) all_said &= k == n->index || n->heard_all[k];
+  if (!all_said) say(a, IDRA_NODE_STEP_T_STATE_READY, -1);
+  return others_heard(a) == others;
+}
+
+void core_node_end(core_app *a) { say(a, IDRA_NODE_STEP_T_STATE_ENDED, a->node.stepped ? a->node.last_seq : -1); }
+
+int core_node_all_ended(const core_app *a) {
+  const core_node *n = &a->node;
+  if (n->active) return 0;
+  /* the sensor nodes read one log in step with each other: they end at the same step */
+  for (int k = 0; k < a->cfg.net.placement.n_nodes; k++)
+    if (k != n->index && n->ended[k] &&
+        (n->ended_seq[k] < 0 || (n->stepped && n->last_session == n->ended_session[k] && n->last_seq >= n->ended_seq[k])))
+      return 1;
+  return 0;
+}
+
+static void start(core_node *n, int64_t seq, int64_t session, int64_t utime) {
+  n->active = 1, n->seq = seq, n->session = session, n->utime = utime;
+  n->next = 0, n->phylo_in = 0;
+}
+
+/* A step ends: the behaviors placed here, then the answer (commands, status) and the node's "done". */
+static void finish(core_app *a) {
+  core_node *n = &a->node;
+  engine_output out;
+  char why[256] = "";
+  n->active = 0;
+  n->stepped = 1, n->last_seq = n->seq, n->last_session = n->session;
+  if (engine_act(&a->eng, &out, why, sizeof why)) {
+    fprintf(stderr, "idra-core: step %lld dropped: %s\n", (long long)n->seq, why);
+    a->counters.dropped++;
+    core_pending_clear(n->pending);
+  } else {
+    n->pending->seq = n->seq, n->pending->session = n->session, n->pending->utime = n->utime;
+    core_app_answer(a, n->pending, &out, why);
+  }
+  say(a, IDRA_NODE_STEP_T_STATE_STEPPED, n->seq);
+}
+
+/* The earliest buffered step after the last one finished (a node that reads
+ * no sensor steps on its links); 0 when there is none. */
+static int next_linked_step(core_node *n, int64_t *seq, int64_t *session, int64_t *utime) {
+  int found = 0;
+  for (int s = 0; s < NODE_SOURCES; s++)
+    for (int w = 0; n->remote[s] && w < NODE_WINDOW; w++) {
+      const node_slot *x = &n->slots[s][w];
+      if (!x->full || (n->stepped && x->session == n->last_session && x->seq <= n->last_seq)) continue;
+      if (!found || x->seq < *seq) *seq = x->seq, *session = x->session, *utime = x->utime, found = 1;
+    }
+  return found;
+}
+
+/* Walks the evaluation order as far as the links of this step allow. */
+static void advance(core_app *a) {
+  core_node *n = &a->node;
+  const idra_net *net = &a->eng.ag.net;
+  char why[256];
+  for (;;) {
+    if (!n->active) {
+      int64_t seq, session, utime;
+      if (a->need_image || a->need_joints || !next_linked_step(n, &seq, &session, &utime)) break;
+      start(n, seq, session, utime);
+      memset(n->pending, 0, sizeof *n->pending);
+      if (engine_sense(&a->eng, NULL, NULL, why, sizeof why)) {
+        fprintf(stderr, "idra-core: step %lld dropped: %s\n", (long long)seq, why);
+        n->active = 0, n->stepped = 1, n->last_seq = seq, n->last_session = session;
+        continue;
+      }
+    }
+    if (n->remote[NODE_PHYLO] && !n->phylo_in) {
+      node_slot *x = slot_of_step(n, NODE_PHYLO);
+      if (!x) return;
+      idra_agent_phylogenetic_set(&a->eng.ag, x->relevant);
+      x->full = 0, n->phylo_in = 1;
+    }
+    while (n->next < net->n_modules) {
+      const uint32_t i = net->order[n->next];
+      if (local_module(a, i)) {
+        if (engine_step_module(&a->eng, i, why, sizeof why)) {
+          fprintf(stderr, "idra-core: step %lld: %s\n", (long long)n->seq, why);
+          a->fatal = a->stop = 1;
+          return;
+        }
+        const idra_im *im = &net->modules[i];
+        publish_link(a, (int)i, im->activations, n->len[i], im->relevant, im->phase);
+      } else {
+        node_slot *x = slot_of_step(n, (int)i);
+        if (!x) return;
+        int rc = idra_agent_link_set(&a->eng.ag, i, x->values, n->len[i], x->relevant, x->phase);
+        x->full = 0;
+        if (rc != IDRA_OK) n->links_foreign++; /* checked on arrival: not reached */
+      }
+      n->next++;
+    }
+    finish(a);
+    if (a->stop) return;
+    core_app_try_step(a); /* a sensor set that completed meanwhile */
+  }
+}
+
+void core_node_begin(core_app *a, core_pending *p) {
+  core_node *n = &a->node;
+  core_pending_clear(n->pending);
+  *n->pending = *p; /* the frame stays with the node until the step ends */
+  memset(p, 0, sizeof *p);
+  start(n, n->pending->seq, n->pending->session, n->pending->utime);
+  char why[256];
+  if (engine_sense(&a->eng, core_pending_image(n->pending), a->need_joints ? n->pending->joints : NULL, why,
+                   sizeof why)) {
+    fprintf(stderr, "idra-core: step %lld dropped: %s\n", (long long)n->seq, why);
+    a->counters.dropped++;
+    core_pending_clear(n->pending);
+    n->active = 0, n->stepped = 1, n->last_seq = n->seq, n->last_session = n->session;
+    return;
+  }
+  if (!n->remote[NODE_PHYLO]) {
+    idra_s ph;
+    idra_agent_signals(&a->eng.ag, &ph, NULL);
+    publish_link(a, NODE_PHYLO, NULL, 0, ph, IDRA_IM_TRAINED);
+  }
+  advance(a);
+}
+
+static void on_link(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
+  const node_sub *ctx = user;
+  core_app *a = ctx->app;
+  core_node *n = &a->node;
+  const int s = ctx->source;
+  process_log_put(a->record, channel, rbuf->data, rbuf->data_size, rbuf->recv_utime);
+  idra_module_link_t m;
+  if (idra_msg_decode_module_link(rbuf->data, rbuf->data_size, &a->limits, &m) != IDRA_MSG_OK) {
+    n->links_malformed++;
+    return;
+  }
+  const char *want = s == NODE_PHYLO ? "" : a->cfg.net.modules[s].name;
+  int ok = m.scalar == LINK_SCALAR && !strcmp(m.module, want) && (uint32_t)m.num_values == (s == NODE_PHYLO ? 0 : n->len[s]);
+  const int64_t seq = m.seq, session = m.session;
+  const int same = n->stepped && session == n->last_session;
+  if (!ok) {
+    n->links_foreign++;
+  } else if (same && seq <= n->last_seq) {
+    n->links_stale++;
+  } else if (same && seq > n->last_seq + NODE_WINDOW) {
+    n->links_ahead++;
+  } else {
+    node_slot *x = &n->slots[s][((seq % NODE_WINDOW) + NODE_WINDOW) % NODE_WINDOW];
+    if (x->full && x->seq == seq && x->session == session) {
+      n->links_stale++; /* a repeat */
+    } else {
+      x->full = 1, x->seq = seq, x->session = session, x->utime = m.utime;
+      x->phase = (idra_im_phase)m.phase;
+      x->relevant = scalar_of(m.relevant);
+      for (int32_t k = 0; k < m.num_values; k++) x->values[k] = scalar_of(m.values[k]);
+      n->links_accepted++;
+    }
+  }
+  idra_module_link_t_decode_cleanup(&m);
+  if (ok) advance(a);
+}
+
+static void on_done(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
+  const node_sub *ctx = user;
+  core_app *a = ctx->app;
+  core_node *n = &a->node;
+  process_log_put(a->record, channel, rbuf->data, rbuf->data_size, rbuf->recv_utime);
+  idra_node_step_t m;
+  if (idra_msg_decode_node_step(rbuf->data, rbuf->data_size, &a->limits, &m) != IDRA_MSG_OK) {
+    n->links_malformed++;
+    return;
+  }
+  const int k = -1 - ctx->source;
+  if (!strcmp(m.node, a->cfg.net.placement.nodes[k])) {
+    n->heard[k] = 1;
+    n->heard_all[k] |= m.nodes_heard >= a->cfg.net.placement.n_nodes - 1;
+    if (m.state == IDRA_NODE_STEP_T_STATE_STEPPED &&
+        (!n->done_seen[k] || m.session != n->done_session[k] || m.seq > n->done_seq[k]))
+      n->done_seen[k] = 1, n->done_seq[k] = m.seq, n->done_session[k] = m.session;
+    if (m.state == IDRA_NODE_STEP_T_STATE_ENDED)
+      n->ended[k] = 1, n->ended_seq[k] = m.seq, n->ended_session[k] = m.session;
+  } else {
+    n->links_foreign++;
+  }
+  idra_node_step_t_decode_cleanup(&m);
+}
+
+int core_node_busy(const core_app *a) { return a->node.active; }
+
+int core_node_others_done(const core_app *a) {
+  const core_node *n = &a->node;
+  if (!n->stepped) return 1;
+  for (int k = 0; k < a->cfg.net.placement.n_nodes; k++)
+    if (k != n->index && !(n->done_seen[k] && n->done_session[k] == n->last_session && n->done_seq[k] >= n->last_seq))
+      return 0;
+  return 1;
+}
+
+void core_node_summary(const core_app *a) {
+  const core_node *n = &a->node;
+  if (n->index < 0 || a->opt.quiet) return;
+  fprintf(stderr,
+          "idra-core: node %s: %lld link messages sent, %lld accepted, %lld malformed, %lld stale, %lld beyond the "
+          "window, %lld foreign (other source, length or scalar build)\n",
+          a->opt.node, (long long)n->links_sent, (long long)n->links_accepted, (long long)n->links_malformed,
+          (long long)n->links_stale, (long long)n->links_ahead, (long long)n->links_foreign);
+}
+
+void core_node_free(core_app *a) {
+  core_node *n = &a->node;
+  if (n->pending) core_pending_clear(n->pending);
+  free(n->pending);
+  free(n->store);
+  n->pending = NULL, n->store = NULL;
+}

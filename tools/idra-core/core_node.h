@@ -1,0 +1,113 @@
+/* One node of a net placed on nodes (issue 16, README "Distribution"):
+ * idra-core --node NAME runs the part placed on NAME and exchanges link
+ * messages with the other nodes over LCM.
+ *
+ * Messages (lcmtypes/module_link_t.lcm, node_step_t.lcm): after stepping a
+ * module the node publishes its category vector, relevant signal and
+ * training phase on <prefix>LINK_<module>; the node of the phylogenetic
+ * module publishes its signal on <prefix>LINK_PHYLOGENETIC after the
+ * filters; every node says on <prefix>NODE_<node> when it has finished a
+ * step. A node subscribes to every module it does not run (and the
+ * phylogenetic signal if it does not compute it): their phases tell it, as
+ * in one process, when the whole net is trained.
+ *
+ * Synchronous mode (the only one so far): a node steps seq S when its
+ * sensor set of S is complete (a node that reads no sensor: when a link
+ * message of a new S arrives), then walks the evaluation order: a remote
+ * module's values of S are written in before any later module steps, a
+ * local module steps and is published at once; it waits where a link of S
+ * has not arrived. Feedback links read the values of S - 1 the net kept.
+ * The commands are then the bits of one process (test/core/dist_test.sh).
+ *
+ * Link messages are buffered NODE_WINDOW steps ahead; a message of a step
+ * already taken is stale, one beyond the window, of another scalar build,
+ * another length or a source this node does not read is dropped; malformed
+ * ones are dropped by the checked decoder; all are counted and printed at
+ * exit. With --replay a node reads the next sensor set only when every
+ * other node has finished the step before (node_step_t), so that nobody
+ * runs further ahead than the window. */
+#ifndef IDRA_CORE_NODE_H
+#define IDRA_CORE_NODE_H
+
+#include <lcm/lcm.h>
+#include <stdint.h>
+
+#include "config.h"
+#include "idra/net.h"
+
+#define NODE_WINDOW 64                        /* steps ahead a node holds link messages for */
+#define NODE_SOURCES (IDRA_NET_MAX_MODULES + 1) /* a link per module, then the phylogenetic signal */
+#define NODE_PHYLO IDRA_NET_MAX_MODULES        /* the phylogenetic signal's source index */
+
+struct core_app;
+struct core_pending;
+
+/* One buffered link message. */
+typedef struct node_slot {
+  int full;
+  int64_t seq, session, utime;
+  idra_im_phase phase;
+  idra_s relevant;
+  idra_s *values; /* the source's output length (into core_node.store) */
+} node_slot;
+
+/* What a subscription hands its handler. */
+typedef struct node_sub {
+  struct core_app *app;
+  int source; /* module index, NODE_PHYLO, or -1 - k for node k's node_step_t */
+} node_sub;
+
+typedef struct core_node {
+  int index;                                  /* this node in the placement; -1: not placed (one process) */
+  lcm_t *lcm;                                 /* the links' transport (borrowed) */
+  int remote[NODE_SOURCES];                   /* 1: a source this node receives */
+  uint32_t len[NODE_SOURCES];                 /* its values per message */
+  char chan[NODE_SOURCES][96];                /* <prefix>LINK_<module>, <prefix>LINK_PHYLOGENETIC */
+  char done_chan[CFG_MAX_NODES][96];          /* <prefix>NODE_<node> */
+  node_sub subs_ctx[NODE_SOURCES + CFG_MAX_NODES];
+  lcm_subscription_t *subs[NODE_SOURCES + CFG_MAX_NODES];
+  node_slot slots[NODE_SOURCES][NODE_WINDOW];
+  idra_s *store;                              /* every slot's values (malloc'ed once) */
+  int64_t done_seq[CFG_MAX_NODES], done_session[CFG_MAX_NODES]; /* each node's last finished step */
+  int done_seen[CFG_MAX_NODES];
+  int heard[CFG_MAX_NODES];                   /* a node_step_t came from node k: it is subscribed */
+  int heard_all[CFG_MAX_NODES];               /* node k said it heard every other node */
+  int ended[CFG_MAX_NODES];                   /* node k's sensor log is over at its step ended_seq[k] */
+  int64_t ended_seq[CFG_MAX_NODES], ended_session[CFG_MAX_NODES];
+  /* the step in progress */
+  struct core_pending *pending;               /* its sensor set (malloc'ed once; empty for a node without sensors) */
+  int active;
+  int64_t seq, session, utime;
+  uint32_t next;                              /* its position in the evaluation order */
+  int phylo_in;                               /* the phylogenetic signal of it is in */
+  int stepped;                                /* a step was finished */
+  int64_t last_seq, last_session;             /* the last finished step */
+  /* counts */
+  int64_t links_accepted, links_malformed, links_stale, links_ahead, links_foreign, links_sent;
+} core_node;
+
+/* Resolves --node (0, or 2 with the reason printed) and places the engine. */
+int core_node_prepare(struct core_app *a);
+/* Subscribes the links on lcm (the nodes' transport). */
+void core_node_attach(struct core_app *a, lcm_t *lcm);
+/* Steps sensor set p (moved into the node: p is left empty). */
+void core_node_begin(struct core_app *a, struct core_pending *p);
+/* 1 while a step waits for link messages. */
+int core_node_busy(const struct core_app *a);
+/* 1 when every other node has finished the last step this one finished
+ * (--replay reads the next sensor set only then). */
+int core_node_others_done(const struct core_app *a);
+/* Says READY (core_node_announce, every 100 ms from the loop) until every
+ * other node said it heard all: 1 when the start handshake is over for this
+ * node (it heard every other node). */
+int core_node_announce(struct core_app *a);
+/* Says the sensor log is over (after the node's last step). */
+void core_node_end(struct core_app *a);
+/* 1 when a node that reads no sensor has finished the step a sensor node
+ * ended at (a replay is over for it). */
+int core_node_all_ended(const struct core_app *a);
+/* The counts at exit, one line. */
+void core_node_summary(const struct core_app *a);
+void core_node_free(struct core_app *a);
+
+#endif
