@@ -28,11 +28,16 @@ endforeach
 #   hexagon) through experiment.sh FILE --fast --short, then idra-report suite (~15 s);
 #   runner_same_exp1/exp2: idra-run and the three processes over udpm give byte-identical
 #   trained states and commands on a short seed (~15 s / ~25 s natively; exp2's trainings
-#   are in suite exp2_e2e, too slow sanitized).
+#   are in suite exp2_e2e, too slow sanitized);
+#   dist_same_commands: a net placed on 1, 2 and 3 nodes (separate idra-core --node
+#   processes, links over udpm in the test's own namespace) replays an experiment-1 and an
+#   experiment-2 log with the single process's commands (~20 s natively; its exp2
+#   training keeps it in exp2_e2e, out of the sanitized run).
 if get_option('sim')
   foreach t : [
       ['runner_same_exp1', 'runner_test.sh', 300, [], ['exp1']],
       ['runner_same_exp2', 'runner_test.sh', 300, ['exp2_e2e'], ['exp2']],
+      ['dist_same_commands', 'dist_test.sh', 300, ['dist', 'exp2_e2e'], []],
       ['idra_core_daemon', 'daemon_test.sh', 300, [], []],
       ['experiment1_short', 'exp1_short_test.sh', 300, [], []],
       ['experiment2_short', 'exp2_short_test.sh', 400, ['exp2_e2e'], []],

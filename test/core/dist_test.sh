@@ -1,0 +1,108 @@
+#!/usr/bin/env bash
+# A net placed on nodes gives the commands of one process, byte for byte
+# (issue 16): one recorded sensor log of each experiment is replayed from
+# scratch by one idra-core (the reference), then by separate idra-core
+# --node processes, one per node, exchanging their link messages over udpm
+# inside this test's own network namespace (ttl=0, loopback only):
+#   experiment 1 (scripts/experiment.sh exp1 --short, seed 0; im1 trains on
+#   the log's first 500 frames): 1 node (every part), 2 nodes (im1 with the
+#   phylogenetic module | the gaze), 3 nodes (im1 | phylogenetic | gaze);
+#   experiment 2 (idra-run, seed 0: im1 on 1,100 samples, im2, im3 and the
+#   motor on 300, then running), with two feedback links added (im3's
+#   vector into im1, im3's relevant signal into im2): 1 node, 2 nodes
+#   (im1 + phylogenetic | im2, im3, behavior), 3 nodes (im1 | im2, im3 +
+#   phylogenetic | behavior), through layer-by-layer and motor training and
+#   running.
+# Each node's commands (idra-report commands of its --out log) must equal
+# the reference's; each node's link counters must show nothing dropped.
+# usage: dist_test.sh BUILD SRC
+set -u
+if [ "${IDRA_NETNS:-}" != 1 ]; then
+  exec env IDRA_NETNS=1 unshare -rn bash "$0" "$@"
+fi
+ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "no multicast route in the namespace"; exit 1; }
+build=$(cd "$1" && pwd) src=$(cd "$2" && pwd)
+core=$build/tools/idra-core/idra-core report=$build/tools/idra-report/idra-report run=$build/tools/idra-run/idra-run
+tmp=$(mktemp -d); trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
+cd "$src"
+fail=0
+url='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
+robot=config/robots/nao_sim.ini
+
+# replay NAME LOG NET SETS... -- PLACEMENT: the reference, then the nodes of each placement
+# (a placement: "node=part,part node=part" with parts module:NAME, phylogenetic, behavior:NAME).
+replay() {
+  local name=$1 log=$2 net=$3; shift 3
+  local sets=()
+  while [ "$1" != -- ]; do sets+=(--set "$1"); shift; done
+  shift
+  "$core" --robot "$robot" --net "$net" "${sets[@]}" --replay "$log" --out "$tmp/$name.ref.lcmlog" --quiet \
+    > "$tmp/$name.ref.txt" 2>&1 || { echo "FAIL: $name: the reference replay:"; tail -5 "$tmp/$name.ref.txt"; fail=1; return; }
+  "$report" commands "$tmp/$name.ref.lcmlog" > "$tmp/$name.ref.cmds"
+  local want; want=$(wc -l < "$tmp/$name.ref.cmds")
+  [ "$want" -gt 100 ] || { echo "FAIL: $name: the reference gave only $want commands"; fail=1; return; }
+  for placement in "$@"; do
+    local place=() nodes=() pids=() tag
+    for group in $placement; do
+      local node=${group%%=*}
+      nodes+=("$node")
+      IFS=, read -ra parts <<< "${group#*=}"
+      for p in "${parts[@]}"; do
+        case $p in
+          phylogenetic) place+=(--set "phylogenetic.node=$node") ;;
+          *) place+=(--set "$p.node=$node") ;;
+        esac
+      done
+    done
+    tag="$name.${#nodes[@]}nodes"
+    local t0; t0=$(date +%s.%N)
+    for node in "${nodes[@]}"; do
+      "$core" --robot "$robot" --net "$net" "${sets[@]}" "${place[@]}" --node "$node" --link-url "$url" \
+        --replay "$log" --out "$tmp/$tag.$node.lcmlog" > "$tmp/$tag.$node.txt" 2>&1 &
+      pids+=($!)
+    done
+    local rc=0
+    for pid in "${pids[@]}"; do wait "$pid" || rc=1; done
+    local secs; secs=$(echo "$(date +%s.%N) - $t0" | bc)
+    if [ $rc -ne 0 ]; then
+      echo "FAIL: $tag: a node failed"; for node in "${nodes[@]}"; do tail -3 "$tmp/$tag.$node.txt"; done; fail=1; continue
+    fi
+    # the commands come from the node that runs the behaviors; the others send none
+    cat "$tmp/$tag".*.lcmlog > /dev/null
+    : > "$tmp/$tag.cmds"
+    for node in "${nodes[@]}"; do "$report" commands "$tmp/$tag.$node.lcmlog" >> "$tmp/$tag.cmds"; done
+    local got; got=$(wc -l < "$tmp/$tag.cmds")
+    if ! cmp -s "$tmp/$name.ref.cmds" "$tmp/$tag.cmds"; then
+      echo "FAIL: $tag ($placement): $got commands, the reference $want; first differences:"
+      diff "$tmp/$name.ref.cmds" "$tmp/$tag.cmds" | cut -c1-80 | head -4
+      for node in "${nodes[@]}"; do tail -2 "$tmp/$tag.$node.txt"; done
+      [ -z "${KEEP:-}" ] || cp -r "$tmp" "$KEEP"
+      fail=1
+      continue
+    fi
+    local dropped; dropped=$(grep -h "link messages sent" "$tmp/$tag".*.txt | grep -v " 0 malformed, 0 stale, 0 beyond the window, 0 foreign" || true)
+    if [ -n "$dropped" ]; then echo "FAIL: $tag: link messages dropped: $dropped"; fail=1; continue; fi
+    printf 'ok: %s (%s): %d commands equal the single process byte for byte (%.1f s)\n' "$tag" "$placement" "$got" "$secs"
+  done
+}
+
+# experiment 1: a recorded log of the short experiment
+scripts/experiment.sh exp1 --short --seed 0 --no-figures --build "$(realpath --relative-to="$src" "$build")" --out "$tmp/e1" \
+  > "$tmp/e1.txt" 2>&1 || { cat "$tmp/e1.txt"; exit 1; }
+replay exp1 "$tmp/e1/seed0/run.lcmlog" config/nets/exp1.ini net.seed=0 module:im1.train_samples=500 -- \
+  "all=module:im1,phylogenetic,behavior:gaze" \
+  "eye=module:im1,phylogenetic body=behavior:gaze" \
+  "eye=module:im1 instinct=phylogenetic body=behavior:gaze"
+
+# experiment 2: a session of idra-run from scratch (training on fewer samples, then running), all channels logged
+e2=(--set module:im1.train_samples=1100 --set module:im2.train_samples=300 --set module:im3.train_samples=300
+    --set behavior:right_arm.train_samples=300)
+"$run" --scene config/scenes/exp2.ini --robot "$robot" --net config/nets/exp2.ini "${e2[@]}" --seed 0 --steps 2200 \
+  --log "$tmp/e2.lcmlog" > "$tmp/e2.txt" 2>&1 || { cat "$tmp/e2.txt"; exit 1; }
+replay exp2 "$tmp/e2.lcmlog" config/nets/exp2.ini net.seed=0 module:im1.train_samples=1100 module:im2.train_samples=300 \
+  module:im3.train_samples=300 behavior:right_arm.train_samples=300 module:im1.feedback=im3 \
+  module:im2.feedback_signals=im3 -- \
+  "all=module:im1,module:im2,module:im3,phylogenetic,behavior:right_arm" \
+  "eye=module:im1,phylogenetic arm=module:im2,module:im3,behavior:right_arm" \
+  "eye=module:im1 arm=module:im2,module:im3,phylogenetic top=behavior:right_arm"
+exit $fail
