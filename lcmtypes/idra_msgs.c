@@ -238,8 +238,9 @@ int idra_msg_check_node_step(const void *buf, size_t len, const idra_msg_limits 
   get_string(&c);
   int32_t state = (int8_t)get_be(&c, 1);
   int32_t heard = get_i32(&c);
-  if (!c.err && (state < IDRA_NODE_STEP_T_STATE_READY || state > IDRA_NODE_STEP_T_STATE_ENDED || heard < 0))
+  if (!c.err && (state < IDRA_NODE_STEP_T_STATE_READY || state > IDRA_NODE_STEP_T_STATE_WAITING || heard < 0))
     fail(&c, IDRA_MSG_EVALUE);
+  get_string(&c);
   return end(&c);
 }
 

@@ -15,6 +15,7 @@
 #   running.
 # Each node's commands (idra-report commands of its --out log) must equal
 # the reference's; each node's link counters must show nothing dropped.
+# Then a node that stops mid-log must be reported silent by the other.
 # usage: dist_test.sh BUILD SRC
 set -u
 if [ "${IDRA_NETNS:-}" != 1 ]; then
@@ -93,6 +94,25 @@ replay exp1 "$tmp/e1/seed0/run.lcmlog" config/nets/exp1.ini net.seed=0 module:im
   "all=module:im1,phylogenetic,behavior:gaze" \
   "eye=module:im1,phylogenetic body=behavior:gaze" \
   "eye=module:im1 instinct=phylogenetic body=behavior:gaze"
+
+# A node that stops (eye, after 300 of the log's steps, without saying its log ended) is reported by
+# the other: body, which steps on eye's links, says eye has been silent past [net] link_timeout_ms,
+# counts it, and exits on SIGTERM with its summary.
+dead=(--robot "$robot" --net config/nets/exp1.ini --set net.seed=0 --set module:im1.train_samples=500
+      --set net.link_timeout_ms=300 --set module:im1.node=eye --set phylogenetic.node=eye --set behavior:gaze.node=body
+      --link-url "$url" --replay "$tmp/e1/seed0/run.lcmlog")
+"$core" "${dead[@]}" --node body --out "$tmp/dead.body.lcmlog" > "$tmp/dead.body.txt" 2>&1 & body=$!
+"$core" "${dead[@]}" --node eye --steps 300 --out "$tmp/dead.eye.lcmlog" > "$tmp/dead.eye.txt" 2>&1
+for _ in $(seq 1 100); do grep -q "node eye silent" "$tmp/dead.body.txt" && break; sleep 0.1; done
+kill -TERM $body; wait $body
+rc=$?
+if [ $rc -eq 0 ] && grep -q "^idra-core: node body: node eye silent for [0-9]* ms (link timeout 1)" "$tmp/dead.body.txt" &&
+   grep -q "^idra-core: 300 steps" "$tmp/dead.body.txt" &&
+   grep -q "^idra-core: node body: [1-9][0-9]* link timeout(s); node eye last heard [0-9.]* s ago" "$tmp/dead.body.txt"; then
+  echo "ok: a stopped node is reported: $(grep -m1 "node eye silent" "$tmp/dead.body.txt")"
+else
+  echo "FAIL: the stopped node eye (body exit $rc):"; tail -5 "$tmp/dead.body.txt"; fail=1
+fi
 
 # experiment 2: a session of idra-run from scratch (training on fewer samples, then running), all channels logged
 e2=(--set module:im1.train_samples=1100 --set module:im2.train_samples=300 --set module:im3.train_samples=300

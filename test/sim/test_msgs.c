@@ -173,17 +173,25 @@ static void test_link_types(void **state) {
   buf[0] ^= 1;
   assert_int_equal(idra_msg_check_module_link(buf, (size_t)n, NULL), IDRA_MSG_EFINGERPRINT);
 
-  idra_node_step_t st = {.seq = -1, .node = "body", .state = IDRA_NODE_STEP_T_STATE_READY, .nodes_heard = 1};
+  idra_node_step_t st = {.seq = -1, .node = "body", .state = IDRA_NODE_STEP_T_STATE_READY, .nodes_heard = 1,
+                         .waiting_for = ""};
   n = idra_node_step_t_encode(buf, 0, sizeof buf, &st);
   idra_node_step_t sd;
   assert_int_equal(idra_msg_decode_node_step(buf, (size_t)n, NULL, &sd), IDRA_MSG_OK);
   assert_string_equal(sd.node, "body");
   idra_node_step_t_decode_cleanup(&sd);
-  buf[n - 5] = 9; /* state */
+  /* the tail: state (1 byte), nodes_heard (4), waiting_for "" (4 + 1) */
+  buf[n - 10] = 9; /* state */
   assert_int_equal(idra_msg_check_node_step(buf, (size_t)n, NULL), IDRA_MSG_EVALUE);
-  buf[n - 5] = 1;
-  put_i32(buf + n - 4, -1); /* nodes_heard */
+  buf[n - 10] = 1;
+  put_i32(buf + n - 9, -1); /* nodes_heard */
   assert_int_equal(idra_msg_check_node_step(buf, (size_t)n, NULL), IDRA_MSG_EVALUE);
+  assert_int_equal(idra_msg_check_node_step(buf, (size_t)n, NULL), IDRA_MSG_EVALUE);
+  put_i32(buf + n - 9, 1);
+  buf[n - 1] = 'x'; /* waiting_for not NUL-terminated */
+  assert_int_equal(idra_msg_check_node_step(buf, (size_t)n, NULL), IDRA_MSG_ESTRING);
+  buf[n - 1] = 0;
+  assert_int_equal(idra_msg_check_node_step(buf, (size_t)n, NULL), IDRA_MSG_OK);
   put_i32(buf + 32, 1 << 20); /* the node's string length */
   assert_int_equal(idra_msg_check_node_step(buf, (size_t)n, NULL), IDRA_MSG_ETRUNCATED);
 }

@@ -103,7 +103,7 @@ static const key_table rbehavior_keys = KEY_TABLE("behavior", "a behavior of the
 static void net_defaults(void *p) {
   cfg_net *n = p;
   strcpy(n->name, "net");
-  n->seed = 1, n->arena_mb = 512;
+  n->seed = 1, n->arena_mb = 512, n->link_timeout_ms = 2000;
 }
 #define NT(f) KEY_FIELD(cfg_net, f)
 static const key_def net_rows[] = {
@@ -113,6 +113,9 @@ static const key_def net_rows[] = {
      "the highest layer's module"},
     {"save_every", NT(save_every), KEY_U32, 0, UINT32_MAX, NULL, 0, 0, NULL, "steps between periodic saves; 0 = off", NULL},
     {"arena_mb", NT(arena_mb), KEY_REAL, 0.001, 65536, NULL, 0, 0, NULL, "most memory the agent may take, MB", NULL},
+    {"link_timeout_ms", NT(link_timeout_ms), KEY_U32, 10, 3600000, NULL, 0, 0, NULL,
+     "a node of a placed net reports a link message it waits for, or a node it has not heard from, after this, ms",
+     NULL},
 };
 static const key_table net_keys = KEY_TABLE("net", "the net", net_rows, cfg_net, net_defaults, NULL, 0);
 

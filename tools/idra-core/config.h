@@ -186,6 +186,7 @@ typedef struct cfg_net {
   int output;                      /* module index of the network output */
   uint32_t save_every;             /* steps between periodic saves, 0 = only at the end of training and on signals */
   double arena_mb;                 /* most memory the agent may take */
+  uint32_t link_timeout_ms;        /* a placed node reports a link or a node silent this long (core_node.h) */
   idra_agent_desc agent;           /* the agent-wide keys ([net] hebbian) */
   const char *hebbian_from;        /* where the Hebbian source came from: NULL = the file, else a preset's name */
   const char *instincts_text;

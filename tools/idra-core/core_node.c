@@ -101,28 +101,80 @@ static node_slot *slot_of_step(core_node *n, int s) {
   return x->full && x->seq == n->seq && x->session == n->session ? x : NULL;
 }
 
+static double ms_since(const struct timespec *t0) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)(t.tv_sec - t0->tv_sec) * 1e3 + (double)(t.tv_nsec - t0->tv_nsec) / 1e6;
+}
+
+/* Publishes this node's node_step_t. */
+static void say_waiting(core_app *a, int8_t state, int64_t seq, const char *waiting_for);
+
 static int others_heard(const core_app *a) {
   int h = 0;
   for (int k = 0; k < a->cfg.net.placement.n_nodes; k++) h += k != a->node.index && a->node.heard[k];
   return h;
 }
 
-/* Publishes this node's node_step_t. */
-static void say(core_app *a, int8_t state, int64_t seq) {
+static void say_waiting(core_app *a, int8_t state, int64_t seq, const char *waiting_for) {
   core_node *n = &a->node;
+  clock_gettime(CLOCK_MONOTONIC, &n->said_at);
   idra_node_step_t d = {.utime = state == IDRA_NODE_STEP_T_STATE_READY ? 0 : n->utime, .seq = seq,
                         .session = n->last_session, .node = (char *)a->cfg.net.placement.nodes[n->index],
-                        .state = state, .nodes_heard = others_heard(a)};
+                        .state = state, .nodes_heard = others_heard(a), .waiting_for = (char *)waiting_for};
   publish_idra_node_step_t(n->lcm, a->record, n->done_chan[n->index], &d);
 }
 
+static void say(core_app *a, int8_t state, int64_t seq) {
+  say_waiting(a, state, seq, "");
+}
+
 int core_node_announce(core_app *a) {
-  const core_node *n = &a->node;
+  core_node *n = &a->node;
   const int others = a->cfg.net.placement.n_nodes - 1;
   int all_said = 1;
   for (int k = 0; k < a->cfg.net.placement.n_nodes; k++) all_said &= k == n->index || n->heard_all[k];
-  if (!all_said) say(a, IDRA_NODE_STEP_T_STATE_READY, -1);
+  n->handshake_done |= all_said;
+  if (!all_said || ms_since(&n->said_at) >= a->cfg.net.link_timeout_ms / 4.0) say(a, IDRA_NODE_STEP_T_STATE_READY, -1);
   return others_heard(a) == others;
+}
+
+/* "[module im1] of node eye", "the phylogenetic signal of node eye". */
+static void source_name(const core_app *a, int s, char *buf, size_t size) {
+  const cfg_placement *p = &a->cfg.net.placement;
+  if (s == NODE_PHYLO) snprintf(buf, size, "the phylogenetic signal of node %s", p->nodes[p->phylogenetic_node]);
+  else snprintf(buf, size, "[module %s] of node %s", a->cfg.net.modules[s].name, p->nodes[p->module_node[s]]);
+}
+
+/* The step waits for source s (a new wait starts the clock). */
+static void wait_for(core_node *n, int s) {
+  if (n->waiting_source == s) return;
+  n->waiting_source = s, n->wait_reports = 0;
+  clock_gettime(CLOCK_MONOTONIC, &n->wait_since);
+}
+
+void core_node_poll(core_app *a) {
+  core_node *n = &a->node;
+  const double limit = a->cfg.net.link_timeout_ms;
+  char what[160], line[320];
+  if (n->active && n->waiting_source >= 0 && ms_since(&n->wait_since) >= limit * (n->wait_reports + 1)) {
+    n->wait_reports++, n->link_timeouts++;
+    source_name(a, n->waiting_source, what, sizeof what);
+    snprintf(line, sizeof line, "%s", what);
+    fprintf(stderr, "idra-core: node %s: step %lld has waited %.0f ms for %s (link timeout %lld)\n", a->opt.node,
+            (long long)n->seq, ms_since(&n->wait_since), what, (long long)n->link_timeouts);
+    say_waiting(a, IDRA_NODE_STEP_T_STATE_WAITING, n->seq, line);
+  }
+  for (int k = 0; n->handshake_done && k < a->cfg.net.placement.n_nodes; k++) {
+    if (k == n->index || !n->heard[k] || n->ended[k]) continue;
+    const double age = ms_since(&n->heard_at[k]);
+    if (age < limit * (n->silent_reports[k] + 1)) continue;
+    n->silent_reports[k]++, n->link_timeouts++;
+    snprintf(line, sizeof line, "node %s", a->cfg.net.placement.nodes[k]);
+    fprintf(stderr, "idra-core: node %s: node %s silent for %.0f ms (link timeout %lld)\n", a->opt.node,
+            a->cfg.net.placement.nodes[k], age, (long long)n->link_timeouts);
+    say_waiting(a, IDRA_NODE_STEP_T_STATE_WAITING, n->active ? n->seq : n->last_seq, line);
+  }
 }
 
 void core_node_end(core_app *a) { say(a, IDRA_NODE_STEP_T_STATE_ENDED, a->node.stepped ? a->node.last_seq : -1); }
@@ -140,7 +192,7 @@ int core_node_all_ended(const core_app *a) {
 
 static void start(core_node *n, int64_t seq, int64_t session, int64_t utime) {
   n->active = 1, n->seq = seq, n->session = session, n->utime = utime;
-  n->next = 0, n->phylo_in = 0;
+  n->next = 0, n->phylo_in = 0, n->waiting_source = -1;
 }
 
 /* A step ends: the behaviors placed here, then the answer (commands, status) and the node's "done". */
@@ -193,7 +245,10 @@ static void advance(core_app *a) {
     }
     if (n->remote[NODE_PHYLO] && !n->phylo_in) {
       node_slot *x = slot_of_step(n, NODE_PHYLO);
-      if (!x) return;
+      if (!x) {
+        wait_for(n, NODE_PHYLO);
+        return;
+      }
       idra_agent_phylogenetic_set(&a->eng.ag, x->relevant);
       x->full = 0, n->phylo_in = 1;
     }
@@ -209,7 +264,10 @@ static void advance(core_app *a) {
         publish_link(a, (int)i, im->activations, n->len[i], im->relevant, im->phase);
       } else {
         node_slot *x = slot_of_step(n, (int)i);
-        if (!x) return;
+        if (!x) {
+          wait_for(n, (int)i);
+          return;
+        }
         int rc = idra_agent_link_set(&a->eng.ag, i, x->values, n->len[i], x->relevant, x->phase);
         x->full = 0;
         if (rc != IDRA_OK) n->links_foreign++; /* checked on arrival: not reached */
@@ -294,7 +352,8 @@ static void on_done(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
   }
   const int k = -1 - ctx->source;
   if (!strcmp(m.node, a->cfg.net.placement.nodes[k])) {
-    n->heard[k] = 1;
+    n->heard[k] = 1, n->silent_reports[k] = 0;
+    clock_gettime(CLOCK_MONOTONIC, &n->heard_at[k]);
     n->heard_all[k] |= m.nodes_heard >= a->cfg.net.placement.n_nodes - 1;
     if (m.state == IDRA_NODE_STEP_T_STATE_STEPPED &&
         (!n->done_seen[k] || m.session != n->done_session[k] || m.seq > n->done_seq[k]))
@@ -326,6 +385,14 @@ void core_node_summary(const core_app *a) {
           "window, %lld foreign (other source, length or scalar build)\n",
           a->opt.node, (long long)n->links_sent, (long long)n->links_accepted, (long long)n->links_malformed,
           (long long)n->links_stale, (long long)n->links_ahead, (long long)n->links_foreign);
+  fprintf(stderr, "idra-core: node %s: %lld link timeout(s)", a->opt.node, (long long)n->link_timeouts);
+  for (int k = 0; k < a->cfg.net.placement.n_nodes; k++)
+    if (k != n->index) {
+      if (n->heard[k]) fprintf(stderr, "; node %s last heard %.1f s ago%s", a->cfg.net.placement.nodes[k],
+                               ms_since(&n->heard_at[k]) / 1e3, n->ended[k] ? " (ended)" : "");
+      else fprintf(stderr, "; node %s never heard", a->cfg.net.placement.nodes[k]);
+    }
+  fputc('\n', stderr);
 }
 
 void core_node_free(core_app *a) {

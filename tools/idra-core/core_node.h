@@ -23,7 +23,11 @@
  * already taken is stale, one beyond the window, of another scalar build,
  * another length or a source this node does not read is dropped; malformed
  * ones are dropped by the checked decoder; all are counted and printed at
- * exit. With --replay a node reads the next sensor set only when every
+ * exit. A step waiting link_timeout_ms ([net]) for a link, or another node
+ * silent that long (nodes say READY every link_timeout_ms / 4), is reported
+ * on stderr and as a WAITING node_step_t naming whom it waits for, and
+ * counted; in synchronous mode the step goes on waiting. With --replay a
+ * node reads the next sensor set only when every
  * other node has finished the step before (node_step_t), so that nobody
  * runs further ahead than the window. */
 #ifndef IDRA_CORE_NODE_H
@@ -74,6 +78,10 @@ typedef struct core_node {
   int heard_all[CFG_MAX_NODES];               /* node k said it heard every other node */
   int ended[CFG_MAX_NODES];                   /* node k's sensor log is over at its step ended_seq[k] */
   int64_t ended_seq[CFG_MAX_NODES], ended_session[CFG_MAX_NODES];
+  struct timespec heard_at[CFG_MAX_NODES];    /* CLOCK_MONOTONIC of node k's last message */
+  int silent_reports[CFG_MAX_NODES];          /* link timeouts reported for node k's silence since it was heard */
+  struct timespec said_at;                    /* this node's last node_step_t */
+  int handshake_done;                         /* every other node said it heard all */
   /* the step in progress */
   struct core_pending *pending;               /* its sensor set (malloc'ed once; empty for a node without sensors) */
   int active;
@@ -82,8 +90,12 @@ typedef struct core_node {
   int phylo_in;                               /* the phylogenetic signal of it is in */
   int stepped;                                /* a step was finished */
   int64_t last_seq, last_session;             /* the last finished step */
+  int waiting_source;                         /* the source the step waits for, -1: none */
+  struct timespec wait_since;                 /* since when */
+  int wait_reports;                           /* link timeouts reported for that wait */
   /* counts */
   int64_t links_accepted, links_malformed, links_stale, links_ahead, links_foreign, links_sent;
+  int64_t link_timeouts;                      /* waits and silences past link_timeout_ms, each period counted */
 } core_node;
 
 /* Resolves --node (0, or 2 with the reason printed) and places the engine. */
@@ -97,10 +109,13 @@ int core_node_busy(const struct core_app *a);
 /* 1 when every other node has finished the last step this one finished
  * (--replay reads the next sensor set only then). */
 int core_node_others_done(const struct core_app *a);
-/* Says READY (core_node_announce, every 100 ms from the loop) until every
- * other node said it heard all: 1 when the start handshake is over for this
- * node (it heard every other node). */
+/* Says READY (call it every 100 ms from the loop) until every other node
+ * said it heard all, then every link_timeout_ms / 4 (it is alive): 1 when
+ * this node has heard every other node. */
 int core_node_announce(struct core_app *a);
+/* Reports, counts and says (WAITING) a step that has waited link_timeout_ms
+ * for a link message, and another node silent that long, once a period. */
+void core_node_poll(struct core_app *a);
 /* Says the sensor log is over (after the node's last step). */
 void core_node_end(struct core_app *a);
 /* 1 when a node that reads no sensor has finished the step a sensor node

@@ -180,6 +180,7 @@ static int run_node(core_app *a) {
       break;
     }
     if (!sensors) core_app_poll(a);
+    core_node_poll(a);
     if (core_save_signal) {
       core_save_signal = 0;
       core_app_save(a, "SIGUSR1");
