@@ -826,7 +826,15 @@ static void append(char **buf, size_t *len, size_t *cap, const char *s) {
   *len += n;
 }
 
-static void canonical_doc(const ini_doc *doc, const char *title, char **buf, size_t *len, size_t *cap) {
+/* Keys that say where and how the parts of a net run, not what they learn:
+ * left out of the configuration hash, so that every node of a placed net,
+ * and the single process, load one another's saved states. */
+static int placement_key(const ini_section *s, const char *key) {
+  if (!strcmp(s->kind, "net")) return !strcmp(key, "link_timeout_ms");
+  return !strcmp(key, "node") && (!strcmp(s->kind, "module") || !strcmp(s->kind, "phylogenetic") || !strcmp(s->kind, "behavior"));
+}
+
+static void canonical_doc(const ini_doc *doc, const char *title, int net, char **buf, size_t *len, size_t *cap) {
   append(buf, len, cap, title);
   for (size_t i = 0; i < doc->n_sections; i++) {
     const ini_section *s = &doc->sections[i];
@@ -835,6 +843,7 @@ static void canonical_doc(const ini_doc *doc, const char *title, char **buf, siz
     if (s->name[0]) append(buf, len, cap, " "), append(buf, len, cap, s->name);
     append(buf, len, cap, "]\n");
     for (size_t j = 0; j < s->n_entries; j++) {
+      if (net && placement_key(s, s->entries[j].key)) continue;
       append(buf, len, cap, s->entries[j].key);
       append(buf, len, cap, " = ");
       append(buf, len, cap, s->entries[j].value);
@@ -914,8 +923,8 @@ int cfg_load(cfg_all *cfg, const char *robot_path, const char *net_path, const c
   ini_doc_report_unused(&cfg->robot_doc, errs);
   ini_doc_report_unused(&cfg->net_doc, errs);
   size_t len = 0, cap = 0;
-  canonical_doc(&cfg->robot_doc, "# robot\n", &cfg->canonical, &len, &cap);
-  canonical_doc(&cfg->net_doc, "# net\n", &cfg->canonical, &len, &cap);
+  canonical_doc(&cfg->robot_doc, "# robot\n", 0, &cfg->canonical, &len, &cap);
+  canonical_doc(&cfg->net_doc, "# net\n", 1, &cfg->canonical, &len, &cap);
   uint64_t h = 1469598103934665603ull;
   for (size_t i = 0; i < len; i++) h = (h ^ (uint8_t)cfg->canonical[i]) * 1099511628211ull;
   cfg->hash = h;

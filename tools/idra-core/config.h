@@ -205,7 +205,7 @@ typedef struct cfg_net {
 typedef struct cfg_all {
   cfg_robot robot;
   cfg_net net;
-  uint64_t hash;                   /* FNV-1a of the effective configuration (after --set) */
+  uint64_t hash;                   /* FNV-1a of the effective configuration (after --set), placement keys left out */
   char *canonical;                 /* the effective configuration as text (malloc'ed) */
   ini_doc robot_doc, net_doc;      /* kept for file/line of late diagnostics */
   ini_errors notes;                /* deprecated key names used (printed by --check) */

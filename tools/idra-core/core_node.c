@@ -201,6 +201,7 @@ static void finish(core_app *a) {
   engine_output out;
   char why[256] = "";
   n->active = 0;
+  if (!n->stepped || n->session != n->last_session) n->first_seq = n->seq; /* a session's first step */
   n->stepped = 1, n->last_seq = n->seq, n->last_session = n->session;
   if (engine_act(&a->eng, &out, why, sizeof why)) {
     fprintf(stderr, "idra-core: step %lld dropped: %s\n", (long long)n->seq, why);
@@ -372,7 +373,8 @@ int core_node_others_done(const core_app *a) {
   const core_node *n = &a->node;
   if (!n->stepped) return 1;
   for (int k = 0; k < a->cfg.net.placement.n_nodes; k++)
-    if (k != n->index && !(n->done_seen[k] && n->done_session[k] == n->last_session && n->done_seq[k] >= n->last_seq))
+    if (k != n->index && n->last_seq - n->first_seq >= NODE_REPLAY_LEAD &&
+        !(n->done_seen[k] && n->done_session[k] == n->last_session && n->done_seq[k] >= n->last_seq - NODE_REPLAY_LEAD))
       return 0;
   return 1;
 }

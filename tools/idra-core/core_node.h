@@ -28,8 +28,8 @@
  * on stderr and as a WAITING node_step_t naming whom it waits for, and
  * counted; in synchronous mode the step goes on waiting. With --replay a
  * node reads the next sensor set only when every
- * other node has finished the step before (node_step_t), so that nobody
- * runs further ahead than the window. */
+ * other node has finished the step NODE_REPLAY_LEAD before (node_step_t), so
+ * that nobody runs further ahead than the window. */
 #ifndef IDRA_CORE_NODE_H
 #define IDRA_CORE_NODE_H
 
@@ -40,6 +40,7 @@
 #include "idra/net.h"
 
 #define NODE_WINDOW 64                        /* steps ahead a node holds link messages for */
+#define NODE_REPLAY_LEAD 16                   /* --replay: steps a node may run ahead of the slowest other node */
 #define NODE_SOURCES (IDRA_NET_MAX_MODULES + 1) /* a link per module, then the phylogenetic signal */
 #define NODE_PHYLO IDRA_NET_MAX_MODULES        /* the phylogenetic signal's source index */
 
@@ -90,6 +91,7 @@ typedef struct core_node {
   int phylo_in;                               /* the phylogenetic signal of it is in */
   int stepped;                                /* a step was finished */
   int64_t last_seq, last_session;             /* the last finished step */
+  int64_t first_seq;                          /* the first finished step of that session */
   int waiting_source;                         /* the source the step waits for, -1: none */
   struct timespec wait_since;                 /* since when */
   int wait_reports;                           /* link timeouts reported for that wait */
@@ -106,8 +108,9 @@ void core_node_attach(struct core_app *a, lcm_t *lcm);
 void core_node_begin(struct core_app *a, struct core_pending *p);
 /* 1 while a step waits for link messages. */
 int core_node_busy(const struct core_app *a);
-/* 1 when every other node has finished the last step this one finished
- * (--replay reads the next sensor set only then). */
+/* 1 when every other node has finished the step NODE_REPLAY_LEAD before the
+ * last one this node finished (--replay reads the next sensor set only then:
+ * the nodes pipeline their steps, none runs past the others' window). */
 int core_node_others_done(const struct core_app *a);
 /* Says READY (call it every 100 ms from the loop) until every other node
  * said it heard all, then every link_timeout_ms / 4 (it is alive): 1 when
