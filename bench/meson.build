@@ -53,3 +53,10 @@ foreach variant : ['fixed', 'float']
     '../test/toyworld_exp2.c', '../test/exp2_agent.c', include_directories : include_directories('../test'),
     dependencies : [idra_dep[variant], m_dep, sim_geometry_dep]), timeout : 600)
 endforeach
+# A net placed on nodes (issue 16): config/nets/bench_wide.ini replayed by one process and by
+# 1, 2 and 4 idra-core --node processes (udpm in the script's own namespace); needs the simulator
+# to record its log. Prints the README's scale table, writes BUILD/dist_bench.json.
+if get_option('tools') and get_option('sim')
+  benchmark('dist_scale', find_program('dist_bench.sh'), args : ['--build', meson.project_build_root()],
+    timeout : 900, verbose : true)
+endif

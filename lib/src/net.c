@@ -363,7 +363,7 @@ int idra_net_set_local(idra_net *net, uint32_t local) {
   if (net->n_modules < 32 && (local >> net->n_modules) != 0) return IDRA_EINVAL;
   net->local = local;
   for (uint32_t i = 0; i < net->n_modules; i++)
-    if (!is_local(net, i)) net->link_phase[i] = IDRA_IM_COLLECTING;
+    if (!is_local(net, i)) net->link_phase[i] = net->modules[i].phase;
   return IDRA_OK;
 }
 

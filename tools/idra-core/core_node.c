@@ -92,7 +92,8 @@ static void publish_link(core_app *a, int source, const idra_s *values, uint32_t
                           .module = source == NODE_PHYLO ? "" : (char *)a->cfg.net.modules[source].name,
                           .phase = (int8_t)phase, .scalar = LINK_SCALAR, .relevant = bits_of(relevant),
                           .num_values = (int32_t)len, .values = raw};
-  if (publish_idra_module_link_t(n->lcm, a->record, n->chan[source], &m) == 0) n->links_sent++;
+  if (publish_idra_module_link_t(n->lcm, a->record, n->chan[source], &m) == 0)
+    n->links_sent++, n->link_bytes_sent += idra_module_link_t_encoded_size(&m);
 }
 
 /* The buffered message of source s for the step in progress, or NULL. */
@@ -311,6 +312,7 @@ static void on_link(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
   const int s = ctx->source;
   process_log_put(a->record, channel, rbuf->data, rbuf->data_size, rbuf->recv_utime);
   idra_module_link_t m;
+  n->link_bytes_received += rbuf->data_size;
   if (idra_msg_decode_module_link(rbuf->data, rbuf->data_size, &a->limits, &m) != IDRA_MSG_OK) {
     n->links_malformed++;
     return;
@@ -395,6 +397,20 @@ void core_node_summary(const core_app *a) {
       else fprintf(stderr, "; node %s never heard", a->cfg.net.placement.nodes[k]);
     }
   fputc('\n', stderr);
+}
+
+int core_node_write_stats(const core_app *a, const char *path) {
+  const core_node *n = &a->node;
+  FILE *f = fopen(path, "w");
+  if (!f) return -1;
+  fprintf(f,
+          "{\"node\": \"%s\", \"steps\": %lld, \"links_sent\": %lld, \"link_bytes_sent\": %lld, "
+          "\"links_accepted\": %lld, \"link_bytes_received\": %lld, \"links_malformed\": %lld, \"links_stale\": %lld, "
+          "\"links_ahead\": %lld, \"links_foreign\": %lld, \"link_timeouts\": %lld}\n",
+          a->opt.node ? a->opt.node : "", a->steps_done, (long long)n->links_sent, (long long)n->link_bytes_sent,
+          (long long)n->links_accepted, (long long)n->link_bytes_received, (long long)n->links_malformed,
+          (long long)n->links_stale, (long long)n->links_ahead, (long long)n->links_foreign, (long long)n->link_timeouts);
+  return fclose(f) ? -1 : 0;
 }
 
 void core_node_free(core_app *a) {

@@ -98,6 +98,7 @@ typedef struct core_node {
   /* counts */
   int64_t links_accepted, links_malformed, links_stale, links_ahead, links_foreign, links_sent;
   int64_t link_timeouts;                      /* waits and silences past link_timeout_ms, each period counted */
+  int64_t link_bytes_sent, link_bytes_received; /* encoded module_link_t bytes */
 } core_node;
 
 /* Resolves --node (0, or 2 with the reason printed) and places the engine. */
@@ -126,6 +127,9 @@ void core_node_end(struct core_app *a);
 int core_node_all_ended(const struct core_app *a);
 /* The counts at exit, one line. */
 void core_node_summary(const struct core_app *a);
+/* The counts as one JSON object (idra-core --stats FILE): steps, link
+ * messages and bytes sent and received, drops, timeouts. 0 or -1. */
+int core_node_write_stats(const struct core_app *a, const char *path);
 void core_node_free(struct core_app *a);
 
 #endif

@@ -41,6 +41,7 @@ static const char usage[] =
     "  --replay LOG        read sensor messages from an LCM log as fast as possible (no network; with --node\n"
     "                      the links still go over --link-url, and each step waits for every node)\n"
     "  --link-url URL      with --node: the LCM URL of the link messages (default: the sensors' URL)\n"
+    "  --stats FILE        with --node: write the node's steps and link counts as JSON at exit\n"
     "  --out OUT.lcmlog    with --replay: write commands and status there (time stamps from the sensors)\n"
     "  --log OUT.lcmlog    record the messages this process receives and sends (an LCM event log)\n"
     "  --log-channels RE   the channels --log records (a POSIX extended regex of whole names; default all)\n"
@@ -49,7 +50,7 @@ static const char usage[] =
     "Signals: SIGUSR1 saves now; SIGINT/SIGTERM save and exit (during training too: it resumes).\n"
     "Exit status: 0 done, 1 runtime failure, 2 bad arguments or configuration (nothing started).\n";
 
-static const char *log_path, *log_channels, *dump_dir, *link_url;
+static const char *log_path, *log_channels, *dump_dir, *link_url, *stats_path;
 
 static int parse_args(int argc, char **argv, core_options *o) {
   static const struct option longopts[] = {
@@ -60,7 +61,7 @@ static int parse_args(int argc, char **argv, core_options *o) {
       {"reference", no_argument, 0, 'K'},     {"help", no_argument, 0, 'h'},
       {"log", required_argument, 0, 'l'},     {"log-channels", required_argument, 0, 'L'},
       {"dump-state", required_argument, 0, 'D'}, {"node", required_argument, 0, 'P'},
-      {"link-url", required_argument, 0, 'U'},
+      {"link-url", required_argument, 0, 'U'}, {"stats", required_argument, 0, 'T'},
       {0, 0, 0, 0}};
   int c;
   while ((c = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -78,6 +79,7 @@ static int parse_args(int argc, char **argv, core_options *o) {
     case 'D': dump_dir = optarg; break;
     case 'P': o->node = optarg; break;
     case 'U': link_url = optarg; break;
+    case 'T': stats_path = optarg; break;
     case 'L': log_channels = optarg; break;
     case 'h': fputs(usage, stdout); exit(0);
     case 'K': { /* the configuration reference, from the key tables (README) */
@@ -95,7 +97,7 @@ static int parse_args(int argc, char **argv, core_options *o) {
   if (o->replay && !o->out) return fprintf(stderr, "idra-core: --replay needs --out\n"), -1;
   if (log_channels && !log_path) return fprintf(stderr, "idra-core: --log-channels needs --log\n"), -1;
   if (dump_dir && o->state) return fprintf(stderr, "idra-core: --dump-state names the state folder: no --state\n"), -1;
-  if (link_url && !o->node) return fprintf(stderr, "idra-core: --link-url needs --node\n"), -1;
+  if ((link_url || stats_path) && !o->node) return fprintf(stderr, "idra-core: --link-url and --stats need --node\n"), -1;
   return 0;
 }
 
@@ -187,6 +189,7 @@ static int run_node(core_app *a) {
     }
   }
   rc = core_app_finish(a, core_stop_signal || a->stop);
+  if (stats_path && core_node_write_stats(a, stats_path)) rc = 1, fprintf(stderr, "idra-core: writing %s failed\n", stats_path);
   core_app_free(a);
   long long recorded = 0;
   if (process_log_close(record, &recorded)) rc = 1, fprintf(stderr, "idra-core: writing %s failed\n", log_path);

@@ -253,7 +253,9 @@ int idra_net_trained(const idra_net *net);
 
 /* Makes the modules of bit mask `local` the ones this net steps; the others
  * are remote (their outputs come from idra_net_link_set; their phase starts
- * COLLECTING). IDRA_EINVAL for a bit past n_modules. */
+ * as this net's own copy of them has it: COLLECTING in a new net, TRAINED
+ * in one loaded from a state trained whole). IDRA_EINVAL for a bit past
+ * n_modules. */
 int idra_net_set_local(idra_net *net, uint32_t local) IDRA_MUST_CHECK;
 
 /* Writes remote module i's outputs of this step, as its node computed them:
