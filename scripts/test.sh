@@ -79,12 +79,13 @@ ninja -C build-san >/dev/null
 # its three ICA trainings take 140 s here; test_agent runs the same agent) and variants_short (suite
 # variants_e2e: 57 s here, the same paths as experiment1_short and experiment_files) and the toy-world
 # variant suite (suite toy_variants: 105 seeds of the synthetic experiment 1, whose rig the one
-# seed above runs) run natively only.
+# seed above runs) and the placed-net tests (suite dist_e2e: separate idra-core processes replaying
+# both experiments, the nodes' code is the daemon's that the sanitized daemon tests run) run natively only.
 # (No comment line inside the command below: it would end the command after the variables.)
 IDRA_EXP1_SEEDS=1 IDRA_PERSIST_FLIPS=1000 \
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   run_suite build-san "sanitized" --no-suite exp2_e2e --no-suite exp2_synthetic --no-suite variants_e2e \
-  --no-suite toy_variants --no-suite x11
+  --no-suite toy_variants --no-suite x11 --no-suite dist_e2e
 
 echo "cortex-m4 cross build ($(elapsed $started) so far)"
 scripts/cross-check.sh build-arm | sed 's/^/  /'

@@ -137,7 +137,8 @@ int core_node_announce(core_app *a) {
   for (int k = 0; k < a->cfg.net.placement.n_nodes; k++) all_said &= k == n->index || n->heard_all[k];
   n->handshake_done |= all_said;
   if (!all_said || ms_since(&n->said_at) >= a->cfg.net.link_timeout_ms / 4.0) say(a, IDRA_NODE_STEP_T_STATE_READY, -1);
-  return others_heard(a) == others;
+  n->started |= others_heard(a) == others;
+  return n->started;
 }
 
 /* "[module im1] of node eye", "the phylogenetic signal of node eye". */
@@ -284,6 +285,11 @@ static void advance(core_app *a) {
 
 void core_node_begin(core_app *a, core_pending *p) {
   core_node *n = &a->node;
+  if (!n->started) { /* a peer may not be subscribed yet: its links would be lost */
+    a->incomplete++;
+    core_pending_clear(p);
+    return;
+  }
   core_pending_clear(n->pending);
   *n->pending = *p; /* the frame stays with the node until the step ends */
   memset(p, 0, sizeof *p);

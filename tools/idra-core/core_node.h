@@ -83,6 +83,7 @@ typedef struct core_node {
   int silent_reports[CFG_MAX_NODES];          /* link timeouts reported for node k's silence since it was heard */
   struct timespec said_at;                    /* this node's last node_step_t */
   int handshake_done;                         /* every other node said it heard all */
+  int started;                                /* this node heard every other node: it may step */
   /* the step in progress */
   struct core_pending *pending;               /* its sensor set (malloc'ed once; empty for a node without sensors) */
   int active;
@@ -105,7 +106,9 @@ typedef struct core_node {
 int core_node_prepare(struct core_app *a);
 /* Subscribes the links on lcm (the nodes' transport). */
 void core_node_attach(struct core_app *a, lcm_t *lcm);
-/* Steps sensor set p (moved into the node: p is left empty). */
+/* Steps sensor set p (moved into the node: p is left empty); before the
+ * start handshake (core_node_announce) the set is dropped, counted as
+ * incomplete: a lockstep robot sends the step again. */
 void core_node_begin(struct core_app *a, struct core_pending *p);
 /* 1 while a step waits for link messages. */
 int core_node_busy(const struct core_app *a);

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# A placed net live, with the simulator in lockstep (issue 16): experiment 1
+# (im1 on 200 samples, seed 0) is trained once in one process (idra-run),
+# then 300 run steps over the three phases (100 steps each) go through
+#   one process: idra-run (memq), and
+#   two nodes:   idra-sim --lockstep + idra-core --node eye (im1, phylogenetic:
+#                the camera) + idra-core --node body (the gaze), each node
+#                loading its own copy of the trained state, over udpm in this
+#                test's own network namespace,
+# and the command payloads of the two must be byte-identical (a step the
+# simulator sent twice counted once): the same metrics follow. The nodes
+# start on the simulator's repeats of step 0 once their handshake is over.
+# usage: dist_live_test.sh BUILD SRC
+set -u
+if [ "${IDRA_NETNS:-}" != 1 ]; then
+  exec env IDRA_NETNS=1 unshare -rn bash "$0" "$@"
+fi
+ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "no multicast route in the namespace"; exit 1; }
+build=$(cd "$1" && pwd) src=$(cd "$2" && pwd)
+core=$build/tools/idra-core/idra-core sim=$build/sim/idra-sim run=$build/tools/idra-run/idra-run
+report=$build/tools/idra-report/idra-report
+tmp=$(mktemp -d); trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
+cd "$src"
+robot=config/robots/nao_sim.ini steps=300 fail=0
+url='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
+awk 'BEGIN{p=0} /^\[phase\]/{p++} p<=1{print}' config/scenes/exp1.ini > "$tmp/train.ini"
+awk -v L=100 '/^from_step *=/ { split($0, a, "="); n = a[2] + 0; if (n > 0) { print "from_step = " (n / 1000) * L; next } } {print}' \
+  config/scenes/exp1.ini > "$tmp/run.ini"
+net=(--robot $robot --net config/nets/exp1.ini --set module:im1.train_samples=200 --seed 0)
+"$run" --quiet --scene "$tmp/train.ini" --session 1000 "${net[@]}" --state "$tmp/trained" --mode train-net \
+  > "$tmp/train.txt" 2>&1 || { echo "FAIL: training"; cat "$tmp/train.txt"; exit 1; }
+cp -r "$tmp/trained" "$tmp/st.one"
+"$run" --quiet --scene "$tmp/run.ini" --session 2000 "${net[@]}" --state "$tmp/st.one" --mode run --steps $steps \
+  --log "$tmp/one.lcmlog" --log-channels 'IDRA_JOINT_COMMAND' > "$tmp/one.txt" 2>&1 ||
+  { echo "FAIL: the single process"; cat "$tmp/one.txt"; exit 1; }
+
+place=(--set module:im1.node=eye --set phylogenetic.node=eye --set behavior:gaze.node=body)
+cp -r "$tmp/trained" "$tmp/st.eye"
+cp -r "$tmp/trained" "$tmp/st.body"
+"$sim" --scene "$tmp/run.ini" --lockstep --session 2000 --steps $((steps + 1)) --lcm-url "$url" > "$tmp/sim.txt" 2>&1 & simpid=$!
+"$core" "${net[@]}" "${place[@]}" --node eye --state "$tmp/st.eye" --mode run --steps $steps --lcm-url "$url" \
+  > "$tmp/eye.txt" 2>&1 & eye=$!
+"$core" "${net[@]}" "${place[@]}" --node body --state "$tmp/st.body" --mode run --steps $steps --lcm-url "$url" \
+  --log "$tmp/two.lcmlog" --log-channels 'IDRA_JOINT_COMMAND' > "$tmp/body.txt" 2>&1 & body=$!
+rc=0
+wait $body || rc=1
+wait $eye || rc=1
+kill -TERM $simpid 2>/dev/null; wait $simpid # it waits for a command of the step after the last
+[ $rc -eq 0 ] || { echo "FAIL: a process failed"; tail -3 "$tmp/sim.txt" "$tmp/eye.txt" "$tmp/body.txt"; exit 1; }
+"$report" commands "$tmp/one.lcmlog" | uniq > "$tmp/one.cmds"
+"$report" commands "$tmp/two.lcmlog" | uniq > "$tmp/two.cmds"
+n=$(wc -l < "$tmp/one.cmds")
+if [ "$n" -ge $steps ] && cmp -s "$tmp/one.cmds" "$tmp/two.cmds"; then
+  echo "ok: experiment 1 live on two nodes with the simulator: $n command payloads equal the single process's"
+else
+  echo "FAIL: live commands differ ($n single, $(wc -l < "$tmp/two.cmds") on two nodes)"
+  diff "$tmp/one.cmds" "$tmp/two.cmds" | cut -c1-100 | head -4
+  tail -2 "$tmp/eye.txt" "$tmp/body.txt" "$tmp/sim.txt"
+  fail=1
+fi
+grep -q " 0 malformed, 0 stale, 0 beyond the window, 0 foreign" "$tmp/body.txt" &&
+  echo "ok: body dropped no link message" || { echo "FAIL: body dropped link messages:"; grep "link messages" "$tmp/body.txt"; fail=1; }
+exit $fail
