@@ -1,4 +1,5 @@
 #include "config.h"
+#include "placement.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -102,7 +103,7 @@ static const key_table rbehavior_keys = KEY_TABLE("behavior", "a behavior of the
 static void net_defaults(void *p) {
   cfg_net *n = p;
   strcpy(n->name, "net");
-  n->seed = 1, n->arena_mb = 512;
+  n->seed = 1, n->arena_mb = 512, n->link_timeout_ms = 2000;
 }
 #define NT(f) KEY_FIELD(cfg_net, f)
 static const key_def net_rows[] = {
@@ -112,11 +113,16 @@ static const key_def net_rows[] = {
      "the highest layer's module"},
     {"save_every", NT(save_every), KEY_U32, 0, UINT32_MAX, NULL, 0, 0, NULL, "steps between periodic saves; 0 = off", NULL},
     {"arena_mb", NT(arena_mb), KEY_REAL, 0.001, 65536, NULL, 0, 0, NULL, "most memory the agent may take, MB", NULL},
+    {"link_timeout_ms", NT(link_timeout_ms), KEY_U32, 10, 3600000, NULL, 0, 0, NULL,
+     "a node of a placed net reports a link message it waits for, or a node it has not heard from, after this, ms",
+     NULL},
 };
 static const key_table net_keys = KEY_TABLE("net", "the net", net_rows, cfg_net, net_defaults, NULL, 0);
 
 static const key_def phylo_rows[] = {
     {"instincts", NT(instincts_text), KEY_TEXT, 0, 0, NULL, 0, 0, NULL, "the robot's instincts it combines", NULL},
+    {"node", NT(phylogenetic_node), KEY_CHARS, 0, 0, NULL, 0, 0, NULL,
+     "the node that computes it (idra-core --node NAME); placing one part places every part", "not placed: one process"},
 };
 static const key_table phylo_keys = KEY_TABLE("phylogenetic", "the instincts used", phylo_rows, cfg_net, NULL, NULL, 0);
 
@@ -130,6 +136,8 @@ static const key_def module_rows[] = {
     {"signals", MD(signals_text), KEY_TEXT, 0, 0, NULL, 0, 0, NULL,
      "modules whose relevant signal joins the phylogenetic input", NULL},
     {"feedback_signals", MD(feedback_signals_text), KEY_TEXT, 0, 0, NULL, 0, 0, NULL, "the same, previous step's", NULL},
+    {"node", MD(node), KEY_CHARS, 0, 0, NULL, 0, 0, NULL, "the node it runs on (with the filters it reads)",
+     "not placed: one process"},
 };
 static const key_table module_keys =
     KEY_TABLE("module", "an Intentional Module's links", module_rows, cfg_module, module_defaults, NULL, 0);
@@ -142,6 +150,8 @@ static const key_def nbehavior_rows[] = {
      "the library's motor preset (idra_motor_preset_get); keys below override it", NULL},
     {"state", NB(state_text), KEY_TEXT, 0, 0, NULL, BIT(PARAM_BEHAVIOR_DYNAMIC), 0, NULL,
      "what the motor clusters see: network, joints or a module", "the preset's"},
+    {"node", NB(node), KEY_CHARS, 0, 0, NULL, 0, 0, NULL, "the node it runs on (every behavior on one node)",
+     "not placed: one process"},
 };
 static const key_table nbehavior_keys = KEY_TABLE("behavior", "a robot behavior the net uses", nbehavior_rows,
                                                   cfg_net_behavior, NULL, param_behavior_kind_names, 0);
@@ -782,6 +792,7 @@ static void load_net(cfg_all *cfg, ini_doc *doc, ini_errors *errs) {
     x->used = 1;
     load_nbehavior(cfg, x, errs);
   }
+  placement_resolve(net, doc, errs);
   /* The Hebbian source: [net] hebbian, else the first dynamic behavior's preset. */
   for (int i = 0; i < net->n_behaviors; i++) {
     cfg_net_behavior *b = &net->behaviors[i];
@@ -817,7 +828,15 @@ static void append(char **buf, size_t *len, size_t *cap, const char *s) {
   *len += n;
 }
 
-static void canonical_doc(const ini_doc *doc, const char *title, char **buf, size_t *len, size_t *cap) {
+/* Keys that say where and how the parts of a net run, not what they learn:
+ * left out of the configuration hash, so that every node of a placed net,
+ * and the single process, load one another's saved states. */
+static int placement_key(const ini_section *s, const char *key) {
+  if (!strcmp(s->kind, "net")) return !strcmp(key, "link_timeout_ms");
+  return !strcmp(key, "node") && (!strcmp(s->kind, "module") || !strcmp(s->kind, "phylogenetic") || !strcmp(s->kind, "behavior"));
+}
+
+static void canonical_doc(const ini_doc *doc, const char *title, int net, char **buf, size_t *len, size_t *cap) {
   append(buf, len, cap, title);
   for (size_t i = 0; i < doc->n_sections; i++) {
     const ini_section *s = &doc->sections[i];
@@ -826,6 +845,7 @@ static void canonical_doc(const ini_doc *doc, const char *title, char **buf, siz
     if (s->name[0]) append(buf, len, cap, " "), append(buf, len, cap, s->name);
     append(buf, len, cap, "]\n");
     for (size_t j = 0; j < s->n_entries; j++) {
+      if (net && placement_key(s, s->entries[j].key)) continue;
       append(buf, len, cap, s->entries[j].key);
       append(buf, len, cap, " = ");
       append(buf, len, cap, s->entries[j].value);
@@ -905,8 +925,8 @@ int cfg_load(cfg_all *cfg, const char *robot_path, const char *net_path, const c
   ini_doc_report_unused(&cfg->robot_doc, errs);
   ini_doc_report_unused(&cfg->net_doc, errs);
   size_t len = 0, cap = 0;
-  canonical_doc(&cfg->robot_doc, "# robot\n", &cfg->canonical, &len, &cap);
-  canonical_doc(&cfg->net_doc, "# net\n", &cfg->canonical, &len, &cap);
+  canonical_doc(&cfg->robot_doc, "# robot\n", 0, &cfg->canonical, &len, &cap);
+  canonical_doc(&cfg->net_doc, "# net\n", 1, &cfg->canonical, &len, &cap);
   uint64_t h = 1469598103934665603ull;
   for (size_t i = 0; i < len; i++) h = (h ^ (uint8_t)cfg->canonical[i]) * 1099511628211ull;
   cfg->hash = h;
