@@ -222,7 +222,7 @@ int idra_msg_check_module_link(const void *buf, size_t len, const idra_msg_limit
   get_string(&c); /* module */
   int32_t phase = (int8_t)get_be(&c, 1);
   int32_t scalar = (int8_t)get_be(&c, 1);
-  skip(&c, 4); /* relevant */
+  skip(&c, 4 + 4); /* relevant, ontogenetic */
   int32_t n = get_len(&c, 0, c.lim->max_categories);
   if (!c.err && (phase < IDRA_MODULE_LINK_T_PHASE_COLLECTING || phase > IDRA_MODULE_LINK_T_PHASE_TRAINED ||
                  (scalar != IDRA_MODULE_LINK_T_SCALAR_FIXED && scalar != IDRA_MODULE_LINK_T_SCALAR_FLOAT)))

@@ -299,7 +299,7 @@ static uint32_t split_step(rig *nodes, uint32_t n, const uint32_t owner[3], uint
     for (uint32_t k = 0; k < n; k++)
       if (k != owner[i])
         assert_int_equal(idra_agent_link_set(&nodes[k].ag, i, im->activations, idra_im_output_len(&im->params),
-                                             im->relevant, im->phase),
+                                             im->relevant, im->ontogenetic_signal, im->phase),
                          IDRA_OK);
   }
   idra_motor_output none;

@@ -386,7 +386,7 @@ static void split_nets_compute_the_same_bits(void **state) {
         const idra_im *im = &own->modules[i];
         for (uint32_t k = 1; k < 4; k++)
           if (k != owner[i])
-            assert_int_equal(idra_net_link_set(&nets[k], i, im->activations, CATS, im->relevant, im->phase), IDRA_OK);
+            assert_int_equal(idra_net_link_set(&nets[k], i, im->activations, CATS, im->relevant, im->ontogenetic_signal, im->phase), IDRA_OK);
         assert_memory_equal(im->activations, nets[0].modules[i].activations, CATS * sizeof(idra_s));
         assert_true(im->relevant == nets[0].modules[i].relevant);
         assert_int_equal(im->collected, nets[0].modules[i].collected);
@@ -415,11 +415,11 @@ static void split_nets_compute_the_same_bits(void **state) {
   fx_source_init(&s2, DIM, 8);
   views_of(&s1, &s2, v);
   idra_net *n3 = &nets[3]; /* holds IM.3 only */
-  assert_int_equal(idra_net_link_set(n3, 2, zeros, CATS, 0, IDRA_IM_TRAINED), IDRA_EINVAL);
-  assert_int_equal(idra_net_link_set(n3, 0, zeros, CATS + 1, 0, IDRA_IM_TRAINED), IDRA_EMISMATCH);
-  assert_int_equal(idra_net_link_set(n3, 0, NULL, CATS, 0, IDRA_IM_TRAINED), IDRA_EINVAL);
-  assert_int_equal(idra_net_link_set(n3, 0, zeros, CATS, 0, (idra_im_phase)3), IDRA_EINVAL);
-  assert_int_equal(idra_net_link_set(n3, 3, zeros, CATS, 0, IDRA_IM_TRAINED), IDRA_EINVAL);
+  assert_int_equal(idra_net_link_set(n3, 2, zeros, CATS, 0, 0, IDRA_IM_TRAINED), IDRA_EINVAL);
+  assert_int_equal(idra_net_link_set(n3, 0, zeros, CATS + 1, 0, 0, IDRA_IM_TRAINED), IDRA_EMISMATCH);
+  assert_int_equal(idra_net_link_set(n3, 0, NULL, CATS, 0, 0, IDRA_IM_TRAINED), IDRA_EINVAL);
+  assert_int_equal(idra_net_link_set(n3, 0, zeros, CATS, 0, 0, (idra_im_phase)3), IDRA_EINVAL);
+  assert_int_equal(idra_net_link_set(n3, 3, zeros, CATS, 0, 0, IDRA_IM_TRAINED), IDRA_EINVAL);
   assert_int_equal(idra_net_step_module(n3, 0, v, 0), IDRA_EINVAL);
   assert_int_equal(idra_net_step_module(n3, 3, v, 0), IDRA_EINVAL);
   assert_int_equal(idra_net_set_local(n3, 1u << 3), IDRA_EINVAL);
@@ -436,8 +436,8 @@ static void split_nets_compute_the_same_bits(void **state) {
   assert_int_equal(idra_net_set_local(n3, 1u << 2), IDRA_OK);
   assert_int_equal(idra_net_module_phase(n3, 0), IDRA_IM_COLLECTING);
   assert_false(idra_net_trained(n3));
-  assert_int_equal(idra_net_link_set(n3, 0, zeros, CATS, 0, IDRA_IM_READY), IDRA_OK);
-  assert_int_equal(idra_net_link_set(n3, 1, zeros, CATS, 0, IDRA_IM_TRAINED), IDRA_OK);
+  assert_int_equal(idra_net_link_set(n3, 0, zeros, CATS, 0, 0, IDRA_IM_READY), IDRA_OK);
+  assert_int_equal(idra_net_link_set(n3, 1, zeros, CATS, 0, 0, IDRA_IM_TRAINED), IDRA_OK);
   assert_int_equal(idra_net_module_phase(n3, 0), IDRA_IM_READY);
   assert_true(idra_net_trained(n3));
   assert_int_equal(idra_net_module_phase(n3, 9), IDRA_IM_COLLECTING);

@@ -289,9 +289,9 @@ void idra_agent_phylogenetic_set(idra_agent *ag, idra_s phylogenetic) {
 }
 
 int idra_agent_link_set(idra_agent *ag, uint32_t module, const idra_s *values, uint32_t len, idra_s relevant,
-                        idra_im_phase phase) {
+                        idra_s ontogenetic, idra_im_phase phase) {
   if (!ag) return IDRA_EINVAL;
-  return idra_net_link_set(&ag->net, module, values, len, relevant, phase);
+  return idra_net_link_set(&ag->net, module, values, len, relevant, ontogenetic, phase);
 }
 
 int idra_agent_step_module(idra_agent *ag, uint32_t module) {

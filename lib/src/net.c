@@ -368,13 +368,14 @@ int idra_net_set_local(idra_net *net, uint32_t local) {
 }
 
 int idra_net_link_set(idra_net *net, uint32_t i, const idra_s *values, uint32_t len, idra_s relevant,
-                      idra_im_phase phase) {
+                      idra_s ontogenetic, idra_im_phase phase) {
   if (!net || !values || i >= net->n_modules || is_local(net, i) || (unsigned)phase > IDRA_IM_TRAINED)
     return IDRA_EINVAL;
   idra_im *im = &net->modules[i];
   if (len != idra_im_output_len(&im->params)) return IDRA_EMISMATCH;
   memcpy(im->activations, values, len * sizeof(idra_s));
   im->relevant = clamp_phylogenetic(relevant);
+  im->ontogenetic_signal = clamp_phylogenetic(ontogenetic);
   net->link_phase[i] = phase;
   return IDRA_OK;
 }

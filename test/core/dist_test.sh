@@ -90,10 +90,22 @@ replay() {
 # experiment 1: a recorded log of the short experiment
 scripts/experiment.sh exp1 --short --seed 0 --no-figures --build "$(realpath --relative-to="$src" "$build")" --out "$tmp/e1" \
   > "$tmp/e1.txt" 2>&1 || { cat "$tmp/e1.txt"; exit 1; }
-replay exp1 "$tmp/e1/seed0/run.lcmlog" config/nets/exp1.ini net.seed=0 module:im1.train_samples=500 -- \
+# The gaze returns to its learned goal (exp1_spectrum's return_gain and return_after): on another node
+# than im1 it walks on im1's ontogenetic signal from the link message.
+replay exp1 "$tmp/e1/seed0/run.lcmlog" config/nets/exp1.ini net.seed=0 module:im1.train_samples=500 \
+  behavior:gaze.return_gain=3 behavior:gaze.return_after=20 -- \
   "all=module:im1,phylogenetic,behavior:gaze" \
   "eye=module:im1,phylogenetic body=behavior:gaze" \
   "eye=module:im1 instinct=phylogenetic body=behavior:gaze"
+
+# ... and the return changed the walk: the thesis walk's commands differ from that reference's.
+"$core" --robot "$robot" --net config/nets/exp1.ini --set net.seed=0 --set module:im1.train_samples=500 \
+  --replay "$tmp/e1/seed0/run.lcmlog" --out "$tmp/exp1.thesis.lcmlog" --quiet > "$tmp/exp1.thesis.txt" 2>&1
+if "$report" commands "$tmp/exp1.thesis.lcmlog" | cmp -s - "$tmp/exp1.ref.cmds"; then
+  echo "FAIL: exp1: the returning gaze gave the thesis walk's commands (the learned signal never steered it)"; fail=1
+else
+  echo "ok: exp1: the returning gaze's commands differ from the thesis walk's"
+fi
 
 # A node that stops (eye, after 300 of the log's steps, without saying its log ended) is reported by
 # the other: body, which steps on eye's links, says eye has been silent past [net] link_timeout_ms,

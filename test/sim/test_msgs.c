@@ -149,16 +149,18 @@ static void test_link_types(void **state) {
   (void)state;
   int32_t vals[3] = {0, 65536, -1};
   idra_module_link_t m = {.seq = 5, .node = "eye", .module = "im1", .phase = IDRA_MODULE_LINK_T_PHASE_READY,
-                          .scalar = IDRA_MODULE_LINK_T_SCALAR_FIXED, .relevant = 32768, .num_values = 3, .values = vals};
+                          .scalar = IDRA_MODULE_LINK_T_SCALAR_FIXED, .relevant = 32768, .ontogenetic = 16384,
+                          .num_values = 3, .values = vals};
   int n = idra_module_link_t_encode(buf, 0, sizeof buf, &m);
   idra_module_link_t d;
   assert_int_equal(idra_msg_decode_module_link(buf, (size_t)n, NULL, &d), IDRA_MSG_OK);
-  assert_true(d.seq == 5 && d.num_values == 3 && d.values[2] == -1 && !strcmp(d.module, "im1"));
+  assert_true(d.seq == 5 && d.ontogenetic == 16384 && d.num_values == 3 && d.values[2] == -1 && !strcmp(d.module, "im1"));
   idra_module_link_t_decode_cleanup(&d);
   assert_int_equal(idra_msg_check_module_link(buf, (size_t)n - 1, NULL), IDRA_MSG_ETRUNCATED);
   assert_int_equal(idra_msg_check_module_link(buf, (size_t)n + 1, NULL), IDRA_MSG_ETRAILING);
-  /* header 32, node "eye" (4 + 4), module "im1" (4 + 4): phase at 48, scalar 49, relevant 50, num_values 54 */
-  const size_t at_phase = 48, at_num = 54;
+  /* header 32, node "eye" (4 + 4), module "im1" (4 + 4): phase at 48, scalar 49, relevant 50, ontogenetic 54,
+   * num_values 58 */
+  const size_t at_phase = 48, at_num = 58;
   put_i32(buf + at_num, -3);
   assert_int_equal(idra_msg_check_module_link(buf, (size_t)n, NULL), IDRA_MSG_ELENGTH);
   put_i32(buf + at_num, 1 << 30);

@@ -83,7 +83,7 @@ void core_node_attach(core_app *a, lcm_t *lcm) {
 }
 
 static void publish_link(core_app *a, int source, const idra_s *values, uint32_t len, idra_s relevant,
-                         idra_im_phase phase) {
+                         idra_s ontogenetic, idra_im_phase phase) {
   core_node *n = &a->node;
   int32_t raw[IDRA_KMEANS_MAX_CLUSTERS];
   for (uint32_t k = 0; k < len; k++) raw[k] = bits_of(values[k]);
@@ -91,6 +91,7 @@ static void publish_link(core_app *a, int source, const idra_s *values, uint32_t
                           .node = (char *)a->cfg.net.placement.nodes[n->index],
                           .module = source == NODE_PHYLO ? "" : (char *)a->cfg.net.modules[source].name,
                           .phase = (int8_t)phase, .scalar = LINK_SCALAR, .relevant = bits_of(relevant),
+                          .ontogenetic = bits_of(ontogenetic),
                           .num_values = (int32_t)len, .values = raw};
   if (publish_idra_module_link_t(n->lcm, a->record, n->chan[source], &m) == 0)
     n->links_sent++, n->link_bytes_sent += idra_module_link_t_encoded_size(&m);
@@ -264,14 +265,14 @@ static void advance(core_app *a) {
           return;
         }
         const idra_im *im = &net->modules[i];
-        publish_link(a, (int)i, im->activations, n->len[i], im->relevant, im->phase);
+        publish_link(a, (int)i, im->activations, n->len[i], im->relevant, im->ontogenetic_signal, im->phase);
       } else {
         node_slot *x = slot_of_step(n, (int)i);
         if (!x) {
           wait_for(n, (int)i);
           return;
         }
-        int rc = idra_agent_link_set(&a->eng.ag, i, x->values, n->len[i], x->relevant, x->phase);
+        int rc = idra_agent_link_set(&a->eng.ag, i, x->values, n->len[i], x->relevant, x->ontogenetic, x->phase);
         x->full = 0;
         if (rc != IDRA_OK) n->links_foreign++; /* checked on arrival: not reached */
       }
@@ -306,7 +307,7 @@ void core_node_begin(core_app *a, core_pending *p) {
   if (!n->remote[NODE_PHYLO]) {
     idra_s ph;
     idra_agent_signals(&a->eng.ag, &ph, NULL);
-    publish_link(a, NODE_PHYLO, NULL, 0, ph, IDRA_IM_TRAINED);
+    publish_link(a, NODE_PHYLO, NULL, 0, ph, 0, IDRA_IM_TRAINED);
   }
   advance(a);
 }
@@ -341,6 +342,7 @@ static void on_link(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
       x->full = 1, x->seq = seq, x->session = session, x->utime = m.utime;
       x->phase = (idra_im_phase)m.phase;
       x->relevant = scalar_of(m.relevant);
+      x->ontogenetic = scalar_of(m.ontogenetic);
       for (int32_t k = 0; k < m.num_values; k++) x->values[k] = scalar_of(m.values[k]);
       n->links_accepted++;
     }

@@ -52,7 +52,7 @@ typedef struct node_slot {
   int full;
   int64_t seq, session, utime;
   idra_im_phase phase;
-  idra_s relevant;
+  idra_s relevant, ontogenetic;
   idra_s *values; /* the source's output length (into core_node.store) */
 } node_slot;
 

@@ -247,7 +247,7 @@ void idra_agent_phylogenetic_set(idra_agent *ag, idra_s phylogenetic);
 
 /* A remote module's outputs of this step (idra_net_link_set). */
 int idra_agent_link_set(idra_agent *ag, uint32_t module, const idra_s *values, uint32_t len, idra_s relevant,
-                        idra_im_phase phase) IDRA_MUST_CHECK;
+                        idra_s ontogenetic, idra_im_phase phase) IDRA_MUST_CHECK;
 
 /* Steps local module `module` on this step's views (idra_net_step_module). */
 int idra_agent_step_module(idra_agent *ag, uint32_t module) IDRA_MUST_CHECK;

@@ -259,11 +259,12 @@ int idra_net_trained(const idra_net *net);
 int idra_net_set_local(idra_net *net, uint32_t local) IDRA_MUST_CHECK;
 
 /* Writes remote module i's outputs of this step, as its node computed them:
- * its category vector (len = its output length), relevant signal and
- * phase. IDRA_EINVAL for a local module, i out of range, NULL values or a
- * phase out of range; IDRA_EMISMATCH for another length. */
+ * its category vector (len = its output length), relevant signal, its
+ * ontogenetic part (what a returning gaze walks on) and phase. IDRA_EINVAL
+ * for a local module, i out of range, NULL values or a phase out of range;
+ * IDRA_EMISMATCH for another length. */
 int idra_net_link_set(idra_net *net, uint32_t i, const idra_s *values, uint32_t len, idra_s relevant,
-                      idra_im_phase phase) IDRA_MUST_CHECK;
+                      idra_s ontogenetic, idra_im_phase phase) IDRA_MUST_CHECK;
 
 /* Steps local module i alone (collecting, in training storage, as
  * idra_net_step does): its sources' outputs of this step must be in (local
