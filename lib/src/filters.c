@@ -371,6 +371,26 @@ static void box_fill(const idra_logpolar *lp, const idra_image *img, int want_sa
   }
 }
 
+/* The box's cells (the first `inner` taps) from the converted box pixels,
+ * whatever the frame's pixel format: returns inner. */
+static size_t box_taps(const idra_logpolar_tap *taps, const uint32_t *box, size_t bw, size_t origin, size_t inner,
+                       idra_s *gray, idra_s *sat) {
+  const size_t row = 2 * bw;
+  for (size_t c = 0; c < inner; c++) {
+    const idra_logpolar_tap t = taps[c];
+    const uint32_t *a = box + 2 * ((size_t)t.y0 * bw + t.x0 - origin), *b = a + row;
+    if (gray) {
+      uint64_t y = (uint64_t)t.w[0] * a[0] + (uint64_t)t.w[1] * a[2] + (uint64_t)t.w[2] * b[0] + (uint64_t)t.w[3] * b[2];
+      gray[c] = from_q16(luma_round(y, BILINEAR_BITS));
+    }
+    if (sat) {
+      uint32_t q = t.w[0] * a[1] + t.w[1] * a[3] + t.w[2] * b[1] + t.w[3] * b[3];
+      sat[c] = from_q16((int32_t)((q + BILINEAR_ONE / 2) >> BILINEAR_BITS));
+    }
+  }
+  return inner;
+}
+
 /* Gray and/or saturation (either may be NULL) of an RGB frame: the box's
  * cells from the converted box pixels, the rest from their own taps. Both
  * give exactly the values of the per-tap formulas above. The map's fields
@@ -383,21 +403,7 @@ static void rgb8_pass(idra_logpolar *lp, const idra_image *img, idra_s *gray, id
   size_t c = 0;
   if (inner) {
     box_fill(lp, img, sat != NULL);
-    const uint32_t *box = lp->box;
-    const size_t bw = lp->box_w, row = 2 * bw, origin = (size_t)lp->box_y * bw + lp->box_x;
-    for (; c < inner; c++) {
-      const idra_logpolar_tap t = taps[c];
-      const uint32_t *a = box + 2 * ((size_t)t.y0 * bw + t.x0 - origin), *b = a + row;
-      if (gray) {
-        uint64_t y = (uint64_t)t.w[0] * a[0] + (uint64_t)t.w[1] * a[2] + (uint64_t)t.w[2] * b[0] +
-                     (uint64_t)t.w[3] * b[2];
-        gray[c] = from_q16(luma_round(y, BILINEAR_BITS));
-      }
-      if (sat) {
-        uint32_t q = t.w[0] * a[1] + t.w[1] * a[3] + t.w[2] * b[1] + t.w[3] * b[3];
-        sat[c] = from_q16((int32_t)((q + BILINEAR_ONE / 2) >> BILINEAR_BITS));
-      }
-    }
+    c = box_taps(taps, lp->box, lp->box_w, (size_t)lp->box_y * lp->box_w + lp->box_x, inner, gray, sat);
   }
   for (; c < cells; c++) {
     const idra_logpolar_tap t = taps[c];
@@ -459,21 +465,7 @@ static inline __attribute__((always_inline)) void rgb_pass_of(idra_logpolar *lp,
   size_t c = 0;
   if (inner) {
     box_fill_px(lp, img, sat != NULL, is565);
-    const uint32_t *box = lp->box;
-    const size_t bw = lp->box_w, row = 2 * bw, origin = (size_t)lp->box_y * bw + lp->box_x;
-    for (; c < inner; c++) {
-      const idra_logpolar_tap t = taps[c];
-      const uint32_t *a = box + 2 * ((size_t)t.y0 * bw + t.x0 - origin), *b = a + row;
-      if (gray) {
-        uint64_t y = (uint64_t)t.w[0] * a[0] + (uint64_t)t.w[1] * a[2] + (uint64_t)t.w[2] * b[0] +
-                     (uint64_t)t.w[3] * b[2];
-        gray[c] = from_q16(luma_round(y, BILINEAR_BITS));
-      }
-      if (sat) {
-        uint32_t q = t.w[0] * a[1] + t.w[1] * a[3] + t.w[2] * b[1] + t.w[3] * b[3];
-        sat[c] = from_q16((int32_t)((q + BILINEAR_ONE / 2) >> BILINEAR_BITS));
-      }
-    }
+    c = box_taps(taps, lp->box, lp->box_w, (size_t)lp->box_y * lp->box_w + lp->box_x, inner, gray, sat);
   }
   for (; c < cells; c++) {
     const idra_logpolar_tap t = taps[c];
