@@ -44,6 +44,14 @@ int main(int argc, char **argv) {
     idra_im_status_t ims[2] = {{.name = "im1", .num_categories = 3, .activation = act}, {.name = "im2"}};
     idra_status_t st = {.seq = k, .mode = 3, .num_modules = k, .modules = ims};
     save(d, "status", idra_status_t_encode(buf, 0, sizeof buf, &st), k);
+    int32_t vals[3] = {0, 65536, 32768};
+    idra_module_link_t ml = {.seq = k, .session = 7, .node = "eye", .module = k == 1 ? "im1" : "",
+                             .phase = IDRA_MODULE_LINK_T_PHASE_TRAINED, .scalar = IDRA_MODULE_LINK_T_SCALAR_FIXED,
+                             .relevant = 32768, .ontogenetic = 16384, .num_values = k == 1 ? 3 : 0, .values = vals};
+    save(d, "module_link", idra_module_link_t_encode(buf, 0, sizeof buf, &ml), k);
+    idra_node_step_t ns = {.seq = k, .node = "body", .state = IDRA_NODE_STEP_T_STATE_READY, .nodes_heard = k,
+                           .waiting_for = k == 1 ? "" : "eye"};
+    save(d, "node_step", idra_node_step_t_encode(buf, 0, sizeof buf, &ns), k);
   }
   return 0;
 }
