@@ -786,6 +786,23 @@ static int single_channel(const idra_lpspectrum *sp, const idra_image *img) {
   return img->format == IDRA_PIXEL_GRAY8 || sp->params.channel == IDRA_SPECTRUM_MIN_RGB;
 }
 
+/* The binomial 1 5 10 10 5 1 over a widened row, every other column: su
+ * outputs from 2 su + 4 inputs. One-channel rows sum in 32 bits, packed
+ * channel rows in 64. */
+static void decimate_taps32(const uint32_t *l, int32_t su, uint32_t *d) {
+  for (int32_t u = 0; u < su; u++) {
+    const uint32_t *q = l + 2 * u;
+    d[u] = q[0] + q[5] + 5 * (q[1] + q[4]) + 10 * (q[2] + q[3]);
+  }
+}
+
+static void decimate_taps64(const uint64_t *l, int32_t su, uint64_t *d) {
+  for (int32_t u = 0; u < su; u++) {
+    const uint64_t *q = l + 2 * u;
+    d[u] = q[0] + q[5] + 5 * (q[1] + q[4]) + 10 * (q[2] + q[3]);
+  }
+}
+
 /* Full-res row y (clamped into the frame) at the columns the decimation
  * needs (clamped), filtered horizontally at stride 2 into dst[0..su):
  * dst[u] is centred on x = 2u + 1/2. The filter is linear, so it runs on
@@ -811,10 +828,7 @@ static inline __attribute__((always_inline)) void decimate_row_of(const idra_lps
       int32_t x = clamp_i32(x_first + t, 0, w1);
       l[t] = rgb ? min_px(row + (size_t)x * px, is565) : row[x];
     }
-    for (int32_t u = 0; u < sp->su; u++) {
-      const uint32_t *q = l + 2 * u;
-      d[u] = q[0] + q[5] + 5 * (q[1] + q[4]) + 10 * (q[2] + q[3]);
-    }
+    decimate_taps32(l, (int32_t)sp->su, d);
     return;
   }
   uint64_t *l = sp->luma_row;
@@ -826,10 +840,7 @@ static inline __attribute__((always_inline)) void decimate_row_of(const idra_lps
     }
     l[t] = pack_px(row + (size_t)clamp_i32(x_first + t, 0, w1) * px, is565);
   }
-  for (int32_t u = 0; u < sp->su; u++) {
-    const uint64_t *q = l + 2 * u;
-    dst[u] = q[0] + q[5] + 5 * (q[1] + q[4]) + 10 * (q[2] + q[3]);
-  }
+  decimate_taps64(l, (int32_t)sp->su, dst);
 }
 
 static void decimate_row_rgb8(const idra_lpspectrum *sp, const idra_image *img, int32_t y, uint64_t *dst) {
@@ -850,10 +861,7 @@ static void decimate_row_rgb8(const idra_lpspectrum *sp, const idra_image *img, 
       int32_t x = clamp_i32(x_first + t, 0, w1);
       l[t] = rgb ? min_rgb(row + (size_t)x * 3) : row[x];
     }
-    for (int32_t u = 0; u < sp->su; u++) {
-      const uint32_t *q = l + 2 * u;
-      d[u] = q[0] + q[5] + 5 * (q[1] + q[4]) + 10 * (q[2] + q[3]);
-    }
+    decimate_taps32(l, (int32_t)sp->su, d);
     return;
   }
   uint64_t *l = sp->luma_row;
@@ -865,10 +873,7 @@ static void decimate_row_rgb8(const idra_lpspectrum *sp, const idra_image *img, 
     }
     l[t] = pack_rgb(row + (size_t)clamp_i32(x_first + t, 0, w1) * 3);
   }
-  for (int32_t u = 0; u < sp->su; u++) {
-    const uint64_t *q = l + 2 * u;
-    dst[u] = q[0] + q[5] + 5 * (q[1] + q[4]) + 10 * (q[2] + q[3]);
-  }
+  decimate_taps64(l, (int32_t)sp->su, dst);
 }
 
 /* One decimated row of an RGB8, GRAY8 or RGB565 frame (RGB8 and GRAY8 in
