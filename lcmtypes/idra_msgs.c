@@ -211,6 +211,14 @@ int idra_msg_check_status(const void *buf, size_t len, const idra_msg_limits *li
     skip(&c, 4 + 4 + 1); /* winner, its weight, fixed */
   }
   skip(&c, 3 * 4 + 1 + 2 * 8); /* behavior states, movements, pick, pick kind, counters */
+  get_string(&c);              /* node */
+  get_string(&c);              /* waiting_for */
+  skip(&c, 8);                 /* link_timeouts */
+  int32_t peers = get_len(&c, 0, c.lim->max_modules);
+  for (int32_t i = 0; i < peers && !c.err; i++) {
+    get_string(&c);
+    skip(&c, 4 + 1); /* last heard, ended */
+  }
   return end(&c);
 }
 

@@ -53,7 +53,7 @@ typedef struct idra_msg_limits {
   int32_t max_width;       /* image width in pixels (default 4096) */
   int32_t max_height;      /* image height in pixels (default 4096) */
   int32_t max_image_bytes; /* image data bytes (default 16 MiB) */
-  int32_t max_modules;     /* status modules (default 64) */
+  int32_t max_modules;     /* status modules and peers (default 64) */
   int32_t max_categories;  /* status activations per module (default 4096) */
 } idra_msg_limits;
 

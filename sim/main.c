@@ -22,7 +22,7 @@ static const char usage[] =
     "  --rate HZ           realtime sensor rate (default 10)\n"
     "  --timeout-ms MS     lockstep: republish step k after MS without its command (default 500)\n"
     "  --lcm-url URL       default " IDRA_LCM_DEFAULT_URL "\n"
-    "  --allow-network     accept ttl > 0 (packets may leave this host; never used by tests)\n"
+    "  --allow-network     accept ttl > 0 (packets may leave this host; tests: only on their private bridge)\n"
     "  --prefix P          channel prefix (default IDRA_)\n"
     "  --snapshot DIR      write the camera frames as DIR/frame_NNNNNN.png; with no controller\n"
     "                      the steps advance on their own after the first timeout\n"

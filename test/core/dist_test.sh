@@ -126,6 +126,32 @@ else
   echo "FAIL: the stopped node eye (body exit $rc):"; tail -5 "$tmp/dead.body.txt"; fail=1
 fi
 
+# Asynchronous mode ([net] link_mode = async): nobody waits. The phylogenetic node stops after 300 of
+# the log's steps (without saying its log ended); eye, which reads the camera too, goes on over the whole
+# log on the last phylogenetic value it had (in sync mode it would wait at step 300, as body does above),
+# and body, which steps on eye's links, exits once it has stepped the log's last step (it may skip
+# steps: it takes the newest).
+asy=(--robot "$robot" --net config/nets/exp1.ini --set net.seed=0 --set module:im1.train_samples=500
+     --set net.link_mode=async --set module:im1.node=eye --set phylogenetic.node=instinct
+     --set behavior:gaze.node=body --link-url "$url" --replay "$tmp/e1/seed0/run.lcmlog")
+timeout 60 "$core" "${asy[@]}" --node body --out "$tmp/async.body.lcmlog" > "$tmp/async.body.txt" 2>&1 & body=$!
+timeout 60 "$core" "${asy[@]}" --node eye --out "$tmp/async.eye.lcmlog" > "$tmp/async.eye.txt" 2>&1 & eye=$!
+"$core" "${asy[@]}" --node instinct --steps 300 --out "$tmp/async.instinct.lcmlog" > "$tmp/async.instinct.txt" 2>&1
+rc=$?
+wait $eye || rc=1
+wait $body || rc=1
+want=$(grep -o '^idra-core: [0-9]* steps' "$tmp/exp1.1nodes.all.txt" | head -1) # the one-node replay's
+phylo_in=$(grep -o "node eye: [0-9]* link messages sent, [0-9]* accepted" "$tmp/async.eye.txt" | grep -o '[0-9]* accepted' | awk '{print $1}')
+body_steps=$(grep -o '^idra-core: [0-9]* steps' "$tmp/async.body.txt" | awk '{print $2}')
+if [ $rc -eq 0 ] && [ -n "$want" ] && grep -q "^$want" "$tmp/async.eye.txt" && [ -n "$phylo_in" ] &&
+   [ "$phylo_in" -le 300 ] && ! grep -q "has waited" "$tmp/async.eye.txt" "$tmp/async.body.txt" &&
+   [ "${body_steps:-0}" -gt 300 ]; then
+  echo "ok: async: eye ran the whole log ($want) on $phylo_in phylogenetic values from the node that stopped at 300; body stepped $body_steps"
+else
+  echo "FAIL: async with a dead node (exit $rc; reference: $want; eye took $phylo_in phylogenetic values):"
+  tail -n 4 "$tmp"/async.*.txt; fail=1
+fi
+
 # experiment 2: a session of idra-run from scratch (training on fewer samples, then running), all channels logged
 e2=(--set module:im1.train_samples=1100 --set module:im2.train_samples=300 --set module:im3.train_samples=300
     --set behavior:right_arm.train_samples=300)

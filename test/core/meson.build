@@ -33,14 +33,17 @@ endforeach
 #   processes, links over udpm in the test's own namespace) replays an experiment-1 and an
 #   experiment-2 log with the single process's commands, and a stopped node is reported
 #   (~20-60 s natively); dist_live: experiment 1 on two nodes with idra-sim in lockstep
-#   gives idra-run's commands (~15 s). Suite dist_e2e: native only (scripts/test.sh leaves
-#   it out of the sanitized run, whose time is tight).
+#   gives idra-run's commands (~15 s); dist_bridge: the same on three nodes, each in its own
+#   network namespace on a private bridge with ttl=1, the same metrics (~15 s). Suite
+#   dist_e2e: native only (scripts/test.sh leaves it out of the sanitized run, whose time
+#   is tight).
 if get_option('sim')
   foreach t : [
       ['runner_same_exp1', 'runner_test.sh', 300, [], ['exp1']],
       ['runner_same_exp2', 'runner_test.sh', 300, ['exp2_e2e'], ['exp2']],
       ['dist_same_commands', 'dist_test.sh', 300, ['dist_e2e'], []],
       ['dist_live', 'dist_live_test.sh', 300, ['dist_e2e'], []],
+      ['dist_bridge', 'dist_bridge_test.sh', 300, ['dist_e2e'], []],
       ['idra_core_daemon', 'daemon_test.sh', 300, [], []],
       ['experiment1_short', 'exp1_short_test.sh', 300, [], []],
       ['experiment2_short', 'exp2_short_test.sh', 400, ['exp2_e2e'], []],

@@ -42,7 +42,9 @@ int main(int argc, char **argv) {
     save(d, "sim_truth", idra_sim_truth_t_encode(buf, 0, sizeof buf, &tr), k);
     float act[3] = {0.1f, 0.2f, 0.3f};
     idra_im_status_t ims[2] = {{.name = "im1", .num_categories = 3, .activation = act}, {.name = "im2"}};
-    idra_status_t st = {.seq = k, .mode = 3, .num_modules = k, .modules = ims};
+    idra_peer_status_t peers[2] = {{.name = "eye", .last_heard_s = 0.5f}, {.name = "arm", .last_heard_s = -1}};
+    idra_status_t st = {.seq = k, .mode = 3, .num_modules = k, .modules = ims, .node = k == 1 ? "" : "body",
+                        .waiting_for = "", .num_peers = k == 1 ? 0 : 2, .peers = peers};
     save(d, "status", idra_status_t_encode(buf, 0, sizeof buf, &st), k);
     int32_t vals[3] = {0, 65536, 32768};
     idra_module_link_t ml = {.seq = k, .session = 7, .node = "eye", .module = k == 1 ? "im1" : "",

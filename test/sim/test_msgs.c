@@ -124,14 +124,27 @@ static void test_other_types(void **state) {
 
   float act[3] = {0.1f, 0.5f, 1.0f};
   idra_im_status_t ims[2] = {{.name = "im1", .num_categories = 3, .activation = act}, {.name = "im2"}};
-  idra_status_t st = {.mode = IDRA_STATUS_T_MODE_RUN, .num_modules = 2, .modules = ims, .behavior_pick = -1};
+  idra_peer_status_t peers[2] = {{.name = "eye", .last_heard_s = 0.25f}, {.name = "arm", .last_heard_s = -1, .ended = 1}};
+  idra_status_t st = {.mode = IDRA_STATUS_T_MODE_RUN, .num_modules = 2, .modules = ims, .behavior_pick = -1,
+                      .node = "body", .waiting_for = "[module im1] of node eye", .link_timeouts = 3,
+                      .num_peers = 2, .peers = peers};
   n = idra_status_t_encode(buf, 0, sizeof buf, &st);
   idra_status_t sd2;
   assert_int_equal(idra_msg_decode_status(buf, (size_t)n, NULL, &sd2), IDRA_MSG_OK);
   assert_int_equal(sd2.modules[0].num_categories, 3);
+  assert_string_equal(sd2.waiting_for, "[module im1] of node eye");
+  assert_int_equal(sd2.num_peers, 2);
+  assert_string_equal(sd2.peers[1].name, "arm");
+  assert_true(sd2.peers[1].ended && sd2.peers[0].last_heard_s == 0.25f);
   idra_status_t_decode_cleanup(&sd2);
+  assert_int_equal(idra_msg_check_status(buf, (size_t)n - 1, NULL), IDRA_MSG_ETRUNCATED);
   idra_msg_limits lim = idra_msg_default_limits();
   lim.max_categories = 2;
+  assert_int_equal(idra_msg_check_status(buf, (size_t)n, &lim), IDRA_MSG_ELENGTH);
+  lim = idra_msg_default_limits();
+  lim.max_modules = 1; /* the peers' count has the modules' bound */
+  st.num_modules = 1;
+  n = idra_status_t_encode(buf, 0, sizeof buf, &st);
   assert_int_equal(idra_msg_check_status(buf, (size_t)n, &lim), IDRA_MSG_ELENGTH);
 
   idra_msg_counters c = {0};

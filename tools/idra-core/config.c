@@ -25,6 +25,7 @@ static void robot_defaults(void *p) {
   r->seq_resync = 16;
 }
 static const key_name bool_names[] = {{"false", 0}, {"true", 1}, {NULL, 0}};
+static const key_name link_mode_names[] = {{"sync", CFG_LINKS_SYNC}, {"async", CFG_LINKS_ASYNC}, {NULL, 0}};
 #define RB(f) KEY_FIELD(cfg_robot, f)
 static const key_def robot_rows[] = {
     {"name", RB(name), KEY_CHARS, 0, 0, NULL, 0, 0, NULL, "the robot's name", NULL},
@@ -115,6 +116,10 @@ static const key_def net_rows[] = {
     {"arena_mb", NT(arena_mb), KEY_REAL, 0.001, 65536, NULL, 0, 0, NULL, "most memory the agent may take, MB", NULL},
     {"link_timeout_ms", NT(link_timeout_ms), KEY_U32, 10, 3600000, NULL, 0, 0, NULL,
      "a node of a placed net reports a link message it waits for, or a node it has not heard from, after this, ms",
+     NULL},
+    {"link_mode", NT(link_mode), KEY_ENUM, 0, 0, link_mode_names, 0, 0, NULL,
+     "a placed node steps when the links of its step are in (sync: the single process's bits) or on the newest it has "
+     "(async: never waits)",
      NULL},
 };
 static const key_table net_keys = KEY_TABLE("net", "the net", net_rows, cfg_net, net_defaults, NULL, 0);
@@ -832,7 +837,7 @@ static void append(char **buf, size_t *len, size_t *cap, const char *s) {
  * left out of the configuration hash, so that every node of a placed net,
  * and the single process, load one another's saved states. */
 static int placement_key(const ini_section *s, const char *key) {
-  if (!strcmp(s->kind, "net")) return !strcmp(key, "link_timeout_ms");
+  if (!strcmp(s->kind, "net")) return !strcmp(key, "link_timeout_ms") || !strcmp(key, "link_mode");
   return !strcmp(key, "node") && (!strcmp(s->kind, "module") || !strcmp(s->kind, "phylogenetic") || !strcmp(s->kind, "behavior"));
 }
 

@@ -168,6 +168,12 @@ typedef struct cfg_net_behavior {
   char node[CFG_NAME_MAX];         /* the node it runs on ("": not placed) */
 } cfg_net_behavior;
 
+/* How the nodes of a placed net use their link messages (core_node.h). */
+typedef enum cfg_link_mode {
+  CFG_LINKS_SYNC = 0,  /* a step waits for the links of its seq */
+  CFG_LINKS_ASYNC = 1, /* a step takes the newest link message of each source, never waits */
+} cfg_link_mode;
+
 /* Where the parts of a net run (placement.c): resolved from the node keys
  * of [module], [phylogenetic] and [behavior] sections. */
 typedef struct cfg_placement {
@@ -188,6 +194,7 @@ typedef struct cfg_net {
   uint32_t save_every;             /* steps between periodic saves, 0 = only at the end of training and on signals */
   double arena_mb;                 /* most memory the agent may take */
   uint32_t link_timeout_ms;        /* a placed node reports a link or a node silent this long (core_node.h) */
+  cfg_link_mode link_mode;         /* [net] link_mode */
   idra_agent_desc agent;           /* the agent-wide keys ([net] hebbian) */
   const char *hebbian_from;        /* where the Hebbian source came from: NULL = the file, else a preset's name */
   const char *instincts_text;

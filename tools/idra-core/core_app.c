@@ -155,6 +155,12 @@ static void publish_status(core_app *a, const engine_output *out, int64_t utime,
   const core_node *nd = &a->node; /* link messages count as sensor messages do */
   st.dropped_messages = (int64_t)a->counters.dropped + nd->links_malformed + nd->links_foreign + nd->links_ahead;
   st.stale_messages = a->stale + a->incomplete + nd->links_stale;
+  char waiting[160];
+  idra_peer_status_t peers[CFG_MAX_NODES];
+  st.node = (char *)(a->opt.node ? a->opt.node : "");
+  st.waiting_for = waiting;
+  st.peers = peers;
+  st.num_peers = core_node_peers(a, peers, waiting, sizeof waiting, &st.link_timeouts);
   int len = idra_status_t_encoded_size(&st);
   uint8_t *buf = xmalloc((size_t)len);
   idra_status_t_encode(buf, 0, len, &st);

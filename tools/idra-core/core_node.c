@@ -35,6 +35,7 @@ int core_node_prepare(core_app *a) {
   core_node *n = &a->node;
   const cfg_net *net = &a->cfg.net;
   n->index = -1;
+  n->mode = net->link_mode;
   if (!a->opt.node) return 0;
   n->index = placement_node(net, a->opt.node);
   if (n->index < 0) return fprintf(stderr, "idra-core: --node %s: not a node of the net\n", a->opt.node), 2;
@@ -97,8 +98,12 @@ static void publish_link(core_app *a, int source, const idra_s *values, uint32_t
     n->links_sent++, n->link_bytes_sent += idra_module_link_t_encoded_size(&m);
 }
 
-/* The buffered message of source s for the step in progress, or NULL. */
+static int async_links(const core_node *n) { return n->mode == CFG_LINKS_ASYNC; }
+
+/* The buffered message of source s for the step in progress (async: the
+ * newest one, kept in slot 0), or NULL. */
 static node_slot *slot_of_step(core_node *n, int s) {
+  if (async_links(n)) return n->slots[s][0].full ? &n->slots[s][0] : NULL;
   node_slot *x = &n->slots[s][((n->seq % NODE_WINDOW) + NODE_WINDOW) % NODE_WINDOW];
   return x->full && x->seq == n->seq && x->session == n->session ? x : NULL;
 }
@@ -218,9 +223,18 @@ static void finish(core_app *a) {
 }
 
 /* The earliest buffered step after the last one finished (a node that reads
- * no sensor steps on its links); 0 when there is none. */
+ * no sensor steps on its links; async: the newest message not stepped on,
+ * once per seq whichever source brings it first); 0 when there is none. */
 static int next_linked_step(core_node *n, int64_t *seq, int64_t *session, int64_t *utime) {
   int found = 0;
+  if (async_links(n)) {
+    for (int s = 0; s < NODE_SOURCES; s++) {
+      const node_slot *x = &n->slots[s][0];
+      if (!n->remote[s] || !x->full || (n->stepped && x->session == n->last_session && x->seq <= n->last_seq)) continue;
+      if (!found || x->seq > *seq) *seq = x->seq, *session = x->session, *utime = x->utime, found = 1;
+    }
+    return found;
+  }
   for (int s = 0; s < NODE_SOURCES; s++)
     for (int w = 0; n->remote[s] && w < NODE_WINDOW; w++) {
       const node_slot *x = &n->slots[s][w];
@@ -249,12 +263,13 @@ static void advance(core_app *a) {
     }
     if (n->remote[NODE_PHYLO] && !n->phylo_in) {
       node_slot *x = slot_of_step(n, NODE_PHYLO);
-      if (!x) {
+      if (!x && !async_links(n)) {
         wait_for(n, NODE_PHYLO);
         return;
       }
-      idra_agent_phylogenetic_set(&a->eng.ag, x->relevant);
-      x->full = 0, n->phylo_in = 1;
+      if (x) idra_agent_phylogenetic_set(&a->eng.ag, x->relevant);
+      if (x && !async_links(n)) x->full = 0; /* async keeps the newest for the next steps */
+      n->phylo_in = 1;
     }
     while (n->next < net->n_modules) {
       const uint32_t i = net->order[n->next];
@@ -268,13 +283,15 @@ static void advance(core_app *a) {
         publish_link(a, (int)i, im->activations, n->len[i], im->relevant, im->ontogenetic_signal, im->phase);
       } else {
         node_slot *x = slot_of_step(n, (int)i);
-        if (!x) {
+        if (!x && !async_links(n)) {
           wait_for(n, (int)i);
           return;
         }
-        int rc = idra_agent_link_set(&a->eng.ag, i, x->values, n->len[i], x->relevant, x->ontogenetic, x->phase);
-        x->full = 0;
-        if (rc != IDRA_OK) n->links_foreign++; /* checked on arrival: not reached */
+        if (x) { /* async, nothing heard yet: the module's values stay the net's initial ones */
+          int rc = idra_agent_link_set(&a->eng.ag, i, x->values, n->len[i], x->relevant, x->ontogenetic, x->phase);
+          if (!async_links(n)) x->full = 0;
+          if (rc != IDRA_OK) n->links_foreign++; /* checked on arrival: not reached */
+        }
       }
       n->next++;
     }
@@ -312,6 +329,15 @@ void core_node_begin(core_app *a, core_pending *p) {
   advance(a);
 }
 
+/* Keeps message m in slot x. */
+static void store_link(node_slot *x, const idra_module_link_t *m) {
+  x->full = 1, x->seq = m->seq, x->session = m->session, x->utime = m->utime;
+  x->phase = (idra_im_phase)m->phase;
+  x->relevant = scalar_of(m->relevant);
+  x->ontogenetic = scalar_of(m->ontogenetic);
+  for (int32_t k = 0; k < m->num_values; k++) x->values[k] = scalar_of(m->values[k]);
+}
+
 static void on_link(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
   const node_sub *ctx = user;
   core_app *a = ctx->app;
@@ -330,6 +356,11 @@ static void on_link(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
   const int same = n->stepped && session == n->last_session;
   if (!ok) {
     n->links_foreign++;
+  } else if (async_links(n)) {
+    /* the newest of each source; an older one or a repeat of it is stale */
+    node_slot *x = &n->slots[s][0];
+    if (x->full && x->session == session && seq <= x->seq) n->links_stale++;
+    else store_link(x, &m), n->links_accepted++;
   } else if (same && seq <= n->last_seq) {
     n->links_stale++;
   } else if (same && seq > n->last_seq + NODE_WINDOW) {
@@ -339,11 +370,7 @@ static void on_link(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
     if (x->full && x->seq == seq && x->session == session) {
       n->links_stale++; /* a repeat */
     } else {
-      x->full = 1, x->seq = seq, x->session = session, x->utime = m.utime;
-      x->phase = (idra_im_phase)m.phase;
-      x->relevant = scalar_of(m.relevant);
-      x->ontogenetic = scalar_of(m.ontogenetic);
-      for (int32_t k = 0; k < m.num_values; k++) x->values[k] = scalar_of(m.values[k]);
+      store_link(x, &m);
       n->links_accepted++;
     }
   }
@@ -381,12 +408,29 @@ int core_node_busy(const core_app *a) { return a->node.active; }
 
 int core_node_others_done(const core_app *a) {
   const core_node *n = &a->node;
-  if (!n->stepped) return 1;
+  if (!n->stepped || async_links(n)) return 1; /* async: nobody waits for anybody */
   for (int k = 0; k < a->cfg.net.placement.n_nodes; k++)
     if (k != n->index && n->last_seq - n->first_seq >= NODE_REPLAY_LEAD &&
         !(n->done_seen[k] && n->done_session[k] == n->last_session && n->done_seq[k] >= n->last_seq - NODE_REPLAY_LEAD))
       return 0;
   return 1;
+}
+
+int core_node_peers(const core_app *a, idra_peer_status_t *peers, char *waiting, size_t size, int64_t *link_timeouts) {
+  const core_node *n = &a->node;
+  waiting[0] = '\0';
+  *link_timeouts = n->link_timeouts;
+  if (n->index < 0) return 0;
+  if (n->active && n->waiting_source >= 0) source_name(a, n->waiting_source, waiting, size);
+  int k = 0;
+  for (int d = 0; d < a->cfg.net.placement.n_nodes; d++) {
+    if (d == n->index) continue;
+    peers[k].name = (char *)a->cfg.net.placement.nodes[d];
+    peers[k].last_heard_s = n->heard[d] ? (float)(ms_since(&n->heard_at[d]) / 1e3) : -1.0f;
+    peers[k].ended = (int8_t)n->ended[d];
+    k++;
+  }
+  return k;
 }
 
 void core_node_summary(const core_app *a) {

@@ -11,13 +11,21 @@
  * phylogenetic signal if it does not compute it): their phases tell it, as
  * in one process, when the whole net is trained.
  *
- * Synchronous mode (the only one so far): a node steps seq S when its
+ * Synchronous mode ([net] link_mode = sync, the default): a node steps seq S when its
  * sensor set of S is complete (a node that reads no sensor: when a link
  * message of a new S arrives), then walks the evaluation order: a remote
  * module's values of S are written in before any later module steps, a
  * local module steps and is published at once; it waits where a link of S
  * has not arrived. Feedback links read the values of S - 1 the net kept.
  * The commands are then the bits of one process (test/core/dist_test.sh).
+ *
+ * Asynchronous mode (link_mode = async, the thesis's §6.2.4 "totally
+ * asynchronous"): a node keeps only the newest message of each source and
+ * steps at its own rate, never waiting: a sensor node on each sensor set, a
+ * node that reads no sensor once for each new seq any of its sources
+ * brings. A remote module's values are the newest the node has (none yet:
+ * the net's initial ones), feedback links the net's last ones. A dead
+ * node's values stay as they last were; the others go on.
  *
  * Link messages are buffered NODE_WINDOW steps ahead; a message of a step
  * already taken is stale, one beyond the window, of another scalar build,
@@ -38,6 +46,7 @@
 
 #include "config.h"
 #include "idra/net.h"
+#include "lcmtypes/idra_status_t.h"
 
 #define NODE_WINDOW 64                        /* steps ahead a node holds link messages for */
 #define NODE_REPLAY_LEAD 16                   /* --replay: steps a node may run ahead of the slowest other node */
@@ -64,6 +73,7 @@ typedef struct node_sub {
 
 typedef struct core_node {
   int index;                                  /* this node in the placement; -1: not placed (one process) */
+  cfg_link_mode mode;                         /* [net] link_mode */
   lcm_t *lcm;                                 /* the links' transport (borrowed) */
   int remote[NODE_SOURCES];                   /* 1: a source this node receives */
   uint32_t len[NODE_SOURCES];                 /* its values per message */
@@ -114,7 +124,8 @@ void core_node_begin(struct core_app *a, struct core_pending *p);
 int core_node_busy(const struct core_app *a);
 /* 1 when every other node has finished the step NODE_REPLAY_LEAD before the
  * last one this node finished (--replay reads the next sensor set only then:
- * the nodes pipeline their steps, none runs past the others' window). */
+ * the nodes pipeline their steps, none runs past the others' window);
+ * always 1 in asynchronous mode. */
 int core_node_others_done(const struct core_app *a);
 /* Says READY (call it every 100 ms from the loop) until every other node
  * said it heard all, then every link_timeout_ms / 4 (it is alive): 1 when
@@ -128,6 +139,12 @@ void core_node_end(struct core_app *a);
 /* 1 when a node that reads no sensor has finished the step a sensor node
  * ended at (a replay is over for it). */
 int core_node_all_ended(const struct core_app *a);
+/* What the status says of the placed net: the other nodes as last heard
+ * (peers, CFG_MAX_NODES at most; names borrowed from the configuration),
+ * what the step in progress waits for ("" for nothing) and the link
+ * timeouts. Returns the number of peers (0 for one process). */
+int core_node_peers(const struct core_app *a, idra_peer_status_t *peers, char *waiting, size_t size,
+                    int64_t *link_timeouts);
 /* The counts at exit, one line. */
 void core_node_summary(const struct core_app *a);
 /* The counts as one JSON object (idra-core --stats FILE): steps, link

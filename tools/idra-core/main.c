@@ -35,7 +35,7 @@ static const char usage[] =
     "                      trained), train-motor (stop once the motor clusters are built), run, or random\n"
     "                      (the random-movement baseline: a trained state, random movements, nothing saved)\n"
     "  --lcm-url URL       default: the robot file's lcm_url (" IDRA_LCM_DEFAULT_URL ")\n"
-    "  --allow-network     accept ttl > 0 (never used by tests)\n"
+    "  --allow-network     accept ttl > 0 (tests use it only on their private bridge: dist_bridge_test.sh)\n"
     "  --steps N           exit (saving) after N agent steps in this session (default: until SIGINT/SIGTERM)\n"
     "  --seed S            the net's seed (same as --set net.seed=S)\n"
     "  --replay LOG        read sensor messages from an LCM log as fast as possible (no network; with --node\n"

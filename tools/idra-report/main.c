@@ -131,15 +131,18 @@ static int cmd_count(const char *path, const char *channel) {
 }
 
 /* Reads one log into per-step records; the signals are those of the net's
- * module `module` (the one driving the behavior). Returns 0, or -1 with a
- * reason on stderr. */
-static int read_log(const char *path, const char *prefix, int module, steps *out) {
+ * module `module` (the one driving the behavior), from the status of the
+ * process that runs it: PREFIXSTATUS, or PREFIXSTATUS_NODE for a placed net.
+ * Returns 0, or -1 with a reason on stderr. */
+static int read_log(const char *path, const char *prefix, const cfg_all *cfg, int module, steps *out) {
   lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
   if (!log) return fprintf(stderr, "idra-report: cannot read %s\n", path), -1;
   char c_js[96], c_truth[96], c_status[96];
   snprintf(c_js, sizeof c_js, "%sJOINT_STATE", prefix);
   snprintf(c_truth, sizeof c_truth, "%sSIM_TRUTH", prefix);
-  snprintf(c_status, sizeof c_status, "%sSTATUS", prefix);
+  const cfg_placement *pl = &cfg->net.placement;
+  if (pl->n_nodes > 0 && pl->module_node[module] >= 0) snprintf(c_status, sizeof c_status, "%sSTATUS_%s", prefix, pl->nodes[pl->module_node[module]]);
+  else snprintf(c_status, sizeof c_status, "%sSTATUS", prefix);
   idra_msg_limits lim = idra_msg_default_limits();
   lcm_eventlog_event_t *ev;
   long bad = 0;
@@ -450,7 +453,7 @@ static int cmd_exp1(int argc, char **argv) {
     const cfg_robot_behavior *gaze = &cfg.robot.behaviors[cfg.net.behaviors[gb].robot_behavior];
     int module = cfg.net.behaviors[gb].signal_module;
     steps st = {0};
-    if (read_log(a.logs[li][0], a.prefix, module, &st)) {
+    if (read_log(a.logs[li][0], a.prefix, &cfg, module, &st)) {
       fprintf(stderr, "idra-report: seed %ld left out\n", a.seeds[li]);
       refused++;
       free(st.v);
@@ -598,7 +601,7 @@ static int cmd_exp2(int argc, char **argv) {
     int db = first_behavior(&cfg, PARAM_BEHAVIOR_DYNAMIC);
     int module = db >= 0 ? cfg.net.behaviors[db].signal_module : cfg.net.output;
     steps st[2] = {{0}, {0}};
-    if (read_log(a.logs[li][0], a.prefix, module, &st[0]) || read_log(a.logs[li][1], a.prefix, module, &st[1])) {
+    if (read_log(a.logs[li][0], a.prefix, &cfg, module, &st[0]) || read_log(a.logs[li][1], a.prefix, &cfg, module, &st[1])) {
       fprintf(stderr, "idra-report: seed %ld left out\n", a.seeds[li]);
       refused++;
       free(st[0].v), free(st[1].v);

@@ -33,12 +33,14 @@
 namespace {
 
 const char kUsage[] =
-    "usage: idra-view [--lcm-url URL | --log LOG] [--robot R.ini --net N.ini [--set S.K=V]...] [--prefix P]\n"
+    "usage: idra-view [--lcm-url URL | --log LOG] [--robot R.ini --net N.ini [--set S.K=V]...] [--prefix P] [--node N]\n"
     "                 [--at SEQ] [--paused] [--speed X] [--headless --out DIR [--every N] [--video OUT.avi]]\n"
     "  --lcm-url URL   live: the LCM group to watch (default " IDRA_LCM_DEFAULT_URL "; ttl > 0 refused)\n"
     "  --log LOG       an LCM event log (lcm-logger's, idra-run's or merged per-process logs)\n"
     "  --robot, --net  the configuration: channel prefix and the filter the first module reads\n"
     "                  (default: prefix IDRA_, log-polar gray with the library's default geometry)\n"
+    "  --node NAME     a placed net: show node NAME's status (<prefix>STATUS_NAME: its modules, whom it\n"
+    "                  waits for, when it last heard the other nodes)\n"
     "  --at SEQ        start at the first step >= SEQ (paused with --paused; headless: that frame)\n"
     "  --speed X       log replay speed, x real time (default 1; 0 = as fast as drawing goes)\n"
     "  --headless      no window: write DIR/frame_SEQ.png every N steps (--every, default 100)\n"
@@ -46,7 +48,7 @@ const char kUsage[] =
     "keys: space pause, n next step, + / - speed, ] / [ seek 10 s, 0 restart, q or Esc quit\n";
 
 struct Options {
-  std::string url = IDRA_LCM_DEFAULT_URL, log, robot, net, prefix = "IDRA_", out, video;
+  std::string url = IDRA_LCM_DEFAULT_URL, log, robot, net, prefix = "IDRA_", out, video, node;
   std::vector<const char *> sets;
   std::set<long long> at;
   bool headless = false, paused = false, prefix_given = false;
@@ -62,6 +64,7 @@ int parse(int argc, char **argv, Options &o) {
                                     {"speed", required_argument, 0, 's'},   {"headless", no_argument, 0, 'H'},
                                     {"out", required_argument, 0, 'o'},     {"every", required_argument, 0, 'e'},
                                     {"video", required_argument, 0, 'v'},   {"help", no_argument, 0, 'h'},
+                                    {"node", required_argument, 0, 'N'},
                                     {0, 0, 0, 0}};
   int c;
   char *end;
@@ -80,6 +83,7 @@ int parse(int argc, char **argv, Options &o) {
     case 'o': o.out = optarg; break;
     case 'e': o.every = strtol(optarg, &end, 10); if (*end || o.every < 1) return fprintf(stderr, "idra-view: --every '%s'\n", optarg), 2; break;
     case 'v': o.video = optarg; break;
+    case 'N': o.node = optarg; if (o.node.empty() || o.node.size() > 31) return fprintf(stderr, "idra-view: --node '%s'\n", optarg), 2; break;
     case 'h': fputs(kUsage, stdout); exit(0);
     default: fputs(kUsage, stderr); return 2;
     }
@@ -340,6 +344,7 @@ int main(int argc, char **argv) {
     return fprintf(stderr, "idra-view: cannot create %s: %s\n", o.out.c_str(), strerror(errno)), 1;
   static view_model m;
   if (view_model_init(&m, prefix, &spec)) return fprintf(stderr, "idra-view: out of memory\n"), 1;
+  if (!o.node.empty()) view_model_watch_node(&m, o.node.c_str());
   int rc = o.log.empty() ? run_live(o, m) : run_log(o, m);
   view_model_free(&m);
   return rc;

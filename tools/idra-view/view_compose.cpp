@@ -169,6 +169,17 @@ const char *mode_name(int mode) {
   return mode == 1 ? "train-net" : mode == 2 ? "train-motor" : mode == 3 ? "run" : "-";
 }
 
+// A node of a placed net: whom it waits for and when it last heard the others.
+void node_line(cv::Mat &c, const view_model &m) {
+  std::string line = fmt("node %s  |  %s  |", m.node, m.waiting_for[0] ? fmt("waiting for %s", m.waiting_for).c_str() : "not waiting");
+  for (int k = 0; k < m.n_peers; k++)
+    line += m.peer_heard_s[k] < 0 ? fmt("  %s never heard", m.peer_name[k])
+            : m.peer_ended[k]     ? fmt("  %s ended", m.peer_name[k])
+                                  : fmt("  %s heard %.1f s ago", m.peer_name[k], m.peer_heard_s[k]);
+  line += fmt("  |  %lld link timeouts", m.link_timeouts);
+  text(c, line, {10, 426}, 0.42, m.waiting_for[0] ? kRelevant : kDim);
+}
+
 } // namespace
 
 cv::Point wall_pixel(double x, double y) {
@@ -186,6 +197,7 @@ void compose(const view_model &m, const Footer &f, cv::Mat &canvas) {
            f.source.c_str(), mode_name(m.mode), 100.0 * m.progress, (long long)m.seq, (long long)m.session, m.events,
            m.undecodable, m.dropped_frames, m.dropped_messages, m.stale_messages, f.paused ? "paused " : "", f.speed),
        {10, 18}, 0.42);
+  if (m.node[0]) node_line(canvas, m);
   camera(canvas, m);
   filter(canvas, m);
   wall(canvas, m);

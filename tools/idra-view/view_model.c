@@ -9,9 +9,14 @@
 int view_model_init(view_model *m, const char *prefix, const view_filter_spec *filter) {
   memset(m, 0, sizeof *m);
   snprintf(m->prefix, sizeof m->prefix, "%s", prefix);
+  snprintf(m->status_channel, sizeof m->status_channel, "STATUS");
   m->filter.spec = *filter;
   m->rgb = malloc(VIEW_MAX_PIXELS * 3);
   return m->rgb ? 0 : -1;
+}
+
+void view_model_watch_node(view_model *m, const char *name) {
+  snprintf(m->status_channel, sizeof m->status_channel, "STATUS_%s", name);
 }
 
 void view_model_free(view_model *m) {
@@ -84,6 +89,14 @@ static void take_status(view_model *m, const idra_status_t *s) {
   }
   m->states = s->behavior_states, m->movements = s->behavior_movements;
   m->dropped_messages = s->dropped_messages, m->stale_messages = s->stale_messages;
+  snprintf(m->node, sizeof m->node, "%s", s->node);
+  snprintf(m->waiting_for, sizeof m->waiting_for, "%s", s->waiting_for);
+  m->link_timeouts = s->link_timeouts;
+  m->n_peers = s->num_peers < VIEW_PEERS ? s->num_peers : VIEW_PEERS;
+  for (int k = 0; k < m->n_peers; k++) {
+    snprintf(m->peer_name[k], sizeof m->peer_name[k], "%s", s->peers[k].name);
+    m->peer_heard_s[k] = s->peers[k].last_heard_s, m->peer_ended[k] = s->peers[k].ended;
+  }
   const view_module *out = m->n_modules ? &m->modules[m->n_modules - 1] : NULL;
   int h = m->history_head;
   m->history[0][h] = out ? out->phylogenetic : 0;
@@ -116,7 +129,7 @@ int view_model_event(view_model *m, const char *channel, const void *data, size_
     if (idra_msg_decode_sim_truth(data, len, &lim, &x) != IDRA_MSG_OK) return m->undecodable++, 0;
     take_truth(m, &x);
     idra_sim_truth_t_decode_cleanup(&x);
-  } else if (!strcmp(name, "STATUS")) {
+  } else if (!strcmp(name, m->status_channel)) {
     idra_status_t x;
     if (idra_msg_decode_status(data, len, &lim, &x) != IDRA_MSG_OK) return m->undecodable++, 0;
     take_status(m, &x);

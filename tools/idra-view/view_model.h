@@ -19,6 +19,7 @@ extern "C" {
 #define VIEW_HISTORY 300   /* steps of strip chart and pick mix */
 #define VIEW_TOP 5         /* activations shown per module */
 #define VIEW_MODULES 16
+#define VIEW_PEERS 16      /* other nodes of a placed net shown */
 #define VIEW_MAX_PIXELS (1024 * 768)
 
 typedef struct view_module {
@@ -65,6 +66,14 @@ typedef struct view_model {
   int history_n, history_head;
   int states, movements;
   long long dropped_messages, stale_messages;
+  /* a node of a placed net (view_model_watch_node): "" for one process */
+  char status_channel[72];        /* after the prefix: STATUS or STATUS_<node> */
+  char node[32], waiting_for[160];
+  long long link_timeouts;
+  int n_peers;
+  char peer_name[VIEW_PEERS][32];
+  float peer_heard_s[VIEW_PEERS]; /* -1: never heard */
+  int peer_ended[VIEW_PEERS];
   /* the viewer's own counters */
   long long events, undecodable, dropped_frames;
 } view_model;
@@ -73,6 +82,9 @@ typedef struct view_model {
  * of the frame to show (view_filter.h). 0, or -1 out of memory. */
 int view_model_init(view_model *m, const char *prefix, const view_filter_spec *filter);
 void view_model_free(view_model *m);
+/* Watch the status of node NAME of a placed net (<prefix>STATUS_NAME)
+ * instead of the single process's <prefix>STATUS. */
+void view_model_watch_node(view_model *m, const char *name);
 
 /* Takes one message; messages of other channels are ignored. Returns 1 if
  * it was a status (a step is complete: a frame to draw), else 0. */
