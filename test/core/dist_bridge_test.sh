@@ -130,4 +130,20 @@ if [ -n "$one" ] && [ "$one" = "$three" ]; then
 else
   printf 'FAIL: metrics differ:\n  one process: %s\n  three hosts: %s\n' "$one" "$three"; tail -3 "$tmp"/m.*.txt; fail=1
 fi
+
+# idra-view --node eye draws the session from eye's status (its modules, its waits and peers); without
+# --node it finds no single-process status in the placed net's log.
+view=$build/tools/idra-view/idra-view
+if [ -x "$view" ]; then
+  at=$((steps / 2))
+  "$view" --log "$tmp/three.lcmlog" "${rnet[@]}" "${place[@]}" --node eye --headless --out "$tmp" --at $at \
+    > "$tmp/view.txt" 2>&1
+  "$view" --log "$tmp/three.lcmlog" "${rnet[@]}" "${place[@]}" --headless --out "$tmp" --at $at > "$tmp/view0.txt" 2>&1
+  if grep -q "^idra-view: $steps steps drawn, 1 frames written" "$tmp/view.txt" &&
+     grep -q "^idra-view: 0 steps drawn" "$tmp/view0.txt"; then
+    echo "ok: idra-view --node eye: $(cat "$tmp/view.txt")"
+  else
+    echo "FAIL: idra-view --node eye:"; cat "$tmp/view.txt" "$tmp/view0.txt"; fail=1
+  fi
+fi
 exit $fail

@@ -60,4 +60,31 @@ else
 fi
 grep -q " 0 malformed, 0 stale, 0 beyond the window, 0 foreign" "$tmp/body.txt" &&
   echo "ok: body dropped no link message" || { echo "FAIL: body dropped link messages:"; grep "link messages" "$tmp/body.txt"; fail=1; }
+
+# A node that stops and restarts: body runs 150 steps and exits (saving its part of the state), then a
+# new body loads that state. The simulator, which got no command for step 150, sends it again; eye
+# answers the repeat with that step's link messages again (it does not learn it twice), and the new body
+# steps it: the session goes on, and its commands are still the single process's byte for byte.
+cp -r "$tmp/trained" "$tmp/rs.eye"
+cp -r "$tmp/trained" "$tmp/rs.body"
+"$sim" --scene "$tmp/run.ini" --lockstep --session 2000 --steps $((steps + 1)) --lcm-url "$url" > "$tmp/rs.sim.txt" 2>&1 & simpid=$!
+"$core" "${net[@]}" "${place[@]}" --node eye --state "$tmp/rs.eye" --mode run --steps $steps --lcm-url "$url" \
+  > "$tmp/rs.eye.txt" 2>&1 & eye=$!
+timeout 60 "$core" "${net[@]}" "${place[@]}" --node body --state "$tmp/rs.body" --mode run --steps 150 --lcm-url "$url" \
+  --log "$tmp/rs.body1.lcmlog" --log-channels 'IDRA_JOINT_COMMAND' > "$tmp/rs.body1.txt" 2>&1
+rc=$?
+sleep 1 # the simulator waits, then sends step 150 again; eye answers each repeat
+timeout 60 "$core" "${net[@]}" "${place[@]}" --node body --state "$tmp/rs.body" --mode run --steps $((steps - 150)) \
+  --lcm-url "$url" --log "$tmp/rs.body2.lcmlog" --log-channels 'IDRA_JOINT_COMMAND' > "$tmp/rs.body2.txt" 2>&1 || rc=1
+wait $eye || rc=1
+kill -TERM $simpid 2>/dev/null; wait $simpid
+{ "$report" commands "$tmp/rs.body1.lcmlog"; "$report" commands "$tmp/rs.body2.lcmlog"; } | uniq > "$tmp/rs.cmds"
+resent=$(grep -o '([0-9]* again for repeated steps)' "$tmp/rs.eye.txt" | grep -o '[0-9]*')
+if [ $rc -eq 0 ] && cmp -s "$tmp/one.cmds" "$tmp/rs.cmds" && [ "${resent:-0}" -gt 0 ]; then
+  echo "ok: body stopped at step 150 and restarted from its saved part: $(wc -l < "$tmp/rs.cmds") commands equal the single process's (eye sent step 150's links again $resent time(s))"
+else
+  echo "FAIL: the restarted node (exit $rc; $(wc -l < "$tmp/rs.cmds") commands; eye resent ${resent:-0}):"
+  diff "$tmp/one.cmds" "$tmp/rs.cmds" | cut -c1-80 | head -4
+  tail -n 3 "$tmp"/rs.*.txt; fail=1
+fi
 exit $fail

@@ -141,7 +141,7 @@ rc=$?
 wait $eye || rc=1
 wait $body || rc=1
 want=$(grep -o '^idra-core: [0-9]* steps' "$tmp/exp1.1nodes.all.txt" | head -1) # the one-node replay's
-phylo_in=$(grep -o "node eye: [0-9]* link messages sent, [0-9]* accepted" "$tmp/async.eye.txt" | grep -o '[0-9]* accepted' | awk '{print $1}')
+phylo_in=$(grep -o "node eye: [0-9]* link messages sent ([0-9]* again for repeated steps), [0-9]* accepted" "$tmp/async.eye.txt" | grep -o '[0-9]* accepted' | awk '{print $1}')
 body_steps=$(grep -o '^idra-core: [0-9]* steps' "$tmp/async.body.txt" | awk '{print $2}')
 if [ $rc -eq 0 ] && [ -n "$want" ] && grep -q "^$want" "$tmp/async.eye.txt" && [ -n "$phylo_in" ] &&
    [ "$phylo_in" -le 300 ] && ! grep -q "has waited" "$tmp/async.eye.txt" "$tmp/async.body.txt" &&

@@ -187,6 +187,7 @@ static void run_step(core_app *a) {
   if (a->answered && p->session == a->last_session && p->seq == a->last_seq) {
     /* The robot repeated a step (it did not get our command): the same answer, no second learning step. */
     if (a->cached_cmd) publish(a, a->cached_chan, a->cached_cmd, a->cached_len, p->utime);
+    if (a->node.index >= 0) core_node_repeat(a);
     core_pending_clear(p);
     return;
   }

@@ -8,7 +8,6 @@
 #include "core_app.h"
 #include "placement.h"
 
-PROCESS_LOG_DEFINE_PUBLISH(idra_module_link_t)
 PROCESS_LOG_DEFINE_PUBLISH(idra_node_step_t)
 
 #if IDRA_SCALAR_FIXED
@@ -83,6 +82,8 @@ void core_node_attach(core_app *a, lcm_t *lcm) {
   }
 }
 
+static void say(core_app *a, int8_t state, int64_t seq);
+
 static void publish_link(core_app *a, int source, const idra_s *values, uint32_t len, idra_s relevant,
                          idra_s ontogenetic, idra_im_phase phase) {
   core_node *n = &a->node;
@@ -94,8 +95,26 @@ static void publish_link(core_app *a, int source, const idra_s *values, uint32_t
                           .phase = (int8_t)phase, .scalar = LINK_SCALAR, .relevant = bits_of(relevant),
                           .ontogenetic = bits_of(ontogenetic),
                           .num_values = (int32_t)len, .values = raw};
-  if (publish_idra_module_link_t(n->lcm, a->record, n->chan[source], &m) == 0)
-    n->links_sent++, n->link_bytes_sent += idra_module_link_t_encoded_size(&m);
+  /* kept encoded until this source's next step: a repeated step sends it again (core_node_repeat) */
+  int size = idra_module_link_t_encoded_size(&m);
+  uint8_t *buf = realloc(n->sent[source], (size_t)size);
+  if (!buf || idra_module_link_t_encode(buf, 0, size, &m) != size) {
+    free(buf);
+    n->sent[source] = NULL, n->sent_len[source] = 0;
+    return;
+  }
+  n->sent[source] = buf, n->sent_len[source] = size;
+  if (process_log_publish(n->lcm, a->record, n->chan[source], buf, (size_t)size) == 0)
+    n->links_sent++, n->link_bytes_sent += size;
+}
+
+void core_node_repeat(core_app *a) {
+  core_node *n = &a->node;
+  if (!n->stepped) return;
+  for (int s = 0; s < NODE_SOURCES; s++)
+    if (n->sent[s] && process_log_publish(n->lcm, a->record, n->chan[s], n->sent[s], (size_t)n->sent_len[s]) == 0)
+      n->links_resent++;
+  say(a, IDRA_NODE_STEP_T_STATE_STEPPED, n->last_seq);
 }
 
 static int async_links(const core_node *n) { return n->mode == CFG_LINKS_ASYNC; }
@@ -437,10 +456,11 @@ void core_node_summary(const core_app *a) {
   const core_node *n = &a->node;
   if (n->index < 0 || a->opt.quiet) return;
   fprintf(stderr,
-          "idra-core: node %s: %lld link messages sent, %lld accepted, %lld malformed, %lld stale, %lld beyond the "
-          "window, %lld foreign (other source, length or scalar build)\n",
-          a->opt.node, (long long)n->links_sent, (long long)n->links_accepted, (long long)n->links_malformed,
-          (long long)n->links_stale, (long long)n->links_ahead, (long long)n->links_foreign);
+          "idra-core: node %s: %lld link messages sent (%lld again for repeated steps), %lld accepted, %lld "
+          "malformed, %lld stale, %lld beyond the window, %lld foreign (other source, length or scalar build)\n",
+          a->opt.node, (long long)n->links_sent, (long long)n->links_resent, (long long)n->links_accepted,
+          (long long)n->links_malformed, (long long)n->links_stale, (long long)n->links_ahead,
+          (long long)n->links_foreign);
   fprintf(stderr, "idra-core: node %s: %lld link timeout(s)", a->opt.node, (long long)n->link_timeouts);
   for (int k = 0; k < a->cfg.net.placement.n_nodes; k++)
     if (k != n->index) {
@@ -458,16 +478,18 @@ int core_node_write_stats(const core_app *a, const char *path) {
   fprintf(f,
           "{\"node\": \"%s\", \"steps\": %lld, \"links_sent\": %lld, \"link_bytes_sent\": %lld, "
           "\"links_accepted\": %lld, \"link_bytes_received\": %lld, \"links_malformed\": %lld, \"links_stale\": %lld, "
-          "\"links_ahead\": %lld, \"links_foreign\": %lld, \"link_timeouts\": %lld}\n",
+          "\"links_ahead\": %lld, \"links_foreign\": %lld, \"link_timeouts\": %lld, \"links_resent\": %lld}\n",
           a->opt.node ? a->opt.node : "", a->steps_done, (long long)n->links_sent, (long long)n->link_bytes_sent,
           (long long)n->links_accepted, (long long)n->link_bytes_received, (long long)n->links_malformed,
-          (long long)n->links_stale, (long long)n->links_ahead, (long long)n->links_foreign, (long long)n->link_timeouts);
+          (long long)n->links_stale, (long long)n->links_ahead, (long long)n->links_foreign, (long long)n->link_timeouts,
+          (long long)n->links_resent);
   return fclose(f) ? -1 : 0;
 }
 
 void core_node_free(core_app *a) {
   core_node *n = &a->node;
   if (n->pending) core_pending_clear(n->pending);
+  for (int s = 0; s < NODE_SOURCES; s++) free(n->sent[s]), n->sent[s] = NULL;
   free(n->pending);
   free(n->store);
   n->pending = NULL, n->store = NULL;

@@ -110,6 +110,9 @@ typedef struct core_node {
   int64_t links_accepted, links_malformed, links_stale, links_ahead, links_foreign, links_sent;
   int64_t link_timeouts;                      /* waits and silences past link_timeout_ms, each period counted */
   int64_t link_bytes_sent, link_bytes_received; /* encoded module_link_t bytes */
+  int64_t links_resent;                       /* sent again for a repeated step */
+  uint8_t *sent[NODE_SOURCES];                /* each local source's last message, encoded */
+  int sent_len[NODE_SOURCES];
 } core_node;
 
 /* Resolves --node (0, or 2 with the reason printed) and places the engine. */
@@ -134,6 +137,11 @@ int core_node_announce(struct core_app *a);
 /* Reports, counts and says (WAITING) a step that has waited link_timeout_ms
  * for a link message, and another node silent that long, once a period. */
 void core_node_poll(struct core_app *a);
+/* The robot repeated the last step (a lockstep robot does when no command
+ * came, e.g. while a node restarted): sends that step's link messages and
+ * STEPPED again, so that a node that lost them, or restarted and loaded its
+ * saved part, can step it. */
+void core_node_repeat(struct core_app *a);
 /* Says the sensor log is over (after the node's last step). */
 void core_node_end(struct core_app *a);
 /* 1 when a node that reads no sensor has finished the step a sensor node

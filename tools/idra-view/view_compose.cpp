@@ -177,7 +177,7 @@ void node_line(cv::Mat &c, const view_model &m) {
             : m.peer_ended[k]     ? fmt("  %s ended", m.peer_name[k])
                                   : fmt("  %s heard %.1f s ago", m.peer_name[k], m.peer_heard_s[k]);
   line += fmt("  |  %lld link timeouts", m.link_timeouts);
-  text(c, line, {10, 426}, 0.42, m.waiting_for[0] ? kRelevant : kDim);
+  text(c, line, {10, 416}, 0.42, m.waiting_for[0] ? kRelevant : kDim);
 }
 
 } // namespace
