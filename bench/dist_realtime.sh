@@ -42,9 +42,15 @@ robot=config/robots/nao_sim.ini net=config/nets/exp1_spectrum.ini
 place=(--set module:im1.node=eye --set phylogenetic.node=instinct --set behavior:gaze.node=body)
 trap 'kill $(jobs -p) 2>/dev/null' EXIT
 
-# 1. lockstep training of every seed (and the lockstep metrics, for reference)
-scripts/experiment.sh exp1_spectrum --fast --no-figures --build "$build" --seed "$seeds" ${short[@]+"${short[@]}"} \
-  --out "$out/lockstep" > "$out/lockstep.txt" 2>&1 || { tail -5 "$out/lockstep.txt"; exit 1; }
+# 1. lockstep training of every seed (and the lockstep metrics, for reference); kept from an earlier
+# run into the same OUT with the same seeds
+have=1
+for s in $seeds; do [ -d "$out/lockstep/seed$s/trained" ] || have=0; done
+grep -q "^median over $(echo $seeds | wc -w) seed" "$out/lockstep/metrics.txt" 2>/dev/null || have=0
+if [ $have = 0 ]; then
+  scripts/experiment.sh exp1_spectrum --fast --no-figures --build "$build" --seed "$seeds" ${short[@]+"${short[@]}"} \
+    --out "$out/lockstep" > "$out/lockstep.txt" 2>&1 || { tail -5 "$out/lockstep.txt"; exit 1; }
+fi
 scene=$out/lockstep/scene_run.ini
 steps=$(awk -F'[ =]+' '/^from_step/ {n = $2} END {print n}' "$scene")
 steps=$((steps * 3 / 2)) # three phases: the last phase starts at 2/3 of the run

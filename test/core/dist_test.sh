@@ -126,6 +126,26 @@ else
   echo "FAIL: the stopped node eye (body exit $rc):"; tail -5 "$tmp/dead.body.txt"; fail=1
 fi
 
+# A lost link message (eye does not send step 500's im1 link: IDRA_TEST_DROP_LINK, fault injection):
+# body's step 500 waits link_timeout_ms, says WAITING for it, eye sends it again, and the commands are
+# still the single process's byte for byte.
+lost=(--robot "$robot" --net config/nets/exp1.ini --set net.seed=0 --set module:im1.train_samples=500
+      --set behavior:gaze.return_gain=3 --set behavior:gaze.return_after=20 --set net.link_timeout_ms=300
+      --set module:im1.node=eye --set phylogenetic.node=eye --set behavior:gaze.node=body
+      --link-url "$url" --replay "$tmp/e1/seed0/run.lcmlog")
+timeout 60 "$core" "${lost[@]}" --node body --out "$tmp/lost.body.lcmlog" > "$tmp/lost.body.txt" 2>&1 & body=$!
+IDRA_TEST_DROP_LINK=500 timeout 60 "$core" "${lost[@]}" --node eye --out "$tmp/lost.eye.lcmlog" > "$tmp/lost.eye.txt" 2>&1
+rc=$?
+wait $body || rc=1
+resent=$(grep -o '([0-9]* again for repeated steps)' "$tmp/lost.eye.txt" | grep -o '[0-9]*')
+if [ $rc -eq 0 ] && grep -q "IDRA_TEST_DROP_LINK: step 500's IDRA_LINK_im1 not sent" "$tmp/lost.eye.txt" &&
+   grep -q "step 500 has waited [0-9]* ms for \[module im1\] of node eye" "$tmp/lost.body.txt" &&
+   [ "${resent:-0}" -ge 1 ] && "$report" commands "$tmp/lost.body.lcmlog" | cmp -s - "$tmp/exp1.ref.cmds"; then
+  echo "ok: a lost link message is sent again when its receiver says it waits: the commands equal the single process's"
+else
+  echo "FAIL: the lost link message (exit $rc, resent ${resent:-0}):"; tail -n 3 "$tmp"/lost.*.txt; fail=1
+fi
+
 # Asynchronous mode ([net] link_mode = async): nobody waits. The phylogenetic node stops after 300 of
 # the log's steps (without saying its log ended); eye, which reads the camera too, goes on over the whole
 # log on the last phylogenetic value it had (in sync mode it would wait at step 300, as body does above),

@@ -35,6 +35,8 @@ int core_node_prepare(core_app *a) {
   const cfg_net *net = &a->cfg.net;
   n->index = -1;
   n->mode = net->link_mode;
+  const char *drop = getenv("IDRA_TEST_DROP_LINK");
+  n->drop_seq = drop && *drop ? strtoll(drop, NULL, 10) : -1;
   if (!a->opt.node) return 0;
   n->index = placement_node(net, a->opt.node);
   if (n->index < 0) return fprintf(stderr, "idra-core: --node %s: not a node of the net\n", a->opt.node), 2;
@@ -95,25 +97,40 @@ static void publish_link(core_app *a, int source, const idra_s *values, uint32_t
                           .phase = (int8_t)phase, .scalar = LINK_SCALAR, .relevant = bits_of(relevant),
                           .ontogenetic = bits_of(ontogenetic),
                           .num_values = (int32_t)len, .values = raw};
-  /* kept encoded until this source's next step: a repeated step sends it again (core_node_repeat) */
+  /* kept encoded NODE_WINDOW steps: sent again for a repeated step or a node waiting for it */
+  node_sent *k = &n->sent[source][((n->seq % NODE_WINDOW) + NODE_WINDOW) % NODE_WINDOW];
   int size = idra_module_link_t_encoded_size(&m);
-  uint8_t *buf = realloc(n->sent[source], (size_t)size);
-  if (!buf || idra_module_link_t_encode(buf, 0, size, &m) != size) {
-    free(buf);
-    n->sent[source] = NULL, n->sent_len[source] = 0;
+  if (size > k->cap) {
+    uint8_t *buf = realloc(k->buf, (size_t)size);
+    if (!buf) return;
+    k->buf = buf, k->cap = size;
+  }
+  k->len = 0;
+  if (idra_module_link_t_encode(k->buf, 0, size, &m) != size) return;
+  k->len = size, k->seq = n->seq, k->session = n->session;
+  if (source != NODE_PHYLO && n->seq == n->drop_seq) { /* fault injection for the tests: lost once */
+    fprintf(stderr, "idra-core: node %s: IDRA_TEST_DROP_LINK: step %lld's %s not sent\n", a->opt.node,
+            (long long)n->seq, n->chan[source]);
+    n->drop_seq = -1;
     return;
   }
-  n->sent[source] = buf, n->sent_len[source] = size;
-  if (process_log_publish(n->lcm, a->record, n->chan[source], buf, (size_t)size) == 0)
+  if (process_log_publish(n->lcm, a->record, n->chan[source], k->buf, (size_t)size) == 0)
     n->links_sent++, n->link_bytes_sent += size;
+}
+
+/* Sends source s's message of (seq, session) again, if this node still holds it. */
+static void resend(core_app *a, int s, int64_t seq, int64_t session) {
+  core_node *n = &a->node;
+  const node_sent *k = &n->sent[s][((seq % NODE_WINDOW) + NODE_WINDOW) % NODE_WINDOW];
+  if (k->len > 0 && k->seq == seq && k->session == session &&
+      process_log_publish(n->lcm, a->record, n->chan[s], k->buf, (size_t)k->len) == 0)
+    n->links_resent++;
 }
 
 void core_node_repeat(core_app *a) {
   core_node *n = &a->node;
   if (!n->stepped) return;
-  for (int s = 0; s < NODE_SOURCES; s++)
-    if (n->sent[s] && process_log_publish(n->lcm, a->record, n->chan[s], n->sent[s], (size_t)n->sent_len[s]) == 0)
-      n->links_resent++;
+  for (int s = 0; s < NODE_SOURCES; s++) resend(a, s, n->last_seq, n->last_session);
   say(a, IDRA_NODE_STEP_T_STATE_STEPPED, n->last_seq);
 }
 
@@ -146,7 +163,7 @@ static void say_waiting(core_app *a, int8_t state, int64_t seq, const char *wait
   core_node *n = &a->node;
   clock_gettime(CLOCK_MONOTONIC, &n->said_at);
   idra_node_step_t d = {.utime = state == IDRA_NODE_STEP_T_STATE_READY ? 0 : n->utime, .seq = seq,
-                        .session = n->last_session, .node = (char *)a->cfg.net.placement.nodes[n->index],
+                        .session = state == IDRA_NODE_STEP_T_STATE_WAITING && n->active ? n->session : n->last_session, .node = (char *)a->cfg.net.placement.nodes[n->index],
                         .state = state, .nodes_heard = others_heard(a), .waiting_for = (char *)waiting_for};
   publish_idra_node_step_t(n->lcm, a->record, n->done_chan[n->index], &d);
 }
@@ -417,6 +434,14 @@ static void on_done(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
       n->done_seen[k] = 1, n->done_seq[k] = m.seq, n->done_session[k] = m.session;
     if (m.state == IDRA_NODE_STEP_T_STATE_ENDED)
       n->ended[k] = 1, n->ended_seq[k] = m.seq, n->ended_session[k] = m.session;
+    if (m.state == IDRA_NODE_STEP_T_STATE_WAITING && m.waiting_for[0]) { /* for a message of mine it lost? */
+      char mine[160];
+      for (int s = 0; s < NODE_SOURCES; s++) {
+        if (n->remote[s] || (s < NODE_PHYLO && s >= a->cfg.net.n_modules)) continue;
+        source_name(a, s, mine, sizeof mine);
+        if (!strcmp(mine, m.waiting_for)) resend(a, s, m.seq, m.session);
+      }
+    }
   } else {
     n->links_foreign++;
   }
@@ -489,7 +514,8 @@ int core_node_write_stats(const core_app *a, const char *path) {
 void core_node_free(core_app *a) {
   core_node *n = &a->node;
   if (n->pending) core_pending_clear(n->pending);
-  for (int s = 0; s < NODE_SOURCES; s++) free(n->sent[s]), n->sent[s] = NULL;
+  for (int s = 0; s < NODE_SOURCES; s++)
+    for (int w = 0; w < NODE_WINDOW; w++) free(n->sent[s][w].buf), n->sent[s][w] = (node_sent){0};
   free(n->pending);
   free(n->store);
   n->pending = NULL, n->store = NULL;

@@ -65,6 +65,13 @@ typedef struct node_slot {
   idra_s *values; /* the source's output length (into core_node.store) */
 } node_slot;
 
+/* A link message this node sent, kept encoded to send again. */
+typedef struct node_sent {
+  uint8_t *buf;
+  int len, cap;
+  int64_t seq, session;
+} node_sent;
+
 /* What a subscription hands its handler. */
 typedef struct node_sub {
   struct core_app *app;
@@ -110,9 +117,9 @@ typedef struct core_node {
   int64_t links_accepted, links_malformed, links_stale, links_ahead, links_foreign, links_sent;
   int64_t link_timeouts;                      /* waits and silences past link_timeout_ms, each period counted */
   int64_t link_bytes_sent, link_bytes_received; /* encoded module_link_t bytes */
-  int64_t links_resent;                       /* sent again for a repeated step */
-  uint8_t *sent[NODE_SOURCES];                /* each local source's last message, encoded */
-  int sent_len[NODE_SOURCES];
+  int64_t links_resent;                       /* sent again: a repeated step, or a node waiting for one */
+  node_sent sent[NODE_SOURCES][NODE_WINDOW];  /* each local source's last messages, encoded, by seq */
+  int64_t drop_seq;                           /* IDRA_TEST_DROP_LINK: a step whose module links are not sent the first time */
 } core_node;
 
 /* Resolves --node (0, or 2 with the reason printed) and places the engine. */
@@ -140,7 +147,9 @@ void core_node_poll(struct core_app *a);
 /* The robot repeated the last step (a lockstep robot does when no command
  * came, e.g. while a node restarted): sends that step's link messages and
  * STEPPED again, so that a node that lost them, or restarted and loaded its
- * saved part, can step it. */
+ * saved part, can step it. (A node whose step waits link_timeout_ms for a
+ * link says WAITING; its producer sends that message again too, while it
+ * holds it: its last NODE_WINDOW steps.) */
 void core_node_repeat(struct core_app *a);
 /* Says the sensor log is over (after the node's last step). */
 void core_node_end(struct core_app *a);
