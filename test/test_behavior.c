@@ -162,50 +162,6 @@ static void counted_tries_k_then_one_more_per_sqrt_visits(void **state) {
   assert_int_equal(fx.b.n_movements, 3 + 59); /* floor(2 sqrt(899)) = 59 */
 }
 
-/* Tries made in `visits` steps of one row: the first movement chosen pays
- * 0.9 for `good` steps (a cell above the threshold), then nothing pays. */
-static uint32_t tries_after_a_good_cell_fades(idra_explore_rule rule, uint32_t good, uint32_t visits,
-                                              uint32_t *tries_before) {
-  make(rule, IDRA_CELL_MEAN, IDRA_UNTRIED_RANDOM, 1, 256);
-  fx.b.params.capped_k = 2;
-  uint32_t first = step(0, 0, IDRA_PICK_NEW), tries = 0;
-  for (uint32_t i = 0; i < good + visits; i++) {
-    idra_behavior_choice c;
-    double r = i < good && fx.b.prev_movement == (int32_t)first ? 0.9 : 0.0;
-    assert_int_equal(idra_behavior_step(&fx.b, 0, S(r), &fx.rng, &c), IDRA_OK);
-    if (i == good) *tries_before = fx.b.n_movements;
-    if (i >= good) tries += c.kind != IDRA_PICK_BEST;
-  }
-  return tries;
-}
-
-/* Paced: tries only at the visits where floor(growth sqrt(N)) steps up; after
- * a good cell fades, counted makes up the tries it skipped in one burst,
- * paced does not. */
-static void paced_tries_where_the_schedule_steps_without_catching_up(void **state) {
-  (void)state;
-  /* nothing ever good, K 3: the first 3 visits, then N = 4, 9, ..., 29^2 (the
-   * tick at N = 1 fell inside the first K; counted would try at N = 3 for it) */
-  make(IDRA_EXPLORE_PACED, IDRA_CELL_MEAN, IDRA_UNTRIED_RANDOM, 1, 256);
-  fx.b.params.capped_k = 3;
-  for (uint32_t i = 0, k = 2; i < 900; i++) {
-    int tick = i == k * k;
-    step(0, 0.25, i < 3 || tick ? IDRA_PICK_NEW : IDRA_PICK_BEST);
-    k += tick;
-  }
-  assert_int_equal(fx.b.n_movements, 3 + 28);
-  uint32_t before_c = 0, before_p = 0;
-  uint32_t burst_c = tries_after_a_good_cell_fades(IDRA_EXPLORE_COUNTED, 400, 120, &before_c);
-  uint32_t burst_p = tries_after_a_good_cell_fades(IDRA_EXPLORE_PACED, 400, 120, &before_p);
-  assert_int_equal(before_c, 2);
-  assert_int_equal(before_p, 2);
-  /* the mean of the good cell falls below 0.8 after ~50 zeros, at N ~ 450,
-   * and 120 zeros end at N ~ 520: counted owes about floor(sqrt(N)) - 1 = 20
-   * tries and makes them up (22 here), paced has one tick (22^2 = 484) */
-  assert_true(burst_c >= 18);
-  assert_int_equal(burst_p, 1);
-}
-
 static void counted_stops_trying_once_a_cell_is_above_the_threshold(void **state) {
   (void)state;
   make(IDRA_EXPLORE_COUNTED, IDRA_CELL_MEAN, IDRA_UNTRIED_RANDOM, 1, 256);
@@ -494,7 +450,6 @@ int main(void) {
     cmocka_unit_test(counted_stops_trying_once_a_cell_is_above_the_threshold),
     cmocka_unit_test(counted_never_rewrites_a_full_list),
     cmocka_unit_test(counted_draws_ties_between_equal_cells),
-    cmocka_unit_test(paced_tries_where_the_schedule_steps_without_catching_up),
     cmocka_unit_test(discount_blends_the_best_cell_of_the_state_reached),
     cmocka_unit_test(epsilon_explores_with_probability_epsilon),
     cmocka_unit_test(epsilon_never_exploits_a_cell_at_or_below_the_threshold),

@@ -31,7 +31,7 @@ static int params_valid(const idra_behavior_params *p) {
          p->n_primitives <= IDRA_PRIMITIVES_MAX_COUNT && p->max_states >= 1 &&
          p->max_states <= IDRA_BEHAVIOR_MAX_STATES && p->max_movements >= 1 &&
          p->max_movements <= IDRA_BEHAVIOR_MAX_MOVEMENTS && (unsigned)p->cell_rule <= IDRA_CELL_MEAN &&
-         (unsigned)p->explore <= IDRA_EXPLORE_PACED && (unsigned)p->untried_order <= IDRA_UNTRIED_RANDOM &&
+         (unsigned)p->explore <= IDRA_EXPLORE_COUNTED && (unsigned)p->untried_order <= IDRA_UNTRIED_RANDOM &&
          (p->explore != IDRA_EXPLORE_CAPPED || p->capped_k >= 1) && p->epsilon >= 0 && p->epsilon <= IDRA_ONE &&
          p->bonus >= 0 && p->growth >= 0 && p->discount >= 0 && p->discount < IDRA_ONE;
 }
@@ -230,35 +230,17 @@ static idra_s state_value(const idra_behavior *b, uint32_t state) {
   return v;
 }
 
-/* floor(sqrt(x)) of an integer. */
-static uint64_t isqrt_u64(uint64_t x) {
-  uint64_t r = 0;
-  for (uint64_t bit = (uint64_t)1 << 62; bit; bit >>= 2) {
-    if (x >= r + bit) {
-      x -= r + bit;
-      r = (r >> 1) + bit;
-    } else {
-      r >>= 1;
-    }
-  }
-  return r;
-}
-
 /* Counted: the first K movements; then, while the row has no cell above the
  * selection threshold, one more each time sqrt(N) grows by 1 / growth (a new
- * one only while the list has room); else UCB1 over the tried cells. Paced:
- * the same, but only at a visit where floor(growth sqrt(N)) steps up. */
+ * one only while the list has room); else UCB1 over the tried cells. */
 static uint32_t choose_counted(idra_behavior *b, uint32_t state, uint32_t n_tried, uint64_t visits, int has_good,
-                               int paced, idra_rng *rng, idra_pick_kind *kind) {
+                               idra_rng *rng, idra_pick_kind *kind) {
   const idra_behavior_params *p = &b->params;
   /* n_tried < K + floor(growth sqrt(N)), squared into integers:
    * 16 (n_tried - K + 1)^2 <= 16 growth^2 N */
   uint64_t g16 = (uint64_t)idra_to_int(idra_mul(p->growth, idra_mul(p->growth, IDRA_C(16))));
   uint64_t over = n_tried >= p->capped_k ? (uint64_t)(n_tried - p->capped_k) + 1 : 0;
-  int may_try = !has_good && 16 * over * over <= g16 * visits;
-  /* floor(growth sqrt(N)) = floor(isqrt(16 growth^2 N) / 4) */
-  if (may_try && paced) may_try = visits > 0 && isqrt_u64(g16 * visits) / 4 > isqrt_u64(g16 * (visits - 1)) / 4;
-  if (n_tried < p->capped_k || may_try) {
+  if (n_tried < p->capped_k || (!has_good && 16 * over * over <= g16 * visits)) {
     int32_t m = pick_untried(b, state, b->n_movements - n_tried, rng);
     if (m >= 0) {
       *kind = IDRA_PICK_UNTRIED;
@@ -302,8 +284,7 @@ static uint32_t choose(idra_behavior *b, uint32_t state, idra_rng *rng, idra_pic
     if (has_good && idra_rng_uniform01(rng) >= p->epsilon) return (uint32_t)best;
     return explore(b, state, n_tried, rng, kind);
   case IDRA_EXPLORE_COUNTED:
-  case IDRA_EXPLORE_PACED:
-    return choose_counted(b, state, n_tried, visits, has_good, p->explore == IDRA_EXPLORE_PACED, rng, kind);
+    return choose_counted(b, state, n_tried, visits, has_good, rng, kind);
   case IDRA_EXPLORE_THESIS:
   default:
     if (has_good) return (uint32_t)best;

@@ -226,7 +226,6 @@ static void enum_names_map_to_their_values(void **state) {
       {idra_explore_rule_names, "capped", IDRA_EXPLORE_CAPPED},
       {idra_explore_rule_names, "epsilon", IDRA_EXPLORE_EPSILON},
       {idra_explore_rule_names, "counted", IDRA_EXPLORE_COUNTED},
-      {idra_explore_rule_names, "paced", IDRA_EXPLORE_PACED},
       {idra_untried_order_names, "first", IDRA_UNTRIED_FIRST},
       {idra_untried_order_names, "random", IDRA_UNTRIED_RANDOM},
       {idra_motor_preset_names, "thesis", IDRA_PRESET_THESIS},

@@ -40,7 +40,7 @@ static void usage(FILE *f) {
           "  --max-clusters N          most clusters (default 0)\n"
           "  --max-points N            points per cluster (default 0)\n"
           "policy:\n"
-          "  --policy appendix-d|thesis|capped|epsilon|counted|paced   exploration rule (default appendix-d)\n"
+          "  --policy appendix-d|thesis|capped|epsilon|counted   exploration rule (default appendix-d)\n"
           "  --select-threshold V      best-movement threshold (default 0.8)\n"
           "  --actuators N             joints a movement drives (default 1)\n"
           "  --max-movements N         table columns (default 64)\n"
@@ -250,7 +250,6 @@ int main(int argc, char **argv) {
         else if (!strcmp(v, "capped")) rule = IDRA_EXPLORE_CAPPED;
         else if (!strcmp(v, "epsilon")) rule = IDRA_EXPLORE_EPSILON;
         else if (!strcmp(v, "counted")) rule = IDRA_EXPLORE_COUNTED;
-        else if (!strcmp(v, "paced")) rule = IDRA_EXPLORE_PACED;
         else bad = 1;
       } else
         return fail("unknown option", a);

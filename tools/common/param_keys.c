@@ -49,7 +49,6 @@ const key_name idra_explore_rule_names[] = {{"thesis", IDRA_EXPLORE_THESIS},
                                             {"capped", IDRA_EXPLORE_CAPPED},
                                             {"epsilon", IDRA_EXPLORE_EPSILON},
                                             {"counted", IDRA_EXPLORE_COUNTED},
-                                            {"paced", IDRA_EXPLORE_PACED},
                                             {NULL, 0}};
 const key_name idra_untried_order_names[] = {{"first", IDRA_UNTRIED_FIRST}, {"random", IDRA_UNTRIED_RANDOM}, {NULL, 0}};
 const key_name idra_motor_preset_names[] = {

@@ -47,12 +47,6 @@
  *     the bonus as sqrt(ln N / n): the table converges whatever
  *     max_movements is, and a full list is never rewritten (its rows use
  *     what they have). Experiment 2, seeds 0-14: README, issue 14.
- *   - paced: counted, but a row past its first K tries only at the visits N
- *     where floor(growth * sqrt(N)) steps up. Counted lets a row whose good
- *     cell faded below the threshold make up every try it skipped while it
- *     was good, a burst of untried picks; paced skips them, so a row's
- *     untried share is at most growth / (2 sqrt N) at every visit, not only
- *     on average.
  *   - discount gamma: a cell's target is (1 - gamma) * reward + gamma * the
  *     best tried cell of the state reached (0: the reward alone). Values stay
  *     in [0, 1] and a movement that leads towards rewarded states is worth
@@ -109,7 +103,6 @@ typedef enum idra_explore_rule {
   IDRA_EXPLORE_CAPPED = 2,      /* explore at most K movements per row, then exploit */
   IDRA_EXPLORE_EPSILON = 3,     /* epsilon-greedy */
   IDRA_EXPLORE_COUNTED = 4,     /* exploration that fades with visit counts; converges by construction */
-  IDRA_EXPLORE_PACED = 5,       /* counted, tries only where the schedule steps: no catching up */
 } idra_explore_rule;
 
 /* Which untried movement exploration takes. */
