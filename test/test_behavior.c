@@ -162,6 +162,35 @@ static void counted_tries_k_then_one_more_per_sqrt_visits(void **state) {
   assert_int_equal(fx.b.n_movements, 3 + 59); /* floor(2 sqrt(899)) = 59 */
 }
 
+/* unrewarded = always: a row whose tried cells are all 0 tries at every
+ * visit while the list has room, then walks its movements; its first cell
+ * above 0 puts it on the growth schedule. */
+static void counted_unrewarded_rows_try_at_every_visit(void **state) {
+  (void)state;
+  for (int r = 0; r < 2; r++) { /* schedule: 3 + floor(sqrt(39)) = 9 movements in 40 visits; always: 40 */
+    make(IDRA_EXPLORE_COUNTED, IDRA_CELL_MEAN, IDRA_UNTRIED_RANDOM, 2, 40);
+    fx.b.params.capped_k = 3;
+    fx.b.params.unrewarded = r ? IDRA_UNREWARDED_ALWAYS : IDRA_UNREWARDED_SCHEDULE;
+    for (int i = 0; i < 40; i++) {
+      idra_behavior_choice c;
+      assert_int_equal(idra_behavior_step(&fx.b, 0, 0, &fx.rng, &c), IDRA_OK);
+    }
+    assert_int_equal(fx.b.n_movements, r ? 40 : 9);
+  }
+  for (int i = 0; i < 20; i++) step(0, 0, IDRA_PICK_BEST); /* the list is full: the row walks what it has */
+  /* row 1: once a cell is above 0, the schedule (K 3 + floor(sqrt(N)), N the credited visits) */
+  make(IDRA_EXPLORE_COUNTED, IDRA_CELL_MEAN, IDRA_UNTRIED_RANDOM, 2, 256);
+  fx.b.params.capped_k = 3;
+  fx.b.params.unrewarded = IDRA_UNREWARDED_ALWAYS;
+  for (int i = 0; i < 4; i++) step(1, 0, IDRA_PICK_NEW); /* K, then one more: all cells still 0 */
+  step(1, 0.25, IDRA_PICK_NEW);  /* a cell of 0.25; 4 tried < 3 + floor(sqrt(4)) */
+  step(1, 0, IDRA_PICK_BEST);    /* 5 tried = 3 + floor(sqrt(5)) */
+  step(1, 0, IDRA_PICK_BEST);
+  step(1, 0, IDRA_PICK_BEST);
+  step(1, 0, IDRA_PICK_BEST);    /* N = 8 */
+  step(1, 0, IDRA_PICK_NEW);     /* N = 9: 5 < 3 + 3 */
+}
+
 static void counted_stops_trying_once_a_cell_is_above_the_threshold(void **state) {
   (void)state;
   make(IDRA_EXPLORE_COUNTED, IDRA_CELL_MEAN, IDRA_UNTRIED_RANDOM, 1, 256);
@@ -450,6 +479,7 @@ int main(void) {
     cmocka_unit_test(counted_stops_trying_once_a_cell_is_above_the_threshold),
     cmocka_unit_test(counted_never_rewrites_a_full_list),
     cmocka_unit_test(counted_draws_ties_between_equal_cells),
+    cmocka_unit_test(counted_unrewarded_rows_try_at_every_visit),
     cmocka_unit_test(discount_blends_the_best_cell_of_the_state_reached),
     cmocka_unit_test(epsilon_explores_with_probability_epsilon),
     cmocka_unit_test(epsilon_never_exploits_a_cell_at_or_below_the_threshold),

@@ -33,7 +33,8 @@ static int params_valid(const idra_behavior_params *p) {
          p->max_movements <= IDRA_BEHAVIOR_MAX_MOVEMENTS && (unsigned)p->cell_rule <= IDRA_CELL_MEAN &&
          (unsigned)p->explore <= IDRA_EXPLORE_COUNTED && (unsigned)p->untried_order <= IDRA_UNTRIED_RANDOM &&
          (p->explore != IDRA_EXPLORE_CAPPED || p->capped_k >= 1) && p->epsilon >= 0 && p->epsilon <= IDRA_ONE &&
-         p->bonus >= 0 && p->growth >= 0 && p->discount >= 0 && p->discount < IDRA_ONE;
+         p->bonus >= 0 && p->growth >= 0 && p->discount >= 0 && p->discount < IDRA_ONE &&
+         (unsigned)p->unrewarded <= IDRA_UNREWARDED_ALWAYS;
 }
 
 /* The five arrays, in allocation order. */
@@ -233,14 +234,15 @@ static idra_s state_value(const idra_behavior *b, uint32_t state) {
 /* Counted: the first K movements; then, while the row has no cell above the
  * selection threshold, one more each time sqrt(N) grows by 1 / growth (a new
  * one only while the list has room); else UCB1 over the tried cells. */
-static uint32_t choose_counted(idra_behavior *b, uint32_t state, uint32_t n_tried, uint64_t visits, int has_good,
-                               idra_rng *rng, idra_pick_kind *kind) {
+static uint32_t choose_counted(idra_behavior *b, uint32_t state, uint32_t n_tried, uint64_t visits,
+                               idra_s best_value, int has_good, idra_rng *rng, idra_pick_kind *kind) {
   const idra_behavior_params *p = &b->params;
   /* n_tried < K + floor(growth sqrt(N)), squared into integers:
    * 16 (n_tried - K + 1)^2 <= 16 growth^2 N */
   uint64_t g16 = (uint64_t)idra_to_int(idra_mul(p->growth, idra_mul(p->growth, IDRA_C(16))));
   uint64_t over = n_tried >= p->capped_k ? (uint64_t)(n_tried - p->capped_k) + 1 : 0;
-  if (n_tried < p->capped_k || (!has_good && 16 * over * over <= g16 * visits)) {
+  int nothing_learned = p->unrewarded == IDRA_UNREWARDED_ALWAYS && best_value <= 0;
+  if (n_tried < p->capped_k || nothing_learned || (!has_good && 16 * over * over <= g16 * visits)) {
     int32_t m = pick_untried(b, state, b->n_movements - n_tried, rng);
     if (m >= 0) {
       *kind = IDRA_PICK_UNTRIED;
@@ -284,7 +286,7 @@ static uint32_t choose(idra_behavior *b, uint32_t state, idra_rng *rng, idra_pic
     if (has_good && idra_rng_uniform01(rng) >= p->epsilon) return (uint32_t)best;
     return explore(b, state, n_tried, rng, kind);
   case IDRA_EXPLORE_COUNTED:
-    return choose_counted(b, state, n_tried, visits, has_good, rng, kind);
+    return choose_counted(b, state, n_tried, visits, best_value, has_good, rng, kind);
   case IDRA_EXPLORE_THESIS:
   default:
     if (has_good) return (uint32_t)best;
@@ -347,4 +349,5 @@ void idra_behavior_apply_preset(idra_behavior_params *params, const idra_motor_p
   params->bonus = preset->bonus;
   params->growth = preset->growth;
   params->discount = preset->discount;
+  params->unrewarded = preset->unrewarded;
 }

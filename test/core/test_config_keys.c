@@ -226,6 +226,8 @@ static void enum_names_map_to_their_values(void **state) {
       {idra_explore_rule_names, "capped", IDRA_EXPLORE_CAPPED},
       {idra_explore_rule_names, "epsilon", IDRA_EXPLORE_EPSILON},
       {idra_explore_rule_names, "counted", IDRA_EXPLORE_COUNTED},
+      {idra_unrewarded_rule_names, "schedule", IDRA_UNREWARDED_SCHEDULE},
+      {idra_unrewarded_rule_names, "always", IDRA_UNREWARDED_ALWAYS},
       {idra_untried_order_names, "first", IDRA_UNTRIED_FIRST},
       {idra_untried_order_names, "random", IDRA_UNTRIED_RANDOM},
       {idra_motor_preset_names, "thesis", IDRA_PRESET_THESIS},
@@ -249,7 +251,8 @@ static void enum_names_map_to_their_values(void **state) {
   const key_name *lists[] = {idra_filter_kind_names, idra_contrast_names, idra_instinct_kind_names, idra_phylo_combine_names,
                              idra_ica_method_names, idra_im_norm_names, idra_im_full_names, idra_kmeans_metric_names,
                              idra_kmeans_activation_names, idra_signal_source_names, idra_cell_rule_names,
-                             idra_explore_rule_names, idra_untried_order_names, idra_motor_preset_names,
+                             idra_explore_rule_names, idra_unrewarded_rule_names, idra_untried_order_names,
+                             idra_motor_preset_names,
                              idra_primitive_shape_names, engine_mode_names};
   for (size_t l = 0; l < sizeof lists / sizeof lists[0]; l++) {
     int n = 0, listed = 0;

@@ -50,6 +50,8 @@ const key_name idra_explore_rule_names[] = {{"thesis", IDRA_EXPLORE_THESIS},
                                             {"epsilon", IDRA_EXPLORE_EPSILON},
                                             {"counted", IDRA_EXPLORE_COUNTED},
                                             {NULL, 0}};
+const key_name idra_unrewarded_rule_names[] = {
+    {"schedule", IDRA_UNREWARDED_SCHEDULE}, {"always", IDRA_UNREWARDED_ALWAYS}, {NULL, 0}};
 const key_name idra_untried_order_names[] = {{"first", IDRA_UNTRIED_FIRST}, {"random", IDRA_UNTRIED_RANDOM}, {NULL, 0}};
 const key_name idra_motor_preset_names[] = {
     {"thesis", IDRA_PRESET_THESIS}, {"faithful", IDRA_PRESET_FAITHFUL}, {"best", IDRA_PRESET_BEST}, {NULL, 0}};
@@ -237,6 +239,8 @@ static const key_def motor_net_rows[] = {
      "counted: a row with no cell above select_threshold tries at most capped_k + growth sqrt(N) movements, N its visits", NULL},
     {"discount", MB(policy.discount), KEY_SCALAR, 0, 0.99, NULL, 0, 0, NULL,
      "share of a cell's target taken from the best cell of the state reached (0: the reward alone)", NULL},
+    {"unrewarded", MB(policy.unrewarded), KEY_ENUM, 0, 0, idra_unrewarded_rule_names, 0, 0, NULL,
+     "counted: a row whose tried cells are all 0 tries on the growth schedule, or at every visit", NULL},
     {"max_movements", MB(policy.max_movements), KEY_U32, 1, IDRA_BEHAVIOR_MAX_MOVEMENTS, NULL, 0, 0, NULL,
      "table columns kept at most", NULL},
 };

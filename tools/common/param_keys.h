@@ -28,6 +28,7 @@ extern const key_name idra_signal_source_names[];
 extern const key_name idra_cell_rule_names[];
 extern const key_name idra_explore_rule_names[];
 extern const key_name idra_untried_order_names[];
+extern const key_name idra_unrewarded_rule_names[];
 extern const key_name idra_motor_preset_names[];
 extern const key_name idra_primitive_shape_names[];
 

@@ -47,6 +47,9 @@
  *     the bonus as sqrt(ln N / n): the table converges whatever
  *     max_movements is, and a full list is never rewritten (its rows use
  *     what they have). Experiment 2, seeds 0-14: README, issue 14.
+ *     With unrewarded = always, a row whose tried cells are all 0 (nothing
+ *     learned there: exploiting it is a random walk anyway) tries at every
+ *     visit; its first cell above 0 puts it on the schedule.
  *   - discount gamma: a cell's target is (1 - gamma) * reward + gamma * the
  *     best tried cell of the state reached (0: the reward alone). Values stay
  *     in [0, 1] and a movement that leads towards rewarded states is worth
@@ -106,6 +109,13 @@ typedef enum idra_explore_rule {
 } idra_explore_rule;
 
 /* Which untried movement exploration takes. */
+/* Counted: how a row none of whose tried cells is above 0 (nothing learned
+ * there yet) tries movements. */
+typedef enum idra_unrewarded_rule {
+  IDRA_UNREWARDED_SCHEDULE = 0, /* like any row: K, then growth * sqrt(N) */
+  IDRA_UNREWARDED_ALWAYS = 1,   /* at every visit, while the row has untried movements or the list has room */
+} idra_unrewarded_rule;
+
 typedef enum idra_untried_order {
   IDRA_UNTRIED_FIRST = 0,  /* the first in list order (thesis) */
   IDRA_UNTRIED_RANDOM = 1, /* uniformly among the row's untried movements */
@@ -135,6 +145,7 @@ typedef struct idra_behavior_params {
   idra_s bonus;              /* counted: weight c of the count bonus c * sqrt(ln N / n) */
   idra_s growth;             /* counted: a row tries at most K + growth * sqrt(N) movements, N its visits */
   idra_s discount;           /* share gamma in [0, 1) of a cell's target taken from the next state's best cell */
+  idra_unrewarded_rule unrewarded; /* counted: how a row with nothing learned yet tries */
   idra_s stroke;             /* v_max * T of the movements, radians (default 1) */
 } idra_behavior_params;
 
@@ -227,6 +238,7 @@ typedef struct idra_motor_preset {
   idra_s bonus;
   idra_s growth;
   idra_s discount;
+  idra_unrewarded_rule unrewarded;
 } idra_motor_preset;
 
 /* The preset's values, or NULL for an unknown id. */
