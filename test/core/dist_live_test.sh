@@ -61,6 +61,29 @@ fi
 grep -q " 0 malformed, 0 stale, 0 beyond the window, 0 foreign" "$tmp/body.txt" &&
   echo "ok: body dropped no link message" || { echo "FAIL: body dropped link messages:"; grep "link messages" "$tmp/body.txt"; fail=1; }
 
+# Training across nodes, live: with the simulator in lockstep on the training scene, eye collects im1's
+# 200 samples and trains it while body draws the training gazes; the training session's commands are
+# idra-run's byte for byte, and both nodes stop once the net is trained.
+"$run" --quiet --scene "$tmp/train.ini" --session 1000 "${net[@]}" --state "$tmp/tr.one" --mode train-net \
+  --log "$tmp/tr.one.lcmlog" --log-channels 'IDRA_JOINT_COMMAND' > "$tmp/tr.one.txt" 2>&1
+"$sim" --scene "$tmp/train.ini" --lockstep --session 1000 --lcm-url "$url" > "$tmp/tr.sim.txt" 2>&1 & simpid=$!
+timeout 120 "$core" "${net[@]}" "${place[@]}" --node eye --state "$tmp/tr.eye" --mode train-net --lcm-url "$url" \
+  > "$tmp/tr.eye.txt" 2>&1 & eye=$!
+timeout 120 "$core" "${net[@]}" "${place[@]}" --node body --state "$tmp/tr.body" --mode train-net --lcm-url "$url" \
+  --log "$tmp/tr.two.lcmlog" --log-channels 'IDRA_JOINT_COMMAND' > "$tmp/tr.body.txt" 2>&1
+rc=$?
+wait $eye || rc=1
+kill -TERM $simpid 2>/dev/null; wait $simpid
+"$report" commands "$tmp/tr.one.lcmlog" | uniq > "$tmp/tr.one.cmds"
+"$report" commands "$tmp/tr.two.lcmlog" | uniq > "$tmp/tr.two.cmds"
+n=$(wc -l < "$tmp/tr.one.cmds")
+if [ $rc -eq 0 ] && [ "$n" -ge 200 ] && cmp -s "$tmp/tr.one.cmds" "$tmp/tr.two.cmds"; then
+  echo "ok: training across two nodes, live: $n training commands equal idra-run's"
+else
+  echo "FAIL: live training on two nodes (exit $rc; $n single, $(wc -l < "$tmp/tr.two.cmds") on two nodes):"
+  diff "$tmp/tr.one.cmds" "$tmp/tr.two.cmds" | cut -c1-80 | head -4; tail -n 3 "$tmp"/tr.*.txt; fail=1
+fi
+
 # A node that stops and restarts: body runs 150 steps and exits (saving its part of the state), then a
 # new body loads that state. The simulator, which got no command for step 150, sends it again; eye
 # answers the repeat with that step's link messages again (it does not learn it twice), and the new body
