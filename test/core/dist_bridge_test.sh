@@ -22,6 +22,7 @@ fi
 build=$(cd "$1" && pwd) src=$(cd "$2" && pwd)
 core=$build/tools/idra-core/idra-core sim=$build/sim/idra-sim run=$build/tools/idra-run/idra-run
 report=$build/tools/idra-report/idra-report
+. "$src/test/core/dist_lib.sh"
 tmp=$(mktemp -d)
 hosts=()
 cleanup() { kill $(jobs -p) "${hosts[@]}" 2>/dev/null; rm -rf "$tmp"; }
@@ -99,21 +100,18 @@ for p in "${pids[@]}"; do wait $p || rc=1; done
 kill -TERM $simpid 2>/dev/null; wait $simpid # it waits for a command of the step after the last
 [ $rc -eq 0 ] || { echo "FAIL: a node failed"; tail -n 3 "$tmp/sim.txt" "$tmp"/{eye,instinct,body}.txt; exit 1; }
 
-"$report" commands "$tmp/one.lcmlog" | uniq > "$tmp/one.cmds"
-"$report" commands "$tmp/three.body.lcmlog" | uniq > "$tmp/three.cmds"
+commands "$tmp/one.cmds" "$tmp/one.lcmlog"
+commands "$tmp/three.cmds" "$tmp/three.body.lcmlog"
 n=$(wc -l < "$tmp/one.cmds")
-if [ "$n" -ge $steps ] && cmp -s "$tmp/one.cmds" "$tmp/three.cmds"; then
+if [ "$n" -ge $steps ] && same_commands "$tmp/one.cmds" "$tmp/three.cmds"; then
   echo "ok: experiment 1 on three hosts over the bridge: $n command payloads equal the single process's"
 else
-  echo "FAIL: commands differ ($n single, $(wc -l < "$tmp/three.cmds") on three hosts)"
-  diff "$tmp/one.cmds" "$tmp/three.cmds" | cut -c1-100 | head -4
-  tail -2 "$tmp"/{eye,instinct,body,sim}.txt
+  echo "FAIL: commands differ from the single process's on three hosts"
+  tail -n 2 "$tmp"/{eye,instinct,body,sim}.txt
   fail=1
 fi
-for n in "${nodes[@]}"; do
-  grep -q " 0 malformed, 0 stale, 0 beyond the window, 0 foreign" "$tmp/$n.txt" ||
-    { echo "FAIL: $n dropped link messages:"; grep "link messages" "$tmp/$n.txt"; fail=1; }
-done
+links_clean "$tmp"/{eye,instinct,body}.txt && echo "ok: no link message dropped (a stale one is only a copy sent again)" ||
+  { echo "FAIL: link messages dropped"; fail=1; }
 
 # The same metrics (R1-R4 of idra-report exp1; for the placed net it reads eye's STATUS_eye).
 "$report" merge "$tmp/three.lcmlog" "$tmp/three.body.lcmlog" "$tmp/three.eye.lcmlog" "$tmp/three.sim.lcmlog" > /dev/null

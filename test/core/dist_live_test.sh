@@ -19,6 +19,7 @@ ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "no multicast rou
 build=$(cd "$1" && pwd) src=$(cd "$2" && pwd)
 core=$build/tools/idra-core/idra-core sim=$build/sim/idra-sim run=$build/tools/idra-run/idra-run
 report=$build/tools/idra-report/idra-report
+. "$src/test/core/dist_lib.sh"
 tmp=$(mktemp -d); trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
 cd "$src"
 robot=config/robots/nao_sim.ini steps=300 fail=0
@@ -47,19 +48,18 @@ wait $body || rc=1
 wait $eye || rc=1
 kill -TERM $simpid 2>/dev/null; wait $simpid # it waits for a command of the step after the last
 [ $rc -eq 0 ] || { echo "FAIL: a process failed"; tail -3 "$tmp/sim.txt" "$tmp/eye.txt" "$tmp/body.txt"; exit 1; }
-"$report" commands "$tmp/one.lcmlog" | uniq > "$tmp/one.cmds"
-"$report" commands "$tmp/two.lcmlog" | uniq > "$tmp/two.cmds"
+commands "$tmp/one.cmds" "$tmp/one.lcmlog"
+commands "$tmp/two.cmds" "$tmp/two.lcmlog"
 n=$(wc -l < "$tmp/one.cmds")
-if [ "$n" -ge $steps ] && cmp -s "$tmp/one.cmds" "$tmp/two.cmds"; then
+if [ "$n" -ge $steps ] && same_commands "$tmp/one.cmds" "$tmp/two.cmds"; then
   echo "ok: experiment 1 live on two nodes with the simulator: $n command payloads equal the single process's"
 else
-  echo "FAIL: live commands differ ($n single, $(wc -l < "$tmp/two.cmds") on two nodes)"
-  diff "$tmp/one.cmds" "$tmp/two.cmds" | cut -c1-100 | head -4
+  echo "FAIL: live commands differ from the single process's on two nodes"
   tail -2 "$tmp/eye.txt" "$tmp/body.txt" "$tmp/sim.txt"
   fail=1
 fi
-grep -q " 0 malformed, 0 stale, 0 beyond the window, 0 foreign" "$tmp/body.txt" &&
-  echo "ok: body dropped no link message" || { echo "FAIL: body dropped link messages:"; grep "link messages" "$tmp/body.txt"; fail=1; }
+links_clean "$tmp/eye.txt" "$tmp/body.txt" && echo "ok: no link message dropped (a stale one is only a copy sent again)" ||
+  { echo "FAIL: link messages dropped"; fail=1; }
 
 # Training across nodes, live: with the simulator in lockstep on the training scene, eye collects im1's
 # 200 samples and trains it while body draws the training gazes; the training session's commands are
@@ -74,14 +74,13 @@ timeout 120 "$core" "${net[@]}" "${place[@]}" --node body --state "$tmp/tr.body"
 rc=$?
 wait $eye || rc=1
 kill -TERM $simpid 2>/dev/null; wait $simpid
-"$report" commands "$tmp/tr.one.lcmlog" | uniq > "$tmp/tr.one.cmds"
-"$report" commands "$tmp/tr.two.lcmlog" | uniq > "$tmp/tr.two.cmds"
+commands "$tmp/tr.one.cmds" "$tmp/tr.one.lcmlog"
+commands "$tmp/tr.two.cmds" "$tmp/tr.two.lcmlog"
 n=$(wc -l < "$tmp/tr.one.cmds")
-if [ $rc -eq 0 ] && [ "$n" -ge 200 ] && cmp -s "$tmp/tr.one.cmds" "$tmp/tr.two.cmds"; then
+if [ $rc -eq 0 ] && [ "$n" -ge 200 ] && same_commands "$tmp/tr.one.cmds" "$tmp/tr.two.cmds"; then
   echo "ok: training across two nodes, live: $n training commands equal idra-run's"
 else
-  echo "FAIL: live training on two nodes (exit $rc; $n single, $(wc -l < "$tmp/tr.two.cmds") on two nodes):"
-  diff "$tmp/tr.one.cmds" "$tmp/tr.two.cmds" | cut -c1-80 | head -4; tail -n 3 "$tmp"/tr.*.txt; fail=1
+  echo "FAIL: live training on two nodes (exit $rc)"; tail -n 3 "$tmp"/tr.*.txt; fail=1
 fi
 
 # A node that stops and restarts: body runs 150 steps and exits (saving its part of the state), then a
@@ -101,13 +100,11 @@ timeout 60 "$core" "${net[@]}" "${place[@]}" --node body --state "$tmp/rs.body" 
   --lcm-url "$url" --log "$tmp/rs.body2.lcmlog" --log-channels 'IDRA_JOINT_COMMAND' > "$tmp/rs.body2.txt" 2>&1 || rc=1
 wait $eye || rc=1
 kill -TERM $simpid 2>/dev/null; wait $simpid
-{ "$report" commands "$tmp/rs.body1.lcmlog"; "$report" commands "$tmp/rs.body2.lcmlog"; } | uniq > "$tmp/rs.cmds"
+commands "$tmp/rs.cmds" "$tmp/rs.body1.lcmlog" "$tmp/rs.body2.lcmlog"
 resent=$(grep -o '([0-9]* again for repeated steps)' "$tmp/rs.eye.txt" | grep -o '[0-9]*')
-if [ $rc -eq 0 ] && cmp -s "$tmp/one.cmds" "$tmp/rs.cmds" && [ "${resent:-0}" -gt 0 ]; then
+if [ $rc -eq 0 ] && same_commands "$tmp/one.cmds" "$tmp/rs.cmds" && [ "${resent:-0}" -gt 0 ]; then
   echo "ok: body stopped at step 150 and restarted from its saved part: $(wc -l < "$tmp/rs.cmds") commands equal the single process's (eye sent step 150's links again $resent time(s))"
 else
-  echo "FAIL: the restarted node (exit $rc; $(wc -l < "$tmp/rs.cmds") commands; eye resent ${resent:-0}):"
-  diff "$tmp/one.cmds" "$tmp/rs.cmds" | cut -c1-80 | head -4
-  tail -n 3 "$tmp"/rs.*.txt; fail=1
+  echo "FAIL: the restarted node (exit $rc; eye resent ${resent:-0})"; tail -n 3 "$tmp"/rs.*.txt; fail=1
 fi
 exit $fail

@@ -24,6 +24,7 @@ fi
 ip link set lo up && ip route add 224.0.0.0/4 dev lo || { echo "no multicast route in the namespace"; exit 1; }
 build=$(cd "$1" && pwd) src=$(cd "$2" && pwd)
 core=$build/tools/idra-core/idra-core report=$build/tools/idra-report/idra-report run=$build/tools/idra-run/idra-run
+. "$src/test/core/dist_lib.sh"
 tmp=$(mktemp -d); trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
 cd "$src"
 fail=0
@@ -81,8 +82,7 @@ replay() {
       fail=1
       continue
     fi
-    local dropped; dropped=$(grep -h "link messages sent" "$tmp/$tag".*.txt | grep -v " 0 malformed, 0 stale, 0 beyond the window, 0 foreign" || true)
-    if [ -n "$dropped" ]; then echo "FAIL: $tag: link messages dropped: $dropped"; fail=1; continue; fi
+    if ! links_clean "$tmp/$tag".*.txt; then echo "FAIL: $tag: link messages dropped"; fail=1; continue; fi
     printf 'ok: %s (%s): %d commands equal the single process byte for byte (%.1f s)\n' "$tag" "$placement" "$got" "$secs"
   done
 }

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "core_app.h"
 #include "placement.h"
@@ -221,15 +222,24 @@ void core_node_poll(core_app *a) {
   }
 }
 
-void core_node_end(core_app *a) { say(a, IDRA_NODE_STEP_T_STATE_ENDED, a->node.stepped ? a->node.last_seq : -1); }
+void core_node_end(core_app *a) {
+  /* said three times, 20 ms apart: a receiver busy at the end of a log may lose one datagram, and the
+   * nodes that step on this one's links end only when they hear it */
+  for (int i = 0; i < 3; i++) {
+    if (i) nanosleep(&(struct timespec){0, 20 * 1000 * 1000}, NULL);
+    say(a, IDRA_NODE_STEP_T_STATE_ENDED, a->node.stepped ? a->node.last_seq : -1);
+  }
+}
 
 int core_node_all_ended(const core_app *a) {
   const core_node *n = &a->node;
   if (n->active) return 0;
-  /* the sensor nodes read one log in step with each other: they end at the same step */
+  /* the sensor nodes read one log in step with each other: they end at the same step (async: this node
+   * takes the newest and may skip that one; messages come in order, so it has taken every one before) */
   for (int k = 0; k < a->cfg.net.placement.n_nodes; k++)
     if (k != n->index && n->ended[k] &&
-        (n->ended_seq[k] < 0 || (n->stepped && n->last_session == n->ended_session[k] && n->last_seq >= n->ended_seq[k])))
+        (n->ended_seq[k] < 0 || async_links(n) ||
+         (n->stepped && n->last_session == n->ended_session[k] && n->last_seq >= n->ended_seq[k])))
       return 1;
   return 0;
 }
