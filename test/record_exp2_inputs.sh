@@ -21,9 +21,14 @@ set -euo pipefail
 src=$1 build=$2 log_frames=$3 out=$4 jout=$5 steps=$6 run_scene=$7
 tmp=$(mktemp -d "$build/exp2_log.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
+# The recording's policy only decides where the arm goes, so which frames the replay gets: it keeps the
+# counted schedule for rows with nothing learned (unrewarded = schedule, the 22 of 300 above); preset
+# best's unrewarded = always explores those rows at every visit and, after these short trainings, kept
+# the ball in view on 2 of the 300 steps.
 run=("$build/tools/idra-run/idra-run" --scene "$src/config/scenes/exp2.ini" --robot "$src/config/robots/nao_sim.ini"
      --net "$src/config/nets/exp2.ini" --set module:im1.train_samples=1100 --set module:im2.train_samples=500
-     --set module:im3.train_samples=500 --set behavior:right_arm.train_samples=500 --seed 0 --state "$tmp/state")
+     --set module:im3.train_samples=500 --set behavior:right_arm.train_samples=500
+     --set behavior:right_arm.unrewarded=schedule --seed 0 --state "$tmp/state")
 for m in train-net train-motor; do
   "${run[@]}" --session 1000 --mode $m > "$tmp/run_$m.log" 2>&1 || { cat "$tmp/run_$m.log" >&2; exit 1; }
 done

@@ -546,6 +546,7 @@ static void motor_modes_and_errors(void **state) {
   assert_int_equal(bp.reward, IDRA_SIGNAL_PHYLOGENETIC);
   assert_int_equal(bp.policy.explore, IDRA_EXPLORE_COUNTED);
   assert_true(bp.policy.discount == IDRA_C(0.3) && bp.policy.growth == IDRA_C(1));
+  assert_int_equal(bp.policy.unrewarded, IDRA_UNREWARDED_ALWAYS);
   assert_int_equal(bp.policy.cell_rule, IDRA_CELL_MEAN);
 }
 

@@ -460,12 +460,14 @@ static void presets_have_their_documented_values(void **state) {
               b->cell_rule == IDRA_CELL_MEAN && b->explore == IDRA_EXPLORE_COUNTED && b->capped_k == 5 &&
               b->growth == S(1) && b->bonus == S(0.1) && b->discount == S(0.3) &&
               b->untried_order == IDRA_UNTRIED_RANDOM && b->hebbian == IDRA_SIGNAL_RELEVANT &&
-              b->select_threshold == S(0.8));
+              b->select_threshold == S(0.8) && b->unrewarded == IDRA_UNREWARDED_ALWAYS);
   assert_true(t->discount == 0 && f->discount == 0); /* the thesis's cells keep the reward alone */
+  assert_true(t->unrewarded == IDRA_UNREWARDED_SCHEDULE && f->unrewarded == IDRA_UNREWARDED_SCHEDULE);
   idra_behavior_params p = idra_behavior_default_params(4, 5, 25, 64);
   idra_behavior_apply_preset(&p, b);
   assert_true(p.explore == IDRA_EXPLORE_COUNTED && p.cell_rule == IDRA_CELL_MEAN && p.max_states == 25 &&
-              p.discount == S(0.3) && p.bonus == S(0.1) && p.growth == S(1));
+              p.discount == S(0.3) && p.bonus == S(0.1) && p.growth == S(1) &&
+              p.unrewarded == IDRA_UNREWARDED_ALWAYS);
 }
 
 int main(void) {

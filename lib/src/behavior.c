@@ -327,10 +327,11 @@ static const idra_motor_preset presets[IDRA_PRESET_COUNT] = {
   [IDRA_PRESET_FAITHFUL] = {"faithful", IDRA_STATE_IA, 25, IDRA_SIGNAL_RELEVANT, IDRA_SIGNAL_PHYLOGENETIC,
                             IDRA_CELL_LATEST, IDRA_EXPLORE_EPSILON, IDRA_UNTRIED_RANDOM, IDRA_C(0.8), 5, IDRA_C(0.3),
                             IDRA_C(0.1), IDRA_C(0.1), IDRA_C(1), 0},
-  /* counted exploration: chosen on experiment 2's seeds 0-14 (README, issue 14) */
+  /* counted exploration, rows with nothing learned trying at every visit: chosen on experiment 2's
+   * seeds 0-14 (README, issue 14) */
   [IDRA_PRESET_BEST] = {"best", IDRA_STATE_JOINTS, 25, IDRA_SIGNAL_PHYLOGENETIC, IDRA_SIGNAL_RELEVANT, IDRA_CELL_MEAN,
                         IDRA_EXPLORE_COUNTED, IDRA_UNTRIED_RANDOM, IDRA_C(0.8), 5, IDRA_C(0.3), IDRA_C(0.1), IDRA_C(0.1),
-                        IDRA_C(1), IDRA_C(0.3)},
+                        IDRA_C(1), IDRA_C(0.3), IDRA_UNREWARDED_ALWAYS},
 };
 
 const idra_motor_preset *idra_motor_preset_get(idra_motor_preset_id id) {

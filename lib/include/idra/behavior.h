@@ -217,7 +217,8 @@ typedef enum idra_state_source {
 typedef enum idra_motor_preset_id {
   IDRA_PRESET_THESIS = 0,   /* IA state, 100 clusters, reward relevant, cells latest, thesis rule, h relevant */
   IDRA_PRESET_FAITHFUL = 1, /* IA state, 25 clusters, reward relevant, latest, epsilon 0.1 random untried, h phylogenetic */
-  IDRA_PRESET_BEST = 2,     /* joints, 25 clusters, reward phylogenetic, mean, counted K 5 growth 1 bonus 0.1 discount 0.3, h relevant */
+  IDRA_PRESET_BEST = 2,     /* joints, 25 clusters, reward phylogenetic, mean, counted K 5 growth 1 bonus 0.1 discount 0.3
+                             * unrewarded always, h relevant */
   IDRA_PRESET_COUNT = 3,
 } idra_motor_preset_id;
 
