@@ -60,9 +60,24 @@ run_suite() {
   fi
 }
 
+# build DIR [TARGET...]: ninja, quiet unless it fails (then its output and the totals, and stop)
+build() {
+  local dir=$1 log
+  shift
+  log=$(mktemp)
+  if ! ninja -C "$dir" "$@" >"$log" 2>&1; then
+    tail -40 "$log"
+    rm -f "$log"
+    echo "$dir: build FAILED"
+    echo "test.sh: $passed passed, $((failed + 1)) failed in $(elapsed $started)"
+    exit 1
+  fi
+  rm -f "$log"
+}
+
 echo "native build (fixed and float)"
 meson_configure build "${werror[@]}"
-ninja -C build >/dev/null
+build build
 run_suite build "native"
 
 echo "installed library, consumed through pkg-config ($(elapsed $started) so far)"
@@ -72,7 +87,7 @@ passed=$((passed + 1))
 echo "sanitizers (address, undefined) ($(elapsed $started) so far)"
 meson_configure build-san "${werror[@]}" -Dbuildtype=debug -Db_sanitize=address,undefined \
   -Db_lundef=false -Dc_args=-fno-sanitize-recover=all
-ninja -C build-san >/dev/null
+build build-san
 # The synthetic experiment 1 and the 10,000-flip persistence check are 10-20x slower
 # here: one seed and 1,000 flips (the native run does all of them).
 # experiment2_short (suite exp2_e2e: 70 s natively, ICA training 10-20x slower here) and the
@@ -97,20 +112,20 @@ echo "aarch64 bit-exactness under qemu-user ($(elapsed $started) so far)"
 # inputs of the experiment-1 and -2 logs it recorded with the native replay's checksums (test/meson.build).
 meson_configure build-aarch64 --cross-file cross/aarch64-linux-gnu.ini -Dtests=bitexact -Dtools=false \
   -Dreplay_states="$PWD/build/test" "${werror[@]}"
-ninja -C build-aarch64 >/dev/null
+build build-aarch64
 run_suite build-aarch64 "aarch64"
 
 echo "cortex-m4 on an emulated board (qemu-system-arm, cross/board) ($(elapsed $started) so far)"
 meson_configure build-m4 --cross-file cross/arm-none-eabi.ini -Dtests=bitexact -Dtools=false -Dbuildtype=release \
   -Db_staticpic=false -Dreplay_states="$PWD/build/test" "${werror[@]}"
-ninja -C build-m4 >/dev/null
+build build-m4
 run_suite build-m4 "cortex-m4"
 
 echo "fuzzing the LCM decoders (clang, address, undefined) ($(elapsed $started) so far)"
 CC=clang meson_configure build-fuzz -Dfuzz=true -Dsim=false -Db_lundef=false -Db_sanitize=address,undefined \
   -Dc_args=-fsanitize=fuzzer-no-link "${werror[@]}"
 fuzz_types="motor_command joint_command scene_command image joint_state sim_truth status module_link node_step"
-ninja -C build-fuzz test/fuzz/make_seeds $(for t in $fuzz_types; do echo test/fuzz/fuzz_$t; done) >/dev/null
+build build-fuzz test/fuzz/make_seeds $(for t in $fuzz_types; do echo test/fuzz/fuzz_$t; done)
 corpus=build-fuzz/corpus
 build-fuzz/test/fuzz/make_seeds "$corpus"
 # Runs one libFuzzer target for SECONDS over its corpus folder; a crash stops the script.
@@ -137,7 +152,7 @@ for t in $fuzz_types; do
 done
 
 echo "fuzzing the saved-state loader (CRC compiled out, address, undefined) ($(elapsed $started) so far)"
-ninja -C build-fuzz test/fuzz/fuzz_persist test/fuzz/make_persist_seeds >/dev/null
+build build-fuzz test/fuzz/fuzz_persist test/fuzz/make_persist_seeds
 build-fuzz/test/fuzz/make_persist_seeds "$corpus/persist"
 run_fuzzer fuzz_persist "${FUZZ_PERSIST_SECONDS:-30}" "$corpus/persist"
 

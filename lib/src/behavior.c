@@ -323,10 +323,11 @@ int idra_behavior_profiles(const idra_behavior *b, const idra_primitives *bank, 
 
 static const idra_motor_preset presets[IDRA_PRESET_COUNT] = {
   [IDRA_PRESET_THESIS] = {"thesis", IDRA_STATE_IA, 100, IDRA_SIGNAL_RELEVANT, IDRA_SIGNAL_RELEVANT, IDRA_CELL_LATEST,
-                          IDRA_EXPLORE_THESIS, IDRA_UNTRIED_FIRST, IDRA_C(0.8), 5, IDRA_C(0.3), IDRA_C(0.1), IDRA_C(0.1), IDRA_C(1), 0},
+                          IDRA_EXPLORE_THESIS, IDRA_UNTRIED_FIRST, IDRA_C(0.8), 5, IDRA_C(0.3), IDRA_C(0.1), IDRA_C(0.1), IDRA_C(1), 0,
+                          IDRA_UNREWARDED_SCHEDULE},
   [IDRA_PRESET_FAITHFUL] = {"faithful", IDRA_STATE_IA, 25, IDRA_SIGNAL_RELEVANT, IDRA_SIGNAL_PHYLOGENETIC,
                             IDRA_CELL_LATEST, IDRA_EXPLORE_EPSILON, IDRA_UNTRIED_RANDOM, IDRA_C(0.8), 5, IDRA_C(0.3),
-                            IDRA_C(0.1), IDRA_C(0.1), IDRA_C(1), 0},
+                            IDRA_C(0.1), IDRA_C(0.1), IDRA_C(1), 0, IDRA_UNREWARDED_SCHEDULE},
   /* counted exploration, rows with nothing learned trying at every visit: chosen on experiment 2's
    * seeds 0-14 (README, issue 14) */
   [IDRA_PRESET_BEST] = {"best", IDRA_STATE_JOINTS, 25, IDRA_SIGNAL_PHYLOGENETIC, IDRA_SIGNAL_RELEVANT, IDRA_CELL_MEAN,
