@@ -22,7 +22,7 @@ links_clean() {
   local lines stale resent
   lines=$(grep -h "link messages sent" "$@")
   stale=$(echo "$lines" | grep -o '[0-9]* stale' | awk '{s += $1} END {print s + 0}')
-  resent=$(echo "$lines" | grep -o '([0-9]* again' | tr -d '(' | awk '{s += $1} END {print s + 0}')
+  resent=$(echo "$lines" | grep -o '([0-9]* sent again' | tr -d '(' | awk '{s += $1} END {print s + 0}')
   if [ "$(echo "$lines" | wc -l)" -eq $# ] && ! echo "$lines" | grep -v " 0 malformed, [0-9]* stale, 0 beyond the window, 0 foreign" |
      grep -q . && [ "$stale" -le $((resent * ($# - 1))) ]; then
     return 0

@@ -101,7 +101,7 @@ timeout 60 "$core" "${net[@]}" "${place[@]}" --node body --state "$tmp/rs.body" 
 wait $eye || rc=1
 kill -TERM $simpid 2>/dev/null; wait $simpid
 commands "$tmp/rs.cmds" "$tmp/rs.body1.lcmlog" "$tmp/rs.body2.lcmlog"
-resent=$(grep -o '([0-9]* again for repeated steps)' "$tmp/rs.eye.txt" | grep -o '[0-9]*')
+resent=$(grep -o '([0-9]* sent again)' "$tmp/rs.eye.txt" | grep -o '[0-9]*')
 if [ $rc -eq 0 ] && same_commands "$tmp/one.cmds" "$tmp/rs.cmds" && [ "${resent:-0}" -gt 0 ]; then
   echo "ok: body stopped at step 150 and restarted from its saved part: $(wc -l < "$tmp/rs.cmds") commands equal the single process's (eye sent step 150's links again $resent time(s))"
 else

@@ -137,7 +137,7 @@ timeout 60 "$core" "${lost[@]}" --node body --out "$tmp/lost.body.lcmlog" > "$tm
 IDRA_TEST_DROP_LINK=500 timeout 60 "$core" "${lost[@]}" --node eye --out "$tmp/lost.eye.lcmlog" > "$tmp/lost.eye.txt" 2>&1
 rc=$?
 wait $body || rc=1
-resent=$(grep -o '([0-9]* again for repeated steps)' "$tmp/lost.eye.txt" | grep -o '[0-9]*')
+resent=$(grep -o '([0-9]* sent again)' "$tmp/lost.eye.txt" | grep -o '[0-9]*')
 if [ $rc -eq 0 ] && grep -q "IDRA_TEST_DROP_LINK: step 500's IDRA_LINK_im1 not sent" "$tmp/lost.eye.txt" &&
    grep -q "step 500 has waited [0-9]* ms for \[module im1\] of node eye" "$tmp/lost.body.txt" &&
    [ "${resent:-0}" -ge 1 ] && "$report" commands "$tmp/lost.body.lcmlog" | cmp -s - "$tmp/exp1.ref.cmds"; then
@@ -161,7 +161,7 @@ rc=$?
 wait $eye || rc=1
 wait $body || rc=1
 want=$(grep -o '^idra-core: [0-9]* steps' "$tmp/exp1.1nodes.all.txt" | head -1) # the one-node replay's
-phylo_in=$(grep -o "node eye: [0-9]* link messages sent ([0-9]* again for repeated steps), [0-9]* accepted" "$tmp/async.eye.txt" | grep -o '[0-9]* accepted' | awk '{print $1}')
+phylo_in=$(grep -o "node eye: [0-9]* link messages sent ([0-9]* sent again), [0-9]* accepted" "$tmp/async.eye.txt" | grep -o '[0-9]* accepted' | awk '{print $1}')
 body_steps=$(grep -o '^idra-core: [0-9]* steps' "$tmp/async.body.txt" | awk '{print $2}')
 if [ $rc -eq 0 ] && [ -n "$want" ] && grep -q "^$want" "$tmp/async.eye.txt" && [ -n "$phylo_in" ] &&
    [ "$phylo_in" -le 300 ] && ! grep -q "has waited" "$tmp/async.eye.txt" "$tmp/async.body.txt" &&

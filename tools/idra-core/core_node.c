@@ -87,6 +87,9 @@ void core_node_attach(core_app *a, lcm_t *lcm) {
 
 static void say(core_app *a, int8_t state, int64_t seq);
 
+/* The slot of step seq in a NODE_WINDOW ring (seq may be negative). */
+static int window_index(int64_t seq) { return (int)(((seq % NODE_WINDOW) + NODE_WINDOW) % NODE_WINDOW); }
+
 static void publish_link(core_app *a, int source, const idra_s *values, uint32_t len, idra_s relevant,
                          idra_s ontogenetic, idra_im_phase phase) {
   core_node *n = &a->node;
@@ -99,7 +102,7 @@ static void publish_link(core_app *a, int source, const idra_s *values, uint32_t
                           .ontogenetic = bits_of(ontogenetic),
                           .num_values = (int32_t)len, .values = raw};
   /* kept encoded NODE_WINDOW steps: sent again for a repeated step or a node waiting for it */
-  node_sent *k = &n->sent[source][((n->seq % NODE_WINDOW) + NODE_WINDOW) % NODE_WINDOW];
+  node_sent *k = &n->sent[source][window_index(n->seq)];
   int size = idra_module_link_t_encoded_size(&m);
   if (size > k->cap) {
     uint8_t *buf = realloc(k->buf, (size_t)size);
@@ -122,7 +125,7 @@ static void publish_link(core_app *a, int source, const idra_s *values, uint32_t
 /* Sends source s's message of (seq, session) again, if this node still holds it. */
 static void resend(core_app *a, int s, int64_t seq, int64_t session) {
   core_node *n = &a->node;
-  const node_sent *k = &n->sent[s][((seq % NODE_WINDOW) + NODE_WINDOW) % NODE_WINDOW];
+  const node_sent *k = &n->sent[s][window_index(seq)];
   if (k->len > 0 && k->seq == seq && k->session == session &&
       process_log_publish(n->lcm, a->record, n->chan[s], k->buf, (size_t)k->len) == 0)
     n->links_resent++;
@@ -141,7 +144,7 @@ static int async_links(const core_node *n) { return n->mode == CFG_LINKS_ASYNC; 
  * newest one, kept in slot 0), or NULL. */
 static node_slot *slot_of_step(core_node *n, int s) {
   if (async_links(n)) return n->slots[s][0].full ? &n->slots[s][0] : NULL;
-  node_slot *x = &n->slots[s][((n->seq % NODE_WINDOW) + NODE_WINDOW) % NODE_WINDOW];
+  node_slot *x = &n->slots[s][window_index(n->seq)];
   return x->full && x->seq == n->seq && x->session == n->session ? x : NULL;
 }
 
@@ -164,7 +167,8 @@ static void say_waiting(core_app *a, int8_t state, int64_t seq, const char *wait
   core_node *n = &a->node;
   clock_gettime(CLOCK_MONOTONIC, &n->said_at);
   idra_node_step_t d = {.utime = state == IDRA_NODE_STEP_T_STATE_READY ? 0 : n->utime, .seq = seq,
-                        .session = state == IDRA_NODE_STEP_T_STATE_WAITING && n->active ? n->session : n->last_session, .node = (char *)a->cfg.net.placement.nodes[n->index],
+                        .session = state == IDRA_NODE_STEP_T_STATE_WAITING && n->active ? n->session : n->last_session,
+                        .node = (char *)a->cfg.net.placement.nodes[n->index],
                         .state = state, .nodes_heard = others_heard(a), .waiting_for = (char *)waiting_for};
   publish_idra_node_step_t(n->lcm, a->record, n->done_chan[n->index], &d);
 }
@@ -196,6 +200,18 @@ static void wait_for(core_node *n, int s) {
   if (n->waiting_source == s) return;
   n->waiting_source = s, n->wait_reports = 0;
   clock_gettime(CLOCK_MONOTONIC, &n->wait_since);
+}
+
+/* Source s's message for the step in progress, in *x: 1 when the step must
+ * wait for it (sync, not in yet). Sync consumes the message; async reads the
+ * newest and keeps it for the next steps (NULL before the first one: the
+ * module's values stay the net's initial ones). */
+static int must_wait(core_node *n, int s, node_slot **x) {
+  *x = slot_of_step(n, s);
+  if (async_links(n)) return 0;
+  if (!*x) return wait_for(n, s), 1;
+  (*x)->full = 0; /* its values stay readable until the slot is written again, after this step */
+  return 0;
 }
 
 void core_node_poll(core_app *a) {
@@ -308,13 +324,9 @@ static void advance(core_app *a) {
       }
     }
     if (n->remote[NODE_PHYLO] && !n->phylo_in) {
-      node_slot *x = slot_of_step(n, NODE_PHYLO);
-      if (!x && !async_links(n)) {
-        wait_for(n, NODE_PHYLO);
-        return;
-      }
+      node_slot *x;
+      if (must_wait(n, NODE_PHYLO, &x)) return;
       if (x) idra_agent_phylogenetic_set(&a->eng.ag, x->relevant);
-      if (x && !async_links(n)) x->full = 0; /* async keeps the newest for the next steps */
       n->phylo_in = 1;
     }
     while (n->next < net->n_modules) {
@@ -328,16 +340,11 @@ static void advance(core_app *a) {
         const idra_im *im = &net->modules[i];
         publish_link(a, (int)i, im->activations, n->len[i], im->relevant, im->ontogenetic_signal, im->phase);
       } else {
-        node_slot *x = slot_of_step(n, (int)i);
-        if (!x && !async_links(n)) {
-          wait_for(n, (int)i);
-          return;
-        }
-        if (x) { /* async, nothing heard yet: the module's values stay the net's initial ones */
-          int rc = idra_agent_link_set(&a->eng.ag, i, x->values, n->len[i], x->relevant, x->ontogenetic, x->phase);
-          if (!async_links(n)) x->full = 0;
-          if (rc != IDRA_OK) n->links_foreign++; /* checked on arrival: not reached */
-        }
+        node_slot *x;
+        if (must_wait(n, (int)i, &x)) return;
+        if (x && idra_agent_link_set(&a->eng.ag, i, x->values, n->len[i], x->relevant, x->ontogenetic, x->phase) !=
+                     IDRA_OK)
+          n->links_foreign++; /* checked on arrival: not reached */
       }
       n->next++;
     }
@@ -412,7 +419,7 @@ static void on_link(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
   } else if (same && seq > n->last_seq + NODE_WINDOW) {
     n->links_ahead++;
   } else {
-    node_slot *x = &n->slots[s][((seq % NODE_WINDOW) + NODE_WINDOW) % NODE_WINDOW];
+    node_slot *x = &n->slots[s][window_index(seq)];
     if (x->full && x->seq == seq && x->session == session) {
       n->links_stale++; /* a repeat */
     } else {
@@ -491,7 +498,7 @@ void core_node_summary(const core_app *a) {
   const core_node *n = &a->node;
   if (n->index < 0 || a->opt.quiet) return;
   fprintf(stderr,
-          "idra-core: node %s: %lld link messages sent (%lld again for repeated steps), %lld accepted, %lld "
+          "idra-core: node %s: %lld link messages sent (%lld sent again), %lld accepted, %lld "
           "malformed, %lld stale, %lld beyond the window, %lld foreign (other source, length or scalar build)\n",
           a->opt.node, (long long)n->links_sent, (long long)n->links_resent, (long long)n->links_accepted,
           (long long)n->links_malformed, (long long)n->links_stale, (long long)n->links_ahead,
