@@ -6,28 +6,33 @@
 # then the same log is replayed in run mode, from copies of that state, by:
 #   single   one idra-core (no links)
 #   1 node   every part on one node (the node machinery, no peer)
-#   2 nodes  6 layer-1 modules + l2a + the phylogenetic module | 6 + l2b, l2c, l3, gaze
+#   2 nodes  7 layer-1 modules + l2a + the phylogenetic module | 5 + l2b, l2c, l3, gaze
 #   4 nodes  3 layer-1 modules each, l2a..l2c on the first three, l3 + gaze + phylogenetic on the last
 # each node a separate process, links over udpm in this script's own network
-# namespace. Per run: wall time, steps/s and the speed-up over the single
-# process; per node: CPU time a step (GNU time), link messages and bytes a
-# step (idra-core --stats). Every run's commands are checked against the
+# namespace, once with a message per module and step ([net] link_messages =
+# module) and once with one per node and step (= node). Per run: wall time
+# (process start to exit: state loading and the nodes' start handshake
+# included), steps/s and speed-up over the single process by wall time and by
+# stepping time (first answer to last, idra-core --stats; for nodes the
+# slowest node's); per node: CPU time a step (GNU time), link messages and
+# bytes a step (idra-core --stats). Every run's commands are checked against the
 # single process's (byte for byte). Writes the results as JSON (--out, default
 # BUILD/dist_bench.json) and prints a Markdown table.
-# usage: bench/dist_bench.sh [--build DIR] [--out FILE] [--log LOG]
+# usage: bench/dist_bench.sh [--build DIR] [--out FILE] [--log LOG] [--repeat N (3)]
 set -euo pipefail
 if [ "${IDRA_NETNS:-}" != 1 ]; then
   exec env IDRA_NETNS=1 unshare -rn bash "$0" "$@"
 fi
 ip link set lo up && ip route add 224.0.0.0/4 dev lo
 src=$(cd "$(dirname "$0")/.." && pwd)
-build=$src/build out='' log=''
+build=$src/build out='' log='' repeat=3
 while [ $# -gt 0 ]; do
   case $1 in
     --build) build=$(cd "$2" && pwd); shift 2 ;;
     --out) out=$2; shift 2 ;;
     --log) log=$2; shift 2 ;;
-    *) echo "usage: bench/dist_bench.sh [--build DIR] [--out FILE] [--log LOG]" >&2; exit 2 ;;
+    --repeat) repeat=$2; shift 2 ;;
+    *) echo "usage: bench/dist_bench.sh [--build DIR] [--out FILE] [--log LOG] [--repeat N]" >&2; exit 2 ;;
   esac
 done
 out=${out:-$build/dist_bench.json}
@@ -61,74 +66,116 @@ place_args() {
   done
 }
 join() { local IFS=,; echo "$*"; }
-two=("n0=$(join "${l1[@]:0:6}"),l2a,phylogenetic" "n1=$(join "${l1[@]:6:6}"),l2b,l2c,l3,gaze")
+# the node with the upper layers and the gaze takes fewer layer-1 modules: the parts then cost about the same
+two=("n0=$(join "${l1[@]:0:7}"),l2a,phylogenetic" "n1=$(join "${l1[@]:7:5}"),l2b,l2c,l3,gaze")
 four=("n0=$(join "${l1[@]:0:3}"),l2a" "n1=$(join "${l1[@]:3:3}"),l2b" "n2=$(join "${l1[@]:6:3}"),l2c"
       "n3=$(join "${l1[@]:9:3}"),l3,gaze,phylogenetic")
 one=("n0=$(join "${l1[@]}"),l2a,l2b,l2c,l3,gaze,phylogenetic")
 
 now() { date +%s.%N; }
-# the single process
-cp -r "$tmp/trained" "$tmp/st.single"
-t0=$(now)
-/usr/bin/time -f '{"user": %U, "sys": %S}' -o "$tmp/single.time" "$core" --robot "$robot" --net "$net" --mode run \
-  --state "$tmp/st.single" --replay "$log" --out "$tmp/single.lcmlog" --quiet > "$tmp/single.txt" 2>&1
-single_wall=$(echo "$(now) - $t0" | bc)
-"$report" commands "$tmp/single.lcmlog" > "$tmp/single.cmds"
-
-runs_json=""
-table="| run | nodes | wall s | steps/s | speed-up | CPU ms/step per node | link msgs/step per node (sent) | link bytes/step per node (sent / received) |
-|---|---|---|---|---|---|---|---|"
-single_rate=$(echo "$steps / $single_wall" | bc -l)
-single_cpu=$(python3 -c "import json; t=json.load(open('$tmp/single.time')); print((t['user']+t['sys'])*1000/$steps)")
-table+=$'\n'"| single process | 1 | $(printf %.2f "$single_wall") | $(printf %.0f "$single_rate") | 1.00 | $(printf %.3f "$single_cpu") | - | - |"
-for name in one two four; do
+: > "$tmp/rows.json"
+# single: the reference, one process
+single() {
+  rm -rf "$tmp/st.single"; cp -r "$tmp/trained" "$tmp/st.single"
+  local t0; t0=$(now)
+  /usr/bin/time -f '{"user": %U, "sys": %S}' -o "$tmp/single.time" "$core" --robot "$robot" --net "$net" --mode run \
+    --state "$tmp/st.single" --replay "$log" --out "$tmp/single.lcmlog" --stats "$tmp/single.stats" --quiet \
+    > "$tmp/single.txt" 2>&1
+  local wall; wall=$(echo "$(now) - $t0" | bc)
+  "$report" commands "$tmp/single.lcmlog" > "$tmp/single.cmds"
+  python3 - "$tmp" "$wall" "$steps" >> "$tmp/rows.json" <<'EOF'
+import json, sys
+tmp, wall, steps = sys.argv[1], float(sys.argv[2]), int(sys.argv[3])
+t = json.load(open(f"{tmp}/single.time"))
+s = json.load(open(f"{tmp}/single.stats"))
+print(json.dumps({"run": "single", "link_messages": "-", "nodes": 1, "wall_s": wall, "stepping_s": s["stepping_s"],
+                  "per_node": [{"node": "-", "cpu_ms_per_step": (t["user"] + t["sys"]) * 1000 / steps}]}))
+EOF
+}
+# run NAME MESSAGES: the placement in array NAME, links per module or per node ([net] link_messages)
+run() {
+  local name=$1 messages=$2
   declare -n groups=$name
+  local place nodes=() pids=() tag=$name.$messages
   mapfile -t place < <(place_args "${groups[@]}")
-  nodes=()
   for g in "${groups[@]}"; do nodes+=("${g%%=*}"); done
-  pids=()
-  t0=$(now)
+  local t0; t0=$(now)
   for node in "${nodes[@]}"; do
-    cp -r "$tmp/trained" "$tmp/st.$name.$node"
-    /usr/bin/time -f '{"user": %U, "sys": %S}' -o "$tmp/$name.$node.time" "$core" --robot "$robot" --net "$net" \
-      "${place[@]}" --node "$node" --mode run --state "$tmp/st.$name.$node" --link-url "$url" --replay "$log" \
-      --out "$tmp/$name.$node.lcmlog" --stats "$tmp/$name.$node.stats" --quiet > "$tmp/$name.$node.txt" 2>&1 &
+    rm -rf "$tmp/st.$tag.$node"; cp -r "$tmp/trained" "$tmp/st.$tag.$node"
+    /usr/bin/time -f '{"user": %U, "sys": %S}' -o "$tmp/$tag.$node.time" "$core" --robot "$robot" --net "$net" \
+      "${place[@]}" --set "net.link_messages=$messages" --node "$node" --mode run --state "$tmp/st.$tag.$node" \
+      --link-url "$url" --replay "$log" --out "$tmp/$tag.$node.lcmlog" --stats "$tmp/$tag.$node.stats" --quiet \
+      > "$tmp/$tag.$node.txt" 2>&1 &
     pids+=($!)
   done
   for pid in "${pids[@]}"; do wait "$pid"; done
-  wall=$(echo "$(now) - $t0" | bc)
-  : > "$tmp/$name.cmds"
-  for node in "${nodes[@]}"; do "$report" commands "$tmp/$name.$node.lcmlog" >> "$tmp/$name.cmds"; done
-  cmp -s "$tmp/single.cmds" "$tmp/$name.cmds" || { echo "dist_bench: $name: the commands differ from the single process" >&2; exit 1; }
-  row=$(python3 - "$tmp" "$name" "$steps" "$wall" "$single_wall" "${nodes[@]}" <<'EOF'
+  local wall; wall=$(echo "$(now) - $t0" | bc)
+  : > "$tmp/$tag.cmds"
+  for node in "${nodes[@]}"; do "$report" commands "$tmp/$tag.$node.lcmlog" >> "$tmp/$tag.cmds"; done
+  cmp -s "$tmp/single.cmds" "$tmp/$tag.cmds" || { echo "dist_bench: $tag: the commands differ from the single process" >&2; exit 1; }
+  python3 - "$tmp" "$tag" "$name" "$messages" "$steps" "$wall" "${nodes[@]}" >> "$tmp/rows.json" <<'EOF'
 import json, sys
-tmp, name, steps, wall, single = sys.argv[1], sys.argv[2], int(sys.argv[3]), float(sys.argv[4]), float(sys.argv[5])
+tmp, tag, name, messages = sys.argv[1:5]
+steps, wall = int(sys.argv[5]), float(sys.argv[6])
 per = []
-for node in sys.argv[6:]:
-    t = json.load(open(f"{tmp}/{name}.{node}.time"))
-    s = json.load(open(f"{tmp}/{name}.{node}.stats"))
+for node in sys.argv[7:]:
+    t = json.load(open(f"{tmp}/{tag}.{node}.time"))
+    s = json.load(open(f"{tmp}/{tag}.{node}.stats"))
     per.append({"node": node, "cpu_ms_per_step": (t["user"] + t["sys"]) * 1000 / steps,
                 "links_sent_per_step": s["links_sent"] / steps, "link_bytes_sent_per_step": s["link_bytes_sent"] / steps,
                 "link_bytes_received_per_step": s["link_bytes_received"] / steps, "dropped": s["links_malformed"] +
-                s["links_stale"] + s["links_ahead"] + s["links_foreign"], "link_timeouts": s["link_timeouts"]})
-print(json.dumps({"run": name, "nodes": len(per), "wall_s": wall, "steps_per_s": steps / wall,
-                  "speedup": single / wall, "per_node": per}))
+                s["links_stale"] + s["links_ahead"] + s["links_foreign"], "link_timeouts": s["link_timeouts"],
+                "stepping_s": s["stepping_s"]})
+# the nodes step together: the net's stepping time is the slowest node's
+print(json.dumps({"run": name, "link_messages": messages, "nodes": len(per), "wall_s": wall,
+                  "stepping_s": max(p["stepping_s"] for p in per), "per_node": per}))
 EOF
-)
-  runs_json+="${runs_json:+,}$row"
-  table+=$'\n'$(python3 -c "
-import json, sys
-r = json.loads(sys.argv[1])
-p = r['per_node']
-print('| %s | %d | %.2f | %.0f | %.2f | %s | %s | %s |' % ({'one': '1 node', 'two': '2 nodes', 'four': '4 nodes'}[r['run']],
-      r['nodes'], r['wall_s'], r['steps_per_s'], r['speedup'], '; '.join('%.3f' % x['cpu_ms_per_step'] for x in p),
-      '; '.join('%.1f' % x['links_sent_per_step'] for x in p),
-      '; '.join('%.0f / %.0f' % (x['link_bytes_sent_per_step'], x['link_bytes_received_per_step']) for x in p)))" "$row")
+}
+# interleaved repetitions: the machine's drift touches every configuration alike
+for rep in $(seq 1 "$repeat"); do
+  single
+  for messages in module node; do
+    for name in one two four; do run "$name" "$messages"; done
+  done
 done
-cat > "$out" <<EOF
-{"net": "$net", "steps": $steps, "single": {"wall_s": $single_wall, "steps_per_s": $single_rate, "cpu_ms_per_step": $single_cpu},
- "runs": [$runs_json],
- "machine": "$(nproc) cores, $(uname -m), load average $(cut -d' ' -f1-3 /proc/loadavg)"}
+python3 - "$tmp/rows.json" "$out" "$net" "$steps" "$repeat" "$(nproc) cores, $(uname -m), load average $(cut -d' ' -f1-3 /proc/loadavg)" <<'EOF'
+import json, statistics, sys
+rows_path, out, net, steps, repeat, machine = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4]), int(sys.argv[5]), sys.argv[6]
+rows = [json.loads(l) for l in open(rows_path)]
+med = statistics.median
+keys = []
+for r in rows:
+    k = (r["run"], r["link_messages"])
+    if k not in keys: keys.append(k)
+runs = []
+for k in keys:
+    rs = [r for r in rows if (r["run"], r["link_messages"]) == k]
+    per = []
+    for i, p in enumerate(rs[0]["per_node"]):
+        q = {key: med([r["per_node"][i][key] for r in rs]) for key in p if key != "node"}
+        q["node"] = p["node"]
+        per.append(q)
+    runs.append({"run": k[0], "link_messages": k[1], "nodes": rs[0]["nodes"], "wall_s": med([r["wall_s"] for r in rs]),
+                 "stepping_s": med([r["stepping_s"] for r in rs]), "per_node": per, "repeats": len(rs)})
+single = runs[0]
+for r in runs:
+    r["steps_per_s"] = steps / r["wall_s"]
+    r["steps_per_s_stepping"] = steps / r["stepping_s"]
+    r["speedup"] = single["wall_s"] / r["wall_s"]
+    r["speedup_stepping"] = single["stepping_s"] / r["stepping_s"]
+json.dump({"net": net, "steps": steps, "repeat": repeat, "runs": runs, "machine": machine}, open(out, "w"), indent=1)
+names = {"single": "single process", "one": "1 node", "two": "2 nodes", "four": "4 nodes"}
+print("| run | link messages | nodes | wall s | steps/s (wall) | speed-up (wall) | steps/s (stepping) | speed-up (stepping) "
+      "| CPU ms/step per node | link msgs/step per node (sent) | link bytes/step per node (sent / received) |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
+for r in runs:
+    p = r["per_node"]
+    links = lambda f: "; ".join(f(x) for x in p) if "links_sent_per_step" in p[0] else "-"
+    print("| %s | %s | %d | %.2f | %.0f | %.2f | %.0f | %.2f | %s | %s | %s |" % (
+        names[r["run"]], r["link_messages"], r["nodes"], r["wall_s"], r["steps_per_s"], r["speedup"],
+        r["steps_per_s_stepping"], r["speedup_stepping"], "; ".join("%.3f" % x["cpu_ms_per_step"] for x in p),
+        links(lambda x: "%.1f" % x["links_sent_per_step"]),
+        links(lambda x: "%.0f / %.0f" % (x["link_bytes_sent_per_step"], x["link_bytes_received_per_step"]))))
+print("(medians of %d interleaved repetitions; %d steps; every run's commands equal the single process's; %s; results in %s)"
+      % (repeat, steps, machine, out))
 EOF
-echo "$table"
-echo "(steps: $steps; every run's commands equal the single process's; results in $out)"

@@ -128,6 +128,7 @@ int64_t idra_msg_fingerprint_sim_truth(void) { return __idra_sim_truth_t_get_has
 int64_t idra_msg_fingerprint_status(void) { return __idra_status_t_get_hash(); }
 int64_t idra_msg_fingerprint_module_link(void) { return __idra_module_link_t_get_hash(); }
 int64_t idra_msg_fingerprint_node_step(void) { return __idra_node_step_t_get_hash(); }
+int64_t idra_msg_fingerprint_node_links(void) { return __idra_node_links_t_get_hash(); }
 
 int idra_msg_check_image(const void *buf, size_t len, const idra_msg_limits *limits) {
   cursor c;
@@ -222,20 +223,41 @@ int idra_msg_check_status(const void *buf, size_t len, const idra_msg_limits *li
   return end(&c);
 }
 
+/* A module_link_t after its utime, seq and session. */
+static void check_link_body(cursor *c) {
+  get_string(c); /* node */
+  get_string(c); /* module */
+  int32_t phase = (int8_t)get_be(c, 1);
+  int32_t scalar = (int8_t)get_be(c, 1);
+  skip(c, 4 + 4); /* relevant, ontogenetic */
+  int32_t n = get_len(c, 0, c->lim->max_categories);
+  if (!c->err && (phase < IDRA_MODULE_LINK_T_PHASE_COLLECTING || phase > IDRA_MODULE_LINK_T_PHASE_TRAINED ||
+                  (scalar != IDRA_MODULE_LINK_T_SCALAR_FIXED && scalar != IDRA_MODULE_LINK_T_SCALAR_FLOAT)))
+    fail(c, IDRA_MSG_EVALUE);
+  skip_array(c, n, 4);
+}
+
 int idra_msg_check_module_link(const void *buf, size_t len, const idra_msg_limits *limits) {
   cursor c;
   idra_msg_limits d;
   begin(&c, buf, len, limits, idra_msg_fingerprint_module_link(), &d);
+  check_link_body(&c);
+  return end(&c);
+}
+
+int idra_msg_check_node_links(const void *buf, size_t len, const idra_msg_limits *limits) {
+  cursor c;
+  idra_msg_limits d;
+  begin(&c, buf, len, limits, idra_msg_fingerprint_node_links(), &d);
   get_string(&c); /* node */
-  get_string(&c); /* module */
-  int32_t phase = (int8_t)get_be(&c, 1);
-  int32_t scalar = (int8_t)get_be(&c, 1);
-  skip(&c, 4 + 4); /* relevant, ontogenetic */
-  int32_t n = get_len(&c, 0, c.lim->max_categories);
-  if (!c.err && (phase < IDRA_MODULE_LINK_T_PHASE_COLLECTING || phase > IDRA_MODULE_LINK_T_PHASE_TRAINED ||
-                 (scalar != IDRA_MODULE_LINK_T_SCALAR_FIXED && scalar != IDRA_MODULE_LINK_T_SCALAR_FLOAT)))
-    fail(&c, IDRA_MSG_EVALUE);
-  skip_array(&c, n, 4);
+  skip(&c, 8);    /* prev_seq */
+  int32_t stepped = (int8_t)get_be(&c, 1);
+  if (!c.err && stepped != 0 && stepped != 1) fail(&c, IDRA_MSG_EVALUE);
+  int32_t n = get_len(&c, 0, c.lim->max_modules + 1);
+  for (int32_t i = 0; i < n && !c.err; i++) {
+    skip(&c, 3 * 8); /* a nested struct has no fingerprint: utime, seq, session */
+    check_link_body(&c);
+  }
   return end(&c);
 }
 
@@ -276,3 +298,4 @@ DEFINE_DECODE(sim_truth, idra_sim_truth_t)
 DEFINE_DECODE(status, idra_status_t)
 DEFINE_DECODE(module_link, idra_module_link_t)
 DEFINE_DECODE(node_step, idra_node_step_t)
+DEFINE_DECODE(node_links, idra_node_links_t)

@@ -22,6 +22,7 @@
 #include "lcmtypes/idra_joint_command_t.h"
 #include "lcmtypes/idra_joint_state_t.h"
 #include "lcmtypes/idra_module_link_t.h"
+#include "lcmtypes/idra_node_links_t.h"
 #include "lcmtypes/idra_node_step_t.h"
 #include "lcmtypes/idra_motor_command_t.h"
 #include "lcmtypes/idra_scene_command_t.h"
@@ -84,6 +85,9 @@ int idra_msg_check_sim_truth(const void *buf, size_t len, const idra_msg_limits 
 int idra_msg_check_status(const void *buf, size_t len, const idra_msg_limits *limits);
 int idra_msg_check_module_link(const void *buf, size_t len, const idra_msg_limits *limits);
 int idra_msg_check_node_step(const void *buf, size_t len, const idra_msg_limits *limits);
+/* node_links_t: at most max_modules + 1 links (a node's modules and the
+ * phylogenetic signal), each checked as a module_link_t */
+int idra_msg_check_node_links(const void *buf, size_t len, const idra_msg_limits *limits);
 
 /* Check, then decode into *out. On IDRA_MSG_OK the caller owns *out and
  * frees it with idra_<type>_decode_cleanup(); on an error *out holds nothing
@@ -100,6 +104,7 @@ int idra_msg_decode_sim_truth(const void *buf, size_t len, const idra_msg_limits
 int idra_msg_decode_status(const void *buf, size_t len, const idra_msg_limits *limits, idra_status_t *out);
 int idra_msg_decode_module_link(const void *buf, size_t len, const idra_msg_limits *limits, idra_module_link_t *out);
 int idra_msg_decode_node_step(const void *buf, size_t len, const idra_msg_limits *limits, idra_node_step_t *out);
+int idra_msg_decode_node_links(const void *buf, size_t len, const idra_msg_limits *limits, idra_node_links_t *out);
 
 /* The 8-byte fingerprint every encoded message of the type starts with
  * (big-endian), for fuzz harnesses and tests. */
@@ -112,6 +117,7 @@ int64_t idra_msg_fingerprint_sim_truth(void);
 int64_t idra_msg_fingerprint_status(void);
 int64_t idra_msg_fingerprint_module_link(void);
 int64_t idra_msg_fingerprint_node_step(void);
+int64_t idra_msg_fingerprint_node_links(void);
 
 #ifdef __cplusplus
 }

@@ -5,9 +5,10 @@ lcm_dep = dependency('lcm')
 lcm_gen = find_program('lcm-gen')
 
 lcm_files = files('image_t.lcm', 'joint_state_t.lcm', 'motor_command_t.lcm', 'joint_command_t.lcm',
-  'scene_command_t.lcm', 'sim_truth_t.lcm', 'status_t.lcm', 'module_link_t.lcm', 'node_step_t.lcm')
+  'scene_command_t.lcm', 'sim_truth_t.lcm', 'status_t.lcm', 'module_link_t.lcm', 'node_step_t.lcm',
+  'node_links_t.lcm')
 lcm_type_names = ['image_t', 'joint_state_t', 'motor_command_t', 'joint_command_t', 'scene_command_t',
-  'sim_truth_t', 'im_status_t', 'peer_status_t', 'status_t', 'module_link_t', 'node_step_t']
+  'sim_truth_t', 'im_status_t', 'peer_status_t', 'status_t', 'module_link_t', 'node_step_t', 'node_links_t']
 lcm_outputs = []
 foreach t : lcm_type_names
   lcm_outputs += ['idra_' + t + '.c', 'idra_' + t + '.h']

@@ -124,7 +124,7 @@ run_suite build-m4 "cortex-m4"
 echo "fuzzing the LCM decoders (clang, address, undefined) ($(elapsed $started) so far)"
 CC=clang meson_configure build-fuzz -Dfuzz=true -Dsim=false -Db_lundef=false -Db_sanitize=address,undefined \
   -Dc_args=-fsanitize=fuzzer-no-link "${werror[@]}"
-fuzz_types="motor_command joint_command scene_command image joint_state sim_truth status module_link node_step"
+fuzz_types="motor_command joint_command scene_command image joint_state sim_truth status module_link node_step node_links"
 build build-fuzz test/fuzz/make_seeds $(for t in $fuzz_types; do echo test/fuzz/fuzz_$t; done)
 corpus=build-fuzz/corpus
 build-fuzz/test/fuzz/make_seeds "$corpus"

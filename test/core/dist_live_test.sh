@@ -107,4 +107,38 @@ if [ $rc -eq 0 ] && same_commands "$tmp/one.cmds" "$tmp/rs.cmds" && [ "${resent:
 else
   echo "FAIL: the restarted node (exit $rc; eye resent ${resent:-0})"; tail -n 3 "$tmp"/rs.*.txt; fail=1
 fi
+
+# The same restart under a realtime robot (idra-sim --realtime --rate 30, 300 frames), with one message per
+# node and step (link_messages = node): body answers 100 frames and exits, saving its part; for the
+# second it is down the robot goes on without it; a new body loads that part, shakes hands with eye
+# (which says READY every quarter of link_timeout_ms) and steps the frames eye sends from then on,
+# without asking for the ones it missed. The robot takes its commands again: frames answered by the
+# first body, none for the gap, then the second body's, and no step waits past link_timeout_ms.
+rt=(--set net.link_messages=node --lcm-url "$url")
+cp -r "$tmp/trained" "$tmp/rt.eye"
+cp -r "$tmp/trained" "$tmp/rt.body"
+"$sim" --scene "$tmp/run.ini" --realtime --rate 30 --session 3000 --steps $steps --lcm-url "$url" \
+  > "$tmp/rt.sim.txt" 2>&1 & simpid=$!
+"$core" "${net[@]}" "${place[@]}" "${rt[@]}" --node eye --state "$tmp/rt.eye" --mode run > "$tmp/rt.eye.txt" 2>&1 & eye=$!
+timeout 60 "$core" "${net[@]}" "${place[@]}" "${rt[@]}" --node body --state "$tmp/rt.body" --mode run --steps 100 \
+  --log "$tmp/rt.body1.lcmlog" --log-channels 'IDRA_JOINT_COMMAND' > "$tmp/rt.body1.txt" 2>&1
+rc=$?
+sleep 1
+"$core" "${net[@]}" "${place[@]}" "${rt[@]}" --node body --state "$tmp/rt.body" --mode run \
+  --log "$tmp/rt.body2.lcmlog" --log-channels 'IDRA_JOINT_COMMAND' > "$tmp/rt.body2.txt" 2>&1 & body=$!
+wait $simpid || rc=1
+sleep 0.5
+kill -TERM $body $eye 2>/dev/null
+wait $body || rc=1
+wait $eye || rc=1
+seqs() { "$report" commands "$1" | wc -l; }
+first=$(seqs "$tmp/rt.body1.lcmlog") second=$(seqs "$tmp/rt.body2.lcmlog")
+accepted=$(grep -o '[0-9]* commands accepted' "$tmp/rt.sim.txt" | awk '{print $1}')
+if [ $rc -eq 0 ] && [ "$first" -eq 100 ] && [ "$second" -ge 100 ] && [ "${accepted:-0}" -eq $((first + second)) ] &&
+   [ "$((first + second))" -le $((steps - 20)) ] && ! grep -q "has waited" "$tmp/rt.eye.txt" "$tmp/rt.body2.txt"; then
+  echo "ok: realtime: body answered $first frames, was down, then a restarted body answered $second; the robot accepted $accepted commands of $steps frames"
+else
+  echo "FAIL: the restart under a realtime robot (exit $rc; commands $first + $second, the robot accepted ${accepted:-none})"
+  tail -n 3 "$tmp"/rt.*.txt; fail=1
+fi
 exit $fail

@@ -12,7 +12,7 @@
 #   vector into im1, im3's relevant signal into im2): 1 node, 2 nodes
 #   (im1 + phylogenetic | im2, im3, behavior), 3 nodes (im1 | im2, im3 +
 #   phylogenetic | behavior), through layer-by-layer and motor training and
-#   running.
+#   running; then the 2 and 3 nodes again with link_messages = node.
 # Each node's commands (idra-report commands of its --out log) must equal
 # the reference's; each node's link counters must show nothing dropped.
 # Then a node that stops mid-log must be reported silent by the other.
@@ -128,23 +128,29 @@ fi
 
 # A lost link message (eye does not send step 500's im1 link: IDRA_TEST_DROP_LINK, fault injection):
 # body's step 500 waits link_timeout_ms, says WAITING for it, eye sends it again, and the commands are
-# still the single process's byte for byte.
-lost=(--robot "$robot" --net config/nets/exp1.ini --set net.seed=0 --set module:im1.train_samples=500
-      --set behavior:gaze.return_gain=3 --set behavior:gaze.return_after=20 --set net.link_timeout_ms=300
-      --set module:im1.node=eye --set phylogenetic.node=eye --set behavior:gaze.node=body
-      --link-url "$url" --replay "$tmp/e1/seed0/run.lcmlog")
-timeout 60 "$core" "${lost[@]}" --node body --out "$tmp/lost.body.lcmlog" > "$tmp/lost.body.txt" 2>&1 & body=$!
-IDRA_TEST_DROP_LINK=500 timeout 60 "$core" "${lost[@]}" --node eye --out "$tmp/lost.eye.lcmlog" > "$tmp/lost.eye.txt" 2>&1
-rc=$?
-wait $body || rc=1
-resent=$(grep -o '([0-9]* sent again)' "$tmp/lost.eye.txt" | grep -o '[0-9]*')
-if [ $rc -eq 0 ] && grep -q "IDRA_TEST_DROP_LINK: step 500's IDRA_LINK_im1 not sent" "$tmp/lost.eye.txt" &&
-   grep -q "step 500 has waited [0-9]* ms for \[module im1\] of node eye" "$tmp/lost.body.txt" &&
-   [ "${resent:-0}" -ge 1 ] && "$report" commands "$tmp/lost.body.lcmlog" | cmp -s - "$tmp/exp1.ref.cmds"; then
-  echo "ok: a lost link message is sent again when its receiver says it waits: the commands equal the single process's"
-else
-  echo "FAIL: the lost link message (exit $rc, resent ${resent:-0}):"; tail -n 3 "$tmp"/lost.*.txt; fail=1
-fi
+# still the single process's byte for byte. With link_messages = node the lost datagram is eye's
+# node_links_t of the step, which carries im1 with the phylogenetic signal.
+lost_link() {
+  local messages=$1 chan=$2
+  local lost=(--robot "$robot" --net config/nets/exp1.ini --set net.seed=0 --set module:im1.train_samples=500
+        --set behavior:gaze.return_gain=3 --set behavior:gaze.return_after=20 --set net.link_timeout_ms=300
+        --set net.link_messages="$messages" --set module:im1.node=eye --set phylogenetic.node=eye
+        --set behavior:gaze.node=body --link-url "$url" --replay "$tmp/e1/seed0/run.lcmlog")
+  timeout 60 "$core" "${lost[@]}" --node body --out "$tmp/lost.body.lcmlog" > "$tmp/lost.body.txt" 2>&1 & body=$!
+  IDRA_TEST_DROP_LINK=500 timeout 60 "$core" "${lost[@]}" --node eye --out "$tmp/lost.eye.lcmlog" > "$tmp/lost.eye.txt" 2>&1
+  local rc=$?
+  wait $body || rc=1
+  local resent; resent=$(grep -o '([0-9]* sent again)' "$tmp/lost.eye.txt" | grep -o '[0-9]*')
+  if [ $rc -eq 0 ] && grep -q "IDRA_TEST_DROP_LINK: step 500's $chan not sent" "$tmp/lost.eye.txt" &&
+     grep -q "step 500 has waited [0-9]* ms for \[module im1\] of node eye" "$tmp/lost.body.txt" &&
+     [ "${resent:-0}" -ge 1 ] && "$report" commands "$tmp/lost.body.lcmlog" | cmp -s - "$tmp/exp1.ref.cmds"; then
+    echo "ok: link_messages = $messages: a lost link message is sent again when its receiver says it waits: the commands equal the single process's"
+  else
+    echo "FAIL: link_messages = $messages: the lost link message (exit $rc, resent ${resent:-0}):"; tail -n 3 "$tmp"/lost.*.txt; fail=1
+  fi
+}
+lost_link module IDRA_LINK_im1
+lost_link node IDRA_LINKS_eye
 
 # Asynchronous mode ([net] link_mode = async): nobody waits. The phylogenetic node stops after 300 of
 # the log's steps (without saying its log ended); eye, which reads the camera too, goes on over the whole
@@ -181,6 +187,14 @@ replay exp2 "$tmp/e2.lcmlog" config/nets/exp2.ini net.seed=0 module:im1.train_sa
   module:im3.train_samples=300 behavior:right_arm.train_samples=300 module:im1.feedback=im3 \
   module:im2.feedback_signals=im3 -- \
   "all=module:im1,module:im2,module:im3,phylogenetic,behavior:right_arm" \
+  "eye=module:im1,phylogenetic arm=module:im2,module:im3,behavior:right_arm" \
+  "eye=module:im1 arm=module:im2,module:im3,phylogenetic top=behavior:right_arm"
+# ... and with one message per node and step ([net] link_messages = node): each node sends what it has
+# before it waits and the rest at the step's end; once the net is trained a node steps without the
+# modules it does not read (eye: im2; im1 reads im3 by its feedback link).
+replay exp2-node-messages "$tmp/e2.lcmlog" config/nets/exp2.ini net.seed=0 module:im1.train_samples=1100 \
+  module:im2.train_samples=300 module:im3.train_samples=300 behavior:right_arm.train_samples=300 \
+  module:im1.feedback=im3 module:im2.feedback_signals=im3 net.link_messages=node -- \
   "eye=module:im1,phylogenetic arm=module:im2,module:im3,behavior:right_arm" \
   "eye=module:im1 arm=module:im2,module:im3,phylogenetic top=behavior:right_arm"
 exit $fail

@@ -54,6 +54,11 @@ int main(int argc, char **argv) {
     idra_node_step_t ns = {.seq = k, .node = "body", .state = IDRA_NODE_STEP_T_STATE_READY, .nodes_heard = k,
                            .waiting_for = k == 1 ? "" : "eye"};
     save(d, "node_step", idra_node_step_t_encode(buf, 0, sizeof buf, &ns), k);
+    idra_module_link_t two[2] = {ml, ml};
+    two[1].module = "im2";
+    idra_node_links_t nl = {.seq = k, .session = 7, .node = "eye", .prev_seq = k - 1, .stepped = k == 1,
+                            .num_links = k, .links = two};
+    save(d, "node_links", idra_node_links_t_encode(buf, 0, sizeof buf, &nl), k);
   }
   return 0;
 }

@@ -7,7 +7,7 @@ endif
 fuzz_args = ['-fsanitize=fuzzer,address,undefined', '-fno-sanitize-recover=all']
 fuzz_targets = []
 foreach t : ['motor_command', 'joint_command', 'scene_command', 'image', 'joint_state', 'sim_truth', 'status',
-             'module_link', 'node_step']
+             'module_link', 'node_step', 'node_links']
   fuzz_targets += executable('fuzz_' + t, 'fuzz_msg.c',
     c_args : fuzz_args + ['-DFUZZ_TYPE=' + t],
     link_args : fuzz_args,

@@ -211,6 +211,46 @@ static void test_link_types(void **state) {
   assert_int_equal(idra_msg_check_node_step(buf, (size_t)n, NULL), IDRA_MSG_ETRUNCATED);
 }
 
+/* A node's links of a step in one message (link_messages = node): two
+ * links round-trip; a bad stepped flag, more links than a node can send, a
+ * bad link inside (its phase), truncation and a trailing byte are refused. */
+static void test_node_links(void **state) {
+  (void)state;
+  int32_t vals[2] = {65536, 7};
+  idra_module_link_t links[2] = {
+      {.seq = 9, .node = "eye", .module = "", .phase = IDRA_MODULE_LINK_T_PHASE_TRAINED,
+       .scalar = IDRA_MODULE_LINK_T_SCALAR_FIXED, .relevant = 100, .ontogenetic = 0, .num_values = 0, .values = NULL},
+      {.seq = 9, .node = "eye", .module = "im1", .phase = IDRA_MODULE_LINK_T_PHASE_TRAINED,
+       .scalar = IDRA_MODULE_LINK_T_SCALAR_FIXED, .relevant = 200, .ontogenetic = 50, .num_values = 2, .values = vals}};
+  idra_node_links_t m = {.seq = 9, .session = 3, .node = "eye", .prev_seq = 8, .stepped = 1, .num_links = 2,
+                         .links = links};
+  int n = idra_node_links_t_encode(buf, 0, sizeof buf, &m);
+  assert_true(n > 0);
+  idra_node_links_t d;
+  assert_int_equal(idra_msg_decode_node_links(buf, (size_t)n, NULL, &d), IDRA_MSG_OK);
+  assert_true(d.prev_seq == 8 && d.stepped == 1 && d.num_links == 2 && d.links[1].values[1] == 7 &&
+              !strcmp(d.links[1].module, "im1") && d.links[0].relevant == 100);
+  idra_node_links_t_decode_cleanup(&d);
+  assert_int_equal(idra_msg_check_node_links(buf, (size_t)n - 1, NULL), IDRA_MSG_ETRUNCATED);
+  assert_int_equal(idra_msg_check_node_links(buf, (size_t)n + 1, NULL), IDRA_MSG_ETRAILING);
+  /* header 32, node "eye" (4 + 4), prev_seq 8: stepped at 48, num_links 49, the first link's phase at
+   * 53 + 24 (utime, seq, session) + node "eye" 8 + module "" 5 = 90 */
+  const size_t at_stepped = 48, at_links = 49, at_phase = 90;
+  buf[at_stepped] = 2;
+  assert_int_equal(idra_msg_check_node_links(buf, (size_t)n, NULL), IDRA_MSG_EVALUE);
+  buf[at_stepped] = 1;
+  idra_msg_limits lim = idra_msg_default_limits();
+  put_i32(buf + at_links, lim.max_modules + 2);
+  assert_int_equal(idra_msg_check_node_links(buf, (size_t)n, NULL), IDRA_MSG_ELENGTH);
+  put_i32(buf + at_links, 2);
+  buf[at_phase] = 5;
+  assert_int_equal(idra_msg_check_node_links(buf, (size_t)n, NULL), IDRA_MSG_EVALUE);
+  buf[at_phase] = IDRA_MODULE_LINK_T_PHASE_TRAINED;
+  assert_int_equal(idra_msg_check_node_links(buf, (size_t)n, NULL), IDRA_MSG_OK);
+  buf[7] ^= 1;
+  assert_int_equal(idra_msg_check_node_links(buf, (size_t)n, NULL), IDRA_MSG_EFINGERPRINT);
+}
+
 static void test_urls(void **state) {
   (void)state;
   char err[200];
@@ -237,6 +277,7 @@ static void test_urls(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {cmocka_unit_test(test_motor_command), cmocka_unit_test(test_other_types),
                                      cmocka_unit_test(test_link_types),
+      cmocka_unit_test(test_node_links),
                                      cmocka_unit_test(test_urls)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

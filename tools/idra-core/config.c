@@ -26,6 +26,8 @@ static void robot_defaults(void *p) {
 }
 static const key_name bool_names[] = {{"false", 0}, {"true", 1}, {NULL, 0}};
 static const key_name link_mode_names[] = {{"sync", CFG_LINKS_SYNC}, {"async", CFG_LINKS_ASYNC}, {NULL, 0}};
+static const key_name link_messages_names[] = {
+    {"module", CFG_LINK_MESSAGES_MODULE}, {"node", CFG_LINK_MESSAGES_NODE}, {NULL, 0}};
 #define RB(f) KEY_FIELD(cfg_robot, f)
 static const key_def robot_rows[] = {
     {"name", RB(name), KEY_CHARS, 0, 0, NULL, 0, 0, NULL, "the robot's name", NULL},
@@ -120,6 +122,10 @@ static const key_def net_rows[] = {
     {"link_mode", NT(link_mode), KEY_ENUM, 0, 0, link_mode_names, 0, 0, NULL,
      "a placed node steps when the links of its step are in (sync: the single process's bits) or on the newest it has "
      "(async: never waits)",
+     NULL},
+    {"link_messages", NT(link_messages), KEY_ENUM, 0, 0, link_messages_names, 0, 0, NULL,
+     "a placed node sends a message per module on the module's channel (module), or one per step with all its "
+     "modules on the node's channel (node: fewer datagrams, faster)",
      NULL},
 };
 static const key_table net_keys = KEY_TABLE("net", "the net", net_rows, cfg_net, net_defaults, NULL, 0);
@@ -837,7 +843,7 @@ static void append(char **buf, size_t *len, size_t *cap, const char *s) {
  * left out of the configuration hash, so that every node of a placed net,
  * and the single process, load one another's saved states. */
 static int placement_key(const ini_section *s, const char *key) {
-  if (!strcmp(s->kind, "net")) return !strcmp(key, "link_timeout_ms") || !strcmp(key, "link_mode");
+  if (!strcmp(s->kind, "net")) return !strcmp(key, "link_timeout_ms") || !strcmp(key, "link_mode") || !strcmp(key, "link_messages");
   return !strcmp(key, "node") && (!strcmp(s->kind, "module") || !strcmp(s->kind, "phylogenetic") || !strcmp(s->kind, "behavior"));
 }
 

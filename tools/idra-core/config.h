@@ -174,6 +174,12 @@ typedef enum cfg_link_mode {
   CFG_LINKS_ASYNC = 1, /* a step takes the newest link message of each source, never waits */
 } cfg_link_mode;
 
+/* What a placed node sends its link values in (core_node.h). */
+typedef enum cfg_link_messages {
+  CFG_LINK_MESSAGES_MODULE = 0, /* a module_link_t per module and step, on the module's channel */
+  CFG_LINK_MESSAGES_NODE = 1,   /* a node_links_t per node and step carrying them all, on the node's channel */
+} cfg_link_messages;
+
 /* Where the parts of a net run (placement.c): resolved from the node keys
  * of [module], [phylogenetic] and [behavior] sections. */
 typedef struct cfg_placement {
@@ -195,6 +201,7 @@ typedef struct cfg_net {
   double arena_mb;                 /* most memory the agent may take */
   uint32_t link_timeout_ms;        /* a placed node reports a link or a node silent this long (core_node.h) */
   cfg_link_mode link_mode;         /* [net] link_mode */
+  cfg_link_messages link_messages; /* [net] link_messages */
   idra_agent_desc agent;           /* the agent-wide keys ([net] hebbian) */
   const char *hebbian_from;        /* where the Hebbian source came from: NULL = the file, else a preset's name */
   const char *instincts_text;

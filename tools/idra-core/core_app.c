@@ -258,7 +258,8 @@ void core_app_answer(core_app *a, core_pending *p, const engine_output *outp, co
     publish(a, a->cached_chan, a->cached_cmd, a->cached_len, p->utime);
   }
   a->answered = 1, a->last_session = p->session, a->last_seq = p->seq;
-  a->steps_done++;
+  clock_gettime(CLOCK_MONOTONIC, &a->last_answer);
+  if (a->steps_done++ == 0) a->first_answer = a->last_answer;
   if (a->mode != ENGINE_RUN) {
     show_progress(a);
     int now = engine_mode_get(&a->eng);

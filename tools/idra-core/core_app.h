@@ -81,6 +81,7 @@ typedef struct core_app {
   int cached_len;
   const char *cached_chan;
   long long steps_done;
+  struct timespec first_answer, last_answer; /* CLOCK_MONOTONIC of the first and last step answered (--stats) */
   int mode;                       /* engine mode now */
   char state_path[600];
   char prev_path[616];            /* state_path + ".prev" */

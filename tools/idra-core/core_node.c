@@ -31,11 +31,40 @@ static idra_s scalar_of(int32_t b) {
 
 static int local_module(const core_app *a, uint32_t i) { return (int)(a->eng.ag.net.local >> i & 1u); }
 
+/* The remote sources this node's part reads: its modules' vector, feedback
+ * and signal links; where the behaviors run, the network's output module
+ * and a behavior's state module; the phylogenetic signal (every module
+ * learns with it, the behaviors take it as reward). A source it does not
+ * read still tells its training phase: the node waits for it until the
+ * whole net is trained, then steps without it (core_node.h). */
+static void find_reads(core_app *a) {
+  core_node *n = &a->node;
+  const idra_agent *ag = &a->eng.ag;
+  n->reads[NODE_PHYLO] = n->remote[NODE_PHYLO];
+  for (uint32_t i = 0; i < ag->net.n_modules; i++) {
+    if (!local_module(a, i)) continue;
+    const idra_net_module_desc *d = &ag->modules[i];
+    for (uint32_t k = 0; k < d->n_inputs; k++)
+      if (d->inputs[k].from == IDRA_NET_FROM_MODULE) n->reads[d->inputs[k].index] = 1;
+    for (uint32_t k = 0; k < d->n_signals; k++) n->reads[d->signals[k].module] = 1;
+  }
+  if (ag->behaviors_here) {
+    n->reads[ag->net.output] = 1;
+    for (uint32_t b = 0; b < ag->motor.params.n_behaviors; b++)
+      if (ag->motor.params.behaviors[b].kind == IDRA_MOTOR_DYNAMIC &&
+          ag->motor.params.behaviors[b].state_source == IDRA_STATE_MODULE)
+        n->reads[ag->motor.params.behaviors[b].state_module] = 1;
+  }
+  for (int s = 0; s < NODE_SOURCES; s++) n->reads[s] &= n->remote[s];
+}
+
 int core_node_prepare(core_app *a) {
   core_node *n = &a->node;
   const cfg_net *net = &a->cfg.net;
   n->index = -1;
   n->mode = net->link_mode;
+  n->messages = net->link_messages;
+  n->prev_sent = n->gap_seq = -1;
   const char *drop = getenv("IDRA_TEST_DROP_LINK");
   n->drop_seq = drop && *drop ? strtoll(drop, NULL, 10) : -1;
   if (!a->opt.node) return 0;
@@ -43,20 +72,25 @@ int core_node_prepare(core_app *a) {
   if (n->index < 0) return fprintf(stderr, "idra-core: --node %s: not a node of the net\n", a->opt.node), 2;
   char why[256];
   if (engine_place(&a->eng, n->index, why, sizeof why)) return fprintf(stderr, "idra-core: --node %s: %s\n", a->opt.node, why), 2;
-  size_t values = 0;
+  size_t values = 0, local = 0;
   for (int i = 0; i < net->n_modules; i++) {
     n->remote[i] = net->placement.module_node[i] != n->index;
     n->len[i] = net->modules[i].p.kmeans.max_clusters;
     snprintf(n->chan[i], sizeof n->chan[i], "%sLINK_%s", a->cfg.robot.prefix, net->modules[i].name);
     if (n->remote[i]) values += n->len[i];
+    else n->out_at[i] = (uint32_t)local, local += n->len[i];
   }
   n->remote[NODE_PHYLO] = net->placement.phylogenetic_node != n->index;
   snprintf(n->chan[NODE_PHYLO], sizeof n->chan[NODE_PHYLO], "%sLINK_PHYLOGENETIC", a->cfg.robot.prefix);
-  for (int k = 0; k < net->placement.n_nodes; k++)
+  for (int k = 0; k < net->placement.n_nodes; k++) {
     snprintf(n->done_chan[k], sizeof n->done_chan[k], "%sNODE_%s", a->cfg.robot.prefix, net->placement.nodes[k]);
+    snprintf(n->links_chan[k], sizeof n->links_chan[k], "%sLINKS_%s", a->cfg.robot.prefix, net->placement.nodes[k]);
+  }
+  find_reads(a);
   n->store = calloc(values * NODE_WINDOW + 1, sizeof(idra_s));
+  n->out_values = calloc(local + 1, sizeof(int32_t));
   n->pending = calloc(1, sizeof *n->pending);
-  if (!n->store || !n->pending) return fprintf(stderr, "idra-core: out of memory\n"), 1;
+  if (!n->store || !n->out_values || !n->pending) return fprintf(stderr, "idra-core: out of memory\n"), 1;
   idra_s *at = n->store;
   for (int i = 0; i < net->n_modules; i++)
     if (n->remote[i])
@@ -65,13 +99,22 @@ int core_node_prepare(core_app *a) {
 }
 
 static void on_link(const lcm_recv_buf_t *rbuf, const char *channel, void *user);
+static void on_links(const lcm_recv_buf_t *rbuf, const char *channel, void *user);
 static void on_done(const lcm_recv_buf_t *rbuf, const char *channel, void *user);
+
+static int node_messages(const core_node *n) { return n->messages == CFG_LINK_MESSAGES_NODE; }
 
 void core_node_attach(core_app *a, lcm_t *lcm) {
   core_node *n = &a->node;
   n->lcm = lcm;
   int k = 0;
-  for (int s = 0; s < NODE_SOURCES; s++) {
+  for (int d = 0; node_messages(n) && d < a->cfg.net.placement.n_nodes; d++) {
+    if (d == n->index) continue;
+    n->subs_ctx[k] = (node_sub){a, -1 - d};
+    n->subs[k] = lcm_subscribe(lcm, n->links_chan[d], on_links, &n->subs_ctx[k]);
+    k++;
+  }
+  for (int s = 0; !node_messages(n) && s < NODE_SOURCES; s++) {
     if (!n->remote[s] || (s < NODE_PHYLO && s >= a->cfg.net.n_modules)) continue;
     n->subs_ctx[k] = (node_sub){a, s};
     n->subs[k] = lcm_subscribe(lcm, n->chan[s], on_link, &n->subs_ctx[k]);
@@ -83,6 +126,11 @@ void core_node_attach(core_app *a, lcm_t *lcm) {
     n->subs[k] = lcm_subscribe(lcm, n->done_chan[d], on_done, &n->subs_ctx[k]);
     k++;
   }
+  /* LCM drops what a subscription has queued beyond its capacity (30 by default) without a word; a node
+   * busy with a step while another runs NODE_REPLAY_LEAD steps ahead must keep them all (a node's
+   * messages of a step: one per source at most, and its last) */
+  for (int j = 0; j < k; j++)
+    if (n->subs[j]) lcm_subscription_set_queue_capacity(n->subs[j], NODE_WINDOW * (NODE_SOURCES + 1));
 }
 
 static void say(core_app *a, int8_t state, int64_t seq);
@@ -90,10 +138,57 @@ static void say(core_app *a, int8_t state, int64_t seq);
 /* The slot of step seq in a NODE_WINDOW ring (seq may be negative). */
 static int window_index(int64_t seq) { return (int)(((seq % NODE_WINDOW) + NODE_WINDOW) % NODE_WINDOW); }
 
+/* Keeps an encoded message of the step in progress (to send again for a
+ * repeated step or a node waiting for it) and sends it on channel chan (a
+ * source's LINK_, or -1: this node's LINKS_); fills *k's buffer by encode. */
+typedef int (*encode_fn)(void *buf, int size, const void *msg);
+static int encode_module_link(void *buf, int size, const void *msg) {
+  return idra_module_link_t_encode(buf, 0, size, msg);
+}
+static int encode_node_links(void *buf, int size, const void *msg) {
+  return idra_node_links_t_encode(buf, 0, size, msg);
+}
+
+static void send_kept(core_app *a, int size, encode_fn encode, const void *msg, uint32_t sources, int chan) {
+  core_node *n = &a->node;
+  if (n->n_sent >= NODE_SOURCES) return; /* not reached: at most a message per source and a step's last */
+  node_sent *k = &n->sent[window_index(n->seq)][n->n_sent++];
+  k->len = 0;
+  if (size > k->cap) {
+    uint8_t *buf = realloc(k->buf, (size_t)size);
+    if (!buf) return;
+    k->buf = buf, k->cap = size;
+  }
+  if (encode(k->buf, size, msg) != size) return;
+  k->len = size, k->seq = n->seq, k->session = n->session, k->sources = sources, k->chan = chan;
+  if ((sources & ~(1u << NODE_PHYLO)) && n->seq == n->drop_seq) { /* fault injection for the tests: lost once */
+    fprintf(stderr, "idra-core: node %s: IDRA_TEST_DROP_LINK: step %lld's %s not sent\n", a->opt.node,
+            (long long)n->seq, chan >= 0 ? n->chan[chan] : n->links_chan[n->index]);
+    n->drop_seq = -1;
+    return;
+  }
+  if (process_log_publish(n->lcm, a->record, chan >= 0 ? n->chan[chan] : n->links_chan[n->index], k->buf,
+                          (size_t)size) == 0)
+    n->links_sent++, n->link_bytes_sent += size;
+}
+
+/* Sends what the step has gathered (link_messages = node): before the
+ * step waits for another node, and when it ends (stepped: the last). */
+static void flush_links(core_app *a, int stepped) {
+  core_node *n = &a->node;
+  const int64_t prev = n->prev_sent >= 0 && n->prev_sent_session == n->session ? n->prev_sent : -1;
+  idra_node_links_t m = {.utime = n->utime, .seq = n->seq, .session = n->session,
+                         .node = (char *)a->cfg.net.placement.nodes[n->index], .prev_seq = prev,
+                         .stepped = (int8_t)stepped, .num_links = n->n_out, .links = n->out};
+  send_kept(a, idra_node_links_t_encoded_size(&m), encode_node_links, &m, n->out_sources, -1);
+  n->n_out = 0, n->out_sources = 0;
+  if (stepped) n->prev_sent = n->seq, n->prev_sent_session = n->session;
+}
+
 static void publish_link(core_app *a, int source, const idra_s *values, uint32_t len, idra_s relevant,
                          idra_s ontogenetic, idra_im_phase phase) {
   core_node *n = &a->node;
-  int32_t raw[IDRA_KMEANS_MAX_CLUSTERS];
+  int32_t *raw = n->out_values + (source == NODE_PHYLO ? 0 : n->out_at[source]);
   for (uint32_t k = 0; k < len; k++) raw[k] = bits_of(values[k]);
   idra_module_link_t m = {.utime = n->utime, .seq = n->seq, .session = n->session,
                           .node = (char *)a->cfg.net.placement.nodes[n->index],
@@ -101,41 +196,32 @@ static void publish_link(core_app *a, int source, const idra_s *values, uint32_t
                           .phase = (int8_t)phase, .scalar = LINK_SCALAR, .relevant = bits_of(relevant),
                           .ontogenetic = bits_of(ontogenetic),
                           .num_values = (int32_t)len, .values = raw};
-  /* kept encoded NODE_WINDOW steps: sent again for a repeated step or a node waiting for it */
-  node_sent *k = &n->sent[source][window_index(n->seq)];
-  int size = idra_module_link_t_encoded_size(&m);
-  if (size > k->cap) {
-    uint8_t *buf = realloc(k->buf, (size_t)size);
-    if (!buf) return;
-    k->buf = buf, k->cap = size;
-  }
-  k->len = 0;
-  if (idra_module_link_t_encode(k->buf, 0, size, &m) != size) return;
-  k->len = size, k->seq = n->seq, k->session = n->session;
-  if (source != NODE_PHYLO && n->seq == n->drop_seq) { /* fault injection for the tests: lost once */
-    fprintf(stderr, "idra-core: node %s: IDRA_TEST_DROP_LINK: step %lld's %s not sent\n", a->opt.node,
-            (long long)n->seq, n->chan[source]);
-    n->drop_seq = -1;
+  if (node_messages(n)) { /* sent with the others at the next flush */
+    n->out[n->n_out++] = m;
+    n->out_sources |= 1u << source;
     return;
   }
-  if (process_log_publish(n->lcm, a->record, n->chan[source], k->buf, (size_t)size) == 0)
-    n->links_sent++, n->link_bytes_sent += size;
+  send_kept(a, idra_module_link_t_encoded_size(&m), encode_module_link, &m, 1u << source, source);
 }
 
-/* Sends source s's message of (seq, session) again, if this node still holds it. */
-static void resend(core_app *a, int s, int64_t seq, int64_t session) {
+/* Sends again the messages of (seq, session) this node still holds that carry a source in mask
+ * (~0u: every one). */
+static void resend(core_app *a, uint32_t mask, int64_t seq, int64_t session) {
   core_node *n = &a->node;
-  const node_sent *k = &n->sent[s][window_index(seq)];
-  if (k->len > 0 && k->seq == seq && k->session == session &&
-      process_log_publish(n->lcm, a->record, n->chan[s], k->buf, (size_t)k->len) == 0)
-    n->links_resent++;
+  for (int j = 0; j < NODE_SOURCES; j++) {
+    const node_sent *k = &n->sent[window_index(seq)][j];
+    if (k->len > 0 && k->seq == seq && k->session == session && (mask == ~0u || (k->sources & mask)) &&
+        process_log_publish(n->lcm, a->record, k->chan >= 0 ? n->chan[k->chan] : n->links_chan[n->index], k->buf,
+                            (size_t)k->len) == 0)
+      n->links_resent++;
+  }
 }
 
 void core_node_repeat(core_app *a) {
   core_node *n = &a->node;
   if (!n->stepped) return;
-  for (int s = 0; s < NODE_SOURCES; s++) resend(a, s, n->last_seq, n->last_session);
-  say(a, IDRA_NODE_STEP_T_STATE_STEPPED, n->last_seq);
+  resend(a, ~0u, n->last_seq, n->last_session); /* node messages: the last one says stepped */
+  if (!node_messages(n)) say(a, IDRA_NODE_STEP_T_STATE_STEPPED, n->last_seq);
 }
 
 static int async_links(const core_node *n) { return n->mode == CFG_LINKS_ASYNC; }
@@ -206,10 +292,14 @@ static void wait_for(core_node *n, int s) {
  * wait for it (sync, not in yet). Sync consumes the message; async reads the
  * newest and keeps it for the next steps (NULL before the first one: the
  * module's values stay the net's initial ones). */
-static int must_wait(core_node *n, int s, node_slot **x) {
+static int must_wait(core_app *a, int s, node_slot **x) {
+  core_node *n = &a->node;
   *x = slot_of_step(n, s);
   if (async_links(n)) return 0;
-  if (!*x) return wait_for(n, s), 1;
+  if (!*x) {
+    if (n->n_out) flush_links(a, 0); /* what another node may be waiting for: before this one waits */
+    return wait_for(n, s), 1;
+  }
   (*x)->full = 0; /* its values stay readable until the slot is written again, after this step */
   return 0;
 }
@@ -218,13 +308,15 @@ void core_node_poll(core_app *a) {
   core_node *n = &a->node;
   const double limit = a->cfg.net.link_timeout_ms;
   char what[160], line[320];
-  if (n->active && n->waiting_source >= 0 && ms_since(&n->wait_since) >= limit * (n->wait_reports + 1)) {
+  const int64_t waiting_seq = n->active ? n->seq : n->gap_seq;
+  if ((n->active || n->gap_seq >= 0) && n->waiting_source >= 0 &&
+      ms_since(&n->wait_since) >= limit * (n->wait_reports + 1)) {
     n->wait_reports++, n->link_timeouts++;
     source_name(a, n->waiting_source, what, sizeof what);
     snprintf(line, sizeof line, "%s", what);
     fprintf(stderr, "idra-core: node %s: step %lld has waited %.0f ms for %s (link timeout %lld)\n", a->opt.node,
-            (long long)n->seq, ms_since(&n->wait_since), what, (long long)n->link_timeouts);
-    say_waiting(a, IDRA_NODE_STEP_T_STATE_WAITING, n->seq, line);
+            (long long)waiting_seq, ms_since(&n->wait_since), what, (long long)n->link_timeouts);
+    say_waiting(a, IDRA_NODE_STEP_T_STATE_WAITING, waiting_seq, line);
   }
   for (int k = 0; n->handshake_done && k < a->cfg.net.placement.n_nodes; k++) {
     if (k == n->index || !n->heard[k] || n->ended[k]) continue;
@@ -260,9 +352,12 @@ int core_node_all_ended(const core_app *a) {
   return 0;
 }
 
-static void start(core_node *n, int64_t seq, int64_t session, int64_t utime) {
+static void start(core_app *a, int64_t seq, int64_t session, int64_t utime) {
+  core_node *n = &a->node;
+  n->net_trained = idra_net_trained(&a->eng.ag.net);
   n->active = 1, n->seq = seq, n->session = session, n->utime = utime;
   n->next = 0, n->phylo_in = 0, n->waiting_source = -1;
+  n->n_out = 0, n->out_sources = 0, n->n_sent = 0, n->gap_seq = -1;
 }
 
 /* A step ends: the behaviors placed here, then the answer (commands, status) and the node's "done". */
@@ -281,7 +376,8 @@ static void finish(core_app *a) {
     n->pending->seq = n->seq, n->pending->session = n->session, n->pending->utime = n->utime;
     core_app_answer(a, n->pending, &out, why);
   }
-  say(a, IDRA_NODE_STEP_T_STATE_STEPPED, n->seq);
+  if (node_messages(n)) flush_links(a, 1);
+  else say(a, IDRA_NODE_STEP_T_STATE_STEPPED, n->seq);
 }
 
 /* The earliest buffered step after the last one finished (a node that reads
@@ -297,12 +393,22 @@ static int next_linked_step(core_node *n, int64_t *seq, int64_t *session, int64_
     }
     return found;
   }
+  const node_slot *first = NULL;
+  int first_source = -1;
   for (int s = 0; s < NODE_SOURCES; s++)
     for (int w = 0; n->remote[s] && w < NODE_WINDOW; w++) {
       const node_slot *x = &n->slots[s][w];
       if (!x->full || (n->stepped && x->session == n->last_session && x->seq <= n->last_seq)) continue;
-      if (!found || x->seq < *seq) *seq = x->seq, *session = x->session, *utime = x->utime, found = 1;
+      if (!found || x->seq < *seq)
+        *seq = x->seq, *session = x->session, *utime = x->utime, found = 1, first = x, first_source = s;
     }
+  /* node messages: every message of the sender's step before it was lost; that step comes first (asked
+   * for by WAITING, as a lost link of a step in progress) */
+  if (found && node_messages(n) && n->stepped && first->session == n->last_session && first->prev_seq > n->last_seq) {
+    n->gap_seq = first->prev_seq, n->gap_session = first->session;
+    wait_for(n, first_source);
+    return 0;
+  }
   return found;
 }
 
@@ -313,9 +419,9 @@ static void advance(core_app *a) {
   char why[256];
   for (;;) {
     if (!n->active) {
-      int64_t seq, session, utime;
+      int64_t seq = 0, session = 0, utime = 0;
       if (a->need_image || a->need_joints || !next_linked_step(n, &seq, &session, &utime)) break;
-      start(n, seq, session, utime);
+      start(a, seq, session, utime);
       memset(n->pending, 0, sizeof *n->pending);
       if (engine_sense(&a->eng, NULL, NULL, why, sizeof why)) {
         fprintf(stderr, "idra-core: step %lld dropped: %s\n", (long long)seq, why);
@@ -325,7 +431,7 @@ static void advance(core_app *a) {
     }
     if (n->remote[NODE_PHYLO] && !n->phylo_in) {
       node_slot *x;
-      if (must_wait(n, NODE_PHYLO, &x)) return;
+      if (must_wait(a, NODE_PHYLO, &x)) return;
       if (x) idra_agent_phylogenetic_set(&a->eng.ag, x->relevant);
       n->phylo_in = 1;
     }
@@ -339,9 +445,9 @@ static void advance(core_app *a) {
         }
         const idra_im *im = &net->modules[i];
         publish_link(a, (int)i, im->activations, n->len[i], im->relevant, im->ontogenetic_signal, im->phase);
-      } else {
+      } else if (n->reads[i] || !n->net_trained) {
         node_slot *x;
-        if (must_wait(n, (int)i, &x)) return;
+        if (must_wait(a, (int)i, &x)) return;
         if (x && idra_agent_link_set(&a->eng.ag, i, x->values, n->len[i], x->relevant, x->ontogenetic, x->phase) !=
                      IDRA_OK)
           n->links_foreign++; /* checked on arrival: not reached */
@@ -364,7 +470,7 @@ void core_node_begin(core_app *a, core_pending *p) {
   core_pending_clear(n->pending);
   *n->pending = *p; /* the frame stays with the node until the step ends */
   memset(p, 0, sizeof *p);
-  start(n, n->pending->seq, n->pending->session, n->pending->utime);
+  start(a, n->pending->seq, n->pending->session, n->pending->utime);
   char why[256];
   if (engine_sense(&a->eng, core_pending_image(n->pending), a->need_joints ? n->pending->joints : NULL, why,
                    sizeof why)) {
@@ -383,12 +489,48 @@ void core_node_begin(core_app *a, core_pending *p) {
 }
 
 /* Keeps message m in slot x. */
-static void store_link(node_slot *x, const idra_module_link_t *m) {
-  x->full = 1, x->seq = m->seq, x->session = m->session, x->utime = m->utime;
+static void store_link(node_slot *x, const idra_module_link_t *m, int64_t prev_seq) {
+  x->full = 1, x->seq = m->seq, x->session = m->session, x->utime = m->utime, x->prev_seq = prev_seq;
   x->phase = (idra_im_phase)m->phase;
   x->relevant = scalar_of(m->relevant);
   x->ontogenetic = scalar_of(m->ontogenetic);
   for (int32_t k = 0; k < m->num_values; k++) x->values[k] = scalar_of(m->values[k]);
+}
+
+/* Takes source s's message m into its slot: 1 if it is the source's
+ * (scalar build, length), counted as accepted, stale or ahead; 0 and
+ * counted as foreign if not, or as unread (not kept) if this node does not
+ * read the source and the net is trained. */
+static int take_link(core_node *n, int s, const idra_module_link_t *m, int64_t prev_seq) {
+  if (!n->reads[s] && n->net_trained) { /* its phase is known: nothing of it is used */
+    n->links_unread++;
+    return 0;
+  }
+  if (m->scalar != LINK_SCALAR || (uint32_t)m->num_values != (s == NODE_PHYLO ? 0 : n->len[s])) {
+    n->links_foreign++;
+    return 0;
+  }
+  const int64_t seq = m->seq, session = m->session;
+  const int same = n->stepped && session == n->last_session;
+  if (async_links(n)) {
+    /* the newest of each source; an older one or a repeat of it is stale */
+    node_slot *x = &n->slots[s][0];
+    if (x->full && x->session == session && seq <= x->seq) n->links_stale++;
+    else store_link(x, m, prev_seq), n->links_accepted++;
+  } else if (same && seq <= n->last_seq) {
+    n->links_stale++;
+  } else if (same && seq > n->last_seq + NODE_WINDOW) {
+    n->links_ahead++;
+  } else {
+    node_slot *x = &n->slots[s][window_index(seq)];
+    if (x->full && x->seq == seq && x->session == session) {
+      n->links_stale++; /* a repeat */
+    } else {
+      store_link(x, m, prev_seq);
+      n->links_accepted++;
+    }
+  }
+  return 1;
 }
 
 static void on_link(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
@@ -403,32 +545,61 @@ static void on_link(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
     n->links_malformed++;
     return;
   }
-  const char *want = s == NODE_PHYLO ? "" : a->cfg.net.modules[s].name;
-  int ok = m.scalar == LINK_SCALAR && !strcmp(m.module, want) && (uint32_t)m.num_values == (s == NODE_PHYLO ? 0 : n->len[s]);
-  const int64_t seq = m.seq, session = m.session;
-  const int same = n->stepped && session == n->last_session;
-  if (!ok) {
-    n->links_foreign++;
-  } else if (async_links(n)) {
-    /* the newest of each source; an older one or a repeat of it is stale */
-    node_slot *x = &n->slots[s][0];
-    if (x->full && x->session == session && seq <= x->seq) n->links_stale++;
-    else store_link(x, &m), n->links_accepted++;
-  } else if (same && seq <= n->last_seq) {
-    n->links_stale++;
-  } else if (same && seq > n->last_seq + NODE_WINDOW) {
-    n->links_ahead++;
-  } else {
-    node_slot *x = &n->slots[s][window_index(seq)];
-    if (x->full && x->seq == seq && x->session == session) {
-      n->links_stale++; /* a repeat */
-    } else {
-      store_link(x, &m);
-      n->links_accepted++;
-    }
-  }
+  int ok = !strcmp(m.module, s == NODE_PHYLO ? "" : a->cfg.net.modules[s].name);
+  if (!ok) n->links_foreign++;
+  else ok = take_link(n, s, &m, -1);
   idra_module_link_t_decode_cleanup(&m);
   if (ok) advance(a);
+}
+
+/* Node k was heard from (any of its messages). */
+static void heard_from(core_node *n, int k) {
+  n->heard[k] = 1, n->silent_reports[k] = 0;
+  clock_gettime(CLOCK_MONOTONIC, &n->heard_at[k]);
+}
+
+/* Node k has finished step seq of session (node_step_t STEPPED, or its last node_links_t of the step). */
+static void stepped_at(core_node *n, int k, int64_t seq, int64_t session) {
+  if (!n->done_seen[k] || session != n->done_session[k] || seq > n->done_seq[k])
+    n->done_seen[k] = 1, n->done_seq[k] = seq, n->done_session[k] = session;
+}
+
+/* The source a link of node k's node_links_t is, or -1 if k does not compute it. */
+static int source_of(const core_app *a, int k, const char *module) {
+  const cfg_net *net = &a->cfg.net;
+  if (!module[0]) return net->placement.phylogenetic_node == k ? NODE_PHYLO : -1;
+  for (int i = 0; i < net->n_modules; i++)
+    if (!strcmp(net->modules[i].name, module)) return net->placement.module_node[i] == k ? i : -1;
+  return -1;
+}
+
+static void on_links(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
+  const node_sub *ctx = user;
+  core_app *a = ctx->app;
+  core_node *n = &a->node;
+  const int k = -1 - ctx->source;
+  process_log_put(a->record, channel, rbuf->data, rbuf->data_size, rbuf->recv_utime);
+  idra_node_links_t m;
+  n->link_bytes_received += rbuf->data_size;
+  if (idra_msg_decode_node_links(rbuf->data, rbuf->data_size, &a->limits, &m) != IDRA_MSG_OK) {
+    n->links_malformed++;
+    return;
+  }
+  int any = 0;
+  if (strcmp(m.node, a->cfg.net.placement.nodes[k])) {
+    n->links_foreign++;
+  } else {
+    heard_from(n, k);
+    for (int32_t j = 0; j < m.num_links; j++) {
+      const idra_module_link_t *l = &m.links[j];
+      const int s = l->seq == m.seq && l->session == m.session ? source_of(a, k, l->module) : -1;
+      if (s < 0 || !n->remote[s]) n->links_foreign++;
+      else any |= take_link(n, s, l, m.prev_seq);
+    }
+    if (m.stepped) stepped_at(n, k, m.seq, m.session);
+  }
+  idra_node_links_t_decode_cleanup(&m);
+  if (any) advance(a);
 }
 
 static void on_done(const lcm_recv_buf_t *rbuf, const char *channel, void *user) {
@@ -443,12 +614,9 @@ static void on_done(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
   }
   const int k = -1 - ctx->source;
   if (!strcmp(m.node, a->cfg.net.placement.nodes[k])) {
-    n->heard[k] = 1, n->silent_reports[k] = 0;
-    clock_gettime(CLOCK_MONOTONIC, &n->heard_at[k]);
+    heard_from(n, k);
     n->heard_all[k] |= m.nodes_heard >= a->cfg.net.placement.n_nodes - 1;
-    if (m.state == IDRA_NODE_STEP_T_STATE_STEPPED &&
-        (!n->done_seen[k] || m.session != n->done_session[k] || m.seq > n->done_seq[k]))
-      n->done_seen[k] = 1, n->done_seq[k] = m.seq, n->done_session[k] = m.session;
+    if (m.state == IDRA_NODE_STEP_T_STATE_STEPPED) stepped_at(n, k, m.seq, m.session);
     if (m.state == IDRA_NODE_STEP_T_STATE_ENDED)
       n->ended[k] = 1, n->ended_seq[k] = m.seq, n->ended_session[k] = m.session;
     if (m.state == IDRA_NODE_STEP_T_STATE_WAITING && m.waiting_for[0]) { /* for a message of mine it lost? */
@@ -456,7 +624,7 @@ static void on_done(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
       for (int s = 0; s < NODE_SOURCES; s++) {
         if (n->remote[s] || (s < NODE_PHYLO && s >= a->cfg.net.n_modules)) continue;
         source_name(a, s, mine, sizeof mine);
-        if (!strcmp(mine, m.waiting_for)) resend(a, s, m.seq, m.session);
+        if (!strcmp(mine, m.waiting_for)) resend(a, 1u << s, m.seq, m.session);
       }
     }
   } else {
@@ -482,7 +650,7 @@ int core_node_peers(const core_app *a, idra_peer_status_t *peers, char *waiting,
   waiting[0] = '\0';
   *link_timeouts = n->link_timeouts;
   if (n->index < 0) return 0;
-  if (n->active && n->waiting_source >= 0) source_name(a, n->waiting_source, waiting, size);
+  if ((n->active || n->gap_seq >= 0) && n->waiting_source >= 0) source_name(a, n->waiting_source, waiting, size);
   int k = 0;
   for (int d = 0; d < a->cfg.net.placement.n_nodes; d++) {
     if (d == n->index) continue;
@@ -499,10 +667,11 @@ void core_node_summary(const core_app *a) {
   if (n->index < 0 || a->opt.quiet) return;
   fprintf(stderr,
           "idra-core: node %s: %lld link messages sent (%lld sent again), %lld accepted, %lld "
-          "malformed, %lld stale, %lld beyond the window, %lld foreign (other source, length or scalar build)\n",
+          "malformed, %lld stale, %lld beyond the window, %lld foreign (other source, length or scalar build), "
+          "%lld not read (of a module this node does not use, once trained)\n",
           a->opt.node, (long long)n->links_sent, (long long)n->links_resent, (long long)n->links_accepted,
           (long long)n->links_malformed, (long long)n->links_stale, (long long)n->links_ahead,
-          (long long)n->links_foreign);
+          (long long)n->links_foreign, (long long)n->links_unread);
   fprintf(stderr, "idra-core: node %s: %lld link timeout(s)", a->opt.node, (long long)n->link_timeouts);
   for (int k = 0; k < a->cfg.net.placement.n_nodes; k++)
     if (k != n->index) {
@@ -520,20 +689,24 @@ int core_node_write_stats(const core_app *a, const char *path) {
   fprintf(f,
           "{\"node\": \"%s\", \"steps\": %lld, \"links_sent\": %lld, \"link_bytes_sent\": %lld, "
           "\"links_accepted\": %lld, \"link_bytes_received\": %lld, \"links_malformed\": %lld, \"links_stale\": %lld, "
-          "\"links_ahead\": %lld, \"links_foreign\": %lld, \"link_timeouts\": %lld, \"links_resent\": %lld}\n",
+          "\"links_ahead\": %lld, \"links_foreign\": %lld, \"link_timeouts\": %lld, \"links_resent\": %lld, "
+          "\"links_unread\": %lld, \"stepping_s\": %.6f}\n",
           a->opt.node ? a->opt.node : "", a->steps_done, (long long)n->links_sent, (long long)n->link_bytes_sent,
           (long long)n->links_accepted, (long long)n->link_bytes_received, (long long)n->links_malformed,
           (long long)n->links_stale, (long long)n->links_ahead, (long long)n->links_foreign, (long long)n->link_timeouts,
-          (long long)n->links_resent);
+          (long long)n->links_resent, (long long)n->links_unread,
+          (double)(a->last_answer.tv_sec - a->first_answer.tv_sec) +
+              (double)(a->last_answer.tv_nsec - a->first_answer.tv_nsec) / 1e9);
   return fclose(f) ? -1 : 0;
 }
 
 void core_node_free(core_app *a) {
   core_node *n = &a->node;
   if (n->pending) core_pending_clear(n->pending);
-  for (int s = 0; s < NODE_SOURCES; s++)
-    for (int w = 0; w < NODE_WINDOW; w++) free(n->sent[s][w].buf), n->sent[s][w] = (node_sent){0};
+  for (int w = 0; w < NODE_WINDOW; w++)
+    for (int j = 0; j < NODE_SOURCES; j++) free(n->sent[w][j].buf), n->sent[w][j] = (node_sent){0};
   free(n->pending);
   free(n->store);
-  n->pending = NULL, n->store = NULL;
+  free(n->out_values);
+  n->pending = NULL, n->store = NULL, n->out_values = NULL;
 }

@@ -9,7 +9,17 @@
  * filters; every node says on <prefix>NODE_<node> when it has finished a
  * step. A node subscribes to every module it does not run (and the
  * phylogenetic signal if it does not compute it): their phases tell it, as
- * in one process, when the whole net is trained.
+ * in one process, when the whole net is trained. Once it is, a step waits
+ * only for the sources the node's part reads (reads[]); the others' messages
+ * are counted as unread and not kept.
+ *
+ * With [net] link_messages = node the links of a step travel in one
+ * node_links_t per node on <prefix>LINKS_<node>: a node gathers what it
+ * computes, sends it before its step waits for another node (which may be
+ * waiting for it) and when the step ends; that last message stands for its
+ * node_step_t STEPPED. Its prev_seq lets a node that steps on links see a
+ * step whose every message was lost: it waits for it and says so, as for a
+ * link lost in a step in progress, and the producer sends it again.
  *
  * Synchronous mode ([net] link_mode = sync, the default): a node steps seq S when its
  * sensor set of S is complete (a node that reads no sensor: when a link
@@ -46,6 +56,7 @@
 
 #include "config.h"
 #include "idra/net.h"
+#include "lcmtypes/idra_node_links_t.h"
 #include "lcmtypes/idra_status_t.h"
 
 #define NODE_WINDOW 64                        /* steps ahead a node holds link messages for */
@@ -60,6 +71,7 @@ struct core_pending;
 typedef struct node_slot {
   int full;
   int64_t seq, session, utime;
+  int64_t prev_seq; /* link_messages = node: the sender's step before seq (-1: none) */
   idra_im_phase phase;
   idra_s relevant, ontogenetic;
   idra_s *values; /* the source's output length (into core_node.store) */
@@ -70,6 +82,8 @@ typedef struct node_sent {
   uint8_t *buf;
   int len, cap;
   int64_t seq, session;
+  uint32_t sources; /* bit s: it carries source s's values */
+  int chan;         /* its channel: a source's LINK_ (module messages), -1: this node's LINKS_ */
 } node_sent;
 
 /* What a subscription hands its handler. */
@@ -81,14 +95,27 @@ typedef struct node_sub {
 typedef struct core_node {
   int index;                                  /* this node in the placement; -1: not placed (one process) */
   cfg_link_mode mode;                         /* [net] link_mode */
+  cfg_link_messages messages;                 /* [net] link_messages */
   lcm_t *lcm;                                 /* the links' transport (borrowed) */
   int remote[NODE_SOURCES];                   /* 1: a source this node receives */
+  int reads[NODE_SOURCES];                    /* 1: a remote source this node's part reads (the others only tell phases) */
+  int net_trained;                            /* every module trained, as this node knew at the step's start */
   uint32_t len[NODE_SOURCES];                 /* its values per message */
   char chan[NODE_SOURCES][96];                /* <prefix>LINK_<module>, <prefix>LINK_PHYLOGENETIC */
   char done_chan[CFG_MAX_NODES][96];          /* <prefix>NODE_<node> */
+  char links_chan[CFG_MAX_NODES][96];         /* <prefix>LINKS_<node> (link_messages = node) */
   node_sub subs_ctx[NODE_SOURCES + CFG_MAX_NODES];
   lcm_subscription_t *subs[NODE_SOURCES + CFG_MAX_NODES];
   node_slot slots[NODE_SOURCES][NODE_WINDOW];
+  /* link_messages = node: the links of the step in progress not sent yet */
+  idra_module_link_t out[NODE_SOURCES];
+  int n_out;
+  uint32_t out_sources;                       /* bit s: source s is in out[] */
+  int32_t *out_values;                        /* every local module's values (malloc'ed once) */
+  uint32_t out_at[NODE_SOURCES];              /* source s's place in out_values */
+  int n_sent;                                 /* messages of the step in progress sent so far */
+  int64_t prev_sent, prev_sent_session;       /* the last step this node sent its last message of (-1: none) */
+  int64_t gap_seq, gap_session;               /* a step of another node whose messages were all lost (-1: none) */
   idra_s *store;                              /* every slot's values (malloc'ed once) */
   int64_t done_seq[CFG_MAX_NODES], done_session[CFG_MAX_NODES]; /* each node's last finished step */
   int done_seen[CFG_MAX_NODES];
@@ -115,10 +142,11 @@ typedef struct core_node {
   int wait_reports;                           /* link timeouts reported for that wait */
   /* counts */
   int64_t links_accepted, links_malformed, links_stale, links_ahead, links_foreign, links_sent;
+  int64_t links_unread;                       /* of a source this node does not read, once the net is trained: not kept */
   int64_t link_timeouts;                      /* waits and silences past link_timeout_ms, each period counted */
   int64_t link_bytes_sent, link_bytes_received; /* encoded module_link_t bytes */
   int64_t links_resent;                       /* sent again: a repeated step, or a node waiting for one */
-  node_sent sent[NODE_SOURCES][NODE_WINDOW];  /* each local source's last messages, encoded, by seq */
+  node_sent sent[NODE_WINDOW][NODE_SOURCES];  /* the last steps' link messages, encoded, by seq, in the order sent */
   int64_t drop_seq;                           /* IDRA_TEST_DROP_LINK: a step whose module links are not sent the first time */
 } core_node;
 

@@ -41,7 +41,8 @@ static const char usage[] =
     "  --replay LOG        read sensor messages from an LCM log as fast as possible (no network; with --node\n"
     "                      the links still go over --link-url, and each step waits for every node)\n"
     "  --link-url URL      with --node: the LCM URL of the link messages (default: the sensors' URL)\n"
-    "  --stats FILE        with --node: write the node's steps and link counts as JSON at exit\n"
+    "  --stats FILE        write the steps, the time from the first answer to the last and (--node) the\n"
+    "                      link counts as JSON at exit\n"
     "  --out OUT.lcmlog    with --replay: write commands and status there (time stamps from the sensors)\n"
     "  --log OUT.lcmlog    record the messages this process receives and sends (an LCM event log)\n"
     "  --log-channels RE   the channels --log records (a POSIX extended regex of whole names; default all)\n"
@@ -97,7 +98,7 @@ static int parse_args(int argc, char **argv, core_options *o) {
   if (o->replay && !o->out) return fprintf(stderr, "idra-core: --replay needs --out\n"), -1;
   if (log_channels && !log_path) return fprintf(stderr, "idra-core: --log-channels needs --log\n"), -1;
   if (dump_dir && o->state) return fprintf(stderr, "idra-core: --dump-state names the state folder: no --state\n"), -1;
-  if ((link_url || stats_path) && !o->node) return fprintf(stderr, "idra-core: --link-url and --stats need --node\n"), -1;
+  if (link_url && !o->node) return fprintf(stderr, "idra-core: --link-url needs --node\n"), -1;
   return 0;
 }
 
@@ -167,9 +168,14 @@ static int run_node(core_app *a) {
         core_node_end(a);
         continue;
       }
+      const long long before = a->steps_done;
       core_app_feed(a, ev->channel, ev->data, (size_t)ev->datalen, ev->timestamp);
       lcm_eventlog_free_event(ev);
-      lcm_handle_timeout(lcm, 0); /* links that came meanwhile */
+      /* links that came meanwhile, once a sensor set has made a step (a check after every log event,
+       * most of them on channels this node does not read, cost more than the links) */
+      if (core_node_busy(a) || a->steps_done != before)
+        while (lcm_handle_timeout(lcm, 0) > 0) {
+        }
       continue;
     }
     if (sensors && reads_sensors && started && !log_left && !core_node_busy(a)) break; /* the log's last step is done */
@@ -272,6 +278,7 @@ int main(int argc, char **argv) {
     }
   }
   rc = core_app_finish(&a, core_stop_signal || a.stop);
+  if (stats_path && core_node_write_stats(&a, stats_path)) rc = 1, fprintf(stderr, "idra-core: writing %s failed\n", stats_path);
   core_app_free(&a);
   long long recorded = 0;
   if (process_log_close(record, &recorded)) rc = 1, fprintf(stderr, "idra-core: writing %s failed\n", log_path);

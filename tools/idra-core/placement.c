@@ -89,8 +89,9 @@ void placement_report(const cfg_all *cfg, FILE *out) {
     fprintf(out, "placement: not placed (one process runs the whole net)\n");
     return;
   }
-  fprintf(out, "placement: %d node(s), %s links\n", p->n_nodes,
-          net->link_mode == CFG_LINKS_ASYNC ? "asynchronous (newest values, no waiting)" : "synchronous");
+  fprintf(out, "placement: %d node(s), %s links, %s\n", p->n_nodes,
+          net->link_mode == CFG_LINKS_ASYNC ? "asynchronous (newest values, no waiting)" : "synchronous",
+          net->link_messages == CFG_LINK_MESSAGES_NODE ? "one message per node and step" : "one message per module");
   for (int k = 0; k < p->n_nodes; k++) {
     fprintf(out, "  node %s:", p->nodes[k]);
     for (int i = 0; i < net->n_modules; i++)
