@@ -88,6 +88,7 @@ static uint64_t filters(filter_call spectrum) {
   p.recentre = IDRA_C(30);
   p.size_rings = 24;
   p.size_inside = 18;
+  p.affine_max = IDRA_ONE; /* the sub-pixel centroid */
   return idra_lpspectrum_init(&sp, &p, &a) ? 0 : per_frame(&sp, spectrum);
 }
 

@@ -145,6 +145,7 @@ static void spectrum_feed(idra_agent_desc *d, idra_net_module_desc *m) {
   sp->recentre = IDRA_C(30);
   sp->size_rings = 24;
   sp->size_inside = 18;
+  sp->affine_max = IDRA_ONE; /* the sub-pixel centroid */
   const uint32_t len = (uint32_t)idra_lpspectrum_params_len(sp);
   d->filters = (1u << IDRA_FILTER_LOGPOLAR_SATURATION) | (1u << IDRA_FILTER_LOGPOLAR_SPECTRUM);
   d->net.filter_len[IDRA_FILTER_LOGPOLAR_GRAY] = 0;

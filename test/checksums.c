@@ -227,6 +227,7 @@ static uint32_t spectrum_single_checksum(const uint8_t *rgb, int w, int h) {
       p.recentre = IDRA_C(30);
       p.size_rings = 24;
       p.size_inside = 18;
+      p.affine_max = IDRA_ONE; /* the sub-pixel centroid */
     }
     idra_image img = gray ? idra_image_packed(gray_frame, (uint16_t)w, (uint16_t)h, IDRA_PIXEL_GRAY8)
                           : idra_image_packed(rgb, (uint16_t)w, (uint16_t)h, IDRA_PIXEL_RGB8);

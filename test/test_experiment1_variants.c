@@ -47,6 +47,7 @@ static exp1_feed toy_feed_default(void) {
   f.spectrum.recentre = IDRA_C(30.0);
   f.spectrum.size_rings = 24;
   f.spectrum.size_inside = 18;
+  f.spectrum.affine_max = IDRA_ONE;
   /* exp1_spectrum.ini [module im1] (train_samples = 2000 is the rig's EXP1_TRAIN_VIEWS) */
   f.im = idra_im_default_params(0);
   f.im.ica.max_components = 32;

@@ -660,6 +660,105 @@ static void spectrum_recentres_on_the_ink(void **state) {
   assert_int_equal(idra_lpspectrum_bytes(&p), 0);
 }
 
+/* A frame as seen on a wall turned about the vertical: the star drawn
+ * 1 / squash times as wide, then averaged back column by column (each output
+ * column the box of source columns it covers), so its width is squash times
+ * its height. */
+static void draw_squashed(uint8_t *rgb, sim_shape_kind kind, double size, double rot_deg, double squash) {
+  enum { WIDE = 4 * W };
+  static uint8_t wide[WIDE * H * 3];
+  int ww = (int)ceil(W / squash);
+  assert_true(ww <= WIDE);
+  fill(wide, ww, H, WHITE);
+  draw(wide, ww, H, kind, (79.5 + 0.5) / squash - 0.5, 59.5, size, rot_deg, BLACK, 4);
+  for (int y = 0; y < H; y++)
+    for (int x = 0; x < W; x++)
+      for (int c = 0; c < 3; c++) {
+        double a = x / squash, b = (x + 1) / squash, acc = 0;
+        for (int u = (int)floor(a); u < (int)ceil(b) && u < ww; u++)
+          acc += (fmin(b, u + 1) - fmax(a, u)) * wide[((size_t)y * ww + u) * 3 + c];
+        rgb[((size_t)y * W + x) * 3 + c] = (uint8_t)lround(acc * squash);
+      }
+}
+
+/* Relative L2 distance of two spectra, |a - b| / |b|. */
+static double rel_l2(const idra_s *x, const idra_s *y, size_t n) {
+  double d = 0, m = 0;
+  for (size_t i = 0; i < n; i++) d += pow(D(x[i]) - D(y[i]), 2), m += pow(D(y[i]), 2);
+  return sqrt(d / m);
+}
+
+/* affine_max (with recentre 30 and the shipped size cut): the map is
+ * sampled about the ink's centroid to the sub-pixel, through its second
+ * moments. A square-on star, square and circle have round moments (warp
+ * within 0.03 of the identity). A star turned 9 or 27 degrees (not a
+ * multiple of the 11.25-degree wedge) keeps its spectrum within 0.05
+ * (relative L2) with affine_max = 1 (no stretch: the sub-pixel centre
+ * alone), where the whole-pixel recentring moves it by more than 0.3 (its
+ * half-res pixel rounds the other way). A star squashed to 0.64 of its width
+ * (a wall about 50 degrees to the side) is sampled through its moments
+ * (stretch (1 / 0.64)^(1/2) = 1.25 across, 0.8 along) and comes nearer the
+ * square-on star than without them. affine_max without recentre, or outside
+ * 1..2, is refused. */
+static void spectrum_unsquashes_by_moments(void **state) {
+  (void)state;
+  idra_arena a;
+  idra_lpspectrum plain, centred, warped;
+  idra_lpspectrum_params p = idra_lpspectrum_default_params(W, H);
+  p.recentre = S(30);
+  p.size_rings = 24;
+  p.size_inside = 18;
+  arena_fresh(&a);
+  assert_int_equal(idra_lpspectrum_init(&plain, &p, &a), IDRA_OK);
+  p.affine_max = IDRA_ONE;
+  assert_int_equal(idra_lpspectrum_init(&centred, &p, &a), IDRA_OK);
+  p.affine_max = S(1.5);
+  assert_int_equal(idra_lpspectrum_init(&warped, &p, &a), IDRA_OK);
+  enum { N = 24 * 9 };
+  static uint8_t square_on[W * H * 3], other[W * H * 3];
+  static idra_s w_on[N], w_x[N], p_on[N], p_x[N], c_on[N], c_x[N];
+  sim_shape_kind round_kinds[3] = {SIM_SHAPE_STAR, SIM_SHAPE_SQUARE, SIM_SHAPE_CIRCLE};
+  for (int k = 0; k < 3; k++) {
+    fill(square_on, W, H, WHITE);
+    draw(square_on, W, H, round_kinds[k], 79.5, 59.5, 40, 10, BLACK, 4);
+    spectrum_of(&warped, square_on, w_on);
+    assert_true(fabs(D(warped.warp[0]) - 1) < 0.03 && fabs(D(warped.warp[3]) - 1) < 0.03 &&
+                fabs(D(warped.warp[1])) < 0.03);
+  }
+  fill(square_on, W, H, WHITE);
+  draw(square_on, W, H, SIM_SHAPE_STAR, 79.5, 59.5, 40, 10, BLACK, 4);
+  spectrum_of(&plain, square_on, p_on);
+  spectrum_of(&centred, square_on, c_on);
+  spectrum_of(&warped, square_on, w_on);
+  const double turns[2] = {9, 27};
+  for (int t = 0; t < 2; t++) {
+    fill(other, W, H, WHITE);
+    draw(other, W, H, SIM_SHAPE_STAR, 79.5, 59.5, 40, 10 + turns[t], BLACK, 4);
+    spectrum_of(&plain, other, p_x);
+    spectrum_of(&centred, other, c_x);
+    double dp = rel_l2(p_x, p_on, N), dc = rel_l2(c_x, c_on, N);
+    print_message("  star turned %.0f degrees: spectrum moved %.3f about the sub-pixel centroid, %.3f whole-pixel\n",
+                  turns[t], dc, dp);
+    assert_true(dc < 0.05 && dp > 0.3);
+  }
+  draw_squashed(other, SIM_SHAPE_STAR, 40, 10, 0.64);
+  spectrum_of(&warped, other, w_x);
+  double wx = D(warped.warp[0]), wy = D(warped.warp[3]), wxy = D(warped.warp[1]);
+  spectrum_of(&centred, other, c_x);
+  double dw = rel_l2(w_x, w_on, N), dc = rel_l2(c_x, c_on, N);
+  print_message("  star squashed to 0.64: warp %.3f %.3f / %.3f; spectrum moved %.3f through the moments, %.3f "
+                "without\n", wx, wy, wxy, dw, dc);
+  assert_true(fabs(wx - 0.8) < 0.06 && fabs(wy - 1.25) < 0.08 && fabs(wxy) < 0.03);
+  assert_true(dw < 0.75 * dc);
+  p.recentre = 0;
+  assert_int_equal(idra_lpspectrum_bytes(&p), 0);
+  p.recentre = S(30);
+  p.affine_max = S(0.9);
+  assert_int_equal(idra_lpspectrum_bytes(&p), 0);
+  p.affine_max = S(2.5);
+  assert_int_equal(idra_lpspectrum_bytes(&p), 0);
+}
+
 /* size_rings = 20, size_inside = 14: the edges of a star of 28 px and one
  * of 40 px (seen from 1.4 times as far) are found 2.6 rings apart, and each
  * output ring m is the spectrum of the map interpolated at edge - 14 + m
@@ -946,6 +1045,7 @@ int main(void) {
     cmocka_unit_test(spectrum_min_rgb_sees_colour_as_black),
     cmocka_unit_test(spectrum_skip_low_drops_harmonics),
     cmocka_unit_test(spectrum_recentres_on_the_ink),
+    cmocka_unit_test(spectrum_unsquashes_by_moments),
     cmocka_unit_test(spectrum_size_normalises),
     cmocka_unit_test(cartesian_and_joints),
     cmocka_unit_test(rgb565_frames_give_their_rgb8_widening),

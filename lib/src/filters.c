@@ -548,6 +548,7 @@ static int spectrum_params_valid(const idra_lpspectrum_params *p) {
   if (!(p->recentre >= 0 && p->recentre <= p->geometry.r_outer)) return 0;
   if (p->size_rings > p->geometry.rings || (p->size_rings > 0 && p->size_inside >= p->size_rings)) return 0;
   if (p->size_rings == 0 && p->size_inside != 0) return 0;
+  if (p->affine_max != 0 && !(p->affine_max >= IDRA_ONE && p->affine_max <= IDRA_C(2.0) && p->recentre > 0)) return 0;
   return p->gain > 0;
 }
 
@@ -605,8 +606,19 @@ typedef struct spectrum_layout {
   int32_t reach, u_c, v_c; /* recentre radius (half-res px) and the half-res pixel nearest the frame centre */
 } spectrum_layout;
 
+/* The sample point of cell (ring, wedge) pushed out from the frame centre by
+ * affine_max (a window through the moments lies at most that far out). */
+static void reach_point(const idra_lpspectrum_params *p, uint16_t ring, uint16_t wedge, idra_s *x, idra_s *y) {
+  cell_point(&p->geometry, ring, wedge, x, y);
+  if (p->affine_max == 0) return;
+  idra_s cx = idra_div_int(idra_from_int(p->geometry.width - 1), 2), cy = idra_div_int(idra_from_int(p->geometry.height - 1), 2);
+  *x = idra_add(cx, idra_mul(p->affine_max, idra_sub(*x, cx)));
+  *y = idra_add(cy, idra_mul(p->affine_max, idra_sub(*y, cy)));
+}
+
 /* Bounding box of every window on the half-res grid, widened by the
- * recentring reach on every side (the windows move by up to that much). */
+ * recentring reach on every side (the windows move by up to that much)
+ * and, through the moments (affine_max), by the stretch and a pixel. */
 static void spectrum_layout_of(const idra_lpspectrum_params *p, spectrum_layout *l) {
   int32_t ph;
   l->h = window_half(half_sigma(p->sigma));
@@ -620,14 +632,15 @@ static void spectrum_layout_of(const idra_lpspectrum_params *p, spectrum_layout 
       idra_s x, y;
       int32_t u0, v0;
       uint8_t px, py;
-      cell_point(&p->geometry, i, j, &x, &y);
+      reach_point(p, i, j, &x, &y);
       blur_window(x, y, l->h, &u0, &v0, &px, &py);
       if (u0 < l->u_min) l->u_min = u0;
       if (v0 < l->v_min) l->v_min = v0;
       if (u0 + 2 * l->h > l->u_max) l->u_max = u0 + 2 * l->h;
       if (v0 + 2 * l->h > l->v_max) l->v_max = v0 + 2 * l->h;
     }
-  l->u_min -= l->reach, l->v_min -= l->reach, l->u_max += l->reach, l->v_max += l->reach;
+  const int32_t margin = l->reach + (p->affine_max != 0);
+  l->u_min -= margin, l->v_min -= margin, l->u_max += margin, l->v_max += margin;
 }
 
 static int spectrum_sizes(const idra_lpspectrum_params *p, const spectrum_layout *l, size_t *total) {
@@ -645,6 +658,9 @@ static int spectrum_sizes(const idra_lpspectrum_params *p, const spectrum_layout
       idra_arena_size_add(total, scratch, 4) != IDRA_OK ||
       idra_arena_size_add(total, (size_t)p->geometry.wedges * sizeof(int32_t), 4) != IDRA_OK ||
       (p->size_rings > 0 && idra_arena_size_add(total, cells * sizeof(int32_t), 4) != IDRA_OK) ||
+      (p->affine_max != 0 && (idra_arena_size_add(total, 2 * cells * sizeof(idra_s), 4) != IDRA_OK ||
+                              idra_arena_size_add(total, cells * sizeof(uint32_t), 4) != IDRA_OK ||
+                              idra_arena_size_add(total, cells * 2, 1) != IDRA_OK)) ||
       idra_arena_size_add(total, (2 * su + DECIM_TAPS - 2) * sizeof(uint64_t), 8) != IDRA_OK ||
       idra_arena_size_add(total, DECIM_SLOTS * su * sizeof(uint64_t), 8) != IDRA_OK)
     return IDRA_ERANGE;
@@ -653,7 +669,7 @@ static int spectrum_sizes(const idra_lpspectrum_params *p, const spectrum_layout
 
 idra_lpspectrum_params idra_lpspectrum_default_params(uint16_t width, uint16_t height) {
   idra_lpspectrum_params p = {idra_logpolar_default_params(width, height), IDRA_SPECTRUM_DEFAULT_SIGMA,
-                              IDRA_SPECTRUM_DEFAULT_HARMONICS, IDRA_SPECTRUM_DEFAULT_GAIN, IDRA_SPECTRUM_LUMA, 0, 0, 0, 0};
+                              IDRA_SPECTRUM_DEFAULT_HARMONICS, IDRA_SPECTRUM_DEFAULT_GAIN, IDRA_SPECTRUM_LUMA, 0, 0, 0, 0, 0};
   return p;
 }
 
@@ -705,10 +721,14 @@ int idra_lpspectrum_init(idra_lpspectrum *sp, const idra_lpspectrum_params *para
   int32_t *scratch = idra_arena_alloc(arena, su * sv * sizeof(int32_t), 4);
   int32_t *ring = idra_arena_alloc(arena, (size_t)g->wedges * sizeof(int32_t), 4);
   int32_t *map = params->size_rings > 0 ? idra_arena_alloc(arena, cells * sizeof(int32_t), 4) : NULL;
+  const int affine = params->affine_max != 0;
+  idra_s *base = affine ? idra_arena_alloc(arena, 2 * cells * sizeof(idra_s), 4) : NULL;
+  uint32_t *w_origin = affine ? idra_arena_alloc(arena, cells * sizeof(uint32_t), 4) : NULL;
+  uint8_t *w_phase = affine ? idra_arena_alloc(arena, cells * 2, 1) : NULL;
   uint64_t *luma_row = idra_arena_alloc(arena, (2 * su + DECIM_TAPS - 2) * sizeof(uint64_t), 8);
   uint64_t *binom_rows = idra_arena_alloc(arena, DECIM_SLOTS * su * sizeof(uint64_t), 8);
   if (!origin || !phase || !weights || !dft || !scratch || !ring || !luma_row || !binom_rows ||
-      (params->size_rings > 0 && !map)) {
+      (params->size_rings > 0 && !map) || (affine && (!base || !w_origin || !w_phase))) {
     idra_arena_reset(arena, mark);
     return IDRA_ENOMEM;
   }
@@ -720,6 +740,11 @@ int idra_lpspectrum_init(idra_lpspectrum *sp, const idra_lpspectrum_params *para
       cell_point(g, i, j, &x, &y);
       blur_window(x, y, l.h, &u0, &v0, &phase[2 * c], &phase[2 * c + 1]);
       origin[c] = (uint32_t)((size_t)(v0 - l.v_min) * su + (size_t)(u0 - l.u_min));
+      if (affine) {
+        idra_s cx = idra_div_int(idra_from_int(g->width - 1), 2), cy = idra_div_int(idra_from_int(g->height - 1), 2);
+        base[2 * c] = idra_sub(x, cx);
+        base[2 * c + 1] = idra_sub(y, cy);
+      }
     }
   idra_s sigma_h = half_sigma(params->sigma);
   for (uint32_t ph = 0; ph < BLUR_PHASES; ph++) blur_weights(sigma_h, l.h, ph, weights + ph * taps);
@@ -750,6 +775,13 @@ int idra_lpspectrum_init(idra_lpspectrum *sp, const idra_lpspectrum_params *para
   sp->ring = ring;
   sp->map = map;
   sp->edge = 0;
+  sp->base = base;
+  sp->w_origin = w_origin;
+  sp->w_phase = w_phase;
+  sp->warp[0] = sp->warp[3] = IDRA_ONE;
+  sp->warp[1] = sp->warp[2] = 0;
+  sp->at[0] = idra_div_int(idra_from_int(g->width - 1), 2);
+  sp->at[1] = idra_div_int(idra_from_int(g->height - 1), 2);
   sp->luma_row = luma_row;
   sp->binom_rows = binom_rows;
   return IDRA_OK;
@@ -944,30 +976,106 @@ static void build_half_res(idra_lpspectrum *sp, const idra_image *img) {
 }
 
 
+/* The sampling matrix of a shape whose ink has central second moments
+ * (a, b, c) (any common positive scale): A = S^(1/2) / det(S)^(1/4), the
+ * map through which the shape's ellipse of inertia is a circle of the same
+ * area, its stretch e = (l1 / l2)^(1/4) along the major axis (and 1 / e
+ * along the minor) cut to affine_max. In the eigenbasis at angle phi,
+ * A = e cos^2 + sin^2 / e, (e - 1 / e) sin cos, e sin^2 + cos^2 / e. */
+static void moments_warp(idra_lpspectrum *sp, int64_t a, int64_t b, int64_t c) {
+  sp->warp[0] = sp->warp[3] = IDRA_ONE;
+  sp->warp[1] = sp->warp[2] = 0;
+  int64_t tr = a + c;
+  if (tr <= 0) return;
+  while (tr > ((int64_t)1 << 40)) a >>= 1, b >>= 1, c >>= 1, tr = a + c; /* << 16 below stays in int64 */
+  if (tr <= 0) return;
+  const idra_s an = from_q16((int32_t)((a << 16) / tr)), bn = from_q16((int32_t)((b * 65536) / tr)),
+               cn = from_q16((int32_t)((c << 16) / tr));
+  const idra_s diff = idra_sub(an, cn);
+  const idra_s d = idra_sqrt(idra_add(idra_sq(diff), idra_mul_int(idra_sq(bn), 4))); /* l1 - l2, of l1 + l2 = 1 */
+  if (d < IDRA_C(0.01)) return; /* round moments: the map as it is */
+  const idra_s l1 = idra_div_int(idra_add(IDRA_ONE, d), 2), l2 = idra_div_int(idra_sub(IDRA_ONE, d), 2);
+  const idra_s emax = sp->params.affine_max, emax2 = idra_sq(emax);
+  idra_s e = emax;
+  if (idra_mul(idra_sq(emax2), l2) > l1) e = idra_sqrt(idra_sqrt(idra_div(l1, l2)));
+  const idra_s cos2 = idra_div(diff, d), sin2 = idra_div(idra_mul_int(bn, 2), d);
+  const idra_s cc = idra_div_int(idra_add(IDRA_ONE, cos2), 2), ss = idra_div_int(idra_sub(IDRA_ONE, cos2), 2);
+  const idra_s sc = idra_div_int(sin2, 2), inv = idra_div(IDRA_ONE, e);
+  sp->warp[0] = idra_add(idra_mul(e, cc), idra_mul(inv, ss));
+  sp->warp[1] = sp->warp[2] = idra_mul(idra_sub(e, inv), sc);
+  sp->warp[3] = idra_add(idra_mul(e, ss), idra_mul(inv, cc));
+}
+
+/* This frame's windows through sp->warp (affine_max > 0) about sp->at (the
+ * ink's centroid to the sub-pixel, not the whole half-res pixel of the
+ * plain recentring: blur_ring adds no shift), kept inside the scratch. */
+static void warp_windows(idra_lpspectrum *sp) {
+  const idra_logpolar_params *g = &sp->params.geometry;
+  const size_t cells = (size_t)g->rings * g->wedges, su = sp->su;
+  const int32_t h = (sp->taps - 1) / 2, r = sp->reach;
+  const idra_s cx = sp->at[0], cy = sp->at[1];
+  for (size_t c = 0; c < cells; c++) {
+    const idra_s bx = sp->base[2 * c], by = sp->base[2 * c + 1];
+    idra_s x = idra_add(cx, idra_add(idra_mul(sp->warp[0], bx), idra_mul(sp->warp[1], by)));
+    idra_s y = idra_add(cy, idra_add(idra_mul(sp->warp[2], bx), idra_mul(sp->warp[3], by)));
+    int32_t u0, v0;
+    blur_window(x, y, h, &u0, &v0, &sp->w_phase[2 * c], &sp->w_phase[2 * c + 1]);
+    u0 = clamp_i32(u0 - sp->u_min, r, (int32_t)su - 1 - 2 * h - r);
+    v0 = clamp_i32(v0 - sp->v_min, r, (int32_t)sp->sv - 1 - 2 * h - r);
+    sp->w_origin[c] = (uint32_t)((size_t)v0 * su + (size_t)u0);
+  }
+}
+
 /* The recentring shift of this frame (sp->shift_u, shift_v): the centroid of
  * the ink over the half-res pixels within reach of the centre pixel, where a
  * pixel's ink is the disk's brightest value minus its own (a dark shape on a
  * light board, or a light one on a dark board seen as its surround). A
- * uniform disk keeps the centre. Integer sums: the same in both builds. */
+ * uniform disk keeps the centre. With affine_max, the ink's second moments
+ * about that centroid give this frame's windows (moments_warp). Integer
+ * sums: the same in both builds. */
 static void find_centre(idra_lpspectrum *sp) {
   sp->shift_u = sp->shift_v = 0;
   const int32_t r = sp->reach, su = sp->su;
+  const int affine = sp->params.affine_max != 0;
   if (r <= 0) return;
   /* One pass: with B the brightest value, the ink sums are B * count - sum(v)
    * and B * sum(d) - sum(v d), so B need not be known before the sums. */
   int32_t bright = INT32_MIN;
   int64_t count = 0, sum = 0, sum_u = 0, sum_v = 0, vu = 0, vv = 0;
+  int64_t suu = 0, suv = 0, svv = 0, vuu = 0, vuv = 0, vvv = 0;
   for (int32_t dv = -r; dv <= r; dv++)
     for (int32_t du = -r; du <= r; du++) {
       if (du * du + dv * dv > r * r) continue;
       int32_t v = sp->scratch[(size_t)(sp->cv + dv) * su + (size_t)(sp->cu + du)];
       if (v > bright) bright = v;
       count++, sum += v, sum_u += du, sum_v += dv, vu += (int64_t)v * du, vv += (int64_t)v * dv;
+      if (affine) {
+        suu += du * du, suv += du * dv, svv += dv * dv;
+        vuu += (int64_t)v * (du * du), vuv += (int64_t)v * (du * dv), vvv += (int64_t)v * (dv * dv);
+      }
     }
   int64_t ink = bright * count - sum;
-  if (ink <= 0) return;
-  sp->shift_u = (int32_t)idra_div_round64(bright * sum_u - vu, ink);
-  sp->shift_v = (int32_t)idra_div_round64(bright * sum_v - vv, ink);
+  if (affine) {
+    sp->warp[0] = sp->warp[3] = IDRA_ONE;
+    sp->warp[1] = sp->warp[2] = 0;
+  }
+  int64_t mu = 0, mv = 0;
+  if (ink > 0) {
+    mu = bright * sum_u - vu, mv = bright * sum_v - vv;
+    sp->shift_u = (int32_t)idra_div_round64(mu, ink);
+    sp->shift_v = (int32_t)idra_div_round64(mv, ink);
+    if (affine) /* central moments times ink^2: ink (sum w d d') - (sum w d)(sum w d') */
+      moments_warp(sp, ink * (bright * suu - vuu) - mu * mu, ink * (bright * suv - vuv) - mu * mv,
+                   ink * (bright * svv - vvv) - mv * mv);
+  }
+  if (!affine) return;
+  /* the centroid in full-res px: half-res pixel u sits at 2 u + 1/2 */
+  const int32_t u_abs = sp->cu + sp->u_min, v_abs = sp->cv + sp->v_min;
+  const idra_s fu = ink > 0 ? from_q16((int32_t)((mu * 65536) / ink)) : 0, fv = ink > 0 ? from_q16((int32_t)((mv * 65536) / ink)) : 0;
+  sp->at[0] = idra_add(idra_mul_int(idra_add(idra_from_int(u_abs), fu), 2), IDRA_HALF);
+  sp->at[1] = idra_add(idra_mul_int(idra_add(idra_from_int(v_abs), fv), 2), IDRA_HALF);
+  sp->shift_u = sp->shift_v = 0;
+  warp_windows(sp);
 }
 
 /* Blurred samples of one ring into sp->ring (Q16), about the recentred
@@ -976,11 +1084,13 @@ static void find_centre(idra_lpspectrum *sp) {
 static void blur_ring(idra_lpspectrum *sp, uint16_t ring, int32_t *dst) {
   const size_t taps = sp->taps, su = sp->su, n = sp->params.geometry.wedges;
   const ptrdiff_t shift = (ptrdiff_t)sp->shift_v * (ptrdiff_t)su + sp->shift_u;
+  const uint32_t *origin = sp->w_origin ? sp->w_origin : sp->origin;
+  const uint8_t *phase = sp->w_phase ? sp->w_phase : sp->phase;
   for (size_t j = 0; j < n; j++) {
     size_t c = (size_t)ring * n + j;
-    const int32_t *s = sp->scratch + (ptrdiff_t)sp->origin[c] + shift;
-    const uint16_t *wx = sp->weights + (size_t)sp->phase[2 * c] * taps;
-    const uint16_t *wy = sp->weights + (size_t)sp->phase[2 * c + 1] * taps;
+    const int32_t *s = sp->scratch + (ptrdiff_t)origin[c] + shift;
+    const uint16_t *wx = sp->weights + (size_t)phase[2 * c] * taps;
+    const uint16_t *wy = sp->weights + (size_t)phase[2 * c + 1] * taps;
     int32_t acc = 0;
     if (taps == 9) { /* the default window, written out: -O2 does not unroll */
 #if defined(__SSE4_1__) && defined(__GNUC__) && !defined(__clang__)

@@ -143,6 +143,8 @@ static const key_def logpolar_rows[] = {
      "size-normalised output rings cut about the shape's edge (0: off; <= rings)", NULL},
     {"size_inside", LP(size_inside), KEY_U16, 0, IDRA_LOGPOLAR_MAX_CELLS, NULL, BIT(IDRA_FILTER_LOGPOLAR_SPECTRUM), 0,
      NULL, "ring of the cut the shape's edge lands on (< size_rings)", NULL},
+    {"affine_max", LP(affine_max), KEY_SCALAR, 0, 2, NULL, BIT(IDRA_FILTER_LOGPOLAR_SPECTRUM), 0, NULL,
+     "sample through the ink's second moments, at most this stretch (0: off; 1..2, needs recentre)", NULL},
 };
 const key_table param_logpolar_keys =
     KEY_TABLE("filter", "the log-polar map (idra_logpolar_params, idra_lpspectrum_params)", logpolar_rows,

@@ -236,6 +236,12 @@ typedef struct idra_lpspectrum_params {
                                   * nearer or farther (a board off to the side is farther) keeps its
                                   * spectrum. With nothing at the centre the cut starts at ring 0 */
   uint16_t size_inside;          /* 0 .. size_rings - 1 (default 0) */
+  idra_s affine_max;             /* 0 (default: off), or 1 .. 2: with recentre on, the map is sampled through
+                                  * the ink's second moments, A = S^(1/2) / det(S)^(1/4) about the centroid
+                                  * to the sub-pixel (area kept, at most this stretch along an axis), so a
+                                  * shape squashed by an oblique view (a wall 50 degrees to the side: 0.64)
+                                  * is sampled as if seen square on; regular shapes have round moments and
+                                  * keep their map */
 } idra_lpspectrum_params;
 
 /* A built spectrum filter: the struct points into the arena given to init. */
@@ -255,6 +261,11 @@ typedef struct idra_lpspectrum {
   int32_t *ring;         /* wedges blurred samples of one ring (Q16) */
   int32_t *map;          /* rings x wedges blurred samples (size_rings > 0 only, else NULL) */
   idra_s edge;           /* the last frame's shape edge, fractional ring (size_rings > 0; telemetry, tests) */
+  idra_s *base;          /* per cell: sample offset from the frame centre, x then y, px (affine_max > 0) */
+  uint32_t *w_origin;    /* per cell: this frame's window origin through the moments (affine_max > 0) */
+  uint8_t *w_phase;      /* per cell: its phases (affine_max > 0) */
+  idra_s warp[4];        /* the last frame's sampling matrix a11 a12 a21 a22 (identity when off; telemetry, tests) */
+  idra_s at[2];          /* the last frame's sampling centre through the moments, px (affine_max > 0) */
   uint64_t *luma_row;    /* 2 su + 4 packed RGB pixels of one full-res row */
   uint64_t *binom_rows;  /* 8 x su horizontally decimated rows, packed RGB */
 } idra_lpspectrum;
