@@ -227,8 +227,9 @@ typedef struct idra_lpspectrum_params {
                                   * perspective stretch on an oblique wall, neither says which shape it is */
   idra_s recentre;               /* px, 0 .. r_outer (default 0 = off): the map is centred on the centroid of
                                   * the ink (the disk's brightest value minus each value) within this radius
-                                  * of the frame centre, in whole half-res pixels (2 px), so a shape near the
-                                  * fovea is sampled about its own centre wherever the walk left it */
+                                  * of the frame centre, in whole half-res pixels (2 px; to the sub-pixel
+                                  * with affine_max), so a shape near the fovea is sampled about its own
+                                  * centre wherever the walk left it */
   uint16_t size_rings;           /* 0 (default): the output has the map's rings. 1 .. rings: size-normalised
                                   * output of this many rings, cut from the map so that the shape's edge
                                   * (the first ring whose ink falls below half the centre ring's) lands on
