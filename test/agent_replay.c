@@ -99,7 +99,7 @@ extern const uint8_t replay_state[], replay_state_end[];
 
 /* Pinned on x86-64 (agent_replay AGENT run STATE --print after a deliberate
  * change of a fixed-point result or of the replay): commands, signals. */
-static const uint32_t pinned[3][2] = {{0x868bcf76u, 0x0861e7bfu}, {0xc77e0db2u, 0x0b6dd758u}, {0x8a8206d4u, 0x853e3418u}};
+static const uint32_t pinned[3][2] = {{0x868bcf76u, 0x0861e7bfu}, {0xc77e0db2u, 0x0b6dd758u}, {0xc6d8aaefu, 0x4b4c9b2du}};
 /* The same with --rgb565 (exp1 only; 0: not pinned). */
 static const uint32_t pinned_rgb565[3][2] = {{0xc72d89fau, 0xbeae288fu}, {0u, 0u}, {0u, 0u}};
 

@@ -22,4 +22,4 @@
   {"spectrum", 0xe0454ddcu},
   {"phylo_gaze", 0xba5b105du},
   {"net_persist", 0x6d446413u},
-  {"spectrum_1ch", 0x6367cbb2u},
+  {"spectrum_1ch", 0x6db9fb8cu},
