@@ -166,12 +166,26 @@ idra_s idra_logpolar_ring_radius(const idra_logpolar_params *p, uint16_t ring) {
 }
 
 /* The sample point of cell (ring, wedge), px (see the header's convention). */
-static void cell_point(const idra_logpolar_params *p, uint16_t ring, uint16_t wedge, idra_s *x, idra_s *y) {
+/* The frame centre, px (pixel centres at integers). */
+static void frame_centre(const idra_logpolar_params *p, idra_s *cx, idra_s *cy) {
+  *cx = idra_div_int(idra_from_int(p->width - 1), 2);
+  *cy = idra_div_int(idra_from_int(p->height - 1), 2);
+}
+
+/* The offset of cell (ring, wedge)'s sample point from the frame centre, px. */
+static void cell_offset(const idra_logpolar_params *p, uint16_t ring, uint16_t wedge, idra_s *dx, idra_s *dy) {
   idra_s r = idra_logpolar_ring_radius(p, ring);
   idra_s theta = idra_mul(IDRA_TWO_PI, idra_div_int(idra_from_int(wedge), (int32_t)p->wedges));
-  idra_s cx = idra_div_int(idra_from_int(p->width - 1), 2), cy = idra_div_int(idra_from_int(p->height - 1), 2);
-  *x = idra_add(cx, idra_mul(r, idra_cos(theta)));
-  *y = idra_add(cy, idra_mul(r, idra_sin(theta)));
+  *dx = idra_mul(r, idra_cos(theta));
+  *dy = idra_mul(r, idra_sin(theta));
+}
+
+static void cell_point(const idra_logpolar_params *p, uint16_t ring, uint16_t wedge, idra_s *x, idra_s *y) {
+  idra_s cx, cy, dx, dy;
+  frame_centre(p, &cx, &cy);
+  cell_offset(p, ring, wedge, &dx, &dy);
+  *x = idra_add(cx, dx);
+  *y = idra_add(cy, dy);
 }
 
 /* floor(v) for v >= -2^14 as an integer, with frac = v - floor(v) in [0, 1]. */
@@ -609,11 +623,21 @@ typedef struct spectrum_layout {
 /* The sample point of cell (ring, wedge) pushed out from the frame centre by
  * affine_max (a window through the moments lies at most that far out). */
 static void reach_point(const idra_lpspectrum_params *p, uint16_t ring, uint16_t wedge, idra_s *x, idra_s *y) {
-  cell_point(&p->geometry, ring, wedge, x, y);
-  if (p->affine_max == 0) return;
-  idra_s cx = idra_div_int(idra_from_int(p->geometry.width - 1), 2), cy = idra_div_int(idra_from_int(p->geometry.height - 1), 2);
-  *x = idra_add(cx, idra_mul(p->affine_max, idra_sub(*x, cx)));
-  *y = idra_add(cy, idra_mul(p->affine_max, idra_sub(*y, cy)));
+  if (p->affine_max == 0) {
+    cell_point(&p->geometry, ring, wedge, x, y);
+    return;
+  }
+  idra_s cx, cy, dx, dy;
+  frame_centre(&p->geometry, &cx, &cy);
+  cell_offset(&p->geometry, ring, wedge, &dx, &dy);
+  *x = idra_add(cx, idra_mul(p->affine_max, dx));
+  *y = idra_add(cy, idra_mul(p->affine_max, dy));
+}
+
+/* The sampling matrix back to the identity (no moments, or round ones). */
+static void warp_identity(idra_lpspectrum *sp) {
+  sp->warp[0] = sp->warp[3] = IDRA_ONE;
+  sp->warp[1] = sp->warp[2] = 0;
 }
 
 /* Bounding box of every window on the half-res grid, widened by the
@@ -740,11 +764,7 @@ int idra_lpspectrum_init(idra_lpspectrum *sp, const idra_lpspectrum_params *para
       cell_point(g, i, j, &x, &y);
       blur_window(x, y, l.h, &u0, &v0, &phase[2 * c], &phase[2 * c + 1]);
       origin[c] = (uint32_t)((size_t)(v0 - l.v_min) * su + (size_t)(u0 - l.u_min));
-      if (affine) {
-        idra_s cx = idra_div_int(idra_from_int(g->width - 1), 2), cy = idra_div_int(idra_from_int(g->height - 1), 2);
-        base[2 * c] = idra_sub(x, cx);
-        base[2 * c + 1] = idra_sub(y, cy);
-      }
+      if (affine) cell_offset(g, i, j, &base[2 * c], &base[2 * c + 1]);
     }
   idra_s sigma_h = half_sigma(params->sigma);
   for (uint32_t ph = 0; ph < BLUR_PHASES; ph++) blur_weights(sigma_h, l.h, ph, weights + ph * taps);
@@ -778,10 +798,8 @@ int idra_lpspectrum_init(idra_lpspectrum *sp, const idra_lpspectrum_params *para
   sp->base = base;
   sp->w_origin = w_origin;
   sp->w_phase = w_phase;
-  sp->warp[0] = sp->warp[3] = IDRA_ONE;
-  sp->warp[1] = sp->warp[2] = 0;
-  sp->at[0] = idra_div_int(idra_from_int(g->width - 1), 2);
-  sp->at[1] = idra_div_int(idra_from_int(g->height - 1), 2);
+  warp_identity(sp);
+  frame_centre(g, &sp->at[0], &sp->at[1]);
   sp->luma_row = luma_row;
   sp->binom_rows = binom_rows;
   return IDRA_OK;
@@ -983,9 +1001,7 @@ static void build_half_res(idra_lpspectrum *sp, const idra_image *img) {
  * along the minor) cut to affine_max. In the eigenbasis at angle phi,
  * A = e cos^2 + sin^2 / e, (e - 1 / e) sin cos, e sin^2 + cos^2 / e. */
 static void moments_warp(idra_lpspectrum *sp, int64_t a, int64_t b, int64_t c) {
-  sp->warp[0] = sp->warp[3] = IDRA_ONE;
-  sp->warp[1] = sp->warp[2] = 0;
-  int64_t tr = a + c;
+  int64_t tr = a + c; /* sp->warp is the identity (find_centre): the early returns keep it */
   if (tr <= 0) return;
   while (tr > ((int64_t)1 << 40)) a >>= 1, b >>= 1, c >>= 1, tr = a + c; /* << 16 below stays in int64 */
   if (tr <= 0) return;
@@ -1055,10 +1071,7 @@ static void find_centre(idra_lpspectrum *sp) {
       }
     }
   int64_t ink = bright * count - sum;
-  if (affine) {
-    sp->warp[0] = sp->warp[3] = IDRA_ONE;
-    sp->warp[1] = sp->warp[2] = 0;
-  }
+  if (affine) warp_identity(sp);
   int64_t mu = 0, mv = 0;
   if (ink > 0) {
     mu = bright * sum_u - vu, mv = bright * sum_v - vv;

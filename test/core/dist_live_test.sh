@@ -134,7 +134,9 @@ wait $eye || rc=1
 seqs() { "$report" commands "$1" | wc -l; }
 first=$(seqs "$tmp/rt.body1.lcmlog") second=$(seqs "$tmp/rt.body2.lcmlog")
 accepted=$(grep -o '[0-9]* commands accepted' "$tmp/rt.sim.txt" | awk '{print $1}')
-if [ $rc -eq 0 ] && [ "$first" -eq 100 ] && [ "$second" -ge 100 ] && [ "${accepted:-0}" -eq $((first + second)) ] &&
+# (the command of the robot's last frame may come after it stopped listening: one fewer accepted)
+if [ $rc -eq 0 ] && [ "$first" -eq 100 ] && [ "$second" -ge 100 ] && [ "${accepted:-0}" -le $((first + second)) ] &&
+   [ "${accepted:-0}" -ge $((first + second - 1)) ] &&
    [ "$((first + second))" -le $((steps - 20)) ] && ! grep -q "has waited" "$tmp/rt.eye.txt" "$tmp/rt.body2.txt"; then
   echo "ok: realtime: body answered $first frames, was down, then a restarted body answered $second; the robot accepted $accepted commands of $steps frames"
 else

@@ -149,6 +149,9 @@ static int encode_node_links(void *buf, int size, const void *msg) {
   return idra_node_links_t_encode(buf, 0, size, msg);
 }
 
+/* The channel of a kept message: source chan's LINK_, or (-1) this node's LINKS_. */
+static const char *sent_channel(const core_node *n, int chan) { return chan >= 0 ? n->chan[chan] : n->links_chan[n->index]; }
+
 static void send_kept(core_app *a, int size, encode_fn encode, const void *msg, uint32_t sources, int chan) {
   core_node *n = &a->node;
   if (n->n_sent >= NODE_SOURCES) return; /* not reached: at most a message per source and a step's last */
@@ -163,12 +166,11 @@ static void send_kept(core_app *a, int size, encode_fn encode, const void *msg, 
   k->len = size, k->seq = n->seq, k->session = n->session, k->sources = sources, k->chan = chan;
   if ((sources & ~(1u << NODE_PHYLO)) && n->seq == n->drop_seq) { /* fault injection for the tests: lost once */
     fprintf(stderr, "idra-core: node %s: IDRA_TEST_DROP_LINK: step %lld's %s not sent\n", a->opt.node,
-            (long long)n->seq, chan >= 0 ? n->chan[chan] : n->links_chan[n->index]);
+            (long long)n->seq, sent_channel(n, chan));
     n->drop_seq = -1;
     return;
   }
-  if (process_log_publish(n->lcm, a->record, chan >= 0 ? n->chan[chan] : n->links_chan[n->index], k->buf,
-                          (size_t)size) == 0)
+  if (process_log_publish(n->lcm, a->record, sent_channel(n, chan), k->buf, (size_t)size) == 0)
     n->links_sent++, n->link_bytes_sent += size;
 }
 
@@ -211,8 +213,7 @@ static void resend(core_app *a, uint32_t mask, int64_t seq, int64_t session) {
   for (int j = 0; j < NODE_SOURCES; j++) {
     const node_sent *k = &n->sent[window_index(seq)][j];
     if (k->len > 0 && k->seq == seq && k->session == session && (mask == ~0u || (k->sources & mask)) &&
-        process_log_publish(n->lcm, a->record, k->chan >= 0 ? n->chan[k->chan] : n->links_chan[n->index], k->buf,
-                            (size_t)k->len) == 0)
+        process_log_publish(n->lcm, a->record, sent_channel(n, k->chan), k->buf, (size_t)k->len) == 0)
       n->links_resent++;
   }
 }
@@ -405,7 +406,7 @@ static int next_linked_step(core_node *n, int64_t *seq, int64_t *session, int64_
   /* node messages: every message of the sender's step before it was lost; that step comes first (asked
    * for by WAITING, as a lost link of a step in progress) */
   if (found && node_messages(n) && n->stepped && first->session == n->last_session && first->prev_seq > n->last_seq) {
-    n->gap_seq = first->prev_seq, n->gap_session = first->session;
+    n->gap_seq = first->prev_seq; /* of this node's session: say_waiting names it */
     wait_for(n, first_source);
     return 0;
   }

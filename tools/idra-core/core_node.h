@@ -115,7 +115,7 @@ typedef struct core_node {
   uint32_t out_at[NODE_SOURCES];              /* source s's place in out_values */
   int n_sent;                                 /* messages of the step in progress sent so far */
   int64_t prev_sent, prev_sent_session;       /* the last step this node sent its last message of (-1: none) */
-  int64_t gap_seq, gap_session;               /* a step of another node whose messages were all lost (-1: none) */
+  int64_t gap_seq;                            /* a step of another node whose messages were all lost (-1: none) */
   idra_s *store;                              /* every slot's values (malloc'ed once) */
   int64_t done_seq[CFG_MAX_NODES], done_session[CFG_MAX_NODES]; /* each node's last finished step */
   int done_seen[CFG_MAX_NODES];
