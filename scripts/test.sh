@@ -78,7 +78,9 @@ build() {
 echo "native build (fixed and float)"
 meson_configure build "${werror[@]}"
 build build
-run_suite build "native"
+# the toy world's development split only guides tuning (it asserts sane metrics, no target): run it
+# with meson test -C build --suite toy_variants
+run_suite build "native" --no-suite toy_variants_dev
 
 echo "installed library, consumed through pkg-config ($(elapsed $started) so far)"
 scripts/install-check.sh build | sed 's/^/  /'

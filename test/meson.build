@@ -215,13 +215,16 @@ if get_option('tests') == 'full'
     endforeach
     # The same on every variant scene of config/scenes/variants (scene library),
     # for the tools' scalar build: one test per split, so that meson runs them in
-    # parallel. Suite toy_variants: left out of the sanitized run of scripts/test.sh.
+    # parallel. Suite toy_variants: left out of the sanitized run of scripts/test.sh. The
+    # development split asserts nothing but sane metrics (its medians guide tuning): also in
+    # suite toy_variants_dev, which scripts/test.sh leaves out (2 minutes of its native stage).
     variants_exe = executable('test_experiment1_variants', 'test_experiment1_variants.c', exp1_rig_sources,
       link_with : toyworld_exp1,
       dependencies : [idra_dep_selected, cmocka_dep, m_dep, scene_dep, host_common_dep])
     foreach split : ['development', 'held-out']
       test('experiment1_variants_' + split.underscorify(), variants_exe, args : [meson.project_source_root(), split],
-        suite : ['core', get_option('scalar'), 'toy_variants'], timeout : 600)
+        suite : ['core', get_option('scalar'), 'toy_variants'] + (split == 'development' ? ['toy_variants_dev'] : []),
+        timeout : 600)
     endforeach
   endif
 endif
