@@ -10,7 +10,8 @@
 #   4 nodes  3 layer-1 modules each, l2a..l2c on the first three, l3 + gaze + phylogenetic on the last
 # each node a separate process, links over udpm in this script's own network
 # namespace, once with a message per module and step ([net] link_messages =
-# module) and once with one per node and step (= node). Per run: wall time
+# module), once with one per node and step (= node) and once with one per node
+# and up to --batch steps (node/B: link_batch = B, default 8). Per run: wall time
 # (process start to exit: state loading and the nodes' start handshake
 # included), steps/s and speed-up over the single process by wall time and by
 # stepping time (first answer to last, idra-core --stats; for nodes the
@@ -18,21 +19,22 @@
 # bytes a step (idra-core --stats). Every run's commands are checked against the
 # single process's (byte for byte). Writes the results as JSON (--out, default
 # BUILD/dist_bench.json) and prints a Markdown table.
-# usage: bench/dist_bench.sh [--build DIR] [--out FILE] [--log LOG] [--repeat N (3)]
+# usage: bench/dist_bench.sh [--build DIR] [--out FILE] [--log LOG] [--repeat N (3)] [--batch B (8)]
 set -euo pipefail
 if [ "${IDRA_NETNS:-}" != 1 ]; then
   exec env IDRA_NETNS=1 unshare -rn bash "$0" "$@"
 fi
 ip link set lo up && ip route add 224.0.0.0/4 dev lo
 src=$(cd "$(dirname "$0")/.." && pwd)
-build=$src/build out='' log='' repeat=3
+build=$src/build out='' log='' repeat=3 batch=8
 while [ $# -gt 0 ]; do
   case $1 in
     --build) build=$(cd "$2" && pwd); shift 2 ;;
     --out) out=$2; shift 2 ;;
     --log) log=$2; shift 2 ;;
     --repeat) repeat=$2; shift 2 ;;
-    *) echo "usage: bench/dist_bench.sh [--build DIR] [--out FILE] [--log LOG] [--repeat N]" >&2; exit 2 ;;
+    --batch) batch=$2; shift 2 ;;
+    *) echo "usage: bench/dist_bench.sh [--build DIR] [--out FILE] [--log LOG] [--repeat N] [--batch B]" >&2; exit 2 ;;
   esac
 done
 out=${out:-$build/dist_bench.json}
@@ -92,18 +94,20 @@ print(json.dumps({"run": "single", "link_messages": "-", "nodes": 1, "wall_s": w
                   "per_node": [{"node": "-", "cpu_ms_per_step": (t["user"] + t["sys"]) * 1000 / steps}]}))
 EOF
 }
-# run NAME MESSAGES: the placement in array NAME, links per module or per node ([net] link_messages)
+# run NAME WIRE: the placement in array NAME; WIRE module or node ([net] link_messages), node/B: node
+# messages of up to B steps ([net] link_batch = B)
 run() {
-  local name=$1 messages=$2
+  local name=$1 messages=$2 wire=(--set "net.link_messages=${2%%/*}")
+  [ "${2#*/}" != "$2" ] && wire+=(--set "net.link_batch=${2#*/}")
   declare -n groups=$name
-  local place nodes=() pids=() tag=$name.$messages
+  local place nodes=() pids=() tag=$name.${messages//\//_}
   mapfile -t place < <(place_args "${groups[@]}")
   for g in "${groups[@]}"; do nodes+=("${g%%=*}"); done
   local t0; t0=$(now)
   for node in "${nodes[@]}"; do
     rm -rf "$tmp/st.$tag.$node"; cp -r "$tmp/trained" "$tmp/st.$tag.$node"
     /usr/bin/time -f '{"user": %U, "sys": %S}' -o "$tmp/$tag.$node.time" "$core" --robot "$robot" --net "$net" \
-      "${place[@]}" --set "net.link_messages=$messages" --node "$node" --mode run --state "$tmp/st.$tag.$node" \
+      "${place[@]}" "${wire[@]}" --node "$node" --mode run --state "$tmp/st.$tag.$node" \
       --link-url "$url" --replay "$log" --out "$tmp/$tag.$node.lcmlog" --stats "$tmp/$tag.$node.stats" --quiet \
       > "$tmp/$tag.$node.txt" 2>&1 &
     pids+=($!)
@@ -134,7 +138,7 @@ EOF
 # interleaved repetitions: the machine's drift touches every configuration alike
 for rep in $(seq 1 "$repeat"); do
   single
-  for messages in module node; do
+  for messages in module node node/$batch; do
     for name in one two four; do run "$name" "$messages"; done
   done
 done

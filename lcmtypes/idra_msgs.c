@@ -3,7 +3,7 @@
 #include <string.h>
 
 idra_msg_limits idra_msg_default_limits(void) {
-  idra_msg_limits l = {32, 1024, 64, 4096, 4096, 16 << 20, 64, 4096};
+  idra_msg_limits l = {32, 1024, 64, 4096, 4096, 16 << 20, 64, 4096, 16 * 68};
   return l;
 }
 
@@ -253,7 +253,7 @@ int idra_msg_check_node_links(const void *buf, size_t len, const idra_msg_limits
   skip(&c, 8);    /* prev_seq */
   int32_t stepped = (int8_t)get_be(&c, 1);
   if (!c.err && stepped != 0 && stepped != 1) fail(&c, IDRA_MSG_EVALUE);
-  int32_t n = get_len(&c, 0, c.lim->max_modules + 1);
+  int32_t n = get_len(&c, 0, c.lim->max_links);
   for (int32_t i = 0; i < n && !c.err; i++) {
     skip(&c, 3 * 8); /* a nested struct has no fingerprint: utime, seq, session */
     check_link_body(&c);

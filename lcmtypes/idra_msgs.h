@@ -56,6 +56,7 @@ typedef struct idra_msg_limits {
   int32_t max_image_bytes; /* image data bytes (default 16 MiB) */
   int32_t max_modules;     /* status modules and peers (default 64) */
   int32_t max_categories;  /* status activations per module (default 4096) */
+  int32_t max_links;       /* links of a node_links_t (default 1088: 16 steps of 64 modules and a signal) */
 } idra_msg_limits;
 
 /* Accepted and dropped counts of one receiver. */

@@ -32,7 +32,7 @@ lcmtypes_gen_lib = static_library('idra_lcmtypes', lcmtypes_c,
   c_args : ['-w'])
 
 lcmtypes_inc = include_directories('.', '..')
-idra_msgs_lib = static_library('idra_msgs', 'idra_msgs.c', 'lcm_url.c', 'process_log.c', lcmtypes_h,
+idra_msgs_lib = static_library('idra_msgs', 'idra_msgs.c', 'lcm_url.c', 'log_reader.c', 'process_log.c', lcmtypes_h,
   include_directories : lcmtypes_inc, link_with : lcmtypes_gen_lib, dependencies : lcm_dep)
 idra_msgs_dep = declare_dependency(link_with : [idra_msgs_lib, lcmtypes_gen_lib],
   include_directories : lcmtypes_inc, sources : lcmtypes_h, dependencies : lcm_dep)

@@ -132,6 +132,8 @@ printf '%s\n' "$placed" > "$tmp/placed.ini"
 "$core" --check --robot "$robot" --net "$src/config/nets/exp1.ini" 2>&1 | grep -q '^placement: not placed' &&
   echo "ok: an unplaced net says so" || { echo "FAIL: unplaced net placement line"; fail=1; }
 check unplaced_part "${placed/node = body/}" "unplaced_part.ini:9: [behavior gaze] node: the net places its parts on nodes ([behavior gaze] is not placed)"
+check batch_needs_node_messages "${placed/name = t/name = t
+link_batch = 8}" "batch_needs_node_messages.ini:3: [net] link_batch: 8 steps a message need link_messages = node"
 check bad_node_name "${placed/node = body/node = a.b}" "bad_node_name.ini:11: [behavior gaze] node: 'a.b': a node name is letters, digits, '_' and '-'"
 check duplicate_node_key "${placed/node = body/node = body
 node = eye}" "duplicate_node_key.ini:12: [behavior gaze] node: duplicate key (first at line 11)"

@@ -130,11 +130,14 @@ fi
 # body's step 500 waits link_timeout_ms, says WAITING for it, eye sends it again, and the commands are
 # still the single process's byte for byte. With link_messages = node the lost datagram is eye's
 # node_links_t of the step, which carries im1 with the phylogenetic signal.
+# With link_batch = 8 the lost datagram carries the steps around 500: body waits for the last of them
+# (the next message's prev_seq says it was sent), asks for it, and gets the whole batch again.
 lost_link() {
-  local messages=$1 chan=$2
+  local messages=$1 chan=$2 batch=${3:-1} waited=500
+  [ "$batch" -gt 1 ] && waited='[0-9]*'
   local lost=(--robot "$robot" --net config/nets/exp1.ini --set net.seed=0 --set module:im1.train_samples=500
         --set behavior:gaze.return_gain=3 --set behavior:gaze.return_after=20 --set net.link_timeout_ms=300
-        --set net.link_messages="$messages" --set module:im1.node=eye --set phylogenetic.node=eye
+        --set net.link_messages="$messages" --set net.link_batch="$batch" --set module:im1.node=eye --set phylogenetic.node=eye
         --set behavior:gaze.node=body --link-url "$url" --replay "$tmp/e1/seed0/run.lcmlog")
   timeout 60 "$core" "${lost[@]}" --node body --out "$tmp/lost.body.lcmlog" > "$tmp/lost.body.txt" 2>&1 & body=$!
   IDRA_TEST_DROP_LINK=500 timeout 60 "$core" "${lost[@]}" --node eye --out "$tmp/lost.eye.lcmlog" > "$tmp/lost.eye.txt" 2>&1
@@ -142,15 +145,16 @@ lost_link() {
   wait $body || rc=1
   local resent; resent=$(grep -o '([0-9]* sent again)' "$tmp/lost.eye.txt" | grep -o '[0-9]*')
   if [ $rc -eq 0 ] && grep -q "IDRA_TEST_DROP_LINK: step 500's $chan not sent" "$tmp/lost.eye.txt" &&
-     grep -q "step 500 has waited [0-9]* ms for \[module im1\] of node eye" "$tmp/lost.body.txt" &&
+     grep -q "step $waited has waited [0-9]* ms for \[module im1\] of node eye" "$tmp/lost.body.txt" &&
      [ "${resent:-0}" -ge 1 ] && "$report" commands "$tmp/lost.body.lcmlog" | cmp -s - "$tmp/exp1.ref.cmds"; then
-    echo "ok: link_messages = $messages: a lost link message is sent again when its receiver says it waits: the commands equal the single process's"
+    echo "ok: link_messages = $messages, link_batch = $batch: a lost link message is sent again when its receiver says it waits: the commands equal the single process's"
   else
-    echo "FAIL: link_messages = $messages: the lost link message (exit $rc, resent ${resent:-0}):"; tail -n 3 "$tmp"/lost.*.txt; fail=1
+    echo "FAIL: link_messages = $messages, link_batch = $batch: the lost link message (exit $rc, resent ${resent:-0}):"; tail -n 3 "$tmp"/lost.*.txt; fail=1
   fi
 }
 lost_link module IDRA_LINK_im1
 lost_link node IDRA_LINKS_eye
+lost_link node IDRA_LINKS_eye 8
 
 # Asynchronous mode ([net] link_mode = async): nobody waits. The phylogenetic node stops after 300 of
 # the log's steps (without saying its log ended); eye, which reads the camera too, goes on over the whole
@@ -195,6 +199,13 @@ replay exp2 "$tmp/e2.lcmlog" config/nets/exp2.ini net.seed=0 module:im1.train_sa
 replay exp2-node-messages "$tmp/e2.lcmlog" config/nets/exp2.ini net.seed=0 module:im1.train_samples=1100 \
   module:im2.train_samples=300 module:im3.train_samples=300 behavior:right_arm.train_samples=300 \
   module:im1.feedback=im3 module:im2.feedback_signals=im3 net.link_messages=node -- \
+  "eye=module:im1,phylogenetic arm=module:im2,module:im3,behavior:right_arm" \
+  "eye=module:im1 arm=module:im2,module:im3,phylogenetic top=behavior:right_arm"
+# ... and with messages of up to 8 steps ([net] link_batch = 8): a node that runs ahead sends a batch
+# when it is full or before it waits (for a link, the log's next step, a slower node)
+replay exp2-batches "$tmp/e2.lcmlog" config/nets/exp2.ini net.seed=0 module:im1.train_samples=1100 \
+  module:im2.train_samples=300 module:im3.train_samples=300 behavior:right_arm.train_samples=300 \
+  module:im1.feedback=im3 module:im2.feedback_signals=im3 net.link_messages=node net.link_batch=8 -- \
   "eye=module:im1,phylogenetic arm=module:im2,module:im3,behavior:right_arm" \
   "eye=module:im1 arm=module:im2,module:im3,phylogenetic top=behavior:right_arm"
 exit $fail

@@ -2,6 +2,7 @@
  * (lcmtypes/lcm_url.h): real messages pass and round-trip; every truncation,
  * negative or huge length, bad string, wrong fingerprint and trailing byte
  * is refused with its reason, without crashing or allocating. */
+#define _POSIX_C_SOURCE 200809L
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -10,8 +11,14 @@
 
 #include <cmocka.h>
 
+#include <lcm/eventlog.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <unistd.h>
+
 #include "idra_msgs.h"
 #include "lcm_url.h"
+#include "log_reader.h"
 
 static uint8_t buf[1 << 16];
 
@@ -240,7 +247,7 @@ static void test_node_links(void **state) {
   assert_int_equal(idra_msg_check_node_links(buf, (size_t)n, NULL), IDRA_MSG_EVALUE);
   buf[at_stepped] = 1;
   idra_msg_limits lim = idra_msg_default_limits();
-  put_i32(buf + at_links, lim.max_modules + 2);
+  put_i32(buf + at_links, lim.max_links + 1);
   assert_int_equal(idra_msg_check_node_links(buf, (size_t)n, NULL), IDRA_MSG_ELENGTH);
   put_i32(buf + at_links, 2);
   buf[at_phase] = 5;
@@ -249,6 +256,53 @@ static void test_node_links(void **state) {
   assert_int_equal(idra_msg_check_node_links(buf, (size_t)n, NULL), IDRA_MSG_OK);
   buf[7] ^= 1;
   assert_int_equal(idra_msg_check_node_links(buf, (size_t)n, NULL), IDRA_MSG_EFINGERPRINT);
+}
+
+/* log_reader reads what liblcm writes; bytes that are not an event are
+ * skipped and counted, an event cut short ends the log. */
+static void test_log_reader(void **state) {
+  (void)state;
+  char path[] = "/tmp/idra_log_reader_XXXXXX";
+  int fd = mkstemp(path);
+  assert_true(fd >= 0);
+  close(fd);
+  lcm_eventlog_t *w = lcm_eventlog_create(path, "w");
+  assert_non_null(w);
+  const char *chans[] = {"IDRA_CAMERA", "IDRA_JOINTS", "X"};
+  for (int i = 0; i < 3; i++) {
+    char data[40];
+    memset(data, 'a' + i, sizeof data);
+    lcm_eventlog_event_t ev = {.timestamp = 1000 + i, .channellen = (int32_t)strlen(chans[i]),
+                               .channel = (char *)chans[i], .datalen = 10 * (i + 1), .data = data};
+    assert_int_equal(lcm_eventlog_write_event(w, &ev), 0);
+    if (i == 0) fwrite("junk", 1, 4, w->f); /* not an event */
+  }
+  lcm_eventlog_destroy(w);
+  char why[256];
+  log_reader *r = log_reader_open(path, why, sizeof why);
+  assert_non_null(r);
+  log_event ev;
+  for (int i = 0; i < 3; i++) {
+    assert_int_equal(log_reader_next(r, &ev), 1);
+    assert_string_equal(ev.channel, chans[i]);
+    assert_int_equal(ev.size, 10 * (i + 1));
+    assert_true(ev.utime == 1000 + i && ((const char *)ev.data)[ev.size - 1] == 'a' + i);
+  }
+  assert_int_equal(log_reader_next(r, &ev), 0);
+  const char *skip_why;
+  assert_int_equal(log_reader_skipped(r, &skip_why), 4);
+  assert_string_equal(skip_why, "no sync word");
+  log_reader_close(r);
+  /* the last event cut short: the log ends after the second */
+  assert_int_equal(truncate(path, 28 + 11 + 10 + 4 + 28 + 11 + 20 + 28 + 1 + 10), 0);
+  r = log_reader_open(path, why, sizeof why);
+  assert_non_null(r);
+  assert_true(log_reader_next(r, &ev) == 1 && log_reader_next(r, &ev) == 1 && !strcmp(ev.channel, "IDRA_JOINTS"));
+  assert_int_equal(log_reader_next(r, &ev), 0);
+  log_reader_close(r);
+  unlink(path);
+  assert_null(log_reader_open(path, why, sizeof why));
+  assert_non_null(strstr(why, "cannot read"));
 }
 
 static void test_urls(void **state) {
@@ -277,7 +331,7 @@ static void test_urls(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {cmocka_unit_test(test_motor_command), cmocka_unit_test(test_other_types),
                                      cmocka_unit_test(test_link_types),
-      cmocka_unit_test(test_node_links),
+      cmocka_unit_test(test_node_links), cmocka_unit_test(test_log_reader),
                                      cmocka_unit_test(test_urls)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

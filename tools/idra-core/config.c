@@ -106,7 +106,7 @@ static const key_table rbehavior_keys = KEY_TABLE("behavior", "a behavior of the
 static void net_defaults(void *p) {
   cfg_net *n = p;
   strcpy(n->name, "net");
-  n->seed = 1, n->arena_mb = 512, n->link_timeout_ms = 2000;
+  n->seed = 1, n->arena_mb = 512, n->link_timeout_ms = 2000, n->link_batch = 1;
 }
 #define NT(f) KEY_FIELD(cfg_net, f)
 static const key_def net_rows[] = {
@@ -126,6 +126,11 @@ static const key_def net_rows[] = {
     {"link_messages", NT(link_messages), KEY_ENUM, 0, 0, link_messages_names, 0, 0, NULL,
      "a placed node sends a message per module on the module's channel (module), or one per step with all its "
      "modules on the node's channel (node: fewer datagrams, faster)",
+     NULL},
+    {"link_batch", NT(link_batch), KEY_U32, 1, CFG_LINK_BATCH_MAX, NULL, 0, 0, NULL,
+     "with link_messages = node: a node's message carries up to this many finished steps, sent when it is full or "
+     "before the node waits (for a link, a sensor or a slower node): a node that runs ahead, as in a replay, sends "
+     "fewer datagrams; a node that waits for every sensor frame still sends each step at once",
      NULL},
 };
 static const key_table net_keys = KEY_TABLE("net", "the net", net_rows, cfg_net, net_defaults, NULL, 0);
@@ -843,7 +848,8 @@ static void append(char **buf, size_t *len, size_t *cap, const char *s) {
  * left out of the configuration hash, so that every node of a placed net,
  * and the single process, load one another's saved states. */
 static int placement_key(const ini_section *s, const char *key) {
-  if (!strcmp(s->kind, "net")) return !strcmp(key, "link_timeout_ms") || !strcmp(key, "link_mode") || !strcmp(key, "link_messages");
+  if (!strcmp(s->kind, "net")) return !strcmp(key, "link_timeout_ms") || !strcmp(key, "link_mode") || !strcmp(key, "link_messages") ||
+                                      !strcmp(key, "link_batch");
   return !strcmp(key, "node") && (!strcmp(s->kind, "module") || !strcmp(s->kind, "phylogenetic") || !strcmp(s->kind, "behavior"));
 }
 

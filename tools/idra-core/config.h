@@ -179,6 +179,7 @@ typedef enum cfg_link_messages {
   CFG_LINK_MESSAGES_MODULE = 0, /* a module_link_t per module and step, on the module's channel */
   CFG_LINK_MESSAGES_NODE = 1,   /* a node_links_t per node and step carrying them all, on the node's channel */
 } cfg_link_messages;
+#define CFG_LINK_BATCH_MAX 16 /* [net] link_batch's bound */
 
 /* Where the parts of a net run (placement.c): resolved from the node keys
  * of [module], [phylogenetic] and [behavior] sections. */
@@ -202,6 +203,7 @@ typedef struct cfg_net {
   uint32_t link_timeout_ms;        /* a placed node reports a link or a node silent this long (core_node.h) */
   cfg_link_mode link_mode;         /* [net] link_mode */
   cfg_link_messages link_messages; /* [net] link_messages */
+  uint32_t link_batch;             /* [net] link_batch: steps one node_links_t may carry (core_node.h) */
   idra_agent_desc agent;           /* the agent-wide keys ([net] hebbian) */
   const char *hebbian_from;        /* where the Hebbian source came from: NULL = the file, else a preset's name */
   const char *instincts_text;

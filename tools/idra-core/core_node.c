@@ -64,6 +64,7 @@ int core_node_prepare(core_app *a) {
   n->index = -1;
   n->mode = net->link_mode;
   n->messages = net->link_messages;
+  n->batch = net->link_messages == CFG_LINK_MESSAGES_NODE ? net->link_batch : 1;
   n->prev_sent = n->gap_seq = -1;
   const char *drop = getenv("IDRA_TEST_DROP_LINK");
   n->drop_seq = drop && *drop ? strtoll(drop, NULL, 10) : -1;
@@ -88,7 +89,8 @@ int core_node_prepare(core_app *a) {
   }
   find_reads(a);
   n->store = calloc(values * NODE_WINDOW + 1, sizeof(idra_s));
-  n->out_values = calloc(local + 1, sizeof(int32_t));
+  n->out_block = (uint32_t)local;
+  n->out_values = calloc(local * n->batch + 1, sizeof(int32_t));
   n->pending = calloc(1, sizeof *n->pending);
   if (!n->store || !n->out_values || !n->pending) return fprintf(stderr, "idra-core: out of memory\n"), 1;
   idra_s *at = n->store;
@@ -164,9 +166,11 @@ static void send_kept(core_app *a, int size, encode_fn encode, const void *msg, 
   }
   if (encode(k->buf, size, msg) != size) return;
   k->len = size, k->seq = n->seq, k->session = n->session, k->sources = sources, k->chan = chan;
-  if ((sources & ~(1u << NODE_PHYLO)) && n->seq == n->drop_seq) { /* fault injection for the tests: lost once */
-    fprintf(stderr, "idra-core: node %s: IDRA_TEST_DROP_LINK: step %lld's %s not sent\n", a->opt.node,
-            (long long)n->seq, sent_channel(n, chan));
+  k->first_seq = chan < 0 && n->n_out ? n->out_first : n->seq;
+  if ((sources & ~(1u << NODE_PHYLO)) && k->first_seq <= n->drop_seq && n->drop_seq <= n->seq) {
+    /* fault injection for the tests: the message that carries step drop_seq is lost once */
+    fprintf(stderr, "idra-core: node %s: IDRA_TEST_DROP_LINK: step %lld's %s not sent (steps %lld-%lld)\n",
+            a->opt.node, (long long)n->drop_seq, sent_channel(n, chan), (long long)k->first_seq, (long long)n->seq);
     n->drop_seq = -1;
     return;
   }
@@ -174,8 +178,11 @@ static void send_kept(core_app *a, int size, encode_fn encode, const void *msg, 
     n->links_sent++, n->link_bytes_sent += size;
 }
 
-/* Sends what the step has gathered (link_messages = node): before the
- * step waits for another node, and when it ends (stepped: the last). */
+/* Sends what the node has gathered (link_messages = node): the finished
+ * steps of a batch and what the step in progress has, before the step waits
+ * for another node; when a step ends (stepped: it is the message's last
+ * step), once the batch is full or the node is about to wait. prev_seq is
+ * the node's step before the first one the message carries. */
 static void flush_links(core_app *a, int stepped) {
   core_node *n = &a->node;
   const int64_t prev = n->prev_sent >= 0 && n->prev_sent_session == n->session ? n->prev_sent : -1;
@@ -183,14 +190,20 @@ static void flush_links(core_app *a, int stepped) {
                          .node = (char *)a->cfg.net.placement.nodes[n->index], .prev_seq = prev,
                          .stepped = (int8_t)stepped, .num_links = n->n_out, .links = n->out};
   send_kept(a, idra_node_links_t_encoded_size(&m), encode_node_links, &m, n->out_sources, -1);
-  n->n_out = 0, n->out_sources = 0;
-  if (stepped) n->prev_sent = n->seq, n->prev_sent_session = n->session;
+  n->n_out = 0, n->out_sources = 0, n->out_steps = 0;
+  /* the last step it finished is sent: the next message's steps come after it */
+  if (stepped || n->stepped) n->prev_sent = stepped ? n->seq : n->last_seq, n->prev_sent_session = n->session;
+}
+
+void core_node_flush(core_app *a) {
+  core_node *n = &a->node;
+  if (n->index >= 0 && node_messages(n) && !n->active && n->out_steps) flush_links(a, 1);
 }
 
 static void publish_link(core_app *a, int source, const idra_s *values, uint32_t len, idra_s relevant,
                          idra_s ontogenetic, idra_im_phase phase) {
   core_node *n = &a->node;
-  int32_t *raw = n->out_values + (source == NODE_PHYLO ? 0 : n->out_at[source]);
+  int32_t *raw = n->out_values + (source == NODE_PHYLO ? 0 : n->out_steps * n->out_block + n->out_at[source]);
   for (uint32_t k = 0; k < len; k++) raw[k] = bits_of(values[k]);
   idra_module_link_t m = {.utime = n->utime, .seq = n->seq, .session = n->session,
                           .node = (char *)a->cfg.net.placement.nodes[n->index],
@@ -199,6 +212,7 @@ static void publish_link(core_app *a, int source, const idra_s *values, uint32_t
                           .ontogenetic = bits_of(ontogenetic),
                           .num_values = (int32_t)len, .values = raw};
   if (node_messages(n)) { /* sent with the others at the next flush */
+    if (!n->n_out) n->out_first = n->seq;
     n->out[n->n_out++] = m;
     n->out_sources |= 1u << source;
     return;
@@ -210,12 +224,15 @@ static void publish_link(core_app *a, int source, const idra_s *values, uint32_t
  * (~0u: every one). */
 static void resend(core_app *a, uint32_t mask, int64_t seq, int64_t session) {
   core_node *n = &a->node;
-  for (int j = 0; j < NODE_SOURCES; j++) {
-    const node_sent *k = &n->sent[window_index(seq)][j];
-    if (k->len > 0 && k->seq == seq && k->session == session && (mask == ~0u || (k->sources & mask)) &&
-        process_log_publish(n->lcm, a->record, sent_channel(n, k->chan), k->buf, (size_t)k->len) == 0)
-      n->links_resent++;
-  }
+  /* a batch is kept under its last step: it may be up to link_batch - 1 steps after seq */
+  for (uint32_t later = 0; later < n->batch; later++)
+    for (int j = 0; j < NODE_SOURCES; j++) {
+      const node_sent *k = &n->sent[window_index(seq + later)][j];
+      if (k->len > 0 && k->first_seq <= seq && seq <= k->seq && k->seq == seq + later && k->session == session &&
+          (mask == ~0u || (k->sources & mask)) &&
+          process_log_publish(n->lcm, a->record, sent_channel(n, k->chan), k->buf, (size_t)k->len) == 0)
+        n->links_resent++;
+    }
 }
 
 void core_node_repeat(core_app *a) {
@@ -298,7 +315,9 @@ static int must_wait(core_app *a, int s, node_slot **x) {
   *x = slot_of_step(n, s);
   if (async_links(n)) return 0;
   if (!*x) {
-    if (n->n_out) flush_links(a, 0); /* what another node may be waiting for: before this one waits */
+    /* what another node may be waiting for, before this one waits: links, and finished steps (a node
+     * without modules sends none, but the others may wait for it to say it is not behind) */
+    if (n->n_out || n->out_steps) flush_links(a, 0);
     return wait_for(n, s), 1;
   }
   (*x)->full = 0; /* its values stay readable until the slot is written again, after this step */
@@ -332,6 +351,7 @@ void core_node_poll(core_app *a) {
 }
 
 void core_node_end(core_app *a) {
+  core_node_flush(a);
   /* said three times, 20 ms apart: a receiver busy at the end of a log may lose one datagram, and the
    * nodes that step on this one's links end only when they hear it */
   for (int i = 0; i < 3; i++) {
@@ -358,7 +378,7 @@ static void start(core_app *a, int64_t seq, int64_t session, int64_t utime) {
   n->net_trained = idra_net_trained(&a->eng.ag.net);
   n->active = 1, n->seq = seq, n->session = session, n->utime = utime;
   n->next = 0, n->phylo_in = 0, n->waiting_source = -1;
-  n->n_out = 0, n->out_sources = 0, n->n_sent = 0, n->gap_seq = -1;
+  n->n_sent = 0, n->gap_seq = -1; /* out[] may hold the batch's finished steps */
 }
 
 /* A step ends: the behaviors placed here, then the answer (commands, status) and the node's "done". */
@@ -377,8 +397,8 @@ static void finish(core_app *a) {
     n->pending->seq = n->seq, n->pending->session = n->session, n->pending->utime = n->utime;
     core_app_answer(a, n->pending, &out, why);
   }
-  if (node_messages(n)) flush_links(a, 1);
-  else say(a, IDRA_NODE_STEP_T_STATE_STEPPED, n->seq);
+  if (!node_messages(n)) say(a, IDRA_NODE_STEP_T_STATE_STEPPED, n->seq);
+  else if (++n->out_steps >= n->batch) flush_links(a, 1);
 }
 
 /* The earliest buffered step after the last one finished (a node that reads
@@ -591,13 +611,19 @@ static void on_links(const lcm_recv_buf_t *rbuf, const char *channel, void *user
     n->links_foreign++;
   } else {
     heard_from(n, k);
+    /* a batch: the links of steps after prev_seq, in order, the last one m.seq; each step's previous
+     * step is the one before it in the message */
+    int64_t prev = m.prev_seq, step = m.prev_seq;
     for (int32_t j = 0; j < m.num_links; j++) {
       const idra_module_link_t *l = &m.links[j];
-      const int s = l->seq == m.seq && l->session == m.session ? source_of(a, k, l->module) : -1;
+      if (l->seq > step) prev = step, step = l->seq;
+      const int in_order = l->session == m.session && l->seq == step && l->seq <= m.seq;
+      const int s = in_order ? source_of(a, k, l->module) : -1;
       if (s < 0 || !n->remote[s]) n->links_foreign++;
-      else any |= take_link(n, s, l, m.prev_seq);
+      else any |= take_link(n, s, l, prev);
     }
-    if (m.stepped) stepped_at(n, k, m.seq, m.session);
+    /* a node steps in seq order: one that is in step m.seq has finished (or skipped) every step before */
+    stepped_at(n, k, m.stepped ? m.seq : m.seq - 1, m.session);
   }
   idra_node_links_t_decode_cleanup(&m);
   if (any) advance(a);
@@ -639,9 +665,11 @@ int core_node_busy(const core_app *a) { return a->node.active; }
 int core_node_others_done(const core_app *a) {
   const core_node *n = &a->node;
   if (!n->stepped || async_links(n)) return 1; /* async: nobody waits for anybody */
+  /* a peer says its steps a batch at a time: room for two of them */
+  const int64_t lead = NODE_REPLAY_LEAD > 2 * n->batch ? NODE_REPLAY_LEAD : 2 * n->batch;
   for (int k = 0; k < a->cfg.net.placement.n_nodes; k++)
-    if (k != n->index && n->last_seq - n->first_seq >= NODE_REPLAY_LEAD &&
-        !(n->done_seen[k] && n->done_session[k] == n->last_session && n->done_seq[k] >= n->last_seq - NODE_REPLAY_LEAD))
+    if (k != n->index && n->last_seq - n->first_seq >= lead &&
+        !(n->done_seen[k] && n->done_session[k] == n->last_session && n->done_seq[k] >= n->last_seq - lead))
       return 0;
   return 1;
 }

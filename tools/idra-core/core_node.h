@@ -17,7 +17,13 @@
  * node_links_t per node on <prefix>LINKS_<node>: a node gathers what it
  * computes, sends it before its step waits for another node (which may be
  * waiting for it) and when the step ends; that last message stands for its
- * node_step_t STEPPED. Its prev_seq lets a node that steps on links see a
+ * node_step_t STEPPED. With link_batch = B > 1 a finished step's links wait
+ * in the node until B steps are gathered or the node is about to wait for
+ * anything (a link, a sensor set, a slower node: core_node_flush): one
+ * message then carries the links of several steps, each link with its own
+ * seq, and says the last of them is finished. A node that runs ahead of
+ * its peers (a replay) sends B times fewer datagrams; one that waits for
+ * each sensor frame sends every step as it ends, as with B = 1. Its prev_seq lets a node that steps on links see a
  * step whose every message was lost: it waits for it and says so, as for a
  * link lost in a step in progress, and the producer sends it again.
  *
@@ -82,6 +88,7 @@ typedef struct node_sent {
   uint8_t *buf;
   int len, cap;
   int64_t seq, session;
+  int64_t first_seq; /* node messages: the first step it carries (a batch: seq the last) */
   uint32_t sources; /* bit s: it carries source s's values */
   int chan;         /* its channel: a source's LINK_ (module messages), -1: this node's LINKS_ */
 } node_sent;
@@ -107,12 +114,17 @@ typedef struct core_node {
   node_sub subs_ctx[NODE_SOURCES + CFG_MAX_NODES];
   lcm_subscription_t *subs[NODE_SOURCES + CFG_MAX_NODES];
   node_slot slots[NODE_SOURCES][NODE_WINDOW];
-  /* link_messages = node: the links of the step in progress not sent yet */
-  idra_module_link_t out[NODE_SOURCES];
+  /* link_messages = node: the links not sent yet, of the finished steps of the batch ([net] link_batch)
+   * and of the step in progress */
+  idra_module_link_t out[NODE_SOURCES * CFG_LINK_BATCH_MAX];
   int n_out;
+  uint32_t batch;                             /* [net] link_batch */
+  uint32_t out_steps;                         /* finished steps in out[] */
+  int64_t out_first;                          /* the first step in out[] */
   uint32_t out_sources;                       /* bit s: source s is in out[] */
-  int32_t *out_values;                        /* every local module's values (malloc'ed once) */
-  uint32_t out_at[NODE_SOURCES];              /* source s's place in out_values */
+  int32_t *out_values;                        /* every local module's values, a block per step of a batch */
+  uint32_t out_at[NODE_SOURCES];              /* source s's place in a step's block */
+  uint32_t out_block;                         /* values in a step's block */
   int n_sent;                                 /* messages of the step in progress sent so far */
   int64_t prev_sent, prev_sent_session;       /* the last step this node sent its last message of (-1: none) */
   int64_t gap_seq;                            /* a step of another node whose messages were all lost (-1: none) */
@@ -152,6 +164,9 @@ typedef struct core_node {
 
 /* Resolves --node (0, or 2 with the reason printed) and places the engine. */
 int core_node_prepare(struct core_app *a);
+/* Sends the links a batch holds (link_messages = node, link_batch > 1):
+ * the loop calls it before it blocks, so that no peer waits for them. */
+void core_node_flush(struct core_app *a);
 /* Subscribes the links on lcm (the nodes' transport). */
 void core_node_attach(struct core_app *a, lcm_t *lcm);
 /* Steps sensor set p (moved into the node: p is left empty); before the

@@ -14,6 +14,7 @@
 #include "core_app.h"
 #include "dump_state.h"
 #include "lcm_url.h"
+#include "log_reader.h"
 #include "placement.h"
 #include "report_net.h"
 
@@ -120,6 +121,25 @@ static int dump_state(core_app *a) {
   return rc;
 }
 
+/* --out: the commands and status of a replay, through a 1 MiB buffer (the
+ * default 4 KiB one took three writes a step; glibc ignores the size of a
+ * buffer it is not given). One per process. */
+static lcm_eventlog_t *open_out(const char *path) {
+  static char buffer[1u << 20];
+  lcm_eventlog_t *l = lcm_eventlog_create(path, "w");
+  if (l) setvbuf(l->f, buffer, _IOFBF, sizeof buffer);
+  return l;
+}
+
+/* Closes the replayed log, saying what of it was not an event. */
+static void replay_done(log_reader *r, int quiet) {
+  if (!r) return;
+  const char *why;
+  const size_t skipped = log_reader_skipped(r, &why);
+  if (skipped && !quiet) fprintf(stderr, "idra-core: --replay: %zu bytes skipped (%s)\n", skipped, why);
+  log_reader_close(r);
+}
+
 /* --node NAME: the node's part of a placed net. Sensors come from the
  * robot's URL, or with --replay from the log, read one step at a time once
  * every other node has finished the step before (core_node.h); the link
@@ -129,15 +149,15 @@ static int run_node(core_app *a) {
   const char *url = link_url ? link_url : a->opt.lcm_url ? a->opt.lcm_url : a->cfg.robot.lcm_url;
   if (idra_lcm_url_check(url, a->opt.allow_network || a->cfg.robot.allow_network, why, sizeof why))
     return fprintf(stderr, "idra-core: %s %s: %s\n", link_url ? "--link-url" : "--lcm-url", url, why), 2;
-  lcm_eventlog_t *sensors = NULL;
-  if (a->opt.replay && !(sensors = lcm_eventlog_create(a->opt.replay, "r")))
-    return fprintf(stderr, "idra-core: cannot read %s\n", a->opt.replay), 2;
+  log_reader *sensors = NULL;
+  if (a->opt.replay && !(sensors = log_reader_open(a->opt.replay, why, sizeof why)))
+    return fprintf(stderr, "idra-core: --replay: %s\n", why), 2;
   int rc = core_app_prepare(a);
   if (rc) return rc;
   lcm_t *lcm = lcm_create(url);
   if (!lcm) return fprintf(stderr, "idra-core: lcm_create(%s) failed\n", url), 1;
   lcm_eventlog_t *outlog = NULL;
-  if (a->opt.out && !(outlog = lcm_eventlog_create(a->opt.out, "w")))
+  if (a->opt.out && !(outlog = open_out(a->opt.out)))
     return fprintf(stderr, "idra-core: cannot write %s\n", a->opt.out), 1;
   process_log *record = NULL;
   if (log_path && !(record = process_log_open(log_path, log_channels, why, sizeof why))) {
@@ -162,15 +182,14 @@ static int run_node(core_app *a) {
       said = now;
     }
     if (started && log_left && !core_node_busy(a) && core_node_others_done(a)) {
-      lcm_eventlog_event_t *ev = lcm_eventlog_read_next_event(sensors);
-      if (!ev) {
+      log_event ev;
+      if (!log_reader_next(sensors, &ev)) {
         log_left = 0;
         core_node_end(a);
         continue;
       }
       const long long before = a->steps_done;
-      core_app_feed(a, ev->channel, ev->data, (size_t)ev->datalen, ev->timestamp);
-      lcm_eventlog_free_event(ev);
+      core_app_feed(a, ev.channel, ev.data, ev.size, ev.utime);
       /* links that came meanwhile, once a sensor set has made a step (a check after every log event,
        * most of them on channels this node does not read, cost more than the links) */
       if (core_node_busy(a) || a->steps_done != before)
@@ -180,6 +199,7 @@ static int run_node(core_app *a) {
     }
     if (sensors && reads_sensors && started && !log_left && !core_node_busy(a)) break; /* the log's last step is done */
     if (sensors && !reads_sensors && core_node_all_ended(a)) break;
+    core_node_flush(a); /* about to wait: a batch's links go now */
     rc = lcm_handle_timeout(lcm, 20);
     if (rc < 0) {
       if (errno == EINTR) continue;
@@ -194,13 +214,14 @@ static int run_node(core_app *a) {
       core_app_save(a, "SIGUSR1");
     }
   }
+  core_node_flush(a); /* stopped (--steps, a signal): the peers get the steps it finished */
   rc = core_app_finish(a, core_stop_signal || a->stop);
   if (stats_path && core_node_write_stats(a, stats_path)) rc = 1, fprintf(stderr, "idra-core: writing %s failed\n", stats_path);
   core_app_free(a);
   long long recorded = 0;
   if (process_log_close(record, &recorded)) rc = 1, fprintf(stderr, "idra-core: writing %s failed\n", log_path);
   if (outlog) lcm_eventlog_destroy(outlog);
-  if (sensors) lcm_eventlog_destroy(sensors);
+  replay_done(sensors, a->opt.quiet);
   lcm_destroy(lcm);
   return rc;
 }
@@ -230,14 +251,13 @@ int main(int argc, char **argv) {
   }
   if (dump_dir) return dump_state(&a);
   if (a.opt.node) return run_node(&a);
-  const char *url = a.opt.lcm_url ? a.opt.lcm_url : a.cfg.robot.lcm_url;
-  char url_buf[1200];
-  if (a.opt.replay) {
-    snprintf(url_buf, sizeof url_buf, "file://%s?mode=r&speed=0", a.opt.replay);
-    url = url_buf;
-    if (access(a.opt.replay, R_OK)) return fprintf(stderr, "idra-core: cannot read %s\n", a.opt.replay), 2;
-  }
-  if (idra_lcm_url_check(url, a.opt.allow_network || a.cfg.robot.allow_network, why, sizeof why))
+  /* --replay: the log's events are fed in order, as fast as they are taken; LCM only carries what the
+   * process itself subscribes (memq://, nothing leaves it) */
+  const char *url = a.opt.replay ? "memq://" : a.opt.lcm_url ? a.opt.lcm_url : a.cfg.robot.lcm_url;
+  log_reader *sensors = NULL;
+  if (a.opt.replay && !(sensors = log_reader_open(a.opt.replay, why, sizeof why)))
+    return fprintf(stderr, "idra-core: --replay: %s\n", why), 2;
+  if (!a.opt.replay && idra_lcm_url_check(url, a.opt.allow_network || a.cfg.robot.allow_network, why, sizeof why))
     return fprintf(stderr, "idra-core: --lcm-url %s: %s\n", url, why), 2;
   int rc = core_app_prepare(&a);
   if (rc) return rc;
@@ -246,7 +266,7 @@ int main(int argc, char **argv) {
   if (!lcm) return fprintf(stderr, "idra-core: lcm_create(%s) failed\n", url), 1;
   lcm_eventlog_t *outlog = NULL;
   if (a.opt.out) {
-    outlog = lcm_eventlog_create(a.opt.out, "w");
+    outlog = open_out(a.opt.out);
     if (!outlog) return fprintf(stderr, "idra-core: cannot write %s\n", a.opt.out), 1;
   }
   process_log *record = NULL;
@@ -263,9 +283,15 @@ int main(int argc, char **argv) {
             a.opt.mode == ENGINE_RANDOM ? "random (baseline)" : a.mode == ENGINE_TRAIN_NET ? "train-net"
                                      : a.mode == ENGINE_TRAIN_MOTOR ? "train-motor" : "run", url);
   while (!core_stop_signal && !a.stop && !a.fatal) {
-    rc = lcm_handle_timeout(lcm, 100);
+    if (sensors) {
+      log_event ev;
+      if (!log_reader_next(sensors, &ev)) break;
+      core_app_feed(&a, ev.channel, ev.data, ev.size, ev.utime);
+      rc = 0;
+    } else {
+      rc = lcm_handle_timeout(lcm, 100);
+    }
     if (rc < 0) {
-      if (a.opt.replay) break; /* end of the log */
       if (errno == EINTR) continue;
       fprintf(stderr, "idra-core: lcm_handle failed\n");
       a.fatal = 1;
@@ -284,6 +310,7 @@ int main(int argc, char **argv) {
   if (process_log_close(record, &recorded)) rc = 1, fprintf(stderr, "idra-core: writing %s failed\n", log_path);
   else if (record && !a.opt.quiet) fprintf(stderr, "idra-core: %lld messages recorded in %s\n", recorded, log_path);
   if (outlog) lcm_eventlog_destroy(outlog);
+  replay_done(sensors, a.opt.quiet);
   lcm_destroy(lcm);
   return rc;
 }

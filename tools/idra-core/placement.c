@@ -58,6 +58,11 @@ void placement_resolve(cfg_net *net, ini_doc *doc, ini_errors *errs) {
   for (int i = 0; i < net->n_modules; i++) any |= net->modules[i].node[0] != 0;
   for (int b = 0; b < net->n_behaviors; b++) any |= net->behaviors[b].node[0] != 0;
   if (!any) return;
+  if (net->link_batch > 1 && net->link_messages != CFG_LINK_MESSAGES_NODE) {
+    const ini_entry *e = ini_doc_entry(doc, "net", "", "link_batch");
+    ini_errorf(errs, e ? e->file : net->file, e ? e->line : 0, ini_doc_find(doc, "net", ""), "link_batch",
+               "%u steps a message need link_messages = node (a module's message carries one step)", net->link_batch);
+  }
   for (int i = 0; i < net->n_modules; i++)
     p->module_node[i] = place(net, doc, "module", net->modules[i].name, net->modules[i].node, errs);
   if (ini_doc_find(doc, "phylogenetic", ""))
@@ -91,7 +96,9 @@ void placement_report(const cfg_all *cfg, FILE *out) {
   }
   fprintf(out, "placement: %d node(s), %s links, %s\n", p->n_nodes,
           net->link_mode == CFG_LINKS_ASYNC ? "asynchronous (newest values, no waiting)" : "synchronous",
-          net->link_messages == CFG_LINK_MESSAGES_NODE ? "one message per node and step" : "one message per module");
+          net->link_messages != CFG_LINK_MESSAGES_NODE ? "one message per module and step"
+          : net->link_batch > 1                         ? "one message per node and up to link_batch steps"
+                                                        : "one message per node and step");
   for (int k = 0; k < p->n_nodes; k++) {
     fprintf(out, "  node %s:", p->nodes[k]);
     for (int i = 0; i < net->n_modules; i++)
