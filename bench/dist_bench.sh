@@ -6,7 +6,7 @@
 # then the same log is replayed in run mode, from copies of that state, by:
 #   single   one idra-core (no links)
 #   1 node   every part on one node (the node machinery, no peer)
-#   2 nodes  7 layer-1 modules + l2a + the phylogenetic module | 5 + l2b, l2c, l3, gaze
+#   2 nodes  7 layer-1 modules + the phylogenetic module | 5 + l2a, l2b, l2c, l3, gaze
 #   4 nodes  3 layer-1 modules each, l2a..l2c on the first three, l3 + gaze + phylogenetic on the last
 # each node a separate process, links over udpm in this script's own network
 # namespace, once with a message per module and step ([net] link_messages =
@@ -68,8 +68,10 @@ place_args() {
   done
 }
 join() { local IFS=,; echo "$*"; }
-# the node with the upper layers and the gaze takes fewer layer-1 modules: the parts then cost about the same
-two=("n0=$(join "${l1[@]:0:7}"),l2a,phylogenetic" "n1=$(join "${l1[@]:7:5}"),l2b,l2c,l3,gaze")
+# the node with the upper layers and the gaze takes fewer layer-1 modules: the parts then cost about the
+# same (multiply-adds of the projections and the category distances: 7 x 36 K against 5 x 36 K + 3 x 20 K
+# + 16 K), and links go one way, n0 to n1, so that n0 runs ahead and the two pipeline
+two=("n0=$(join "${l1[@]:0:7}"),phylogenetic" "n1=$(join "${l1[@]:7:5}"),l2a,l2b,l2c,l3,gaze")
 four=("n0=$(join "${l1[@]:0:3}"),l2a" "n1=$(join "${l1[@]:3:3}"),l2b" "n2=$(join "${l1[@]:6:3}"),l2c"
       "n3=$(join "${l1[@]:9:3}"),l3,gaze,phylogenetic")
 one=("n0=$(join "${l1[@]}"),l2a,l2b,l2c,l3,gaze,phylogenetic")

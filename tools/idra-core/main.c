@@ -191,8 +191,9 @@ static int run_node(core_app *a) {
       const long long before = a->steps_done;
       core_app_feed(a, ev.channel, ev.data, ev.size, ev.utime);
       /* links that came meanwhile, once a sensor set has made a step (a check after every log event,
-       * most of them on channels this node does not read, cost more than the links) */
-      if (core_node_busy(a) || a->steps_done != before)
+       * most of them on channels this node does not read, cost more than the links); with link_batch
+       * = B once every B steps: the peers' messages come a batch at a time */
+      if (core_node_busy(a) || (a->steps_done != before && a->steps_done % a->node.batch == 0))
         while (lcm_handle_timeout(lcm, 0) > 0) {
         }
       continue;
