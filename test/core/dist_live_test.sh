@@ -10,6 +10,8 @@
 # and the command payloads of the two must be byte-identical (a step the
 # simulator sent twice counted once): the same metrics follow. The nodes
 # start on the simulator's repeats of step 0 once their handshake is over.
+# The two nodes run again with node messages of up to 8 steps (link_batch):
+# fed frame by frame, a node still sends each step as it ends.
 # usage: dist_live_test.sh BUILD SRC
 set -u
 if [ "${IDRA_NETNS:-}" != 1 ]; then
@@ -36,30 +38,45 @@ cp -r "$tmp/trained" "$tmp/st.one"
   { echo "FAIL: the single process"; cat "$tmp/one.txt"; exit 1; }
 
 place=(--set module:im1.node=eye --set phylogenetic.node=eye --set behavior:gaze.node=body)
-cp -r "$tmp/trained" "$tmp/st.eye"
-cp -r "$tmp/trained" "$tmp/st.body"
-"$sim" --scene "$tmp/run.ini" --lockstep --session 2000 --steps $((steps + 1)) --lcm-url "$url" > "$tmp/sim.txt" 2>&1 & simpid=$!
-"$core" "${net[@]}" "${place[@]}" --node eye --state "$tmp/st.eye" --mode run --steps $steps --lcm-url "$url" \
-  > "$tmp/eye.txt" 2>&1 & eye=$!
-"$core" "${net[@]}" "${place[@]}" --node body --state "$tmp/st.body" --mode run --steps $steps --lcm-url "$url" \
-  --log "$tmp/two.lcmlog" --log-channels 'IDRA_JOINT_COMMAND' > "$tmp/body.txt" 2>&1 & body=$!
-rc=0
-wait $body || rc=1
-wait $eye || rc=1
-kill -TERM $simpid 2>/dev/null; wait $simpid # it waits for a command of the step after the last
-[ $rc -eq 0 ] || { echo "FAIL: a process failed"; tail -3 "$tmp/sim.txt" "$tmp/eye.txt" "$tmp/body.txt"; exit 1; }
+# live WIRE...: the run steps on two nodes with the link settings WIRE (--set arguments)
+live() {
+  local wire=("$@") tag=two${1:+.batch}
+  rm -rf "$tmp/st.eye" "$tmp/st.body"
+  cp -r "$tmp/trained" "$tmp/st.eye"
+  cp -r "$tmp/trained" "$tmp/st.body"
+  "$sim" --scene "$tmp/run.ini" --lockstep --session 2000 --steps $((steps + 1)) --lcm-url "$url" > "$tmp/sim.txt" 2>&1 & simpid=$!
+  "$core" "${net[@]}" "${place[@]}" "${wire[@]}" --node eye --state "$tmp/st.eye" --mode run --steps $steps --lcm-url "$url" \
+    > "$tmp/eye.txt" 2>&1 & eye=$!
+  "$core" "${net[@]}" "${place[@]}" "${wire[@]}" --node body --state "$tmp/st.body" --mode run --steps $steps --lcm-url "$url" \
+    --log "$tmp/$tag.lcmlog" --log-channels 'IDRA_JOINT_COMMAND' > "$tmp/body.txt" 2>&1 & body=$!
+  local rc=0
+  wait $body || rc=1
+  wait $eye || rc=1
+  kill -TERM $simpid 2>/dev/null; wait $simpid # it waits for a command of the step after the last
+  [ $rc -eq 0 ] || { echo "FAIL: $tag: a process failed"; tail -3 "$tmp/sim.txt" "$tmp/eye.txt" "$tmp/body.txt"; exit 1; }
+  commands "$tmp/$tag.cmds" "$tmp/$tag.lcmlog"
+  local n; n=$(wc -l < "$tmp/one.cmds")
+  if [ "$n" -ge $steps ] && same_commands "$tmp/one.cmds" "$tmp/$tag.cmds"; then
+    echo "ok: experiment 1 live on two nodes with the simulator${1:+ ($*)}: $n command payloads equal the single process's"
+  else
+    echo "FAIL: live commands differ from the single process's on two nodes${1:+ ($*)}"
+    tail -2 "$tmp/eye.txt" "$tmp/body.txt" "$tmp/sim.txt"
+    fail=1
+  fi
+  links_clean "$tmp/eye.txt" "$tmp/body.txt" && echo "ok: no link message dropped (a stale one is only a copy sent again)" ||
+    { echo "FAIL: link messages dropped"; fail=1; }
+}
 commands "$tmp/one.cmds" "$tmp/one.lcmlog"
-commands "$tmp/two.cmds" "$tmp/two.lcmlog"
-n=$(wc -l < "$tmp/one.cmds")
-if [ "$n" -ge $steps ] && same_commands "$tmp/one.cmds" "$tmp/two.cmds"; then
-  echo "ok: experiment 1 live on two nodes with the simulator: $n command payloads equal the single process's"
+live
+# With batches of up to 8 steps, a node that waits for every frame of a lockstep robot sends each step as
+# it ends: eye sends a message a step (the robot's next frame waits for the command, which waits for it).
+live --set net.link_messages=node --set net.link_batch=8
+sent=$(grep -o "node eye: [0-9]* link messages sent" "$tmp/eye.txt" | grep -o '[0-9]*' | head -1)
+if [ "${sent:-0}" -ge $steps ]; then
+  echo "ok: live with link_batch = 8: eye sent $sent messages for $steps steps (each step as it ended)"
 else
-  echo "FAIL: live commands differ from the single process's on two nodes"
-  tail -2 "$tmp/eye.txt" "$tmp/body.txt" "$tmp/sim.txt"
-  fail=1
+  echo "FAIL: live with link_batch = 8: eye sent ${sent:-no} messages for $steps steps"; fail=1
 fi
-links_clean "$tmp/eye.txt" "$tmp/body.txt" && echo "ok: no link message dropped (a stale one is only a copy sent again)" ||
-  { echo "FAIL: link messages dropped"; fail=1; }
 
 # Training across nodes, live: with the simulator in lockstep on the training scene, eye collects im1's
 # 200 samples and trains it while body draws the training gazes; the training session's commands are
