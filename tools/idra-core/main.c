@@ -153,16 +153,18 @@ static int run_node(core_app *a) {
   if (a->opt.replay && !(sensors = log_reader_open(a->opt.replay, why, sizeof why)))
     return fprintf(stderr, "idra-core: --replay: %s\n", why), 2;
   int rc = core_app_prepare(a);
-  if (rc) return rc;
+  if (rc) return log_reader_close(sensors), rc;
   lcm_t *lcm = lcm_create(url);
-  if (!lcm) return fprintf(stderr, "idra-core: lcm_create(%s) failed\n", url), 1;
+  if (!lcm) return log_reader_close(sensors), fprintf(stderr, "idra-core: lcm_create(%s) failed\n", url), 1;
   lcm_eventlog_t *outlog = NULL;
-  if (a->opt.out && !(outlog = open_out(a->opt.out)))
+  if (a->opt.out && !(outlog = open_out(a->opt.out))) {
+    log_reader_close(sensors), lcm_destroy(lcm);
     return fprintf(stderr, "idra-core: cannot write %s\n", a->opt.out), 1;
+  }
   process_log *record = NULL;
   if (log_path && !(record = process_log_open(log_path, log_channels, why, sizeof why))) {
     lcm_destroy(lcm);
-    return fprintf(stderr, "idra-core: --log: %s\n", why), 2;
+    return log_reader_close(sensors), fprintf(stderr, "idra-core: --log: %s\n", why), 2;
   }
   a->record = record;
   core_app_attach(a, lcm, outlog);
@@ -261,19 +263,22 @@ int main(int argc, char **argv) {
   if (!a.opt.replay && idra_lcm_url_check(url, a.opt.allow_network || a.cfg.robot.allow_network, why, sizeof why))
     return fprintf(stderr, "idra-core: --lcm-url %s: %s\n", url, why), 2;
   int rc = core_app_prepare(&a);
-  if (rc) return rc;
+  if (rc) return log_reader_close(sensors), rc;
 
   lcm_t *lcm = lcm_create(url);
-  if (!lcm) return fprintf(stderr, "idra-core: lcm_create(%s) failed\n", url), 1;
+  if (!lcm) return log_reader_close(sensors), fprintf(stderr, "idra-core: lcm_create(%s) failed\n", url), 1;
   lcm_eventlog_t *outlog = NULL;
   if (a.opt.out) {
     outlog = open_out(a.opt.out);
-    if (!outlog) return fprintf(stderr, "idra-core: cannot write %s\n", a.opt.out), 1;
+    if (!outlog) {
+      log_reader_close(sensors), lcm_destroy(lcm);
+      return fprintf(stderr, "idra-core: cannot write %s\n", a.opt.out), 1;
+    }
   }
   process_log *record = NULL;
   if (log_path && !(record = process_log_open(log_path, log_channels, why, sizeof why))) {
     lcm_destroy(lcm);
-    return fprintf(stderr, "idra-core: --log: %s\n", why), 2;
+    return log_reader_close(sensors), fprintf(stderr, "idra-core: --log: %s\n", why), 2;
   }
   a.record = record;
   core_app_attach(&a, lcm, outlog);
