@@ -665,8 +665,10 @@ int core_node_busy(const core_app *a) { return a->node.active; }
 int core_node_others_done(const core_app *a) {
   const core_node *n = &a->node;
   if (!n->stepped || async_links(n)) return 1; /* async: nobody waits for anybody */
-  /* a peer says its steps a batch at a time: room for two of them */
-  const int64_t lead = NODE_REPLAY_LEAD > 2 * n->batch ? NODE_REPLAY_LEAD : 2 * n->batch;
+  /* a peer says its steps a batch at a time: room for four of them (two left n0 of the scale bench idle
+   * 10 % of its time), within half the window a node holds links for */
+  const int64_t batches = 4 * (int64_t)n->batch < NODE_WINDOW / 2 ? 4 * (int64_t)n->batch : NODE_WINDOW / 2;
+  const int64_t lead = NODE_REPLAY_LEAD > batches ? NODE_REPLAY_LEAD : batches;
   for (int k = 0; k < a->cfg.net.placement.n_nodes; k++)
     if (k != n->index && n->last_seq - n->first_seq >= lead &&
         !(n->done_seen[k] && n->done_session[k] == n->last_session && n->done_seq[k] >= n->last_seq - lead))

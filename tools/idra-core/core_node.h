@@ -175,8 +175,9 @@ void core_node_attach(struct core_app *a, lcm_t *lcm);
 void core_node_begin(struct core_app *a, struct core_pending *p);
 /* 1 while a step waits for link messages. */
 int core_node_busy(const struct core_app *a);
-/* 1 when every other node has finished the step NODE_REPLAY_LEAD before the
- * last one this node finished (--replay reads the next sensor set only then:
+/* 1 when every other node has finished the step NODE_REPLAY_LEAD (with
+ * link_batch = B: 4B, at most NODE_WINDOW / 2, if more) before the last one
+ * this node finished (--replay reads the next sensor set only then:
  * the nodes pipeline their steps, none runs past the others' window);
  * always 1 in asynchronous mode. */
 int core_node_others_done(const struct core_app *a);
