@@ -623,15 +623,12 @@ typedef struct spectrum_layout {
 /* The sample point of cell (ring, wedge) pushed out from the frame centre by
  * affine_max (a window through the moments lies at most that far out). */
 static void reach_point(const idra_lpspectrum_params *p, uint16_t ring, uint16_t wedge, idra_s *x, idra_s *y) {
-  if (p->affine_max == 0) {
-    cell_point(&p->geometry, ring, wedge, x, y);
-    return;
-  }
+  const idra_s out = p->affine_max == 0 ? IDRA_ONE : p->affine_max; /* 0 or 1 .. 2 (params check) */
   idra_s cx, cy, dx, dy;
   frame_centre(&p->geometry, &cx, &cy);
   cell_offset(&p->geometry, ring, wedge, &dx, &dy);
-  *x = idra_add(cx, idra_mul(p->affine_max, dx));
-  *y = idra_add(cy, idra_mul(p->affine_max, dy));
+  *x = idra_add(cx, idra_mul(out, dx));
+  *y = idra_add(cy, idra_mul(out, dy));
 }
 
 /* The sampling matrix back to the identity (no moments, or round ones). */

@@ -64,7 +64,11 @@ int core_node_prepare(core_app *a) {
   n->index = -1;
   n->mode = net->link_mode;
   n->messages = net->link_messages;
-  n->batch = net->link_messages == CFG_LINK_MESSAGES_NODE ? net->link_batch : 1;
+  n->batch = net->link_batch; /* above 1 only with node messages (placement_resolve) */
+  /* --replay: a peer says its steps a batch at a time; room for four of them (two left the scale bench's
+   * faster node idle 10 % of its time), within half the window a node holds links for */
+  const int64_t batches = 4 * (int64_t)n->batch < NODE_WINDOW / 2 ? 4 * (int64_t)n->batch : NODE_WINDOW / 2;
+  n->replay_lead = NODE_REPLAY_LEAD > batches ? NODE_REPLAY_LEAD : batches;
   n->prev_sent = n->gap_seq = -1;
   const char *drop = getenv("IDRA_TEST_DROP_LINK");
   n->drop_seq = drop && *drop ? strtoll(drop, NULL, 10) : -1;
@@ -228,7 +232,7 @@ static void resend(core_app *a, uint32_t mask, int64_t seq, int64_t session) {
   for (uint32_t later = 0; later < n->batch; later++)
     for (int j = 0; j < NODE_SOURCES; j++) {
       const node_sent *k = &n->sent[window_index(seq + later)][j];
-      if (k->len > 0 && k->first_seq <= seq && seq <= k->seq && k->seq == seq + later && k->session == session &&
+      if (k->len > 0 && k->first_seq <= seq && k->seq == seq + later && k->session == session &&
           (mask == ~0u || (k->sources & mask)) &&
           process_log_publish(n->lcm, a->record, sent_channel(n, k->chan), k->buf, (size_t)k->len) == 0)
         n->links_resent++;
@@ -665,10 +669,7 @@ int core_node_busy(const core_app *a) { return a->node.active; }
 int core_node_others_done(const core_app *a) {
   const core_node *n = &a->node;
   if (!n->stepped || async_links(n)) return 1; /* async: nobody waits for anybody */
-  /* a peer says its steps a batch at a time: room for four of them (two left n0 of the scale bench idle
-   * 10 % of its time), within half the window a node holds links for */
-  const int64_t batches = 4 * (int64_t)n->batch < NODE_WINDOW / 2 ? 4 * (int64_t)n->batch : NODE_WINDOW / 2;
-  const int64_t lead = NODE_REPLAY_LEAD > batches ? NODE_REPLAY_LEAD : batches;
+  const int64_t lead = n->replay_lead;
   for (int k = 0; k < a->cfg.net.placement.n_nodes; k++)
     if (k != n->index && n->last_seq - n->first_seq >= lead &&
         !(n->done_seen[k] && n->done_session[k] == n->last_session && n->done_seq[k] >= n->last_seq - lead))

@@ -119,6 +119,7 @@ typedef struct core_node {
   idra_module_link_t out[NODE_SOURCES * CFG_LINK_BATCH_MAX];
   int n_out;
   uint32_t batch;                             /* [net] link_batch */
+  int64_t replay_lead;                        /* --replay: steps it may run ahead of the slowest other node */
   uint32_t out_steps;                         /* finished steps in out[] */
   int64_t out_first;                          /* the first step in out[] */
   uint32_t out_sources;                       /* bit s: source s is in out[] */

@@ -144,27 +144,24 @@ static void replay_done(log_reader *r, int quiet) {
  * robot's URL, or with --replay from the log, read one step at a time once
  * every other node has finished the step before (core_node.h); the link
  * messages go over --link-url. */
-static int run_node(core_app *a) {
+static int run_node(core_app *a, log_reader *sensors) {
   char why[512];
   const char *url = link_url ? link_url : a->opt.lcm_url ? a->opt.lcm_url : a->cfg.robot.lcm_url;
   if (idra_lcm_url_check(url, a->opt.allow_network || a->cfg.robot.allow_network, why, sizeof why))
     return fprintf(stderr, "idra-core: %s %s: %s\n", link_url ? "--link-url" : "--lcm-url", url, why), 2;
-  log_reader *sensors = NULL;
-  if (a->opt.replay && !(sensors = log_reader_open(a->opt.replay, why, sizeof why)))
-    return fprintf(stderr, "idra-core: --replay: %s\n", why), 2;
   int rc = core_app_prepare(a);
-  if (rc) return log_reader_close(sensors), rc;
+  if (rc) return rc;
   lcm_t *lcm = lcm_create(url);
-  if (!lcm) return log_reader_close(sensors), fprintf(stderr, "idra-core: lcm_create(%s) failed\n", url), 1;
+  if (!lcm) return fprintf(stderr, "idra-core: lcm_create(%s) failed\n", url), 1;
   lcm_eventlog_t *outlog = NULL;
   if (a->opt.out && !(outlog = open_out(a->opt.out))) {
-    log_reader_close(sensors), lcm_destroy(lcm);
+    lcm_destroy(lcm);
     return fprintf(stderr, "idra-core: cannot write %s\n", a->opt.out), 1;
   }
   process_log *record = NULL;
   if (log_path && !(record = process_log_open(log_path, log_channels, why, sizeof why))) {
     lcm_destroy(lcm);
-    return log_reader_close(sensors), fprintf(stderr, "idra-core: --log: %s\n", why), 2;
+    return fprintf(stderr, "idra-core: --log: %s\n", why), 2;
   }
   a->record = record;
   core_app_attach(a, lcm, outlog);
@@ -224,7 +221,69 @@ static int run_node(core_app *a) {
   long long recorded = 0;
   if (process_log_close(record, &recorded)) rc = 1, fprintf(stderr, "idra-core: writing %s failed\n", log_path);
   if (outlog) lcm_eventlog_destroy(outlog);
-  replay_done(sensors, a->opt.quiet);
+  lcm_destroy(lcm);
+  return rc;
+}
+
+/* The whole net in this process: sensors from the robot's URL, or with
+ * --replay from the log (sensors). */
+static int run_process(core_app *a, log_reader *sensors) {
+  char why[512];
+  /* --replay: the log's events are fed in order, as fast as they are taken; LCM only carries what the
+   * process itself subscribes (memq://, nothing leaves it) */
+  const char *url = a->opt.replay ? "memq://" : a->opt.lcm_url ? a->opt.lcm_url : a->cfg.robot.lcm_url;
+  if (!a->opt.replay && idra_lcm_url_check(url, a->opt.allow_network || a->cfg.robot.allow_network, why, sizeof why))
+    return fprintf(stderr, "idra-core: --lcm-url %s: %s\n", url, why), 2;
+  int rc = core_app_prepare(a);
+  if (rc) return rc;
+
+  lcm_t *lcm = lcm_create(url);
+  if (!lcm) return fprintf(stderr, "idra-core: lcm_create(%s) failed\n", url), 1;
+  lcm_eventlog_t *outlog = NULL;
+  if (a->opt.out) {
+    outlog = open_out(a->opt.out);
+    if (!outlog) {
+      lcm_destroy(lcm);
+      return fprintf(stderr, "idra-core: cannot write %s\n", a->opt.out), 1;
+    }
+  }
+  process_log *record = NULL;
+  if (log_path && !(record = process_log_open(log_path, log_channels, why, sizeof why))) {
+    lcm_destroy(lcm);
+    return fprintf(stderr, "idra-core: --log: %s\n", why), 2;
+  }
+  a->record = record;
+  core_app_attach(a, lcm, outlog);
+
+  core_signals_install();
+  if (!a->opt.quiet)
+    fprintf(stderr, "idra-core: %s on %s, mode %s, listening on %s\n", a->cfg.net.name, a->cfg.robot.name,
+            a->opt.mode == ENGINE_RANDOM ? "random (baseline)" : a->mode == ENGINE_TRAIN_NET ? "train-net"
+                                     : a->mode == ENGINE_TRAIN_MOTOR ? "train-motor" : "run", url);
+  while (!core_stop_signal && !a->stop && !a->fatal) {
+    log_event ev;
+    if (sensors) {
+      if (!log_reader_next(sensors, &ev)) break;
+      core_app_feed(a, ev.channel, ev.data, ev.size, ev.utime);
+    } else if (lcm_handle_timeout(lcm, 100) < 0) {
+      if (errno == EINTR) continue;
+      fprintf(stderr, "idra-core: lcm_handle failed\n");
+      a->fatal = 1;
+      break;
+    }
+    if (!sensors) core_app_poll(a);
+    if (core_save_signal) {
+      core_save_signal = 0;
+      core_app_save(a, "SIGUSR1");
+    }
+  }
+  rc = core_app_finish(a, core_stop_signal || a->stop);
+  if (stats_path && core_node_write_stats(a, stats_path)) rc = 1, fprintf(stderr, "idra-core: writing %s failed\n", stats_path);
+  core_app_free(a);
+  long long recorded = 0;
+  if (process_log_close(record, &recorded)) rc = 1, fprintf(stderr, "idra-core: writing %s failed\n", log_path);
+  else if (record && !a->opt.quiet) fprintf(stderr, "idra-core: %lld messages recorded in %s\n", recorded, log_path);
+  if (outlog) lcm_eventlog_destroy(outlog);
   lcm_destroy(lcm);
   return rc;
 }
@@ -253,70 +312,13 @@ int main(int argc, char **argv) {
     return rc;
   }
   if (dump_dir) return dump_state(&a);
-  if (a.opt.node) return run_node(&a);
-  /* --replay: the log's events are fed in order, as fast as they are taken; LCM only carries what the
-   * process itself subscribes (memq://, nothing leaves it) */
-  const char *url = a.opt.replay ? "memq://" : a.opt.lcm_url ? a.opt.lcm_url : a.cfg.robot.lcm_url;
   log_reader *sensors = NULL;
-  if (a.opt.replay && !(sensors = log_reader_open(a.opt.replay, why, sizeof why)))
-    return fprintf(stderr, "idra-core: --replay: %s\n", why), 2;
-  if (!a.opt.replay && idra_lcm_url_check(url, a.opt.allow_network || a.cfg.robot.allow_network, why, sizeof why))
-    return fprintf(stderr, "idra-core: --lcm-url %s: %s\n", url, why), 2;
-  int rc = core_app_prepare(&a);
-  if (rc) return log_reader_close(sensors), rc;
-
-  lcm_t *lcm = lcm_create(url);
-  if (!lcm) return log_reader_close(sensors), fprintf(stderr, "idra-core: lcm_create(%s) failed\n", url), 1;
-  lcm_eventlog_t *outlog = NULL;
-  if (a.opt.out) {
-    outlog = open_out(a.opt.out);
-    if (!outlog) {
-      log_reader_close(sensors), lcm_destroy(lcm);
-      return fprintf(stderr, "idra-core: cannot write %s\n", a.opt.out), 1;
-    }
+  if (a.opt.replay && !(sensors = log_reader_open(a.opt.replay, why, sizeof why))) {
+    fprintf(stderr, "idra-core: --replay: %s\n", why);
+    cfg_free(&a.cfg);
+    return 2;
   }
-  process_log *record = NULL;
-  if (log_path && !(record = process_log_open(log_path, log_channels, why, sizeof why))) {
-    lcm_destroy(lcm);
-    return log_reader_close(sensors), fprintf(stderr, "idra-core: --log: %s\n", why), 2;
-  }
-  a.record = record;
-  core_app_attach(&a, lcm, outlog);
-
-  core_signals_install();
-  if (!a.opt.quiet)
-    fprintf(stderr, "idra-core: %s on %s, mode %s, listening on %s\n", a.cfg.net.name, a.cfg.robot.name,
-            a.opt.mode == ENGINE_RANDOM ? "random (baseline)" : a.mode == ENGINE_TRAIN_NET ? "train-net"
-                                     : a.mode == ENGINE_TRAIN_MOTOR ? "train-motor" : "run", url);
-  while (!core_stop_signal && !a.stop && !a.fatal) {
-    if (sensors) {
-      log_event ev;
-      if (!log_reader_next(sensors, &ev)) break;
-      core_app_feed(&a, ev.channel, ev.data, ev.size, ev.utime);
-      rc = 0;
-    } else {
-      rc = lcm_handle_timeout(lcm, 100);
-    }
-    if (rc < 0) {
-      if (errno == EINTR) continue;
-      fprintf(stderr, "idra-core: lcm_handle failed\n");
-      a.fatal = 1;
-      break;
-    }
-    if (!a.opt.replay) core_app_poll(&a);
-    if (core_save_signal) {
-      core_save_signal = 0;
-      core_app_save(&a, "SIGUSR1");
-    }
-  }
-  rc = core_app_finish(&a, core_stop_signal || a.stop);
-  if (stats_path && core_node_write_stats(&a, stats_path)) rc = 1, fprintf(stderr, "idra-core: writing %s failed\n", stats_path);
-  core_app_free(&a);
-  long long recorded = 0;
-  if (process_log_close(record, &recorded)) rc = 1, fprintf(stderr, "idra-core: writing %s failed\n", log_path);
-  else if (record && !a.opt.quiet) fprintf(stderr, "idra-core: %lld messages recorded in %s\n", recorded, log_path);
-  if (outlog) lcm_eventlog_destroy(outlog);
+  int rc = a.opt.node ? run_node(&a, sensors) : run_process(&a, sensors);
   replay_done(sensors, a.opt.quiet);
-  lcm_destroy(lcm);
   return rc;
 }
