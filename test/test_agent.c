@@ -550,6 +550,106 @@ static void motor_modes_and_errors(void **state) {
   assert_int_equal(bp.policy.cell_rule, IDRA_CELL_MEAN);
 }
 
+/* Behaviors on different nodes: each dynamic behavior draws from its own
+ * generator, so a motor that steps behavior 0 only and one that steps the
+ * others give, behavior by behavior, the whole motor's commands, through
+ * random movements, collection, the cluster fit (k-means++ draws) and
+ * running. A placed motor's state saved mid-run continues the same; a
+ * version-2 state (one generator, read into the first dynamic behavior's)
+ * still loads. */
+static void behaviors_split_over_motors_draw_as_one(void **state) {
+  (void)state;
+  idra_motor_params p = two_behaviors();
+  p.behaviors[2] = p.behaviors[0]; /* a second dynamic behavior after the gaze */
+  p.behaviors[2].n_clusters = 3;
+  p.n_behaviors = 3;
+  static idra_motor whole, left, right, again;
+  static uint8_t buf[4][1 << 20], wb[1 << 18];
+  idra_arena a[4], w;
+  for (int k = 0; k < 3; k++) assert_int_equal(idra_arena_init(&a[k], buf[k], sizeof buf[k]), IDRA_OK);
+  assert_int_equal(idra_arena_init(&w, wb, sizeof wb), IDRA_OK);
+  assert_int_equal(idra_motor_init(&whole, &p, &a[0]), IDRA_OK);
+  assert_int_equal(idra_motor_init(&left, &p, &a[1]), IDRA_OK);
+  assert_int_equal(idra_motor_init(&right, &p, &a[2]), IDRA_OK);
+  assert_int_equal(idra_motor_set_local(&left, 1u), IDRA_OK);
+  assert_int_equal(idra_motor_set_local(&right, 6u), IDRA_OK);
+  assert_int_equal(idra_motor_set_local(&right, 8u), IDRA_EINVAL); /* no behavior 3 */
+  assert_true(idra_motor_dynamic_here(&left) && idra_motor_dynamic_here(&right));
+  idra_motor *parts[2] = {&left, &right};
+  idra_rng r;
+  idra_rng_seed(&r, 4, 4);
+  idra_s x[3];
+  idra_motor_input in = {{x, NULL, x}, IDRA_C(0.5), IDRA_C(0.3), NULL, 0, 0};
+  for (int t = 0; t < 150; t++) {
+    if (t == 10)
+      for (int k = 0; k < 3; k++) assert_int_equal(idra_motor_set_mode(k ? parts[k - 1] : &whole, IDRA_MOTOR_COLLECT), IDRA_OK);
+    if (whole.mode == IDRA_MOTOR_COLLECT && idra_motor_collect_done(&whole)) {
+      assert_int_equal(idra_motor_fit(&whole, &w), IDRA_OK);
+      for (int k = 0; k < 2; k++) {
+        assert_true(idra_motor_collect_done(parts[k]));
+        assert_int_equal(idra_motor_fit(parts[k], &w), IDRA_OK);
+      }
+    }
+    for (int j = 0; j < 3; j++) x[j] = idra_rng_uniform(&r, 0, IDRA_ONE);
+    idra_motor_output o, ol, orr;
+    assert_int_equal(idra_motor_step(&whole, &in, &o), IDRA_OK);
+    assert_int_equal(idra_motor_step(&left, &in, &ol), IDRA_OK);
+    assert_int_equal(idra_motor_step(&right, &in, &orr), IDRA_OK);
+    for (uint32_t b = 0; b < 3; b++) {
+      const idra_motor_command *mine = b == 0 ? &ol.commands[b] : &orr.commands[b];
+      const idra_motor_command *other = b == 0 ? &orr.commands[b] : &ol.commands[b];
+      assert_true(o.commands[b].here && mine->here && !other->here);
+      assert_int_equal(mine->movement, o.commands[b].movement);
+      if (b == 1) assert_memory_equal(mine->targets, o.commands[b].targets, sizeof mine->targets);
+      else assert_memory_equal(mine->profiles, o.commands[b].profiles, 2 * 20 * sizeof(idra_s));
+    }
+    if (t == 120) { /* running: the right part's state, saved and loaded into a fresh part */
+      assert_int_equal(right.mode, IDRA_MOTOR_RUN);
+      size_t len = idra_motor_save_bytes(&right);
+      uint8_t *blob = malloc(len);
+      assert_int_equal(idra_motor_save(&right, blob, len, NULL), IDRA_OK);
+      assert_int_equal(idra_arena_init(&a[3], buf[3], sizeof buf[3]), IDRA_OK);
+      assert_int_equal(idra_motor_init(&again, &p, &a[3]), IDRA_OK);
+      assert_int_equal(idra_motor_load(&again, blob, len), IDRA_ECORRUPT); /* behavior 0 runs with no clusters */
+      assert_int_equal(idra_motor_set_local(&again, 6u), IDRA_OK);
+      assert_int_equal(idra_motor_load(&again, blob, len), IDRA_OK);
+      free(blob);
+    }
+    if (t > 120) { /* it goes on as the right part does */
+      idra_motor_output og;
+      assert_int_equal(idra_motor_step(&again, &in, &og), IDRA_OK);
+      assert_int_equal(og.commands[2].movement, orr.commands[2].movement);
+      assert_memory_equal(og.commands[2].profiles, orr.commands[2].profiles, 2 * 20 * sizeof(idra_s));
+    }
+  }
+  assert_int_equal(right.mode, IDRA_MOTOR_RUN);
+  assert_true(right.slots[2].table.n_movements > 0 && left.slots[0].table.n_movements > 0);
+  assert_int_equal(idra_motor_set_local(&right, 7u), IDRA_ESTATE); /* behavior 0 has no clusters here */
+  assert_int_equal(right.local, 6u);
+
+  /* version 2 (one generator in the header): with one dynamic behavior its bytes are version 3's */
+  p = two_behaviors();
+  static idra_motor one, two;
+  assert_int_equal(idra_arena_init(&a[0], buf[0], sizeof buf[0]), IDRA_OK);
+  assert_int_equal(idra_arena_init(&a[1], buf[1], sizeof buf[1]), IDRA_OK);
+  assert_int_equal(idra_motor_init(&one, &p, &a[0]), IDRA_OK);
+  assert_int_equal(idra_motor_init(&two, &p, &a[1]), IDRA_OK);
+  idra_motor_output o1, o2;
+  for (int t = 0; t < 5; t++) assert_int_equal(idra_motor_step(&one, &in, &o1), IDRA_OK);
+  size_t len = idra_motor_save_bytes(&one);
+  uint8_t *blob = malloc(len);
+  assert_int_equal(idra_motor_save(&one, blob, len, NULL), IDRA_OK);
+  assert_int_equal(blob[4], 3);
+  blob[4] = 2;
+  assert_int_equal(idra_motor_load(&two, blob, len), IDRA_OK);
+  blob[4] = 1; /* older ones are refused */
+  assert_int_equal(idra_motor_load(&two, blob, len), IDRA_EMISMATCH);
+  free(blob);
+  assert_int_equal(idra_motor_step(&one, &in, &o1), IDRA_OK);
+  assert_int_equal(idra_motor_step(&two, &in, &o2), IDRA_OK);
+  assert_memory_equal(o1.commands[0].profiles, o2.commands[0].profiles, 2 * 20 * sizeof(idra_s));
+}
+
 /* A returning gaze walk (return_gain > 0) saves the view it would return
  * to: a motor loaded mid-walk continues with the same targets, and a kept
  * signal outside [0, 1] is refused as corrupt. */
@@ -668,6 +768,7 @@ int main(void) {
       cmocka_unit_test(returning_gaze_saves_its_kept_view),
       cmocka_unit_test(agent_bad_descriptions),
       cmocka_unit_test(split_agent_commands_are_identical),
+      cmocka_unit_test(behaviors_split_over_motors_draw_as_one),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -236,6 +236,11 @@ static int run_filters(idra_agent *ag, const idra_agent_input *in) {
   return IDRA_OK;
 }
 
+static uint32_t all_behaviors(const idra_agent *ag) {
+  const uint32_t n = ag->motor.params.n_behaviors;
+  return n >= 32 ? UINT32_MAX : (1u << n) - 1u;
+}
+
 /* Training that became due after this step. */
 static int advance(idra_agent *ag) {
   if (ag->mode == IDRA_AGENT_TRAIN_NET) {
@@ -255,8 +260,9 @@ static int advance(idra_agent *ag) {
       if (rc != IDRA_OK) return rc;
       ag->mode = IDRA_AGENT_TRAIN_MOTOR;
     }
-  } else if (ag->mode == IDRA_AGENT_TRAIN_MOTOR && !ag->behaviors_here) {
-    ag->mode = IDRA_AGENT_RUN; /* the motor clusters are built on the behaviors' node */
+  } else if (ag->mode == IDRA_AGENT_TRAIN_MOTOR && ag->motor.local != all_behaviors(ag) &&
+             !idra_motor_dynamic_here(&ag->motor)) {
+    ag->mode = IDRA_AGENT_RUN; /* a part of the net: the motor clusters are built on the dynamic behaviors' nodes */
   } else if (ag->mode == IDRA_AGENT_TRAIN_MOTOR && idra_motor_collect_done(&ag->motor)) {
     if (!ag->workspace) return IDRA_ESTATE;
     int rc = idra_motor_fit(&ag->motor, ag->workspace);
@@ -364,6 +370,8 @@ int idra_agent_step(idra_agent *ag, const idra_agent_input *in, idra_motor_outpu
 int idra_agent_place(idra_agent *ag, const idra_agent_placement *p) {
   if (!ag || !p) return IDRA_EINVAL;
   int rc = idra_net_set_local(&ag->net, p->modules);
+  if (rc != IDRA_OK) return rc;
+  rc = idra_motor_set_local(&ag->motor, p->behaviors);
   if (rc != IDRA_OK) return rc;
   ag->phylogenetic_here = p->phylogenetic != 0;
   ag->behaviors_here = p->behaviors != 0;

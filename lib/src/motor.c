@@ -140,17 +140,39 @@ int idra_motor_init(idra_motor *m, const idra_motor_params *params, idra_arena *
     memset(m, 0, sizeof *m);
     return rc;
   }
-  idra_rng_seed(&m->rng, params->seed, 0x6d6f746fu); /* stream "moto" */
+  /* stream "moto" + k for the k-th dynamic behavior: the first one draws what the motor's one generator drew */
+  for (uint32_t i = 0, k = 0; i < m->params.n_behaviors; i++)
+    if (m->params.behaviors[i].kind == IDRA_MOTOR_DYNAMIC) idra_rng_seed(&m->slots[i].rng, params->seed, 0x6d6f746fu + k++);
+  m->local = m->params.n_behaviors >= 32 ? UINT32_MAX : (1u << m->params.n_behaviors) - 1u;
   m->mode = IDRA_MOTOR_RANDOM;
   return IDRA_OK;
 }
 
+/* A dynamic behavior that steps here. */
+static int dynamic_here(const idra_motor *m, uint32_t i) {
+  return m->params.behaviors[i].kind == IDRA_MOTOR_DYNAMIC && (m->local >> i & 1u);
+}
+
+int idra_motor_set_local(idra_motor *m, uint32_t behaviors) {
+  if (!m || (m->params.n_behaviors < 32 && behaviors >> m->params.n_behaviors)) return IDRA_EINVAL;
+  for (uint32_t i = 0; i < m->params.n_behaviors; i++) /* running, what steps here needs its clusters */
+    if ((behaviors >> i & 1u) && m->params.behaviors[i].kind == IDRA_MOTOR_DYNAMIC && m->mode == IDRA_MOTOR_RUN &&
+        m->slots[i].clusters.count == 0)
+      return IDRA_ESTATE;
+  m->local = behaviors;
+  return IDRA_OK;
+}
+
+int idra_motor_dynamic_here(const idra_motor *m) {
+  for (uint32_t i = 0; m && i < m->params.n_behaviors; i++)
+    if (dynamic_here(m, i)) return 1;
+  return 0;
+}
+
 int idra_motor_set_mode(idra_motor *m, idra_motor_mode mode) {
   if (!m || (unsigned)mode > IDRA_MOTOR_RUN) return IDRA_EINVAL;
-  for (uint32_t i = 0; i < m->params.n_behaviors; i++) {
-    if (m->params.behaviors[i].kind != IDRA_MOTOR_DYNAMIC) continue;
-    if (mode == IDRA_MOTOR_RUN && m->slots[i].clusters.count == 0) return IDRA_ESTATE;
-  }
+  for (uint32_t i = 0; i < m->params.n_behaviors; i++)
+    if (dynamic_here(m, i) && mode == IDRA_MOTOR_RUN && m->slots[i].clusters.count == 0) return IDRA_ESTATE;
   for (uint32_t i = 0; i < m->params.n_behaviors; i++) {
     if (m->params.behaviors[i].kind != IDRA_MOTOR_DYNAMIC) continue;
     idra_behavior_forget_previous(&m->slots[i].table);
@@ -206,7 +228,7 @@ static int step_dynamic(idra_motor *m, uint32_t i, const idra_motor_input *in, i
     if (have_q) memcpy(s->q_command, q, b->n_actuators * sizeof(idra_s));
     s->q_valid = (uint8_t)have_q;
     idra_behavior_choice choice;
-    rc = idra_behavior_step(&s->table, state, reward, &m->rng, &choice);
+    rc = idra_behavior_step(&s->table, state, reward, &s->rng, &choice);
     if (rc != IDRA_OK) return rc;
     memcpy(s->weights, choice.weights, per * sizeof(idra_s));
     s->state = (int32_t)state;
@@ -218,7 +240,7 @@ static int step_dynamic(idra_motor *m, uint32_t i, const idra_motor_input *in, i
       memcpy(s->samples + (size_t)s->collected * b->state_dim, x, b->state_dim * sizeof(idra_s));
       s->collected++;
     }
-    idra_profile_random_weights(&m->rng, s->weights, per);
+    idra_profile_random_weights(&s->rng, s->weights, per);
   }
   synthesize(m, b, s);
   c->samples = m->params.primitives.samples;
@@ -245,6 +267,8 @@ int idra_motor_step(idra_motor *m, const idra_motor_input *in, idra_motor_output
     c->hi = b->hi;
     c->motor_state = -1;
     c->movement = -1;
+    if (!(m->local >> i & 1u)) continue;
+    c->here = 1;
     int rc;
     if (b->kind == IDRA_MOTOR_GAZE)
       rc = idra_gaze_step_goal(&m->slots[i].gaze, in->relevant, in->learned, in->phylogenetic, &c->targets[0],
@@ -260,7 +284,7 @@ int idra_motor_step(idra_motor *m, const idra_motor_input *in, idra_motor_output
 void idra_motor_progress(const idra_motor *m, uint32_t *collected, uint32_t *required) {
   uint32_t c = UINT32_MAX;
   for (uint32_t i = 0; m && i < m->params.n_behaviors; i++)
-    if (m->params.behaviors[i].kind == IDRA_MOTOR_DYNAMIC && m->slots[i].collected < c) c = m->slots[i].collected;
+    if (dynamic_here(m, i) && m->slots[i].collected < c) c = m->slots[i].collected;
   if (collected) *collected = c == UINT32_MAX ? 0 : c;
   if (required) *required = m ? m->params.train_samples : 0;
 }
@@ -288,17 +312,17 @@ size_t idra_motor_fit_bytes(const idra_motor_params *params) {
 int idra_motor_fit(idra_motor *m, idra_arena *workspace) {
   if (!m || !workspace) return IDRA_EINVAL;
   for (uint32_t i = 0; i < m->params.n_behaviors; i++)
-    if (m->params.behaviors[i].kind == IDRA_MOTOR_DYNAMIC && m->slots[i].collected == 0) return IDRA_ESTATE;
+    if (dynamic_here(m, i) && m->slots[i].collected == 0) return IDRA_ESTATE;
   /* All or nothing: a short workspace must fail before any behavior is refitted. */
   size_t need = idra_motor_fit_bytes(&m->params);
   if (idra_arena_remaining(workspace) < need + IDRA_ARENA_ALIGN * 4) return IDRA_ENOMEM;
   for (uint32_t i = 0; i < m->params.n_behaviors; i++) {
     const idra_motor_behavior_params *b = &m->params.behaviors[i];
     idra_motor_slot *s = &m->slots[i];
-    if (b->kind != IDRA_MOTOR_DYNAMIC) continue;
+    if (!dynamic_here(m, i)) continue;
     idra_kmeans_batch_params bp = {b->n_clusters < s->collected ? b->n_clusters : s->collected,
                                    m->params.kmeans_max_iter, NULL};
-    int rc = idra_kmeans_batch(&s->clusters, s->samples, s->collected, &bp, &m->rng, workspace, NULL, NULL);
+    int rc = idra_kmeans_batch(&s->clusters, s->samples, s->collected, &bp, &s->rng, workspace, NULL, NULL);
     if (rc != IDRA_OK && rc != IDRA_ENOCONV) return rc;
     idra_behavior_forget_previous(&s->table);
     s->q_valid = 0;
@@ -310,7 +334,7 @@ int idra_motor_fit(idra_motor *m, idra_arena *workspace) {
 /* ---- saving -------------------------------------------------------------- */
 
 #define MOTOR_MAGIC 0x544f4d49u /* "IMOT" little-endian */
-#define MOTOR_VERSION 2u /* 2: still-movement readings */
+#define MOTOR_VERSION 3u /* 2: still-movement readings; 3: a generator per dynamic behavior */
 
 /* A byte writer; p == NULL only counts. */
 typedef struct writer {
@@ -383,14 +407,25 @@ static void put_s_array(writer *w, const idra_s *v, size_t n) {
   for (size_t i = 0; i < n; i++) put_s(w, v[i]);
 }
 
+/* The first dynamic behavior, whose generator the header holds (where version 2 had the motor's one); -1 if none. */
+static int first_dynamic(const idra_motor *m) {
+  for (uint32_t i = 0; i < m->params.n_behaviors; i++)
+    if (m->params.behaviors[i].kind == IDRA_MOTOR_DYNAMIC) return (int)i;
+  return -1;
+}
+
 static void write_state(const idra_motor *m, writer *w) {
+  const int first = first_dynamic(m);
+  idra_rng head; /* without dynamic behaviors: the stream that one would have, never drawn from */
+  if (first >= 0) head = m->slots[first].rng;
+  else idra_rng_seed(&head, m->params.seed, 0x6d6f746fu);
   put_u32(w, MOTOR_MAGIC);
   put_u32(w, MOTOR_VERSION);
   put_u32(w, IDRA_SCALAR_FIXED ? 1u : 0u);
   put_u32(w, m->params.n_behaviors);
   put_u32(w, (uint32_t)m->mode);
-  put_u64(w, m->rng.state, 8);
-  put_u64(w, m->rng.inc, 8);
+  put_u64(w, head.state, 8);
+  put_u64(w, head.inc, 8);
   put_u64(w, m->steps, 8);
   const uint32_t P = m->params.primitives.count;
   for (uint32_t i = 0; i < m->params.n_behaviors; i++) {
@@ -412,6 +447,10 @@ static void write_state(const idra_motor *m, writer *w) {
         put_s(w, s->gaze.kept_learned);
       }
       continue;
+    }
+    if ((int)i != first) {
+      put_u64(w, s->rng.state, 8);
+      put_u64(w, s->rng.inc, 8);
     }
     const idra_behavior *t = &s->table;
     const uint32_t dim = b->state_dim, per = b->n_actuators * P;
@@ -487,7 +526,12 @@ static int mean_ok(idra_kmeans_sum s, uint32_t count) {
 /* Reads a state; writes into m only when apply (the first pass validates). */
 static int read_state(idra_motor *m, reader *r, int apply) {
   CHECK(get_u32(r) == MOTOR_MAGIC && r->ok, IDRA_ECORRUPT);
-  CHECK(get_u32(r) == MOTOR_VERSION && r->ok, IDRA_EMISMATCH);
+  /* version 2 had one generator: the first dynamic behavior continues it, the others start their own streams */
+  const uint32_t version = get_u32(r);
+  CHECK((version == MOTOR_VERSION || version == 2u) && r->ok, IDRA_EMISMATCH);
+  const int first = first_dynamic(m);
+  idra_rng rngs[IDRA_MOTOR_MAX_BEHAVIORS];
+  for (uint32_t i = 0; i < m->params.n_behaviors; i++) rngs[i] = m->slots[i].rng;
   CHECK(get_u32(r) == (IDRA_SCALAR_FIXED ? 1u : 0u) && r->ok, IDRA_EMISMATCH);
   CHECK(get_u32(r) == m->params.n_behaviors && r->ok, IDRA_EMISMATCH);
   uint32_t mode = get_u32(r);
@@ -497,6 +541,7 @@ static int read_state(idra_motor *m, reader *r, int apply) {
   uint64_t steps = get_u64(r, 8);
   CHECK(r->ok, IDRA_ECORRUPT);
   CHECK(mode <= IDRA_MOTOR_RUN && (rng.inc & 1u), IDRA_ECORRUPT);
+  if (first >= 0) rngs[first] = rng;
   const uint32_t P = m->params.primitives.count;
   for (uint32_t i = 0; i < m->params.n_behaviors; i++) {
     const idra_motor_behavior_params *b = &m->params.behaviors[i];
@@ -529,6 +574,11 @@ static int read_state(idra_motor *m, reader *r, int apply) {
       if (apply) s->gaze = g;
       continue;
     }
+    if ((int)i != first && version >= 3u) {
+      rngs[i].state = get_u64(r, 8);
+      rngs[i].inc = get_u64(r, 8);
+      CHECK(r->ok && (rngs[i].inc & 1u), IDRA_ECORRUPT);
+    }
     idra_behavior *t = &s->table;
     const uint32_t dim = b->state_dim, per = b->n_actuators * P;
     const uint32_t sizes[6] = {b->n_actuators, P, dim, b->n_clusters, t->params.max_movements,
@@ -541,7 +591,9 @@ static int read_state(idra_motor *m, reader *r, int apply) {
       if (apply) s->samples[e] = v;
     }
     uint32_t count = get_u32(r);
-    CHECK(r->ok && count <= b->n_clusters && (mode != IDRA_MOTOR_RUN || count > 0), IDRA_ECORRUPT);
+    /* running, a behavior stepped here has its clusters (one stepped on another node has none) */
+    CHECK(r->ok && count <= b->n_clusters && (mode != IDRA_MOTOR_RUN || count > 0 || !(m->local >> i & 1u)),
+          IDRA_ECORRUPT);
     const size_t counts_at = r->pos;
     for (uint32_t c = 0; c < count; c++) {
       uint32_t n = get_u32(r);
@@ -631,7 +683,8 @@ static int read_state(idra_motor *m, reader *r, int apply) {
   CHECK(r->pos == r->n, IDRA_ECORRUPT);
   if (apply) {
     m->mode = (idra_motor_mode)mode;
-    m->rng = rng;
+    for (uint32_t i = 0; i < m->params.n_behaviors; i++)
+      if (m->params.behaviors[i].kind == IDRA_MOTOR_DYNAMIC) m->slots[i].rng = rngs[i];
     m->steps = steps;
   }
   return IDRA_OK;

@@ -113,7 +113,8 @@ grep -q "\[behavior right_arm\] epsilon = 0.25  (--set behavior:right_arm.epsilo
   grep -q "explore epsilon (random untried), select > 0.8, K 5 / 0.3, epsilon 0.25" "$tmp/out" &&
   echo "ok: preset values and an override, with their sources" || { echo "FAIL: preset override:"; cat "$tmp/out"; fail=1; }
 # Placement on nodes (issue 16): a placed net binds, --check lists each node's part and the links
-# between nodes, --dot draws a cluster per node; a part left unplaced, two nodes for the behaviors,
+# between nodes and which node sends the commands, --dot draws a cluster per node; behaviors on
+# different nodes bind (the first dynamic behavior's node sends the commands); a part left unplaced,
 # a bad node name and an unknown --node are refused with exit 2 and file:line: [section] node.
 placed=${base/inputs = gray/inputs = gray
 node = eye}
@@ -124,13 +125,21 @@ node = body"
 printf '%s\n' "$placed" > "$tmp/placed.ini"
 "$core" --check --robot "$robot" --net "$tmp/placed.ini" > "$tmp/out" 2>&1 && grep -q '^placement: 2 node(s)' "$tmp/out" &&
   grep -q '^  node eye: \[module im1\] \[phylogenetic\]; receives 0 link(s)' "$tmp/out" &&
-  grep -q '^  node body: \[behavior gaze\]; receives 2 link(s), 520 payload bytes a step' "$tmp/out" &&
+  grep -q '^  node body: \[behavior gaze\] (sends the commands); receives 2 link(s), 520 payload bytes a step' "$tmp/out" &&
   echo "ok: a placed net binds and --check lists its nodes" || { echo "FAIL: placed net --check:"; cat "$tmp/out"; fail=1; }
 "$core" --dot --robot "$robot" --net "$tmp/placed.ini" > "$tmp/out" 2>&1 && grep -q 'subgraph "cluster_node_eye"' "$tmp/out" &&
   grep -q 'subgraph "cluster_node_body"' "$tmp/out" && ! grep -q cluster_layer "$tmp/out" &&
   echo "ok: --dot of a placed net: one cluster per node" || { echo "FAIL: placed net --dot:"; cat "$tmp/out"; fail=1; }
 "$core" --check --robot "$robot" --net "$src/config/nets/exp1.ini" 2>&1 | grep -q '^placement: not placed' &&
   echo "ok: an unplaced net says so" || { echo "FAIL: unplaced net placement line"; fail=1; }
+sed -e 's/^\[behavior right_arm\]/&\nnode = arm/' -e 's/^\[module im[123]\]/&\nnode = net/' -e 's/^\[phylogenetic\]/&\nnode = net/' \
+  "$src/config/nets/exp2.ini" > "$tmp/behaviors.ini"
+printf '\n[behavior gaze]\nsignal = im3\nnode = head\n' >> "$tmp/behaviors.ini"
+"$core" --check --robot "$robot" --net "$tmp/behaviors.ini" > "$tmp/out" 2>&1 && grep -q '^placement: 3 node(s)' "$tmp/out" &&
+  grep -q '^  node arm: \[behavior right_arm\] (sends the commands);' "$tmp/out" &&
+  grep -q '^  node head: \[behavior gaze\];' "$tmp/out" &&
+  echo "ok: behaviors on two nodes bind; the dynamic behavior's node sends the commands" ||
+  { echo "FAIL: behaviors on two nodes --check:"; cat "$tmp/out"; fail=1; }
 check unplaced_part "${placed/node = body/}" "unplaced_part.ini:9: [behavior gaze] node: the net places its parts on nodes ([behavior gaze] is not placed)"
 check batch_needs_node_messages "${placed/name = t/name = t
 link_batch = 8}" "batch_needs_node_messages.ini:3: [net] link_batch: 8 steps a message need link_messages = node"

@@ -12,7 +12,10 @@
 #   vector into im1, im3's relevant signal into im2): 1 node, 2 nodes
 #   (im1 + phylogenetic | im2, im3, behavior), 3 nodes (im1 | im2, im3 +
 #   phylogenetic | behavior), through layer-by-layer and motor training and
-#   running; then the 2 and 3 nodes again with link_messages = node.
+#   running; then the 2 and 3 nodes again with link_messages = node, with
+#   batches of 8 steps, and with behaviors on different nodes (a second
+#   arm behavior and the gaze added: each dynamic behavior draws from its
+#   own generator, so the first arm's movements are the one process's).
 # Each node's commands (idra-report commands of its --out log) must equal
 # the reference's; each node's link counters must show nothing dropped.
 # Then a node that stops mid-log must be reported silent by the other.
@@ -38,6 +41,7 @@ replay() {
   local sets=()
   while [ "$1" != -- ]; do sets+=(--set "$1"); shift; done
   shift
+  local robot=${ROBOT:-$robot}
   "$core" --robot "$robot" --net "$net" "${sets[@]}" --replay "$log" --out "$tmp/$name.ref.lcmlog" --quiet \
     > "$tmp/$name.ref.txt" 2>&1 || { echo "FAIL: $name: the reference replay:"; tail -5 "$tmp/$name.ref.txt"; fail=1; return; }
   "$report" commands "$tmp/$name.ref.lcmlog" > "$tmp/$name.ref.cmds"
@@ -69,7 +73,7 @@ replay() {
     if [ $rc -ne 0 ]; then
       echo "FAIL: $tag: a node failed"; for node in "${nodes[@]}"; do tail -3 "$tmp/$tag.$node.txt"; done; fail=1; continue
     fi
-    # the commands come from the node that runs the behaviors; the others send none
+    # the commands come from one node (the first dynamic behavior's, else the gaze's); the others send none
     cat "$tmp/$tag".*.lcmlog > /dev/null
     : > "$tmp/$tag.cmds"
     for node in "${nodes[@]}"; do "$report" commands "$tmp/$tag.$node.lcmlog" >> "$tmp/$tag.cmds"; done
@@ -208,4 +212,49 @@ replay exp2-batches "$tmp/e2.lcmlog" config/nets/exp2.ini net.seed=0 module:im1.
   module:im1.feedback=im3 module:im2.feedback_signals=im3 net.link_messages=node net.link_batch=8 -- \
   "eye=module:im1,phylogenetic arm=module:im2,module:im3,behavior:right_arm" \
   "eye=module:im1 arm=module:im2,module:im3,phylogenetic top=behavior:right_arm"
+# Behaviors on different nodes: a robot with a second dynamic behavior on the same arm, the net with
+# it and the gaze (on the output, im3) beside right_arm. One process sends right_arm's movements, the
+# first dynamic behavior's; second_arm and the gaze still step and draw. With one generator for
+# both arms, a node running right_arm alone would draw other movements than the one process.
+ROBOT=$tmp/two_arms.ini
+{ cat "$robot"; printf '\n[behavior second_arm]\nkind = dynamic\nactuators = RShoulderPitch RShoulderRoll RElbowYaw RElbowRoll\n'
+  printf 'channel = MOTOR_COMMAND\njoints_filter = arm_joints\nprimitives_count = 5\nprimitives_sigma = 6.7\n'
+  printf 'primitives_samples = 20\nduration = 1.0\nstroke = 1.0\n'; } > "$ROBOT"
+{ cat config/nets/exp2.ini; printf '\n[behavior second_arm]\npreset = best\nsignal = im3\n\n[behavior gaze]\nsignal = im3\n'; } \
+  > "$tmp/exp2_behaviors.ini"
+replay exp2-behaviors "$tmp/e2.lcmlog" "$tmp/exp2_behaviors.ini" net.seed=0 module:im1.train_samples=1100 \
+  module:im2.train_samples=300 module:im3.train_samples=300 behavior:right_arm.train_samples=300 \
+  behavior:second_arm.train_samples=300 net.link_messages=node -- \
+  "eye=module:im1,phylogenetic arm=module:im2,module:im3,behavior:right_arm other=behavior:second_arm,behavior:gaze" \
+  "net=module:im1,module:im2,module:im3,phylogenetic,behavior:second_arm,behavior:gaze arm=behavior:right_arm"
+# ... and each node resumes from its own saved part: the arm node's state has no clusters for
+# second_arm, the other's none for right_arm (each places its part before it loads). Both the one
+# process and the nodes save after the replay above's training, then go on with the log once more.
+b2=(--net "$tmp/exp2_behaviors.ini" --set net.seed=0 --set module:im1.train_samples=1100 --set module:im2.train_samples=300
+    --set module:im3.train_samples=300 --set behavior:right_arm.train_samples=300 --set behavior:second_arm.train_samples=300
+    --set net.link_messages=node)
+bplace=(--set module:im1.node=net --set module:im2.node=net --set module:im3.node=net --set phylogenetic.node=net
+        --set behavior:second_arm.node=net --set behavior:gaze.node=net --set behavior:right_arm.node=arm)
+for pass in train run; do
+  "$core" --robot "$ROBOT" "${b2[@]}" --state "$tmp/bs.one" --replay "$tmp/e2.lcmlog" \
+    --out "$tmp/bs.one.$pass.lcmlog" --quiet > "$tmp/bs.one.$pass.txt" 2>&1 || { echo "FAIL: one process, $pass:"; tail -3 "$tmp/bs.one.$pass.txt"; fail=1; }
+  pids=()
+  for node in net arm; do
+    timeout 120 "$core" --robot "$ROBOT" "${b2[@]}" "${bplace[@]}" --node $node --state "$tmp/bs.$node" --link-url "$url" \
+      --replay "$tmp/e2.lcmlog" --out "$tmp/bs.$node.$pass.lcmlog" > "$tmp/bs.$node.$pass.txt" 2>&1 &
+    pids+=($!)
+  done
+  wait "${pids[0]}" && wait "${pids[1]}" || { echo "FAIL: nodes, $pass:"; tail -n 3 "$tmp"/bs.*.$pass.txt; fail=1; }
+done
+"$report" commands "$tmp/bs.one.run.lcmlog" > "$tmp/bs.one.cmds"
+cat "$tmp/bs.net.run.lcmlog" > /dev/null
+{ "$report" commands "$tmp/bs.net.run.lcmlog"; "$report" commands "$tmp/bs.arm.run.lcmlog"; } > "$tmp/bs.nodes.cmds"
+if [ "$(wc -l < "$tmp/bs.one.cmds")" -gt 100 ] && cmp -s "$tmp/bs.one.cmds" "$tmp/bs.nodes.cmds" &&
+   grep -q "loaded" "$tmp/bs.arm.run.txt"; then
+  echo "ok: exp2-behaviors resumed: each node loads its own part; $(wc -l < "$tmp/bs.one.cmds") commands equal the one process's"
+else
+  echo "FAIL: exp2-behaviors resumed: $(wc -l < "$tmp/bs.one.cmds") commands against $(wc -l < "$tmp/bs.nodes.cmds")"
+  tail -n 2 "$tmp"/bs.*.run.txt; fail=1
+fi
+unset ROBOT
 exit $fail

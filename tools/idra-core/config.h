@@ -188,7 +188,7 @@ typedef struct cfg_placement {
   char nodes[CFG_MAX_NODES][CFG_NAME_MAX];  /* in order of first mention */
   int module_node[CFG_MAX_MODULES];         /* node index of each module */
   int phylogenetic_node;                    /* node index of the phylogenetic module */
-  int behavior_node;                        /* node index of the behaviors (all on one node) */
+  int behavior_node[CFG_MAX_BEHAVIORS];     /* node index of each behavior */
 } cfg_placement;
 
 /* A net file. */

@@ -2,6 +2,7 @@
  * idra-core's main.c so that idra-run can drive it too. */
 #define _POSIX_C_SOURCE 200809L
 #include "core_app.h"
+#include "placement.h"
 
 #include <errno.h>
 #include <signal.h>
@@ -140,15 +141,10 @@ static void publish_status(core_app *a, const engine_output *out, int64_t utime,
   }
   st.modules = mods;
   st.behavior_pick = -1;
-  if (out && out->n_motor > 0) { /* the first dynamic behavior's table */
+  if (out && out->n_motor > 0) { /* the first dynamic behavior's table (of those stepped here) */
     const idra_motor_command *c = out->motor[0];
-    const idra_behavior *tb = NULL;
-    for (uint32_t b = 0; b < e->ag.motor.params.n_behaviors; b++)
-      if (e->ag.motor.params.behaviors[b].kind == IDRA_MOTOR_DYNAMIC) {
-        tb = &e->ag.motor.slots[b].table;
-        break;
-      }
-    if (tb) st.behavior_states = (int32_t)tb->n_states_seen, st.behavior_movements = (int32_t)tb->n_movements;
+    const idra_behavior *tb = &e->ag.motor.slots[out->motor_behavior[0]].table; /* motor and net indices agree */
+    st.behavior_states = (int32_t)tb->n_states_seen, st.behavior_movements = (int32_t)tb->n_movements;
     st.behavior_pick = c->movement;
     st.behavior_pick_kind = (int8_t)(c->movement >= 0 ? c->pick : 0);
   }
@@ -220,7 +216,8 @@ void core_app_answer(core_app *a, core_pending *p, const engine_output *outp, co
   free(a->cached_cmd);
   a->cached_cmd = NULL;
   const cfg_robot *r = &a->cfg.robot;
-  if (out.n_motor > 0) {
+  const int commands = a->node.index < 0 || a->node.commands; /* one node sends what one process would */
+  if (commands && out.n_motor > 0) {
     /* One movement per step: the first dynamic behavior's (the simulator executes one command per step). */
     const idra_motor_command *c = out.motor[0];
     const cfg_robot_behavior *rb = &r->behaviors[a->cfg.net.behaviors[out.motor_behavior[0]].robot_behavior];
@@ -242,7 +239,7 @@ void core_app_answer(core_app *a, core_pending *p, const engine_output *outp, co
     idra_motor_command_t_encode(a->cached_cmd, 0, a->cached_len, &mc);
     a->cached_chan = a->chan_motor_cmd;
     publish(a, a->cached_chan, a->cached_cmd, a->cached_len, p->utime);
-  } else if (out.has_gaze) {
+  } else if (commands && out.has_gaze) {
     const cfg_robot_behavior *rb = &r->behaviors[a->cfg.net.behaviors[out.gaze_behavior].robot_behavior];
     idra_joint_command_t jc;
     memset(&jc, 0, sizeof jc);
@@ -488,6 +485,11 @@ int core_app_prepare(core_app *a) {
   /* how trained state.bin is: no save replaces it with less (--overwrite-state) */
   a->on_disk_known = saved && idra_agent_blob_rank(saved, saved_size, &a->on_disk) == IDRA_OK;
   if (engine_init(&a->eng, &a->cfg, why, sizeof why)) return fprintf(stderr, "idra-core: %s\n", why), 2;
+  /* a node's part first: its state holds motor clusters for its own behaviors only (core_node_prepare places
+   * it again once loaded, with the loaded training phases) */
+  const int node = a->opt.node ? placement_node(&a->cfg.net, a->opt.node) : -1;
+  if (node >= 0 && engine_place(&a->eng, node, why, sizeof why))
+    return fprintf(stderr, "idra-core: --node %s: %s\n", a->opt.node, why), 2;
   const char *loaded = a->state_path;
   if (saved && engine_load(&a->eng, saved, saved_size, why, sizeof why)) {
     fprintf(stderr, "idra-core: refusing %s: %s\n", a->state_path, why);
@@ -607,10 +609,10 @@ int core_app_finish(core_app *a, int interrupted) {
   if (!a->opt.quiet && a->eng.n_dynamic) {
     const idra_motor *m = &a->eng.ag.motor;
     for (uint32_t b = 0; b < m->params.n_behaviors; b++) {
-      if (m->params.behaviors[b].kind != IDRA_MOTOR_DYNAMIC) continue;
+      if (m->params.behaviors[b].kind != IDRA_MOTOR_DYNAMIC || !(m->local >> b & 1u)) continue; /* placed here */
       const idra_behavior *t = &m->slots[b].table;
-      fprintf(stderr, "idra-core: behavior %u: %u states seen, %u movements, picks best %u untried %u new %u, %u still movements\n",
-              b, t->n_states_seen, t->n_movements, t->picks[IDRA_PICK_BEST], t->picks[IDRA_PICK_UNTRIED], t->picks[IDRA_PICK_NEW],
+      fprintf(stderr, "idra-core: [behavior %s]: %u states seen, %u movements, picks best %u untried %u new %u, %u still movements\n",
+              a->cfg.net.behaviors[b].name, t->n_states_seen, t->n_movements, t->picks[IDRA_PICK_BEST], t->picks[IDRA_PICK_UNTRIED], t->picks[IDRA_PICK_NEW],
               m->slots[b].stills);
     }
   }

@@ -51,7 +51,7 @@ static void find_reads(core_app *a) {
   if (ag->behaviors_here) {
     n->reads[ag->net.output] = 1;
     for (uint32_t b = 0; b < ag->motor.params.n_behaviors; b++)
-      if (ag->motor.params.behaviors[b].kind == IDRA_MOTOR_DYNAMIC &&
+      if ((ag->motor.local >> b & 1u) && ag->motor.params.behaviors[b].kind == IDRA_MOTOR_DYNAMIC &&
           ag->motor.params.behaviors[b].state_source == IDRA_STATE_MODULE)
         n->reads[ag->motor.params.behaviors[b].state_module] = 1;
   }
@@ -77,6 +77,7 @@ int core_node_prepare(core_app *a) {
   if (n->index < 0) return fprintf(stderr, "idra-core: --node %s: not a node of the net\n", a->opt.node), 2;
   char why[256];
   if (engine_place(&a->eng, n->index, why, sizeof why)) return fprintf(stderr, "idra-core: --node %s: %s\n", a->opt.node, why), 2;
+  n->commands = placement_command_node(&a->cfg) == n->index;
   size_t values = 0, local = 0;
   for (int i = 0; i < net->n_modules; i++) {
     n->remote[i] = net->placement.module_node[i] != n->index;

@@ -101,6 +101,7 @@ typedef struct node_sub {
 
 typedef struct core_node {
   int index;                                  /* this node in the placement; -1: not placed (one process) */
+  int commands;                               /* 1: this node sends the robot's commands (placement_command_node) */
   cfg_link_mode mode;                         /* [net] link_mode */
   cfg_link_messages messages;                 /* [net] link_messages */
   lcm_t *lcm;                                 /* the links' transport (borrowed) */

@@ -233,6 +233,13 @@ int engine_sizes_get(const cfg_all *cfg, engine_sizes *sz, char *why, size_t n) 
   return 0;
 }
 
+/* A stream per gaze behavior (99 + k for the k-th: the first draws what the engine's one stream drew),
+ * so gazes on different nodes of a placed net draw as in one process. */
+static void seed_training_gazes(engine *e) {
+  for (uint32_t b = 0, k = 0; b < e->desc.motor.n_behaviors; b++)
+    if (e->desc.motor.behaviors[b].kind == IDRA_MOTOR_GAZE) idra_rng_seed(&e->train_rng[b], e->cfg->net.seed, 99 + k++);
+}
+
 int engine_init(engine *e, const cfg_all *cfg, char *why, size_t n) {
   memset(e, 0, sizeof *e);
   e->cfg = cfg;
@@ -256,7 +263,7 @@ int engine_init(engine *e, const cfg_all *cfg, char *why, size_t n) {
     if (err.kind != IDRA_NET_ERR_NONE) return net_error(cfg, &err, rc, why, n);
     return fail(why, n, "the agent is refused by the core: %s", idra_strerror(rc));
   }
-  idra_rng_seed(&e->train_rng, net->seed, 99);
+  seed_training_gazes(e);
   return 0;
 }
 
@@ -287,8 +294,8 @@ int engine_set_random(engine *e, char *why, size_t n) {
  * random gazes (DESIGN §6), not along the walk. */
 static void training_gaze(engine *e, uint32_t b, idra_s *yaw, idra_s *pitch) {
   const idra_gaze_params *gp = &e->desc.motor.behaviors[b].gaze;
-  *yaw = idra_rng_uniform(&e->train_rng, gp->yaw_min, gp->yaw_max);
-  *pitch = idra_rng_uniform(&e->train_rng, gp->pitch_min, gp->pitch_max);
+  *yaw = idra_rng_uniform(&e->train_rng[b], gp->yaw_min, gp->yaw_max);
+  *pitch = idra_rng_uniform(&e->train_rng[b], gp->pitch_min, gp->pitch_max);
 }
 
 int engine_sense(engine *e, const idra_image *img, const double *joints, char *why, size_t n) {
@@ -339,6 +346,7 @@ int engine_act(engine *e, engine_output *out, char *why, size_t n) {
   }
   for (uint32_t b = 0; b < e->out.n_behaviors; b++) {
     const idra_motor_command *c = &e->out.commands[b];
+    if (!c->here) continue; /* placed on another node */
     if (c->kind == IDRA_MOTOR_GAZE) {
       idra_s yaw = c->targets[0], pitch = c->targets[1];
       if (e->train_net) training_gaze(e, b, &yaw, &pitch);
@@ -364,13 +372,17 @@ int engine_step(engine *e, const idra_image *img, const double *joints, engine_o
 int engine_place(engine *e, int node, char *why, size_t n) {
   const cfg_placement *p = &e->cfg->net.placement;
   if (node < 0 || node >= p->n_nodes) return fail(why, n, "no node %d in the placement", node);
-  idra_agent_placement pl = {0, p->phylogenetic_node == node, p->behavior_node == node};
+  idra_agent_placement pl = {0, p->phylogenetic_node == node, 0};
   for (int i = 0; i < e->cfg->net.n_modules; i++)
     if (p->module_node[i] == node) pl.modules |= 1u << i;
+  e->n_dynamic = 0; /* a node without dynamic behaviors has none to train (engine_mode_get) */
+  for (uint32_t b = 0; b < e->ag.motor.params.n_behaviors; b++)
+    if (p->behavior_node[e->net_behavior[b]] == node) {
+      pl.behaviors |= 1u << b;
+      e->n_dynamic += e->ag.motor.params.behaviors[b].kind == IDRA_MOTOR_DYNAMIC;
+    }
   int rc = idra_agent_place(&e->ag, &pl);
   if (rc != IDRA_OK) return fail(why, n, "placement refused by the core: %s", idra_strerror(rc));
-  /* a node without the behaviors has no dynamic behavior to train (engine_mode_get) */
-  if (!pl.behaviors) e->n_dynamic = 0;
   return 0;
 }
 
@@ -451,7 +463,7 @@ int engine_load(engine *e, const void *data, size_t size, char *why, size_t n) {
   if (rc != IDRA_OK) return fail(why, n, "the agent refuses its state: %s", idra_strerror(rc));
   /* A net training cut short resumes with the training gazes an unbroken
    * one would have drawn: every step so far drew one per gaze behavior. */
-  idra_rng_seed(&e->train_rng, e->cfg->net.seed, 99);
+  seed_training_gazes(e);
   if (e->ag.mode == IDRA_AGENT_TRAIN_NET)
     for (uint64_t step = 0; step < e->ag.steps; step++)
       for (uint32_t k = 0; k < e->ag.motor.params.n_behaviors; k++)

@@ -74,7 +74,7 @@ typedef struct engine {
   int n_dynamic;                             /* dynamic behaviors */
   int net_behavior[IDRA_MOTOR_MAX_BEHAVIORS]; /* net behavior index of each motor behavior */
   int random_baseline;                       /* 1: movements stay random (engine_set_random) */
-  idra_rng train_rng;                        /* uniform gazes while the net trains */
+  idra_rng train_rng[IDRA_MOTOR_MAX_BEHAVIORS]; /* each gaze behavior's uniform gazes while the net trains */
   idra_motor_output out;                     /* the last step's commands */
   /* the step between engine_sense and engine_act */
   idra_s q[IDRA_JOINTS_MAX];                 /* its joint angles */

@@ -53,7 +53,7 @@ static int place(cfg_net *net, ini_doc *doc, const char *kind, const char *name,
 void placement_resolve(cfg_net *net, ini_doc *doc, ini_errors *errs) {
   cfg_placement *p = &net->placement;
   memset(p, 0, sizeof *p);
-  p->phylogenetic_node = p->behavior_node = -1;
+  p->phylogenetic_node = -1;
   int any = net->phylogenetic_node[0] != 0;
   for (int i = 0; i < net->n_modules; i++) any |= net->modules[i].node[0] != 0;
   for (int b = 0; b < net->n_behaviors; b++) any |= net->behaviors[b].node[0] != 0;
@@ -67,20 +67,21 @@ void placement_resolve(cfg_net *net, ini_doc *doc, ini_errors *errs) {
     p->module_node[i] = place(net, doc, "module", net->modules[i].name, net->modules[i].node, errs);
   if (ini_doc_find(doc, "phylogenetic", ""))
     p->phylogenetic_node = place(net, doc, "phylogenetic", "", net->phylogenetic_node, errs);
+  for (int b = 0; b < net->n_behaviors; b++)
+    p->behavior_node[b] = place(net, doc, "behavior", net->behaviors[b].name, net->behaviors[b].node, errs);
+  /* No [phylogenetic] section: no instinct, a zero signal; its node is the first behavior's (or the first). */
+  if (p->phylogenetic_node < 0) p->phylogenetic_node = net->n_behaviors > 0 && p->behavior_node[0] >= 0 ? p->behavior_node[0] : 0;
+}
+
+int placement_command_node(const cfg_all *cfg) {
+  const cfg_net *net = &cfg->net;
+  int gaze = -1;
   for (int b = 0; b < net->n_behaviors; b++) {
-    int k = place(net, doc, "behavior", net->behaviors[b].name, net->behaviors[b].node, errs);
-    if (k < 0) continue;
-    if (p->behavior_node >= 0 && k != p->behavior_node) {
-      const ini_entry *e = ini_doc_entry(doc, "behavior", net->behaviors[b].name, "node");
-      ini_errorf(errs, e ? e->file : net->file, e ? e->line : 0, ini_doc_find(doc, "behavior", net->behaviors[b].name),
-                 "node", "every behavior runs on one node (they share one generator): node %s, not %s",
-                 p->nodes[p->behavior_node], net->behaviors[b].node);
-      continue;
-    }
-    p->behavior_node = k;
+    if (cfg->robot.behaviors[net->behaviors[b].robot_behavior].kind != PARAM_BEHAVIOR_GAZE)
+      return net->placement.behavior_node[b];
+    gaze = net->placement.behavior_node[b];
   }
-  /* No [phylogenetic] section: no instinct, a zero signal; its node is the behaviors' (or the first). */
-  if (p->phylogenetic_node < 0) p->phylogenetic_node = p->behavior_node >= 0 ? p->behavior_node : 0;
+  return gaze;
 }
 
 /* Bytes a link message of module i carries per step beyond its header: its
@@ -105,7 +106,8 @@ void placement_report(const cfg_all *cfg, FILE *out) {
       if (p->module_node[i] == k) fprintf(out, " [module %s]", net->modules[i].name);
     if (p->phylogenetic_node == k) fprintf(out, " [phylogenetic]");
     for (int b = 0; b < net->n_behaviors; b++)
-      if (p->behavior_node == k) fprintf(out, " [behavior %s]", net->behaviors[b].name);
+      if (p->behavior_node[b] == k) fprintf(out, " [behavior %s]", net->behaviors[b].name);
+    if (placement_command_node(cfg) == k) fprintf(out, " (sends the commands)");
     /* what it receives: every other node's modules and the phylogenetic signal (see core_node.h) */
     size_t in = 0;
     int links = 0;

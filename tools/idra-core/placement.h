@@ -8,8 +8,10 @@
  * Rules (placement_resolve, every break reported as file:line: [section]
  * node: what is wrong): once one part is placed every part is (each module,
  * the phylogenetic module when the net has a [phylogenetic] section, every
- * behavior); all behaviors are on one node (they share the Motor System's
- * generator); node names are non-empty words. A key given twice in one
+ * behavior); node names are non-empty words. Behaviors may run on different
+ * nodes (each dynamic behavior has its own generator); the robot's command
+ * of a step comes from one node (placement_command_node), as one process
+ * sends one. A key given twice in one
  * section is the INI reader's duplicate error, so nothing is placed twice.
  * Every link then has a producer on some node, and sizes agree because the
  * whole net is still checked as one (the library's idra_net_validate). */
@@ -28,6 +30,11 @@ void placement_resolve(struct cfg_net *net, ini_doc *doc, ini_errors *errs);
 
 /* Index of node name in the placement, or -1. */
 int placement_node(const struct cfg_net *net, const char *name);
+
+/* The node that sends the step's command: the one process's choice
+ * (core_app_answer) is the first dynamic behavior's movement, else the
+ * gaze's target (the last gaze behavior's), so the node of that behavior. */
+int placement_command_node(const struct cfg_all *cfg);
 
 /* "a, b, c": the node names, for messages. */
 void placement_node_list(const struct cfg_net *net, char *buf, size_t n);

@@ -219,8 +219,8 @@ int report_net_dot(const cfg_all *cfg, FILE *out) {
     if (placed) fprintf(out, "  subgraph \"cluster_node_%s\" {\n    label=\"node %s\";\n", pl->nodes[c], pl->nodes[c]);
     else fprintf(out, "  subgraph cluster_layer%d {\n    label=\"layer %d\";\n", c + 1, c + 1);
     if (placed && pl->phylogenetic_node == c) fprintf(out, "    phylo;\n");
-    for (int b = 0; placed && pl->behavior_node == c && b < net->n_behaviors; b++)
-      fprintf(out, "    \"b_%s\";\n", net->behaviors[b].name);
+    for (int b = 0; placed && b < net->n_behaviors; b++)
+      if (pl->behavior_node[b] == c) fprintf(out, "    \"b_%s\";\n", net->behaviors[b].name);
     for (int m = 0; m < net->n_modules; m++)
       if (placed ? pl->module_node[m] == c : net->modules[m].layer == c + 1) {
         if (placed)

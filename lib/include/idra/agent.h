@@ -51,9 +51,9 @@
  *                           remote modules' outputs in before their readers
  *     idra_agent_act        the behaviors placed here, then the training due
  * and idra_agent_step is that sequence with everything placed here: a
- * single process and a set of nodes compute the same bits. In this version
- * the behaviors are placed all together (they share the Motor System's
- * generator). */
+ * single process and a set of nodes compute the same bits. Behaviors may
+ * run on different nodes: each dynamic behavior draws from its own
+ * generator (idra/motor.h). */
 #ifndef IDRA_AGENT_H
 #define IDRA_AGENT_H
 
@@ -149,14 +149,14 @@ typedef struct idra_agent {
   void *probe_ctx;                       /* the probe's first argument */
   uint32_t sense_filters;                /* filter kinds idra_agent_sense computes (init: filters) */
   uint8_t phylogenetic_here;             /* 1: idra_agent_sense computes the phylogenetic signal (init: 1) */
-  uint8_t behaviors_here;                /* 1: idra_agent_act runs the behaviors (init: 1) */
+  uint8_t behaviors_here;                /* 1: idra_agent_act runs behaviors (init: 1; which: motor.local) */
 } idra_agent;
 
 /* What of an agent runs on one node (idra_agent_place). */
 typedef struct idra_agent_placement {
   uint32_t modules;     /* bit i: net module i steps here */
   uint8_t phylogenetic; /* 1: the phylogenetic signal is computed here */
-  uint8_t behaviors;    /* 1: every behavior runs here, 0: none does */
+  uint32_t behaviors;   /* bit b: motor behavior b runs here (each draws from its own generator) */
 } idra_agent_placement;
 
 /* Arena bytes idra_agent_init takes for desc with the given net storage

@@ -21,7 +21,7 @@
  *            stores its state vectors (train_samples of them, thesis 2,000)
  *            and keeps moving randomly (there are no motor states yet);
  *            idra_motor_fit() then builds the motor clusters by batch
- *            k-means (idra/kmeans.h, k-means++ from the motor's generator,
+ *            k-means (idra/kmeans.h, k-means++ from the behavior's generator,
  *            thesis 100 clusters) and switches to RUN.
  *   RUN      chapter 3: motor state -> State-Action table -> movement.
  * The gaze walk runs the same in every mode (it learns nothing).
@@ -32,6 +32,11 @@
  *     option here (IA state, another module's output, the behavior's joint
  *     vector), each dynamic behavior owns its clusters; with one behavior,
  *     or several reading the IA state, that is the thesis's arrangement;
+ *   - every dynamic behavior draws from a generator of its own (its
+ *     random movements, table choices and k-means++ seeds): the thesis's
+ *     one generator would tie behaviors that run on different nodes of a
+ *     placed net (idra_motor_set_local) to each other's draws. The first
+ *     dynamic behavior's stream is the one the motor had when it had one;
  *   - motor clusters are fixed after the batch run (the thesis computes them
  *     once too); the nearest cluster is the exact nearest centroid;
  *   - the reward of a behavior is the network's relevant signal (thesis) or
@@ -156,12 +161,13 @@ typedef struct idra_motor_slot {
   idra_s q_command[IDRA_BEHAVIOR_MAX_ACTUATORS]; /* actuator readings when the last RUN movement was chosen, rad */
   uint8_t q_valid;        /* q_command holds the readings of a RUN movement still to be credited */
   uint32_t stills;        /* RUN movements credited 0 because the arm did not move */
+  idra_rng rng;           /* DYNAMIC: its movements, choices and k-means++ draws */
 } idra_motor_slot;
 
 typedef struct idra_motor {
   idra_motor_params params;  /* as given, with each policy's sizes filled in */
   idra_motor_mode mode;
-  idra_rng rng;              /* movements and k-means++ draws */
+  uint32_t local;            /* bit i: behavior i steps here (idra_motor_set_local; init: every one) */
   idra_primitives bank;      /* primitive table (arena) */
   idra_motor_slot slots[IDRA_MOTOR_MAX_BEHAVIORS];
   uint64_t steps;            /* idra_motor_step calls since init */
@@ -192,6 +198,7 @@ typedef struct idra_motor_command {
   int32_t motor_state;        /* DYNAMIC in RUN: the motor state, else -1 */
   int32_t movement;           /* DYNAMIC in RUN: table column, else -1 (random movement) */
   idra_pick_kind pick;        /* DYNAMIC in RUN: why the column was chosen */
+  uint8_t here;               /* 1: stepped; 0: the behavior runs elsewhere (idra_motor_set_local), no command */
 } idra_motor_command;
 
 typedef struct idra_motor_output {
@@ -227,22 +234,34 @@ int idra_motor_init(idra_motor *m, const idra_motor_params *params, idra_arena *
  * Every table forgets its previous choice (no credit across a mode change). */
 int idra_motor_set_mode(idra_motor *m, idra_motor_mode mode) IDRA_MUST_CHECK;
 
+/* The behaviors this motor steps (bit i: behavior i), for a node of a
+ * placed net that runs some of them: the others are left as they are, and
+ * training waits for the dynamic behaviors here only. IDRA_EINVAL for a bit
+ * beyond n_behaviors, IDRA_ESTATE for a running motor and a dynamic
+ * behavior without clusters (it ran on another node). Set it before
+ * idra_motor_load of a part's state: a running part holds clusters only
+ * for its own dynamic behaviors. */
+int idra_motor_set_local(idra_motor *m, uint32_t behaviors) IDRA_MUST_CHECK;
+
+/* 1 when a dynamic behavior steps here. */
+int idra_motor_dynamic_here(const idra_motor *m);
+
 /* One step (Appendix A.3 getMovement): commands for every behavior into
  * *out. IDRA_EINVAL for NULL pointers or a missing state vector of a
  * dynamic behavior (in COLLECT and RUN). */
 int idra_motor_step(idra_motor *m, const idra_motor_input *in, idra_motor_output *out) IDRA_MUST_CHECK;
 
 /* Training progress: vectors collected and required, over the dynamic
- * behaviors (the smallest behavior's count; required = train_samples). */
+ * behaviors here (the smallest behavior's count; required = train_samples). */
 void idra_motor_progress(const idra_motor *m, uint32_t *collected, uint32_t *required);
 
-/* 1 when every dynamic behavior has collected train_samples vectors. */
+/* 1 when every dynamic behavior here has collected train_samples vectors. */
 int idra_motor_collect_done(const idra_motor *m);
 
 /* Workspace bytes idra_motor_fit needs. */
 size_t idra_motor_fit_bytes(const idra_motor_params *params);
 
-/* Batch k-means of every dynamic behavior's collected vectors into its
+/* Batch k-means of every dynamic behavior's (here) collected vectors into its
  * n_clusters motor clusters (fewer if fewer vectors were collected), then
  * mode RUN. IDRA_ESTATE with nothing collected, IDRA_ENOMEM for a short
  * workspace (motor unchanged). A batch run that stopped at kmeans_max_iter
