@@ -229,18 +229,20 @@ replay exp2-behaviors "$tmp/e2.lcmlog" "$tmp/exp2_behaviors.ini" net.seed=0 modu
   "net=module:im1,module:im2,module:im3,phylogenetic,behavior:second_arm,behavior:gaze arm=behavior:right_arm"
 # ... and each node resumes from its own saved part: the arm node's state has no clusters for
 # second_arm, the other's none for right_arm (each places its part before it loads). Both the one
-# process and the nodes save after the replay above's training, then go on with the log once more.
+# process and the nodes save after the replay above's training, then run the log once more (--mode
+# run: a node whose part has no module knows the net trained from its saved part).
 b2=(--net "$tmp/exp2_behaviors.ini" --set net.seed=0 --set module:im1.train_samples=1100 --set module:im2.train_samples=300
     --set module:im3.train_samples=300 --set behavior:right_arm.train_samples=300 --set behavior:second_arm.train_samples=300
     --set net.link_messages=node)
 bplace=(--set module:im1.node=net --set module:im2.node=net --set module:im3.node=net --set phylogenetic.node=net
         --set behavior:second_arm.node=net --set behavior:gaze.node=net --set behavior:right_arm.node=arm)
 for pass in train run; do
-  "$core" --robot "$ROBOT" "${b2[@]}" --state "$tmp/bs.one" --replay "$tmp/e2.lcmlog" \
+  mode=(); [ $pass = run ] && mode=(--mode run)
+  "$core" --robot "$ROBOT" "${b2[@]}" "${mode[@]}" --state "$tmp/bs.one" --replay "$tmp/e2.lcmlog" \
     --out "$tmp/bs.one.$pass.lcmlog" --quiet > "$tmp/bs.one.$pass.txt" 2>&1 || { echo "FAIL: one process, $pass:"; tail -3 "$tmp/bs.one.$pass.txt"; fail=1; }
   pids=()
   for node in net arm; do
-    timeout 120 "$core" --robot "$ROBOT" "${b2[@]}" "${bplace[@]}" --node $node --state "$tmp/bs.$node" --link-url "$url" \
+    timeout 120 "$core" --robot "$ROBOT" "${b2[@]}" "${bplace[@]}" "${mode[@]}" --node $node --state "$tmp/bs.$node" --link-url "$url" \
       --replay "$tmp/e2.lcmlog" --out "$tmp/bs.$node.$pass.lcmlog" > "$tmp/bs.$node.$pass.txt" 2>&1 &
     pids+=($!)
   done

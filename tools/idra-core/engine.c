@@ -386,7 +386,9 @@ int engine_place(engine *e, int node, char *why, size_t n) {
   return 0;
 }
 
-int engine_net_trained(const engine *e) { return idra_net_trained(&e->ag.net); }
+/* The agent's mode, not idra_net_trained: a node's saved part says whether the net was trained when it
+ * saved, while its remote modules' phases come with their first links. */
+int engine_net_trained(const engine *e) { return e->ag.mode != IDRA_AGENT_TRAIN_NET; }
 
 uint64_t engine_steps(const engine *e) { return e->ag.steps; }
 

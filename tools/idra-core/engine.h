@@ -127,7 +127,8 @@ int engine_act(engine *e, engine_output *out, char *why, size_t why_size);
  * net.placement). 0, or -1 with a reason. */
 int engine_place(engine *e, int node, char *why, size_t why_size);
 
-/* 1 when every module of the net is trained. */
+/* 1 when every module of the net is trained (as the agent knew it when it
+ * last stepped: a node learns its remote modules' phases from their links). */
 int engine_net_trained(const engine *e);
 
 /* Training progress in [0, 1] within the current training mode (1 in RUN). */
