@@ -5,6 +5,8 @@
 # recorded experiment-1 log (scripts/experiment.sh exp1, seed 0, 3,000 steps),
 # then the same log is replayed in run mode, from copies of that state, by:
 #   single   one idra-core (no links)
+#   pair     two single processes at once, sharing nothing: what this machine's cores give two
+#            processes on this net (the 2-node rows' ceiling; times halved, as it does twice the work)
 #   1 node   every part on one node (the node machinery, no peer)
 #   2 nodes  7 layer-1 modules + the phylogenetic module | 5 + l2a, l2b, l2c, l3, gaze
 #   4 nodes  3 layer-1 modules each, l2a..l2c on the first three, l3 + gaze + phylogenetic on the last
@@ -96,6 +98,37 @@ print(json.dumps({"run": "single", "link_messages": "-", "nodes": 1, "wall_s": w
                   "per_node": [{"node": "-", "cpu_ms_per_step": (t["user"] + t["sys"]) * 1000 / steps}]}))
 EOF
 }
+# pair: the machine's ceiling for two processes, two single processes at once that share nothing
+# (each the whole net on its own copy of the state): their work is two runs, so the row's times are
+# halved; the speed-up of 2 nodes can at best reach this one's
+pair() {
+  local t0 pids=()
+  for k in a b; do rm -rf "$tmp/st.pair.$k"; cp -r "$tmp/trained" "$tmp/st.pair.$k"; done
+  t0=$(now)
+  for k in a b; do
+    /usr/bin/time -f '{"user": %U, "sys": %S}' -o "$tmp/pair.$k.time" "$core" --robot "$robot" --net "$net" --mode run \
+      --state "$tmp/st.pair.$k" --replay "$log" --out "$tmp/pair.$k.lcmlog" --stats "$tmp/pair.$k.stats" --quiet \
+      > "$tmp/pair.$k.txt" 2>&1 &
+    pids+=($!)
+  done
+  for pid in "${pids[@]}"; do wait "$pid"; done
+  local wall; wall=$(echo "$(now) - $t0" | bc)
+  for k in a b; do
+    "$report" commands "$tmp/pair.$k.lcmlog" | cmp -s - "$tmp/single.cmds" ||
+      { echo "dist_bench: pair: the commands differ from the single process" >&2; exit 1; }
+  done
+  python3 - "$tmp" "$wall" "$steps" >> "$tmp/rows.json" <<'EOF'
+import json, sys
+tmp, wall, steps = sys.argv[1], float(sys.argv[2]), int(sys.argv[3])
+per, stepping = [], 0
+for k in "ab":
+    t = json.load(open(f"{tmp}/pair.{k}.time"))
+    stepping = max(stepping, json.load(open(f"{tmp}/pair.{k}.stats"))["stepping_s"])
+    per.append({"node": k, "cpu_ms_per_step": (t["user"] + t["sys"]) * 1000 / steps})
+print(json.dumps({"run": "pair", "link_messages": "-", "nodes": 2, "wall_s": wall / 2, "stepping_s": stepping / 2,
+                  "per_node": per}))
+EOF
+}
 # run NAME WIRE: the placement in array NAME; WIRE module or node ([net] link_messages), node/B: node
 # messages of up to B steps ([net] link_batch = B)
 run() {
@@ -105,9 +138,9 @@ run() {
   local place nodes=() pids=() tag=$name.${messages//\//_}
   mapfile -t place < <(place_args "${groups[@]}")
   for g in "${groups[@]}"; do nodes+=("${g%%=*}"); done
-  local t0; t0=$(now)
+  for node in "${nodes[@]}"; do rm -rf "$tmp/st.$tag.$node"; cp -r "$tmp/trained" "$tmp/st.$tag.$node"; done
+  local t0; t0=$(now) # the copies of the state are not the run's (the single process's are not either)
   for node in "${nodes[@]}"; do
-    rm -rf "$tmp/st.$tag.$node"; cp -r "$tmp/trained" "$tmp/st.$tag.$node"
     /usr/bin/time -f '{"user": %U, "sys": %S}' -o "$tmp/$tag.$node.time" "$core" --robot "$robot" --net "$net" \
       "${place[@]}" "${wire[@]}" --node "$node" --mode run --state "$tmp/st.$tag.$node" \
       --link-url "$url" --replay "$log" --out "$tmp/$tag.$node.lcmlog" --stats "$tmp/$tag.$node.stats" --quiet \
@@ -140,6 +173,7 @@ EOF
 # interleaved repetitions: the machine's drift touches every configuration alike
 for rep in $(seq 1 "$repeat"); do
   single
+  pair
   for messages in module node node/$batch; do
     for name in one two four; do run "$name" "$messages"; done
   done
@@ -170,7 +204,8 @@ for r in runs:
     r["speedup"] = single["wall_s"] / r["wall_s"]
     r["speedup_stepping"] = single["stepping_s"] / r["stepping_s"]
 json.dump({"net": net, "steps": steps, "repeat": repeat, "runs": runs, "machine": machine}, open(out, "w"), indent=1)
-names = {"single": "single process", "one": "1 node", "two": "2 nodes", "four": "4 nodes"}
+names = {"single": "single process", "pair": "2 single processes at once (ceiling)", "one": "1 node", "two": "2 nodes",
+         "four": "4 nodes"}
 print("| run | link messages | nodes | wall s | steps/s (wall) | speed-up (wall) | steps/s (stepping) | speed-up (stepping) "
       "| CPU ms/step per node | link msgs/step per node (sent) | link bytes/step per node (sent / received) |")
 print("|---|---|---|---|---|---|---|---|---|---|---|")
@@ -182,6 +217,6 @@ for r in runs:
         r["steps_per_s_stepping"], r["speedup_stepping"], "; ".join("%.3f" % x["cpu_ms_per_step"] for x in p),
         links(lambda x: "%.1f" % x["links_sent_per_step"]),
         links(lambda x: "%.0f / %.0f" % (x["link_bytes_sent_per_step"], x["link_bytes_received_per_step"]))))
-print("(medians of %d interleaved repetitions; %d steps; every run's commands equal the single process's; %s; results in %s)"
-      % (repeat, steps, machine, out))
+print("(medians of %d interleaved repetitions; %d steps; every run's commands equal the single process's; the ceiling row "
+      "is two whole runs at once, its times halved; %s; results in %s)" % (repeat, steps, machine, out))
 EOF

@@ -286,6 +286,12 @@ static void say(core_app *a, int8_t state, int64_t seq) {
   say_waiting(a, state, seq, "");
 }
 
+int core_node_started(core_app *a) {
+  core_node *n = &a->node;
+  n->started |= others_heard(a) == a->cfg.net.placement.n_nodes - 1;
+  return n->started;
+}
+
 int core_node_announce(core_app *a) {
   core_node *n = &a->node;
   const int others = a->cfg.net.placement.n_nodes - 1;
@@ -648,6 +654,8 @@ static void on_done(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
   if (!strcmp(m.node, a->cfg.net.placement.nodes[k])) {
     heard_from(n, k);
     n->heard_all[k] |= m.nodes_heard >= a->cfg.net.placement.n_nodes - 1;
+    /* a peer still in the start handshake hears this node at once, not at its next announcement */
+    if (m.state == IDRA_NODE_STEP_T_STATE_READY && !n->heard_all[k]) say(a, IDRA_NODE_STEP_T_STATE_READY, -1);
     if (m.state == IDRA_NODE_STEP_T_STATE_STEPPED) stepped_at(n, k, m.seq, m.session);
     if (m.state == IDRA_NODE_STEP_T_STATE_ENDED)
       n->ended[k] = 1, n->ended_seq[k] = m.seq, n->ended_session[k] = m.session;

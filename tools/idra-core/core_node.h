@@ -187,6 +187,8 @@ int core_node_others_done(const struct core_app *a);
  * said it heard all, then every link_timeout_ms / 4 (it is alive): 1 when
  * this node has heard every other node. */
 int core_node_announce(struct core_app *a);
+/* 1 when this node has heard every other node (core_node_announce's answer, without saying anything). */
+int core_node_started(struct core_app *a);
 /* Reports, counts and says (WAITING) a step that has waited link_timeout_ms
  * for a link message, and another node silent that long, once a period. */
 void core_node_poll(struct core_app *a);

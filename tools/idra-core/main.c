@@ -180,6 +180,7 @@ static int run_node(core_app *a, log_reader *sensors) {
       started |= core_node_announce(a); /* the start handshake: every node subscribed before a link goes out */
       said = now;
     }
+    if (!started) started = core_node_started(a); /* the last peer's READY came in: no wait for the next round */
     if (started && log_left && !core_node_busy(a) && core_node_others_done(a)) {
       log_event ev;
       if (!log_reader_next(sensors, &ev)) {
