@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # Scale benchmark of a net placed on nodes (issue 16): config/nets/bench_wide.ini
-# (12 layer-1 modules of 1,024 values -> 32 components, 128 categories; 3
-# layer-2 modules; one layer-3 module) is trained once in one process on a
-# recorded experiment-1 log (scripts/experiment.sh exp1, seed 0, 3,000 steps),
-# then the same log is replayed in run mode, from copies of that state, by:
+# (the issue's example: 16 layer-1 modules of 1,024 values -> 32 components, 128
+# categories; 4 layer-2 modules; one layer-3 module) is trained once in one
+# process on a recorded experiment-1 log (scripts/experiment.sh exp1, seed 0,
+# 3,000 steps), then the same log is replayed in run mode, from copies of that
+# state, by:
 #   single   one idra-core (no links)
 #   pair     two single processes at once, sharing nothing: what this machine's cores give two
 #            processes on this net (the 2-node rows' ceiling; times halved, as it does twice the work)
 #   1 node   every part on one node (the node machinery, no peer)
-#   2 nodes  7 layer-1 modules + the phylogenetic module | 5 + l2a, l2b, l2c, l3, gaze
-#   4 nodes  3 layer-1 modules each, l2a..l2c on the first three, l3 + gaze + phylogenetic on the last
+#   2 nodes  9 layer-1 modules + l2a + the phylogenetic module | 7 + l2b, l2c, l2d, l3, gaze
+#   4 nodes  4 layer-1 modules and the layer-2 module they feed each, l3 + gaze + phylogenetic on the last
 # each node a separate process, links over udpm in this script's own network
 # namespace, once with a message per module and step ([net] link_messages =
 # module), once with one per node and step (= node) and once with one per node
@@ -54,7 +55,7 @@ steps=$("$report" count "$log" IDRA_CAMERA | awk '{print $1}')
 "$core" --robot "$robot" --net "$net" --replay "$log" --out "$tmp/train.lcmlog" --state "$tmp/trained" --mode train-net \
   --quiet > "$tmp/train.txt" 2>&1 || { cat "$tmp/train.txt"; exit 1; }
 
-l1=(l1a l1b l1c l1d l1e l1f l1g l1h l1i l1j l1k l1l)
+l1=(l1a l1b l1c l1d l1e l1f l1g l1h l1i l1j l1k l1l l1m l1n l1o l1p)
 # placement NAME GROUP...: a GROUP is node=part,part (parts: module names, phylogenetic, gaze)
 place_args() {
   for group in "$@"; do
@@ -71,12 +72,13 @@ place_args() {
 }
 join() { local IFS=,; echo "$*"; }
 # the node with the upper layers and the gaze takes fewer layer-1 modules: the parts then cost about the
-# same (multiply-adds of the projections and the category distances: 7 x 36 K against 5 x 36 K + 3 x 20 K
-# + 16 K), and links go one way, n0 to n1, so that n0 runs ahead and the two pipeline
-two=("n0=$(join "${l1[@]:0:7}"),phylogenetic" "n1=$(join "${l1[@]:7:5}"),l2a,l2b,l2c,l3,gaze")
-four=("n0=$(join "${l1[@]:0:3}"),l2a" "n1=$(join "${l1[@]:3:3}"),l2b" "n2=$(join "${l1[@]:6:3}"),l2c"
-      "n3=$(join "${l1[@]:9:3}"),l3,gaze,phylogenetic")
-one=("n0=$(join "${l1[@]}"),l2a,l2b,l2c,l3,gaze,phylogenetic")
+# same (multiply-adds of the projections and the category distances: 9 x 37 K + 20 K against 7 x 37 K
+# + 4 x 20 K), and links go one way, n0 to n1 (l2a reads l1a-l1d, all on n0), so that n0 runs ahead
+# and the two pipeline
+two=("n0=$(join "${l1[@]:0:9}"),l2a,phylogenetic" "n1=$(join "${l1[@]:9:7}"),l2b,l2c,l2d,l3,gaze")
+four=("n0=$(join "${l1[@]:0:4}"),l2a" "n1=$(join "${l1[@]:4:4}"),l2b" "n2=$(join "${l1[@]:8:4}"),l2c"
+      "n3=$(join "${l1[@]:12:4}"),l2d,l3,gaze,phylogenetic")
+one=("n0=$(join "${l1[@]}"),l2a,l2b,l2c,l2d,l3,gaze,phylogenetic")
 
 now() { date +%s.%N; }
 : > "$tmp/rows.json"

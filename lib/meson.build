@@ -61,8 +61,15 @@ idra_dep = {}
 idra_lib = {}
 # major, minor, patch of the project version (idra/config.h's IDRA_VERSION_*)
 idra_version = meson.project_version().split('.')
+# The network's module bound sizes the agent's structs: a bare-metal build keeps 16 (an idra_agent of
+# 16 modules is 27 KB of a 128 KB STM32F405's RAM); a host build takes 32 (the scale bench's net has 21)
+net_max_modules = get_option('net_max_modules')
+if net_max_modules == 0
+  net_max_modules = host_machine.system() == 'none' ? 16 : 32
+endif
 foreach variant : ['fixed', 'float']
   variant_conf = configuration_data()
+  variant_conf.set('IDRA_NET_MAX_MODULES', net_max_modules)
   variant_conf.set10('IDRA_SCALAR_FIXED', variant == 'fixed')
   variant_conf.set_quoted('IDRA_SCALAR_NAME', variant)
   variant_conf.set('IDRA_VERSION_MAJOR', idra_version[0])

@@ -159,7 +159,7 @@ static int encode_node_links(void *buf, int size, const void *msg) {
 /* The channel of a kept message: source chan's LINK_, or (-1) this node's LINKS_. */
 static const char *sent_channel(const core_node *n, int chan) { return chan >= 0 ? n->chan[chan] : n->links_chan[n->index]; }
 
-static void send_kept(core_app *a, int size, encode_fn encode, const void *msg, uint32_t sources, int chan) {
+static void send_kept(core_app *a, int size, encode_fn encode, const void *msg, uint64_t sources, int chan) {
   core_node *n = &a->node;
   if (n->n_sent >= NODE_SOURCES) return; /* not reached: at most a message per source and a step's last */
   node_sent *k = &n->sent[window_index(n->seq)][n->n_sent++];
@@ -172,7 +172,7 @@ static void send_kept(core_app *a, int size, encode_fn encode, const void *msg, 
   if (encode(k->buf, size, msg) != size) return;
   k->len = size, k->seq = n->seq, k->session = n->session, k->sources = sources, k->chan = chan;
   k->first_seq = chan < 0 && n->n_out ? n->out_first : n->seq;
-  if ((sources & ~(1u << NODE_PHYLO)) && k->first_seq <= n->drop_seq && n->drop_seq <= n->seq) {
+  if ((sources & ~source_bit(NODE_PHYLO)) && k->first_seq <= n->drop_seq && n->drop_seq <= n->seq) {
     /* fault injection for the tests: the message that carries step drop_seq is lost once */
     fprintf(stderr, "idra-core: node %s: IDRA_TEST_DROP_LINK: step %lld's %s not sent (steps %lld-%lld)\n",
             a->opt.node, (long long)n->drop_seq, sent_channel(n, chan), (long long)k->first_seq, (long long)n->seq);
@@ -219,22 +219,22 @@ static void publish_link(core_app *a, int source, const idra_s *values, uint32_t
   if (node_messages(n)) { /* sent with the others at the next flush */
     if (!n->n_out) n->out_first = n->seq;
     n->out[n->n_out++] = m;
-    n->out_sources |= 1u << source;
+    n->out_sources |= source_bit(source);
     return;
   }
-  send_kept(a, idra_module_link_t_encoded_size(&m), encode_module_link, &m, 1u << source, source);
+  send_kept(a, idra_module_link_t_encoded_size(&m), encode_module_link, &m, source_bit(source), source);
 }
 
 /* Sends again the messages of (seq, session) this node still holds that carry a source in mask
- * (~0u: every one). */
-static void resend(core_app *a, uint32_t mask, int64_t seq, int64_t session) {
+ * (ALL_SOURCES: every one). */
+static void resend(core_app *a, uint64_t mask, int64_t seq, int64_t session) {
   core_node *n = &a->node;
   /* a batch is kept under its last step: it may be up to link_batch - 1 steps after seq */
   for (uint32_t later = 0; later < n->batch; later++)
     for (int j = 0; j < NODE_SOURCES; j++) {
       const node_sent *k = &n->sent[window_index(seq + later)][j];
       if (k->len > 0 && k->first_seq <= seq && k->seq == seq + later && k->session == session &&
-          (mask == ~0u || (k->sources & mask)) &&
+          (mask == ALL_SOURCES || (k->sources & mask)) &&
           process_log_publish(n->lcm, a->record, sent_channel(n, k->chan), k->buf, (size_t)k->len) == 0)
         n->links_resent++;
     }
@@ -243,7 +243,7 @@ static void resend(core_app *a, uint32_t mask, int64_t seq, int64_t session) {
 void core_node_repeat(core_app *a) {
   core_node *n = &a->node;
   if (!n->stepped) return;
-  resend(a, ~0u, n->last_seq, n->last_session); /* node messages: the last one says stepped */
+  resend(a, ALL_SOURCES, n->last_seq, n->last_session); /* node messages: the last one says stepped */
   if (!node_messages(n)) say(a, IDRA_NODE_STEP_T_STATE_STEPPED, n->last_seq);
 }
 
@@ -664,7 +664,7 @@ static void on_done(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
       for (int s = 0; s < NODE_SOURCES; s++) {
         if (n->remote[s] || (s < NODE_PHYLO && s >= a->cfg.net.n_modules)) continue;
         source_name(a, s, mine, sizeof mine);
-        if (!strcmp(mine, m.waiting_for)) resend(a, 1u << s, m.seq, m.session);
+        if (!strcmp(mine, m.waiting_for)) resend(a, source_bit(s), m.seq, m.session);
       }
     }
   } else {

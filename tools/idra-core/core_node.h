@@ -69,6 +69,8 @@
 #define NODE_REPLAY_LEAD 16                   /* --replay: steps a node may run ahead of the slowest other node */
 #define NODE_SOURCES (IDRA_NET_MAX_MODULES + 1) /* a link per module, then the phylogenetic signal */
 #define NODE_PHYLO IDRA_NET_MAX_MODULES        /* the phylogenetic signal's source index */
+#define source_bit(s) (UINT64_C(1) << (s))    /* a source in a mask: up to 32 modules and the signal */
+#define ALL_SOURCES UINT64_MAX
 
 struct core_app;
 struct core_pending;
@@ -89,7 +91,7 @@ typedef struct node_sent {
   int len, cap;
   int64_t seq, session;
   int64_t first_seq; /* node messages: the first step it carries (a batch: seq the last) */
-  uint32_t sources; /* bit s: it carries source s's values */
+  uint64_t sources; /* bit s: it carries source s's values (source_bit) */
   int chan;         /* its channel: a source's LINK_ (module messages), -1: this node's LINKS_ */
 } node_sent;
 
@@ -123,7 +125,7 @@ typedef struct core_node {
   int64_t replay_lead;                        /* --replay: steps it may run ahead of the slowest other node */
   uint32_t out_steps;                         /* finished steps in out[] */
   int64_t out_first;                          /* the first step in out[] */
-  uint32_t out_sources;                       /* bit s: source s is in out[] */
+  uint64_t out_sources;                       /* bit s: source s is in out[] */
   int32_t *out_values;                        /* every local module's values, a block per step of a batch */
   uint32_t out_at[NODE_SOURCES];              /* source s's place in a step's block */
   uint32_t out_block;                         /* values in a step's block */

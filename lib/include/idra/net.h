@@ -65,7 +65,7 @@ extern "C" {
 #endif
 
 #ifndef IDRA_NET_MAX_MODULES
-#define IDRA_NET_MAX_MODULES 16 /* Intentional Modules per network */
+#define IDRA_NET_MAX_MODULES 16 /* Intentional Modules per network (idra/config.h sets it: -Dnet_max_modules) */
 #endif
 #ifndef IDRA_NET_MAX_INPUTS
 #define IDRA_NET_MAX_INPUTS 8 /* vector inputs per module */
