@@ -87,16 +87,20 @@ single() {
   rm -rf "$tmp/st.single"; cp -r "$tmp/trained" "$tmp/st.single"
   local t0; t0=$(now)
   /usr/bin/time -f '{"user": %U, "sys": %S}' -o "$tmp/single.time" "$core" --robot "$robot" --net "$net" --mode run \
-    --state "$tmp/st.single" --replay "$log" --out "$tmp/single.lcmlog" --stats "$tmp/single.stats" --quiet \
+    --state "$tmp/st.single" --replay "$log" --out "$tmp/single.lcmlog" --stats "$tmp/single.stats" \
+    --step-times "$tmp/single.times" --quiet \
     > "$tmp/single.txt" 2>&1
   local wall; wall=$(echo "$(now) - $t0" | bc)
   "$report" commands "$tmp/single.lcmlog" > "$tmp/single.cmds"
-  python3 - "$tmp" "$wall" "$steps" >> "$tmp/rows.json" <<'EOF'
+  python3 - "$tmp" "$wall" "$steps" "$src/bench" >> "$tmp/rows.json" <<'EOF'
 import json, sys
 tmp, wall, steps = sys.argv[1], float(sys.argv[2]), int(sys.argv[3])
 t = json.load(open(f"{tmp}/single.time"))
 s = json.load(open(f"{tmp}/single.stats"))
+sys.path.insert(0, sys.argv[4])
+from step_latency import latency
 print(json.dumps({"run": "single", "link_messages": "-", "nodes": 1, "wall_s": wall, "stepping_s": s["stepping_s"],
+                  "latency_ms": latency([f"{tmp}/single.times"]),
                   "per_node": [{"node": "-", "cpu_ms_per_step": (t["user"] + t["sys"]) * 1000 / steps}]}))
 EOF
 }
@@ -145,7 +149,8 @@ run() {
   for node in "${nodes[@]}"; do
     /usr/bin/time -f '{"user": %U, "sys": %S}' -o "$tmp/$tag.$node.time" "$core" --robot "$robot" --net "$net" \
       "${place[@]}" "${wire[@]}" --node "$node" --mode run --state "$tmp/st.$tag.$node" \
-      --link-url "$url" --replay "$log" --out "$tmp/$tag.$node.lcmlog" --stats "$tmp/$tag.$node.stats" --quiet \
+      --link-url "$url" --replay "$log" --out "$tmp/$tag.$node.lcmlog" --stats "$tmp/$tag.$node.stats" \
+      --step-times "$tmp/$tag.$node.times" --quiet \
       > "$tmp/$tag.$node.txt" 2>&1 &
     pids+=($!)
   done
@@ -154,12 +159,14 @@ run() {
   : > "$tmp/$tag.cmds"
   for node in "${nodes[@]}"; do "$report" commands "$tmp/$tag.$node.lcmlog" >> "$tmp/$tag.cmds"; done
   cmp -s "$tmp/single.cmds" "$tmp/$tag.cmds" || { echo "dist_bench: $tag: the commands differ from the single process" >&2; exit 1; }
-  python3 - "$tmp" "$tag" "$name" "$messages" "$steps" "$wall" "${nodes[@]}" >> "$tmp/rows.json" <<'EOF'
+  python3 - "$tmp" "$tag" "$name" "$messages" "$steps" "$wall" "$src/bench" "${nodes[@]}" >> "$tmp/rows.json" <<'EOF'
 import json, sys
 tmp, tag, name, messages = sys.argv[1:5]
 steps, wall = int(sys.argv[5]), float(sys.argv[6])
+sys.path.insert(0, sys.argv[7])
+from step_latency import latency
 per = []
-for node in sys.argv[7:]:
+for node in sys.argv[8:]:
     t = json.load(open(f"{tmp}/{tag}.{node}.time"))
     s = json.load(open(f"{tmp}/{tag}.{node}.stats"))
     per.append({"node": node, "cpu_ms_per_step": (t["user"] + t["sys"]) * 1000 / steps,
@@ -169,7 +176,8 @@ for node in sys.argv[7:]:
                 "stepping_s": s["stepping_s"]})
 # the nodes step together: the net's stepping time is the slowest node's
 print(json.dumps({"run": name, "link_messages": messages, "nodes": len(per), "wall_s": wall,
-                  "stepping_s": max(p["stepping_s"] for p in per), "per_node": per}))
+                  "stepping_s": max(p["stepping_s"] for p in per),
+                  "latency_ms": latency([f"{tmp}/{tag}.{node}.times" for node in sys.argv[8:]]), "per_node": per}))
 EOF
 }
 # interleaved repetitions: the machine's drift touches every configuration alike
@@ -197,7 +205,9 @@ for k in keys:
         q = {key: med([r["per_node"][i][key] for r in rs]) for key in p if key != "node"}
         q["node"] = p["node"]
         per.append(q)
-    runs.append({"run": k[0], "link_messages": k[1], "nodes": rs[0]["nodes"], "wall_s": med([r["wall_s"] for r in rs]),
+    lat = {q: med([r["latency_ms"][q] for r in rs]) for q in ("median", "p99")} if "latency_ms" in rs[0] else None
+    runs.append({"run": k[0], "link_messages": k[1], "nodes": rs[0]["nodes"], "latency_ms": lat,
+                 "wall_s": med([r["wall_s"] for r in rs]),
                  "stepping_s": med([r["stepping_s"] for r in rs]), "per_node": per, "repeats": len(rs)})
 single = runs[0]
 for r in runs:
@@ -209,14 +219,16 @@ json.dump({"net": net, "steps": steps, "repeat": repeat, "runs": runs, "machine"
 names = {"single": "single process", "pair": "2 single processes at once (ceiling)", "one": "1 node", "two": "2 nodes",
          "four": "4 nodes"}
 print("| run | link messages | nodes | wall s | steps/s (wall) | speed-up (wall) | steps/s (stepping) | speed-up (stepping) "
-      "| CPU ms/step per node | link msgs/step per node (sent) | link bytes/step per node (sent / received) |")
-print("|---|---|---|---|---|---|---|---|---|---|---|")
+      "| latency ms (median / p99) | CPU ms/step per node | link msgs/step per node (sent) "
+      "| link bytes/step per node (sent / received) |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|")
 for r in runs:
     p = r["per_node"]
     links = lambda f: "; ".join(f(x) for x in p) if "links_sent_per_step" in p[0] else "-"
-    print("| %s | %s | %d | %.2f | %.0f | %.2f | %.0f | %.2f | %s | %s | %s |" % (
+    lat = "%.2f / %.2f" % (r["latency_ms"]["median"], r["latency_ms"]["p99"]) if r["latency_ms"] else "-"
+    print("| %s | %s | %d | %.2f | %.0f | %.2f | %.0f | %.2f | %s | %s | %s | %s |" % (
         names[r["run"]], r["link_messages"], r["nodes"], r["wall_s"], r["steps_per_s"], r["speedup"],
-        r["steps_per_s_stepping"], r["speedup_stepping"], "; ".join("%.3f" % x["cpu_ms_per_step"] for x in p),
+        r["steps_per_s_stepping"], r["speedup_stepping"], lat, "; ".join("%.3f" % x["cpu_ms_per_step"] for x in p),
         links(lambda x: "%.1f" % x["links_sent_per_step"]),
         links(lambda x: "%.0f / %.0f" % (x["link_bytes_sent_per_step"], x["link_bytes_received_per_step"]))))
 print("(medians of %d interleaved repetitions; %d steps; every run's commands equal the single process's; the ceiling row "

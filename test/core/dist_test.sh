@@ -239,11 +239,12 @@ bplace=(--set module:im1.node=net --set module:im2.node=net --set module:im3.nod
 for pass in train run; do
   mode=(); [ $pass = run ] && mode=(--mode run)
   "$core" --robot "$ROBOT" "${b2[@]}" "${mode[@]}" --state "$tmp/bs.one" --replay "$tmp/e2.lcmlog" \
-    --out "$tmp/bs.one.$pass.lcmlog" --quiet > "$tmp/bs.one.$pass.txt" 2>&1 || { echo "FAIL: one process, $pass:"; tail -3 "$tmp/bs.one.$pass.txt"; fail=1; }
+    --out "$tmp/bs.one.$pass.lcmlog" --step-times "$tmp/bs.one.$pass.times" --quiet > "$tmp/bs.one.$pass.txt" 2>&1 || { echo "FAIL: one process, $pass:"; tail -3 "$tmp/bs.one.$pass.txt"; fail=1; }
   pids=()
   for node in net arm; do
     timeout 120 "$core" --robot "$ROBOT" "${b2[@]}" "${bplace[@]}" "${mode[@]}" --node $node --state "$tmp/bs.$node" --link-url "$url" \
-      --replay "$tmp/e2.lcmlog" --out "$tmp/bs.$node.$pass.lcmlog" > "$tmp/bs.$node.$pass.txt" 2>&1 &
+      --replay "$tmp/e2.lcmlog" --out "$tmp/bs.$node.$pass.lcmlog" --step-times "$tmp/bs.$node.$pass.times" \
+      > "$tmp/bs.$node.$pass.txt" 2>&1 &
     pids+=($!)
   done
   wait "${pids[0]}" && wait "${pids[1]}" || { echo "FAIL: nodes, $pass:"; tail -n 3 "$tmp"/bs.*.$pass.txt; fail=1; }
@@ -258,5 +259,11 @@ else
   echo "FAIL: exp2-behaviors resumed: $(wc -l < "$tmp/bs.one.cmds") commands against $(wc -l < "$tmp/bs.nodes.cmds")"
   tail -n 2 "$tmp"/bs.*.run.txt; fail=1
 fi
+# --step-times: a line per answered step, seq in order, started before answered, one clock for all
+for f in one net arm; do
+  if awk -v want="$(wc -l < "$tmp/bs.one.cmds")" 'NF != 3 || $1 != NR - 1 || $3 < $2 {bad = 1} END {exit bad || NR != want}' \
+     "$tmp/bs.$f.run.times"; then echo "ok: --step-times of $f: $(wc -l < "$tmp/bs.$f.run.times") steps"
+  else echo "FAIL: --step-times of $f:"; head -n 3 "$tmp/bs.$f.run.times"; fail=1; fi
+done
 unset ROBOT
 exit $fail

@@ -194,6 +194,7 @@ static void run_step(core_app *a) {
     core_node_begin(a, p);
     return;
   }
+  clock_gettime(CLOCK_MONOTONIC, &a->step_began);
   engine_output out;
   char why[256];
   if (engine_step(&a->eng, core_pending_image(p), a->need_joints ? p->joints : NULL, &out, why, sizeof why)) {
@@ -203,6 +204,27 @@ static void run_step(core_app *a) {
     return;
   }
   core_app_answer(a, p, &out, why);
+}
+
+static int64_t ns_of(const struct timespec *t) { return (int64_t)t->tv_sec * 1000000000 + t->tv_nsec; }
+
+static void keep_step_time(core_app *a, int64_t seq) {
+  if (a->n_times == a->cap_times) {
+    size_t cap = a->cap_times ? 2 * a->cap_times : 4096;
+    step_time *t = realloc(a->times, cap * sizeof *t);
+    if (!t) return; /* the times are a measurement: the run goes on without them */
+    a->times = t, a->cap_times = cap;
+  }
+  a->times[a->n_times++] = (step_time){seq, ns_of(&a->step_began), ns_of(&a->last_answer)};
+}
+
+int core_app_write_step_times(const core_app *a, const char *path) {
+  FILE *f = fopen(path, "w");
+  if (!f) return -1;
+  for (size_t i = 0; i < a->n_times; i++)
+    fprintf(f, "%lld %lld %lld\n", (long long)a->times[i].seq, (long long)a->times[i].began_ns,
+            (long long)a->times[i].answered_ns);
+  return fclose(f) ? -1 : 0;
 }
 
 void core_app_answer(core_app *a, core_pending *p, const engine_output *outp, const char *why) {
@@ -257,6 +279,7 @@ void core_app_answer(core_app *a, core_pending *p, const engine_output *outp, co
   a->answered = 1, a->last_session = p->session, a->last_seq = p->seq;
   clock_gettime(CLOCK_MONOTONIC, &a->last_answer);
   if (a->steps_done++ == 0) a->first_answer = a->last_answer;
+  if (a->keep_times) keep_step_time(a, p->seq);
   if (a->mode != ENGINE_RUN) {
     show_progress(a);
     int now = engine_mode_get(&a->eng);
@@ -629,6 +652,8 @@ int core_app_finish(core_app *a, int interrupted) {
 
 void core_app_free(core_app *a) {
   core_pending_clear(&a->cur);
+  free(a->times);
+  a->times = NULL, a->n_times = a->cap_times = 0;
   core_node_free(a);
   free(a->cached_cmd);
   a->cached_cmd = NULL;

@@ -60,6 +60,11 @@ typedef struct core_pending {
 
 
 /* The daemon's state; zero it, fill opt, then core_app_load, _prepare, _attach. */
+/* One answered step's times (--step-times): CLOCK_MONOTONIC ns, one clock for every process of a host. */
+typedef struct step_time {
+  int64_t seq, began_ns, answered_ns;
+} step_time;
+
 typedef struct core_app {
   core_options opt;
   cfg_all cfg;
@@ -82,6 +87,10 @@ typedef struct core_app {
   const char *cached_chan;
   long long steps_done;
   struct timespec first_answer, last_answer; /* CLOCK_MONOTONIC of the first and last step answered (--stats) */
+  struct timespec step_began;     /* CLOCK_MONOTONIC when the step being run started (a node: its part) */
+  int keep_times;                 /* --step-times: keep each step's times */
+  step_time *times;               /* the steps answered: seq, began, answered (ns) */
+  size_t n_times, cap_times;
   int mode;                       /* engine mode now */
   char state_path[600];
   char prev_path[616];            /* state_path + ".prev" */
@@ -132,5 +141,7 @@ extern volatile sig_atomic_t core_stop_signal, core_save_signal;
 void core_signals_install(void);
 /* Frees what the app owns (not the LCM handle or the log). */
 void core_app_free(core_app *a);
+/* --step-times: "seq began_ns answered_ns" a line per answered step; -1 if the file cannot be written. */
+int core_app_write_step_times(const core_app *a, const char *path);
 
 #endif

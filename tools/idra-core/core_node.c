@@ -387,6 +387,7 @@ int core_node_all_ended(const core_app *a) {
 static void start(core_app *a, int64_t seq, int64_t session, int64_t utime) {
   core_node *n = &a->node;
   n->net_trained = idra_net_trained(&a->eng.ag.net);
+  clock_gettime(CLOCK_MONOTONIC, &a->step_began);
   n->active = 1, n->seq = seq, n->session = session, n->utime = utime;
   n->next = 0, n->phylo_in = 0, n->waiting_source = -1;
   n->n_sent = 0, n->gap_seq = -1; /* out[] may hold the batch's finished steps */

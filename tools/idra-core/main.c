@@ -44,6 +44,8 @@ static const char usage[] =
     "  --link-url URL      with --node: the LCM URL of the link messages (default: the sensors' URL)\n"
     "  --stats FILE        write the steps, the time from the first answer to the last and (--node) the\n"
     "                      link counts as JSON at exit\n"
+    "  --step-times FILE   write each answered step's seq and the CLOCK_MONOTONIC ns of its start and answer\n"
+    "                      (a line a step, at exit: one clock for every process of a host)\n"
     "  --out OUT.lcmlog    with --replay: write commands and status there (time stamps from the sensors)\n"
     "  --log OUT.lcmlog    record the messages this process receives and sends (an LCM event log)\n"
     "  --log-channels RE   the channels --log records (a POSIX extended regex of whole names; default all)\n"
@@ -52,7 +54,7 @@ static const char usage[] =
     "Signals: SIGUSR1 saves now; SIGINT/SIGTERM save and exit (during training too: it resumes).\n"
     "Exit status: 0 done, 1 runtime failure, 2 bad arguments or configuration (nothing started).\n";
 
-static const char *log_path, *log_channels, *dump_dir, *link_url, *stats_path;
+static const char *log_path, *log_channels, *dump_dir, *link_url, *stats_path, *times_path;
 
 static int parse_args(int argc, char **argv, core_options *o) {
   static const struct option longopts[] = {
@@ -64,6 +66,7 @@ static int parse_args(int argc, char **argv, core_options *o) {
       {"log", required_argument, 0, 'l'},     {"log-channels", required_argument, 0, 'L'},
       {"dump-state", required_argument, 0, 'D'}, {"node", required_argument, 0, 'P'},
       {"link-url", required_argument, 0, 'U'}, {"stats", required_argument, 0, 'T'},
+      {"step-times", required_argument, 0, 'Y'},
       {0, 0, 0, 0}};
   int c;
   while ((c = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -82,6 +85,7 @@ static int parse_args(int argc, char **argv, core_options *o) {
     case 'P': o->node = optarg; break;
     case 'U': link_url = optarg; break;
     case 'T': stats_path = optarg; break;
+    case 'Y': times_path = optarg; break;
     case 'L': log_channels = optarg; break;
     case 'h': fputs(usage, stdout); exit(0);
     case 'K': { /* the configuration reference, from the key tables (README) */
@@ -218,6 +222,7 @@ static int run_node(core_app *a, log_reader *sensors) {
   core_node_flush(a); /* stopped (--steps, a signal): the peers get the steps it finished */
   rc = core_app_finish(a, core_stop_signal || a->stop);
   if (stats_path && core_node_write_stats(a, stats_path)) rc = 1, fprintf(stderr, "idra-core: writing %s failed\n", stats_path);
+  if (times_path && core_app_write_step_times(a, times_path)) rc = 1, fprintf(stderr, "idra-core: writing %s failed\n", times_path);
   core_app_free(a);
   long long recorded = 0;
   if (process_log_close(record, &recorded)) rc = 1, fprintf(stderr, "idra-core: writing %s failed\n", log_path);
@@ -280,6 +285,7 @@ static int run_process(core_app *a, log_reader *sensors) {
   }
   rc = core_app_finish(a, core_stop_signal || a->stop);
   if (stats_path && core_node_write_stats(a, stats_path)) rc = 1, fprintf(stderr, "idra-core: writing %s failed\n", stats_path);
+  if (times_path && core_app_write_step_times(a, times_path)) rc = 1, fprintf(stderr, "idra-core: writing %s failed\n", times_path);
   core_app_free(a);
   long long recorded = 0;
   if (process_log_close(record, &recorded)) rc = 1, fprintf(stderr, "idra-core: writing %s failed\n", log_path);
@@ -297,6 +303,7 @@ int main(int argc, char **argv) {
   }
   engine_sizes sz;
   if (core_app_load(&a, &sz)) return 2;
+  a.keep_times = times_path != NULL;
   char why[512];
   if (a.opt.node && placement_node(&a.cfg.net, a.opt.node) < 0) {
     char nodes[512];
