@@ -82,55 +82,53 @@ one=("n0=$(join "${l1[@]}"),l2a,l2b,l2c,l2d,l3,gaze,phylogenetic")
 
 now() { date +%s.%N; }
 : > "$tmp/rows.json"
+# whole TAG: one process runs the whole net from its copy of the state $tmp/st.TAG (its files: $tmp/TAG.*)
+whole() {
+  /usr/bin/time -f '{"user": %U, "sys": %S}' -o "$tmp/$1.time" "$core" --robot "$robot" --net "$net" --mode run \
+    --state "$tmp/st.$1" --replay "$log" --out "$tmp/$1.lcmlog" --stats "$tmp/$1.stats" --step-times "$tmp/$1.times" \
+    --quiet > "$tmp/$1.txt" 2>&1
+}
 # single: the reference, one process
 single() {
   rm -rf "$tmp/st.single"; cp -r "$tmp/trained" "$tmp/st.single"
   local t0; t0=$(now)
-  /usr/bin/time -f '{"user": %U, "sys": %S}' -o "$tmp/single.time" "$core" --robot "$robot" --net "$net" --mode run \
-    --state "$tmp/st.single" --replay "$log" --out "$tmp/single.lcmlog" --stats "$tmp/single.stats" \
-    --step-times "$tmp/single.times" --quiet \
-    > "$tmp/single.txt" 2>&1
+  whole single
   local wall; wall=$(echo "$(now) - $t0" | bc)
   "$report" commands "$tmp/single.lcmlog" > "$tmp/single.cmds"
   python3 - "$tmp" "$wall" "$steps" "$src/bench" >> "$tmp/rows.json" <<'EOF'
 import json, sys
 tmp, wall, steps = sys.argv[1], float(sys.argv[2]), int(sys.argv[3])
-t = json.load(open(f"{tmp}/single.time"))
-s = json.load(open(f"{tmp}/single.stats"))
 sys.path.insert(0, sys.argv[4])
-from step_latency import latency
+from dist_rows import cpu_ms_per_step, latency
+s = json.load(open(f"{tmp}/single.stats"))
 print(json.dumps({"run": "single", "link_messages": "-", "nodes": 1, "wall_s": wall, "stepping_s": s["stepping_s"],
                   "latency_ms": latency([f"{tmp}/single.times"]),
-                  "per_node": [{"node": "-", "cpu_ms_per_step": (t["user"] + t["sys"]) * 1000 / steps}]}))
+                  "per_node": [{"node": "-", "cpu_ms_per_step": cpu_ms_per_step(f"{tmp}/single.time", steps)}]}))
 EOF
 }
 # pair: the machine's ceiling for two processes, two single processes at once that share nothing
 # (each the whole net on its own copy of the state): their work is two runs, so the row's times are
 # halved; the speed-up of 2 nodes can at best reach this one's
 pair() {
-  local t0 pids=()
+  local t0
   for k in a b; do rm -rf "$tmp/st.pair.$k"; cp -r "$tmp/trained" "$tmp/st.pair.$k"; done
   t0=$(now)
-  for k in a b; do
-    /usr/bin/time -f '{"user": %U, "sys": %S}' -o "$tmp/pair.$k.time" "$core" --robot "$robot" --net "$net" --mode run \
-      --state "$tmp/st.pair.$k" --replay "$log" --out "$tmp/pair.$k.lcmlog" --stats "$tmp/pair.$k.stats" --quiet \
-      > "$tmp/pair.$k.txt" 2>&1 &
-    pids+=($!)
-  done
-  for pid in "${pids[@]}"; do wait "$pid"; done
+  whole pair.a &
+  local first=$!
+  whole pair.b
+  wait "$first"
   local wall; wall=$(echo "$(now) - $t0" | bc)
   for k in a b; do
     "$report" commands "$tmp/pair.$k.lcmlog" | cmp -s - "$tmp/single.cmds" ||
       { echo "dist_bench: pair: the commands differ from the single process" >&2; exit 1; }
   done
-  python3 - "$tmp" "$wall" "$steps" >> "$tmp/rows.json" <<'EOF'
+  python3 - "$tmp" "$wall" "$steps" "$src/bench" >> "$tmp/rows.json" <<'EOF'
 import json, sys
 tmp, wall, steps = sys.argv[1], float(sys.argv[2]), int(sys.argv[3])
-per, stepping = [], 0
-for k in "ab":
-    t = json.load(open(f"{tmp}/pair.{k}.time"))
-    stepping = max(stepping, json.load(open(f"{tmp}/pair.{k}.stats"))["stepping_s"])
-    per.append({"node": k, "cpu_ms_per_step": (t["user"] + t["sys"]) * 1000 / steps})
+sys.path.insert(0, sys.argv[4])
+from dist_rows import cpu_ms_per_step
+stepping = max(json.load(open(f"{tmp}/pair.{k}.stats"))["stepping_s"] for k in "ab")
+per = [{"node": k, "cpu_ms_per_step": cpu_ms_per_step(f"{tmp}/pair.{k}.time", steps)} for k in "ab"]
 print(json.dumps({"run": "pair", "link_messages": "-", "nodes": 2, "wall_s": wall / 2, "stepping_s": stepping / 2,
                   "per_node": per}))
 EOF
@@ -164,12 +162,11 @@ import json, sys
 tmp, tag, name, messages = sys.argv[1:5]
 steps, wall = int(sys.argv[5]), float(sys.argv[6])
 sys.path.insert(0, sys.argv[7])
-from step_latency import latency
+from dist_rows import cpu_ms_per_step, latency
 per = []
 for node in sys.argv[8:]:
-    t = json.load(open(f"{tmp}/{tag}.{node}.time"))
     s = json.load(open(f"{tmp}/{tag}.{node}.stats"))
-    per.append({"node": node, "cpu_ms_per_step": (t["user"] + t["sys"]) * 1000 / steps,
+    per.append({"node": node, "cpu_ms_per_step": cpu_ms_per_step(f"{tmp}/{tag}.{node}.time", steps),
                 "links_sent_per_step": s["links_sent"] / steps, "link_bytes_sent_per_step": s["link_bytes_sent"] / steps,
                 "link_bytes_received_per_step": s["link_bytes_received"] / steps, "dropped": s["links_malformed"] +
                 s["links_stale"] + s["links_ahead"] + s["links_foreign"], "link_timeouts": s["link_timeouts"],

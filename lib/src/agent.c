@@ -198,7 +198,6 @@ int idra_agent_init(idra_agent *ag, const idra_agent_desc *desc, idra_im_storage
   }
   ag->sense_filters = ag->filters;
   ag->phylogenetic_here = 1;
-  ag->behaviors_here = 1;
   ag->mode = IDRA_AGENT_TRAIN_NET;
   if (idra_net_trained(&ag->net)) {
     ag->mode = IDRA_AGENT_TRAIN_MOTOR;
@@ -236,11 +235,6 @@ static int run_filters(idra_agent *ag, const idra_agent_input *in) {
   return IDRA_OK;
 }
 
-static uint32_t all_behaviors(const idra_agent *ag) {
-  const uint32_t n = ag->motor.params.n_behaviors;
-  return n >= 32 ? UINT32_MAX : (1u << n) - 1u;
-}
-
 /* Training that became due after this step. */
 static int advance(idra_agent *ag) {
   if (ag->mode == IDRA_AGENT_TRAIN_NET) {
@@ -260,7 +254,7 @@ static int advance(idra_agent *ag) {
       if (rc != IDRA_OK) return rc;
       ag->mode = IDRA_AGENT_TRAIN_MOTOR;
     }
-  } else if (ag->mode == IDRA_AGENT_TRAIN_MOTOR && ag->motor.local != all_behaviors(ag) &&
+  } else if (ag->mode == IDRA_AGENT_TRAIN_MOTOR && idra_motor_placed(&ag->motor) &&
              !idra_motor_dynamic_here(&ag->motor)) {
     ag->mode = IDRA_AGENT_RUN; /* a part of the net: the motor clusters are built on the dynamic behaviors' nodes */
   } else if (ag->mode == IDRA_AGENT_TRAIN_MOTOR && idra_motor_collect_done(&ag->motor)) {
@@ -343,7 +337,7 @@ int idra_agent_act(idra_agent *ag, const idra_agent_input *in, idra_motor_output
   idra_net_step_end(&ag->net);
   probe(ag, IDRA_AGENT_STAGE_NET);
   int rc;
-  if (ag->behaviors_here) {
+  if (ag->motor.local) { /* some behavior steps here */
     if ((rc = run_behaviors(ag, in, out)) != IDRA_OK) return rc;
   } else {
     idra_net_output(&ag->net, NULL, NULL, &ag->relevant);
@@ -374,13 +368,12 @@ int idra_agent_place(idra_agent *ag, const idra_agent_placement *p) {
   rc = idra_motor_set_local(&ag->motor, p->behaviors);
   if (rc != IDRA_OK) return rc;
   ag->phylogenetic_here = p->phylogenetic != 0;
-  ag->behaviors_here = p->behaviors != 0;
   uint32_t need = 0;
   for (uint32_t i = 0; i < ag->net.n_modules; i++)
     if (p->modules >> i & 1u) need |= ag->net.filter_mask[i];
   if (ag->phylogenetic_here)
     for (uint32_t k = 0; k < ag->phylogenetic.params.count; k++) need |= BIT(ag->phylogenetic.params.instincts[k].filter);
-  if (ag->behaviors_here) need |= ag->filters & BIT(IDRA_FILTER_JOINT_VECTOR); /* JOINTS states, still movements */
+  if (ag->motor.local) need |= ag->filters & BIT(IDRA_FILTER_JOINT_VECTOR); /* JOINTS states, still movements */
   /* one log-polar map computes gray and saturation together */
   if (need & CAMERA_FILTERS) need |= ag->filters & CAMERA_FILTERS;
   ag->sense_filters = need & ag->filters;

@@ -109,6 +109,11 @@ size_t idra_motor_bytes(const idra_motor_params *params) {
   return total;
 }
 
+/* The mask of every behavior of m. */
+static uint32_t every_behavior(const idra_motor *m) {
+  return m->params.n_behaviors >= 32 ? UINT32_MAX : (1u << m->params.n_behaviors) - 1u;
+}
+
 int idra_motor_init(idra_motor *m, const idra_motor_params *params, idra_arena *arena) {
   if (!m || !arena || !params_valid(params)) return IDRA_EINVAL;
   idra_arena_mark_t mark = idra_arena_mark(arena);
@@ -143,14 +148,18 @@ int idra_motor_init(idra_motor *m, const idra_motor_params *params, idra_arena *
   /* stream "moto" + k for the k-th dynamic behavior: the first one draws what the motor's one generator drew */
   for (uint32_t i = 0, k = 0; i < m->params.n_behaviors; i++)
     if (m->params.behaviors[i].kind == IDRA_MOTOR_DYNAMIC) idra_rng_seed(&m->slots[i].rng, params->seed, 0x6d6f746fu + k++);
-  m->local = m->params.n_behaviors >= 32 ? UINT32_MAX : (1u << m->params.n_behaviors) - 1u;
+  m->local = every_behavior(m);
   m->mode = IDRA_MOTOR_RANDOM;
   return IDRA_OK;
 }
 
+int idra_motor_here(const idra_motor *m, uint32_t i) { return (int)(m->local >> i & 1u); }
+
+int idra_motor_placed(const idra_motor *m) { return m->local != every_behavior(m); }
+
 /* A dynamic behavior that steps here. */
 static int dynamic_here(const idra_motor *m, uint32_t i) {
-  return m->params.behaviors[i].kind == IDRA_MOTOR_DYNAMIC && (m->local >> i & 1u);
+  return m->params.behaviors[i].kind == IDRA_MOTOR_DYNAMIC && idra_motor_here(m, i);
 }
 
 int idra_motor_set_local(idra_motor *m, uint32_t behaviors) {
@@ -267,7 +276,7 @@ int idra_motor_step(idra_motor *m, const idra_motor_input *in, idra_motor_output
     c->hi = b->hi;
     c->motor_state = -1;
     c->movement = -1;
-    if (!(m->local >> i & 1u)) continue;
+    if (!idra_motor_here(m, i)) continue;
     c->here = 1;
     int rc;
     if (b->kind == IDRA_MOTOR_GAZE)
@@ -592,7 +601,7 @@ static int read_state(idra_motor *m, reader *r, int apply) {
     }
     uint32_t count = get_u32(r);
     /* running, a behavior stepped here has its clusters (one stepped on another node has none) */
-    CHECK(r->ok && count <= b->n_clusters && (mode != IDRA_MOTOR_RUN || count > 0 || !(m->local >> i & 1u)),
+    CHECK(r->ok && count <= b->n_clusters && (mode != IDRA_MOTOR_RUN || count > 0 || !idra_motor_here(m, i)),
           IDRA_ECORRUPT);
     const size_t counts_at = r->pos;
     for (uint32_t c = 0; c < count; c++) {

@@ -194,7 +194,7 @@ static void run_step(core_app *a) {
     core_node_begin(a, p);
     return;
   }
-  clock_gettime(CLOCK_MONOTONIC, &a->step_began);
+  if (a->keep_times) clock_gettime(CLOCK_MONOTONIC, &a->step_began);
   engine_output out;
   char why[256];
   if (engine_step(&a->eng, core_pending_image(p), a->need_joints ? p->joints : NULL, &out, why, sizeof why)) {
@@ -632,7 +632,7 @@ int core_app_finish(core_app *a, int interrupted) {
   if (!a->opt.quiet && a->eng.n_dynamic) {
     const idra_motor *m = &a->eng.ag.motor;
     for (uint32_t b = 0; b < m->params.n_behaviors; b++) {
-      if (m->params.behaviors[b].kind != IDRA_MOTOR_DYNAMIC || !(m->local >> b & 1u)) continue; /* placed here */
+      if (m->params.behaviors[b].kind != IDRA_MOTOR_DYNAMIC || !idra_motor_here(m, b)) continue;
       const idra_behavior *t = &m->slots[b].table;
       fprintf(stderr, "idra-core: [behavior %s]: %u states seen, %u movements, picks best %u untried %u new %u, %u still movements\n",
               a->cfg.net.behaviors[b].name, t->n_states_seen, t->n_movements, t->picks[IDRA_PICK_BEST], t->picks[IDRA_PICK_UNTRIED], t->picks[IDRA_PICK_NEW],

@@ -59,12 +59,12 @@ typedef struct core_pending {
 #include "core_node.h"
 
 
-/* The daemon's state; zero it, fill opt, then core_app_load, _prepare, _attach. */
 /* One answered step's times (--step-times): CLOCK_MONOTONIC ns, one clock for every process of a host. */
 typedef struct step_time {
   int64_t seq, began_ns, answered_ns;
 } step_time;
 
+/* The daemon's state; zero it, fill opt, then core_app_load, _prepare, _attach. */
 typedef struct core_app {
   core_options opt;
   cfg_all cfg;

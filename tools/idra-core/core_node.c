@@ -48,10 +48,10 @@ static void find_reads(core_app *a) {
       if (d->inputs[k].from == IDRA_NET_FROM_MODULE) n->reads[d->inputs[k].index] = 1;
     for (uint32_t k = 0; k < d->n_signals; k++) n->reads[d->signals[k].module] = 1;
   }
-  if (ag->behaviors_here) {
+  if (ag->motor.local) { /* some behavior steps here */
     n->reads[ag->net.output] = 1;
     for (uint32_t b = 0; b < ag->motor.params.n_behaviors; b++)
-      if ((ag->motor.local >> b & 1u) && ag->motor.params.behaviors[b].kind == IDRA_MOTOR_DYNAMIC &&
+      if (idra_motor_here(&ag->motor, b) && ag->motor.params.behaviors[b].kind == IDRA_MOTOR_DYNAMIC &&
           ag->motor.params.behaviors[b].state_source == IDRA_STATE_MODULE)
         n->reads[ag->motor.params.behaviors[b].state_module] = 1;
   }
@@ -294,13 +294,11 @@ int core_node_started(core_app *a) {
 
 int core_node_announce(core_app *a) {
   core_node *n = &a->node;
-  const int others = a->cfg.net.placement.n_nodes - 1;
   int all_said = 1;
   for (int k = 0; k < a->cfg.net.placement.n_nodes; k++) all_said &= k == n->index || n->heard_all[k];
   n->handshake_done |= all_said;
   if (!all_said || ms_since(&n->said_at) >= a->cfg.net.link_timeout_ms / 4.0) say(a, IDRA_NODE_STEP_T_STATE_READY, -1);
-  n->started |= others_heard(a) == others;
-  return n->started;
+  return core_node_started(a);
 }
 
 /* "[module im1] of node eye", "the phylogenetic signal of node eye". */
@@ -387,7 +385,7 @@ int core_node_all_ended(const core_app *a) {
 static void start(core_app *a, int64_t seq, int64_t session, int64_t utime) {
   core_node *n = &a->node;
   n->net_trained = idra_net_trained(&a->eng.ag.net);
-  clock_gettime(CLOCK_MONOTONIC, &a->step_began);
+  if (a->keep_times) clock_gettime(CLOCK_MONOTONIC, &a->step_began);
   n->active = 1, n->seq = seq, n->session = session, n->utime = utime;
   n->next = 0, n->phylo_in = 0, n->waiting_source = -1;
   n->n_sent = 0, n->gap_seq = -1; /* out[] may hold the batch's finished steps */

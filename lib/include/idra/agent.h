@@ -149,7 +149,6 @@ typedef struct idra_agent {
   void *probe_ctx;                       /* the probe's first argument */
   uint32_t sense_filters;                /* filter kinds idra_agent_sense computes (init: filters) */
   uint8_t phylogenetic_here;             /* 1: idra_agent_sense computes the phylogenetic signal (init: 1) */
-  uint8_t behaviors_here;                /* 1: idra_agent_act runs behaviors (init: 1; which: motor.local) */
 } idra_agent;
 
 /* What of an agent runs on one node (idra_agent_place). */

@@ -243,6 +243,12 @@ int idra_motor_set_mode(idra_motor *m, idra_motor_mode mode) IDRA_MUST_CHECK;
  * for its own dynamic behaviors. */
 int idra_motor_set_local(idra_motor *m, uint32_t behaviors) IDRA_MUST_CHECK;
 
+/* 1 when behavior i steps here. */
+int idra_motor_here(const idra_motor *m, uint32_t i);
+
+/* 1 when some behavior steps elsewhere (the motor is a placed net's part). */
+int idra_motor_placed(const idra_motor *m);
+
 /* 1 when a dynamic behavior steps here. */
 int idra_motor_dynamic_here(const idra_motor *m);
 

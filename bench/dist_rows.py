@@ -1,11 +1,19 @@
-"""A step's latency across a net: from the first process's start of the step
-to the last process's answer of it (idra-core --step-times: CLOCK_MONOTONIC ns,
-one clock for every process of a host). Used by bench/dist_bench.sh."""
+"""The figures of a row of bench/dist_bench.sh from a process's files."""
+import json
 import statistics
 
 
+def cpu_ms_per_step(time_path, steps):
+    """CPU ms a step from GNU time's {"user", "sys"}."""
+    t = json.load(open(time_path))
+    return (t["user"] + t["sys"]) * 1000 / steps
+
+
 def latency(paths):
-    """Median and 99th percentile in ms over the seqs every file answered."""
+    """A step's span across a net, from the first process's start of it to the
+    last process's answer (idra-core --step-times: CLOCK_MONOTONIC ns, one clock
+    for every process of a host): median and 99th percentile in ms over the
+    seqs every file answered."""
     began, answered, seen = {}, {}, None
     for path in paths:
         mine = set()
