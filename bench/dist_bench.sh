@@ -20,16 +20,20 @@
 # stepping time (first answer to last, idra-core --stats; for nodes the
 # slowest node's); per node: CPU time a step (GNU time), link messages and
 # bytes a step (idra-core --stats). Every run's commands are checked against the
-# single process's (byte for byte). Writes the results as JSON (--out, default
-# BUILD/dist_bench.json) and prints a Markdown table.
-# usage: bench/dist_bench.sh [--build DIR] [--out FILE] [--log LOG] [--repeat N (3)] [--batch B (8)]
+# single process's (byte for byte). The speed-ups are paired: each repetition's
+# run against the same repetition's single process, which ran seconds before it
+# (this VM's speed drifts by more than the differences measured), the median
+# of those ratios and their range. --quick runs only the single process, the
+# ceiling pair and 2 nodes node/B, so that many repetitions fit. Writes the
+# results as JSON (--out, default BUILD/dist_bench.json) and prints a Markdown table.
+# usage: bench/dist_bench.sh [--build DIR] [--out FILE] [--log LOG] [--repeat N (3)] [--batch B (8)] [--quick]
 set -euo pipefail
 if [ "${IDRA_NETNS:-}" != 1 ]; then
   exec env IDRA_NETNS=1 unshare -rn bash "$0" "$@"
 fi
 ip link set lo up && ip route add 224.0.0.0/4 dev lo
 src=$(cd "$(dirname "$0")/.." && pwd)
-build=$src/build out='' log='' repeat=3 batch=8
+build=$src/build out='' log='' repeat=3 batch=8 quick=0
 while [ $# -gt 0 ]; do
   case $1 in
     --build) build=$(cd "$2" && pwd); shift 2 ;;
@@ -37,7 +41,8 @@ while [ $# -gt 0 ]; do
     --log) log=$2; shift 2 ;;
     --repeat) repeat=$2; shift 2 ;;
     --batch) batch=$2; shift 2 ;;
-    *) echo "usage: bench/dist_bench.sh [--build DIR] [--out FILE] [--log LOG] [--repeat N] [--batch B]" >&2; exit 2 ;;
+    --quick) quick=1; shift ;;
+    *) echo "usage: bench/dist_bench.sh [--build DIR] [--out FILE] [--log LOG] [--repeat N] [--batch B] [--quick]" >&2; exit 2 ;;
   esac
 done
 out=${out:-$build/dist_bench.json}
@@ -181,6 +186,10 @@ EOF
 for rep in $(seq 1 "$repeat"); do
   single
   pair
+  if [ "$quick" = 1 ]; then
+    run two "node/$batch"
+    continue
+  fi
   for messages in module node node/$batch; do
     for name in one two four; do run "$name" "$messages"; done
   done
@@ -205,17 +214,21 @@ for k in keys:
     lat = {q: med([r["latency_ms"][q] for r in rs]) for q in ("median", "p99")} if "latency_ms" in rs[0] else None
     runs.append({"run": k[0], "link_messages": k[1], "nodes": rs[0]["nodes"], "latency_ms": lat,
                  "wall_s": med([r["wall_s"] for r in rs]),
-                 "stepping_s": med([r["stepping_s"] for r in rs]), "per_node": per, "repeats": len(rs)})
-single = runs[0]
+                 "stepping_s": med([r["stepping_s"] for r in rs]), "per_node": per, "repeats": len(rs), "rows": rs})
+# a repetition's rows ran within a minute of each other: each run's speed-up is against its own
+# repetition's single process (the i-th row of a run is repetition i's), then the median of those
+singles = runs[0]["rows"]
 for r in runs:
     r["steps_per_s"] = steps / r["wall_s"]
     r["steps_per_s_stepping"] = steps / r["stepping_s"]
-    r["speedup"] = single["wall_s"] / r["wall_s"]
-    r["speedup_stepping"] = single["stepping_s"] / r["stepping_s"]
+    for key, field in (("speedup", "wall_s"), ("speedup_stepping", "stepping_s")):
+        ratios = [s[field] / x[field] for s, x in zip(singles, r["rows"])]
+        r[key], r[key + "_range"] = med(ratios), [min(ratios), max(ratios)]
+    del r["rows"]
 json.dump({"net": net, "steps": steps, "repeat": repeat, "runs": runs, "machine": machine}, open(out, "w"), indent=1)
 names = {"single": "single process", "pair": "2 single processes at once (ceiling)", "one": "1 node", "two": "2 nodes",
          "four": "4 nodes"}
-print("| run | link messages | nodes | wall s | steps/s (wall) | speed-up (wall) | steps/s (stepping) | speed-up (stepping) "
+print("| run | link messages | nodes | wall s | steps/s (wall) | speed-up (wall; range) | steps/s (stepping) | speed-up (stepping; range) "
       "| latency ms (median / p99) | CPU ms/step per node | link msgs/step per node (sent) "
       "| link bytes/step per node (sent / received) |")
 print("|---|---|---|---|---|---|---|---|---|---|---|---|")
@@ -223,11 +236,13 @@ for r in runs:
     p = r["per_node"]
     links = lambda f: "; ".join(f(x) for x in p) if "links_sent_per_step" in p[0] else "-"
     lat = "%.2f / %.2f" % (r["latency_ms"]["median"], r["latency_ms"]["p99"]) if r["latency_ms"] else "-"
-    print("| %s | %s | %d | %.2f | %.0f | %.2f | %.0f | %.2f | %s | %s | %s | %s |" % (
-        names[r["run"]], r["link_messages"], r["nodes"], r["wall_s"], r["steps_per_s"], r["speedup"],
-        r["steps_per_s_stepping"], r["speedup_stepping"], lat, "; ".join("%.3f" % x["cpu_ms_per_step"] for x in p),
+    span = lambda key: "%.2f (%.2f-%.2f)" % (r[key], *r[key + "_range"]) if r["run"] != "single" else "1.00"
+    print("| %s | %s | %d | %.2f | %.0f | %s | %.0f | %s | %s | %s | %s | %s |" % (
+        names[r["run"]], r["link_messages"], r["nodes"], r["wall_s"], r["steps_per_s"], span("speedup"),
+        r["steps_per_s_stepping"], span("speedup_stepping"), lat, "; ".join("%.3f" % x["cpu_ms_per_step"] for x in p),
         links(lambda x: "%.1f" % x["links_sent_per_step"]),
         links(lambda x: "%.0f / %.0f" % (x["link_bytes_sent_per_step"], x["link_bytes_received_per_step"]))))
-print("(medians of %d interleaved repetitions; %d steps; every run's commands equal the single process's; the ceiling row "
+print("(medians of %d interleaved repetitions; speed-ups: the median of each repetition's ratio to its own single process, "
+      "and their range; %d steps; every run's commands equal the single process's; the ceiling row "
       "is two whole runs at once, its times halved; %s; results in %s)" % (repeat, steps, machine, out))
 EOF

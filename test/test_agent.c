@@ -333,9 +333,11 @@ static void split_agent_commands_are_identical(void **state) {
       for (uint32_t i = 0; i < 3; i++) pl.modules |= (uint32_t)(splits[sp].owner[i] == k) << i;
       assert_int_equal(idra_agent_place(&nodes[k].ag, &pl), IDRA_OK);
     }
-    /* IM2 reads the joints only: its node does not touch the camera filters */
-    assert_int_equal(nodes[1].ag.sense_filters & (1u << IDRA_FILTER_LOGPOLAR_GRAY),
-                     splits[sp].phylo_at == 1 ? (1u << IDRA_FILTER_LOGPOLAR_GRAY) : 0);
+    /* IM2 reads the joints only: its node computes no gray view, and the saturation only for the
+     * phylogenetic module (a saturation-only pass, no gray beside it) */
+    assert_int_equal(nodes[1].ag.sense_filters & (1u << IDRA_FILTER_LOGPOLAR_GRAY), 0);
+    assert_int_equal(nodes[1].ag.sense_filters & (1u << IDRA_FILTER_LOGPOLAR_SATURATION),
+                     splits[sp].phylo_at == 1 ? (1u << IDRA_FILTER_LOGPOLAR_SATURATION) : 0);
     idra_motor_output a, b;
     int steps = 0, run_steps = 0;
     while (run_steps < 40) {

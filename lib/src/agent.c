@@ -215,7 +215,13 @@ static int run_filters(idra_agent *ag, const idra_agent_input *in) {
     if (!in->image) return IDRA_EINVAL;
   }
   if (filters & CAMERA_FILTERS) {
-    rc = idra_logpolar_gray_saturation(&ag->logpolar, in->image, ag->gray, ag->sat);
+    /* both in one pass when both are read; a node's part may read only one (the same values) */
+    if ((filters & CAMERA_FILTERS) == CAMERA_FILTERS)
+      rc = idra_logpolar_gray_saturation(&ag->logpolar, in->image, ag->gray, ag->sat);
+    else if (filters & BIT(IDRA_FILTER_LOGPOLAR_GRAY))
+      rc = idra_logpolar_gray(&ag->logpolar, in->image, ag->gray);
+    else
+      rc = idra_logpolar_saturation(&ag->logpolar, in->image, ag->sat);
     if (rc != IDRA_OK) return rc;
     size_t n = idra_logpolar_len(&ag->logpolar);
     if (filters & BIT(IDRA_FILTER_LOGPOLAR_GRAY)) set_views(ag, IDRA_FILTER_LOGPOLAR_GRAY, ag->gray, n);
@@ -374,8 +380,6 @@ int idra_agent_place(idra_agent *ag, const idra_agent_placement *p) {
   if (ag->phylogenetic_here)
     for (uint32_t k = 0; k < ag->phylogenetic.params.count; k++) need |= BIT(ag->phylogenetic.params.instincts[k].filter);
   if (ag->motor.local) need |= ag->filters & BIT(IDRA_FILTER_JOINT_VECTOR); /* JOINTS states, still movements */
-  /* one log-polar map computes gray and saturation together */
-  if (need & CAMERA_FILTERS) need |= ag->filters & CAMERA_FILTERS;
   ag->sense_filters = need & ag->filters;
   return IDRA_OK;
 }
