@@ -283,11 +283,18 @@ static void training_cut_short_resumes_exactly(void **state) {
  * link values go from node to node as the daemon's messages carry them.
  * Returns the command hash as world_step does. */
 static uint32_t split_step(rig *nodes, uint32_t n, const uint32_t owner[3], uint32_t phylo_at, uint32_t act_at,
-                           toy_arm *arm, idra_motor_output *out) {
+                           uint32_t view_at, toy_arm *arm, idra_motor_output *out) {
   toy_arm_render(arm, frame);
   idra_image img = idra_image_packed(frame, TOY2_W, TOY2_H, IDRA_PIXEL_RGB8);
   idra_agent_input in = {&img, arm->q};
   for (uint32_t k = 0; k < n; k++) assert_int_equal(idra_agent_sense(&nodes[k].ag, &in), IDRA_OK);
+  for (uint32_t k = 0; k < n; k++) /* the views node view_at computed for the others */
+    for (uint32_t f = 0; f < IDRA_FILTER_KIND_COUNT; f++)
+      if (nodes[k].ag.filters_in >> f & 1u) {
+        const idra_filter_view *v = &nodes[view_at].ag.views[f];
+        assert_non_null(v->data);
+        assert_int_equal(idra_agent_view_set(&nodes[k].ag, f, v->data, (uint32_t)v->len), IDRA_OK);
+      }
   for (uint32_t k = 0; k < n; k++)
     if (k != phylo_at) idra_agent_phylogenetic_set(&nodes[k].ag, nodes[phylo_at].ag.phylo);
   const idra_net *whole = &nodes[0].ag.net;
@@ -313,12 +320,17 @@ static uint32_t split_step(rig *nodes, uint32_t n, const uint32_t owner[3], uint
 /* The experiment-2 agent (IM1, IM2 in layer 1, IM3 in layer 2, one
  * behavior) in one process and split over two and three nodes gives the
  * same commands at every step, through net training, motor training and
- * running; each node filters only what its part reads. */
+ * running; each node filters only what its part reads, or (the third
+ * split) one node computes the camera's views and the node of IM1 receives
+ * its gray view instead of filtering the frame. */
 static void split_agent_commands_are_identical(void **state) {
   (void)state;
+  enum { NO_VIEWS = 99 };
   static const struct {
-    uint32_t n, owner[3], phylo_at, act_at;
-  } splits[] = {{2, {0, 1, 1}, 0, 1}, {3, {0, 1, 2}, 1, 2}};
+    uint32_t n, owner[3], phylo_at, act_at, view_at;
+  } splits[] = {{2, {0, 1, 1}, 0, 1, NO_VIEWS}, {3, {0, 1, 2}, 1, 2, NO_VIEWS}, {2, {1, 1, 0}, 0, 1, 0}};
+  const uint32_t camera = (1u << IDRA_FILTER_LOGPOLAR_GRAY) | (1u << IDRA_FILTER_LOGPOLAR_SATURATION) |
+                          (1u << IDRA_FILTER_LOGPOLAR_SPECTRUM);
   for (size_t sp = 0; sp < sizeof splits / sizeof splits[0]; sp++) {
     idra_rng wr;
     idra_rng_seed(&wr, 21, 2);
@@ -327,23 +339,36 @@ static void split_agent_commands_are_identical(void **state) {
     toy_arm arm_split = arm;
     static rig whole, nodes[3];
     rig_init(&whole, IDRA_PRESET_BEST, &arm, IDRA_IM_STORAGE_TRAINING);
+    idra_agent_placement pl[3];
+    uint32_t shipped = 0;
     for (uint32_t k = 0; k < splits[sp].n; k++) {
       rig_init(&nodes[k], IDRA_PRESET_BEST, &arm, IDRA_IM_STORAGE_TRAINING);
-      idra_agent_placement pl = {0, k == splits[sp].phylo_at, k == splits[sp].act_at};
-      for (uint32_t i = 0; i < 3; i++) pl.modules |= (uint32_t)(splits[sp].owner[i] == k) << i;
-      assert_int_equal(idra_agent_place(&nodes[k].ag, &pl), IDRA_OK);
+      pl[k] = (idra_agent_placement){0, k == splits[sp].phylo_at, k == splits[sp].act_at, 0, 0};
+      for (uint32_t i = 0; i < 3; i++) pl[k].modules |= (uint32_t)(splits[sp].owner[i] == k) << i;
+      if (splits[sp].view_at != NO_VIEWS && k != splits[sp].view_at)
+        shipped |= pl[k].filters_in = idra_agent_filters_read(&nodes[k].ag, &pl[k]) & camera;
     }
-    /* IM2 reads the joints only: its node computes no gray view, and the saturation only for the
-     * phylogenetic module (a saturation-only pass, no gray beside it) */
-    assert_int_equal(nodes[1].ag.sense_filters & (1u << IDRA_FILTER_LOGPOLAR_GRAY), 0);
-    assert_int_equal(nodes[1].ag.sense_filters & (1u << IDRA_FILTER_LOGPOLAR_SATURATION),
-                     splits[sp].phylo_at == 1 ? (1u << IDRA_FILTER_LOGPOLAR_SATURATION) : 0);
+    if (splits[sp].view_at != NO_VIEWS) pl[splits[sp].view_at].filters_out = shipped;
+    for (uint32_t k = 0; k < splits[sp].n; k++) assert_int_equal(idra_agent_place(&nodes[k].ag, &pl[k]), IDRA_OK);
+    if (splits[sp].view_at == NO_VIEWS) {
+      /* IM2 reads the joints only: its node computes no gray view, and the saturation only for the
+       * phylogenetic module (a saturation-only pass, no gray beside it) */
+      assert_int_equal(nodes[1].ag.sense_filters & (1u << IDRA_FILTER_LOGPOLAR_GRAY), 0);
+      assert_int_equal(nodes[1].ag.sense_filters & (1u << IDRA_FILTER_LOGPOLAR_SATURATION),
+                       splits[sp].phylo_at == 1 ? (1u << IDRA_FILTER_LOGPOLAR_SATURATION) : 0);
+    } else {
+      /* IM1's node reads the gray view from the links, the camera not at all; the view node computes
+       * it although none of its modules reads it */
+      assert_int_equal(shipped, 1u << IDRA_FILTER_LOGPOLAR_GRAY);
+      assert_int_equal(nodes[1].ag.sense_filters & camera, 0);
+      assert_true(nodes[0].ag.sense_filters & (1u << IDRA_FILTER_LOGPOLAR_GRAY));
+    }
     idra_motor_output a, b;
     int steps = 0, run_steps = 0;
     while (run_steps < 40) {
       uint32_t ha = world_step(&whole.ag, &arm, &a);
       uint32_t hb = split_step(nodes, splits[sp].n, splits[sp].owner, splits[sp].phylo_at, splits[sp].act_at,
-                               &arm_split, &b);
+                               splits[sp].view_at, &arm_split, &b);
       assert_int_equal(ha, hb);
       assert_int_equal(nodes[splits[sp].act_at].ag.mode, whole.ag.mode);
       steps++;
@@ -362,8 +387,21 @@ static void split_agent_commands_are_identical(void **state) {
   toy_arm_init(&arm, &wr);
   static rig r;
   rig_init(&r, IDRA_PRESET_BEST, &arm, IDRA_IM_STORAGE_TRAINING);
-  idra_agent_placement bad = {1u << 3, 1, 1};
+  idra_agent_placement bad = {1u << 3, 1, 1, 0, 0};
   assert_int_equal(idra_agent_place(&r.ag, &bad), IDRA_EINVAL);
+  /* the phylogenetic module's saturation cannot come from another node (it runs in idra_agent_sense),
+   * a view is not both received and sent, and only a received kind is set */
+  idra_agent_placement phylo_in = {1u << 0, 1, 0, 1u << IDRA_FILTER_LOGPOLAR_SATURATION, 0};
+  assert_int_equal(idra_agent_place(&r.ag, &phylo_in), IDRA_EINVAL);
+  idra_agent_placement both = {1u << 0, 0, 0, 1u << IDRA_FILTER_LOGPOLAR_GRAY, 1u << IDRA_FILTER_LOGPOLAR_GRAY};
+  assert_int_equal(idra_agent_place(&r.ag, &both), IDRA_EINVAL);
+  idra_agent_placement gray_in = {1u << 0, 0, 0, 1u << IDRA_FILTER_LOGPOLAR_GRAY, 0};
+  assert_int_equal(idra_agent_place(&r.ag, &gray_in), IDRA_OK);
+  const uint32_t gl = idra_agent_view_len(&r.ag, IDRA_FILTER_LOGPOLAR_GRAY);
+  assert_true(gl > 0);
+  assert_int_equal(idra_agent_view_set(&r.ag, IDRA_FILTER_LOGPOLAR_GRAY, r.ag.gray, gl - 1), IDRA_EINVAL);
+  assert_int_equal(idra_agent_view_set(&r.ag, IDRA_FILTER_LOGPOLAR_SATURATION, r.ag.sat, gl), IDRA_EINVAL);
+  assert_int_equal(idra_agent_view_set(&r.ag, IDRA_FILTER_LOGPOLAR_GRAY, r.ag.gray, gl), IDRA_OK);
   assert_int_equal(idra_agent_place(&r.ag, NULL), IDRA_EINVAL);
   rig_free(&r);
 }

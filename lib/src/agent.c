@@ -197,6 +197,7 @@ int idra_agent_init(idra_agent *ag, const idra_agent_desc *desc, idra_im_storage
     return rc;
   }
   ag->sense_filters = ag->filters;
+  ag->filters_in = 0;
   ag->phylogenetic_here = 1;
   ag->mode = IDRA_AGENT_TRAIN_NET;
   if (idra_net_trained(&ag->net)) {
@@ -367,21 +368,59 @@ int idra_agent_step(idra_agent *ag, const idra_agent_input *in, idra_motor_outpu
   return idra_agent_act(ag, in, out);
 }
 
+uint32_t idra_agent_filters_read(const idra_agent *ag, const idra_agent_placement *p) {
+  if (!ag || !p) return 0;
+  uint32_t need = 0;
+  for (uint32_t i = 0; i < ag->net.n_modules; i++)
+    if (p->modules >> i & 1u) need |= ag->net.filter_mask[i];
+  if (p->phylogenetic)
+    for (uint32_t k = 0; k < ag->phylogenetic.params.count; k++) need |= BIT(ag->phylogenetic.params.instincts[k].filter);
+  if (p->behaviors) need |= BIT(IDRA_FILTER_JOINT_VECTOR); /* JOINTS states, still movements */
+  return need & ag->filters;
+}
+
 int idra_agent_place(idra_agent *ag, const idra_agent_placement *p) {
   if (!ag || !p) return IDRA_EINVAL;
+  const uint32_t need = idra_agent_filters_read(ag, p);
+  uint32_t phylo_reads = 0;
+  if (p->phylogenetic)
+    for (uint32_t k = 0; k < ag->phylogenetic.params.count; k++) phylo_reads |= BIT(ag->phylogenetic.params.instincts[k].filter);
+  /* a received view is set after idra_agent_sense, where the phylogenetic signal is computed: its
+   * instincts' views are computed here; the cartesian view is no vector */
+  if ((p->filters_in & ~ag->filters) || (p->filters_in & phylo_reads) ||
+      (p->filters_in & BIT(IDRA_FILTER_CARTESIAN_RGB)) || (p->filters_in & p->filters_out))
+    return IDRA_EINVAL;
   int rc = idra_net_set_local(&ag->net, p->modules);
   if (rc != IDRA_OK) return rc;
   rc = idra_motor_set_local(&ag->motor, p->behaviors);
   if (rc != IDRA_OK) return rc;
   ag->phylogenetic_here = p->phylogenetic != 0;
-  uint32_t need = 0;
-  for (uint32_t i = 0; i < ag->net.n_modules; i++)
-    if (p->modules >> i & 1u) need |= ag->net.filter_mask[i];
-  if (ag->phylogenetic_here)
-    for (uint32_t k = 0; k < ag->phylogenetic.params.count; k++) need |= BIT(ag->phylogenetic.params.instincts[k].filter);
-  if (ag->motor.local) need |= ag->filters & BIT(IDRA_FILTER_JOINT_VECTOR); /* JOINTS states, still movements */
-  ag->sense_filters = need & ag->filters;
+  ag->filters_in = p->filters_in;
+  ag->sense_filters = ((need | p->filters_out) & ag->filters) & ~p->filters_in;
   return IDRA_OK;
+}
+
+int idra_agent_view_set(idra_agent *ag, uint32_t kind, const idra_s *values, uint32_t len) {
+  if (!ag || kind >= IDRA_FILTER_KIND_COUNT || !(ag->filters_in >> kind & 1u) || (len && !values)) return IDRA_EINVAL;
+  idra_s *buf = kind == IDRA_FILTER_LOGPOLAR_GRAY ? ag->gray
+                : kind == IDRA_FILTER_LOGPOLAR_SATURATION ? ag->sat
+                : kind == IDRA_FILTER_LOGPOLAR_SPECTRUM ? ag->spec
+                : ag->jvec;
+  if (len != idra_agent_view_len(ag, kind)) return IDRA_EINVAL;
+  memcpy(buf, values, len * sizeof *buf);
+  set_views(ag, kind, buf, len);
+  return IDRA_OK;
+}
+
+uint32_t idra_agent_view_len(const idra_agent *ag, uint32_t kind) {
+  if (!ag || kind >= IDRA_FILTER_KIND_COUNT || !(ag->filters >> kind & 1u)) return 0;
+  switch (kind) {
+  case IDRA_FILTER_LOGPOLAR_GRAY:
+  case IDRA_FILTER_LOGPOLAR_SATURATION: return (uint32_t)idra_logpolar_len(&ag->logpolar);
+  case IDRA_FILTER_LOGPOLAR_SPECTRUM: return (uint32_t)idra_lpspectrum_len(&ag->spectrum);
+  case IDRA_FILTER_JOINT_VECTOR: return ag->joints.count;
+  default: return 0;
+  }
 }
 
 void idra_agent_progress_get(const idra_agent *ag, idra_agent_progress *p) {

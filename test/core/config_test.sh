@@ -143,6 +143,25 @@ printf '\n[behavior gaze]\nsignal = im3\nnode = head\n' >> "$tmp/behaviors.ini"
 check unplaced_part "${placed/node = body/}" "unplaced_part.ini:9: [behavior gaze] node: the net places its parts on nodes ([behavior gaze] is not placed)"
 check batch_needs_node_messages "${placed/name = t/name = t
 link_batch = 8}" "batch_needs_node_messages.ini:3: [net] link_batch: 8 steps a message need link_messages = node"
+check view_node_unplaced "${base/name = t/name = t
+view_node = eye}" "view_node_unplaced.ini:3: [net] view_node: 'eye': the net is not placed on nodes"
+check view_node_unknown "${placed/name = t/name = t
+view_node = cam}" "view_node_unknown.ini:3: [net] view_node: 'cam' runs no part of the net (its nodes: eye, body)"
+# [net] view_node: the camera node sends the gray view to im1's node, which then reads no frames
+viewed=${base/inputs = gray/inputs = gray
+node = body}
+viewed=${viewed/instincts = saturation/instincts = saturation
+node = eye}
+viewed="${viewed/name = t/name = t
+view_node = eye}
+node = body"
+printf '%s\n' "$viewed" > "$tmp/viewed.ini"
+"$core" --check --robot "$robot" --net "$tmp/viewed.ini" > "$tmp/out" 2>&1 &&
+  grep -q '^  node body: \[module im1\] \[behavior gaze\] (sends the commands); receives 2 link(s), 4100 payload bytes a step' "$tmp/out" &&
+  grep -q '^  view gray: node eye -> node body, 1024 values' "$tmp/out" &&
+  "$core" --dot --robot "$robot" --net "$tmp/viewed.ini" | grep -A3 'cluster_node_eye' | grep -q '"f_gray";' &&
+  echo "ok: view_node: --check lists the view link and its bytes, --dot draws the view on the camera's node" ||
+  { echo "FAIL: view_node --check:"; cat "$tmp/out"; fail=1; }
 check bad_node_name "${placed/node = body/node = a.b}" "bad_node_name.ini:11: [behavior gaze] node: 'a.b': a node name is letters, digits, '_' and '-'"
 check duplicate_node_key "${placed/node = body/node = body
 node = eye}" "duplicate_node_key.ini:12: [behavior gaze] node: duplicate key (first at line 11)"

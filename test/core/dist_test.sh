@@ -13,7 +13,8 @@
 #   (im1 + phylogenetic | im2, im3, behavior), 3 nodes (im1 | im2, im3 +
 #   phylogenetic | behavior), through layer-by-layer and motor training and
 #   running; then the 2 and 3 nodes again with link_messages = node, with
-#   batches of 8 steps, and with behaviors on different nodes (a second
+#   batches of 8 steps, with the camera's views sent from one node ([net]
+#   view_node, both experiments), and with behaviors on different nodes (a second
 #   arm behavior and the gaze added: each dynamic behavior draws from its
 #   own generator, so the first arm's movements are the one process's).
 # Each node's commands (idra-report commands of its --out log) must equal
@@ -35,12 +36,15 @@ url='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
 robot=config/robots/nao_sim.ini
 
 # replay NAME LOG NET SETS... -- PLACEMENT: the reference, then the nodes of each placement
-# (a placement: "node=part,part node=part" with parts module:NAME, phylogenetic, behavior:NAME).
+# (a placement: "node=part,part node=part" with parts module:NAME, phylogenetic, behavior:NAME);
+# NODE_SETS: settings of the nodes only (keys of a placed net).
 replay() {
   local name=$1 log=$2 net=$3; shift 3
   local sets=()
   while [ "$1" != -- ]; do sets+=(--set "$1"); shift; done
   shift
+  local nsets=() x
+  for x in ${NODE_SETS:-}; do nsets+=(--set "$x"); done
   local robot=${ROBOT:-$robot}
   "$core" --robot "$robot" --net "$net" "${sets[@]}" --replay "$log" --out "$tmp/$name.ref.lcmlog" --quiet \
     > "$tmp/$name.ref.txt" 2>&1 || { echo "FAIL: $name: the reference replay:"; tail -5 "$tmp/$name.ref.txt"; fail=1; return; }
@@ -63,7 +67,7 @@ replay() {
     tag="$name.${#nodes[@]}nodes"
     local t0; t0=$(date +%s.%N)
     for node in "${nodes[@]}"; do
-      "$core" --robot "$robot" --net "$net" "${sets[@]}" "${place[@]}" --node "$node" --link-url "$url" \
+      "$core" --robot "$robot" --net "$net" "${sets[@]}" "${nsets[@]}" "${place[@]}" --node "$node" --link-url "$url" \
         --replay "$log" --out "$tmp/$tag.$node.lcmlog" > "$tmp/$tag.$node.txt" 2>&1 &
       pids+=($!)
     done
@@ -101,6 +105,22 @@ replay exp1 "$tmp/e1/seed0/run.lcmlog" config/nets/exp1.ini net.seed=0 module:im
   "all=module:im1,phylogenetic,behavior:gaze" \
   "eye=module:im1,phylogenetic body=behavior:gaze" \
   "eye=module:im1 instinct=phylogenetic body=behavior:gaze"
+
+# ... and with the camera on one node ([net] view_node = cam): cam filters the frames for the
+# phylogenetic module and sends im1's node the gray view, so that eye reads no frames and steps on the
+# links (training im1 on the views it receives); once with a message per module, once with batches.
+NODE_SETS=net.view_node=cam replay exp1-views "$tmp/e1/seed0/run.lcmlog" config/nets/exp1.ini net.seed=0 \
+  module:im1.train_samples=500 behavior:gaze.return_gain=3 behavior:gaze.return_after=20 -- \
+  "cam=phylogenetic eye=module:im1 body=behavior:gaze"
+if grep -q "node eye of .*no sensors (steps on its links)" "$tmp/exp1-views.3nodes.eye.txt" &&
+   grep -q "node cam of .*sensors from the log" "$tmp/exp1-views.3nodes.cam.txt"; then
+  echo "ok: exp1-views: eye reads no frames, its gray view comes from cam"
+else
+  echo "FAIL: exp1-views: eye should read no frames:"; head -3 "$tmp/exp1-views.3nodes.eye.txt"; fail=1
+fi
+NODE_SETS=net.view_node=cam replay exp1-views-batches "$tmp/e1/seed0/run.lcmlog" config/nets/exp1.ini net.seed=0 \
+  module:im1.train_samples=500 behavior:gaze.return_gain=3 behavior:gaze.return_after=20 net.link_messages=node \
+  net.link_batch=8 -- "cam=phylogenetic eye=module:im1,behavior:gaze"
 
 # ... and the return changed the walk: the thesis walk's commands differ from that reference's.
 "$core" --robot "$robot" --net config/nets/exp1.ini --set net.seed=0 --set module:im1.train_samples=500 \
@@ -212,6 +232,13 @@ replay exp2-batches "$tmp/e2.lcmlog" config/nets/exp2.ini net.seed=0 module:im1.
   module:im1.feedback=im3 module:im2.feedback_signals=im3 net.link_messages=node net.link_batch=8 -- \
   "eye=module:im1,phylogenetic arm=module:im2,module:im3,behavior:right_arm" \
   "eye=module:im1 arm=module:im2,module:im3,phylogenetic top=behavior:right_arm"
+# ... and with the camera on the phylogenetic module's node ([net] view_node = eye): im1's node gets the
+# gray view from eye and reads only the joints (arm: for im2 and the behavior), or nothing (top)
+NODE_SETS=net.view_node=eye replay exp2-views "$tmp/e2.lcmlog" config/nets/exp2.ini net.seed=0 \
+  module:im1.train_samples=1100 module:im2.train_samples=300 module:im3.train_samples=300 \
+  behavior:right_arm.train_samples=300 module:im1.feedback=im3 module:im2.feedback_signals=im3 -- \
+  "eye=phylogenetic arm=module:im1,module:im2,module:im3,behavior:right_arm" \
+  "eye=phylogenetic top=module:im1 arm=module:im2,module:im3,behavior:right_arm"
 # Behaviors on different nodes: a robot with a second dynamic behavior on the same arm, the net with
 # it and the gaze (on the output, im3) beside right_arm. One process sends right_arm's movements, the
 # first dynamic behavior's; second_arm and the gaze still step and draw. With one generator for

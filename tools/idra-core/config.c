@@ -132,6 +132,11 @@ static const key_def net_rows[] = {
      "before the node waits (for a link, a sensor or a slower node): a node that runs ahead, as in a replay, sends "
      "fewer datagrams; a node that waits for every sensor frame still sends each step at once",
      NULL},
+    {"view_node", NT(view_node), KEY_CHARS, 0, 0, NULL, 0, 0, NULL,
+     "of a placed net: the node that reads the camera and sends the other nodes the camera views their modules read "
+     "(gray, saturation, spectrum; 4 bytes a value), so that they read no frames; a phylogenetic module elsewhere "
+     "still filters its own",
+     "each node filters the sensors for its part"},
 };
 static const key_table net_keys = KEY_TABLE("net", "the net", net_rows, cfg_net, net_defaults, NULL, 0);
 
@@ -849,7 +854,7 @@ static void append(char **buf, size_t *len, size_t *cap, const char *s) {
  * and the single process, load one another's saved states. */
 static int placement_key(const ini_section *s, const char *key) {
   if (!strcmp(s->kind, "net")) return !strcmp(key, "link_timeout_ms") || !strcmp(key, "link_mode") || !strcmp(key, "link_messages") ||
-                                      !strcmp(key, "link_batch");
+                                      !strcmp(key, "link_batch") || !strcmp(key, "view_node");
   return !strcmp(key, "node") && (!strcmp(s->kind, "module") || !strcmp(s->kind, "phylogenetic") || !strcmp(s->kind, "behavior"));
 }
 

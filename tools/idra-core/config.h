@@ -189,6 +189,7 @@ typedef struct cfg_placement {
   int module_node[CFG_MAX_MODULES];         /* node index of each module */
   int phylogenetic_node;                    /* node index of the phylogenetic module */
   int behavior_node[CFG_MAX_BEHAVIORS];     /* node index of each behavior */
+  int view_node;                            /* [net] view_node's index: it sends the camera views; -1: none */
 } cfg_placement;
 
 /* A net file. */
@@ -204,6 +205,7 @@ typedef struct cfg_net {
   cfg_link_mode link_mode;         /* [net] link_mode */
   cfg_link_messages link_messages; /* [net] link_messages */
   uint32_t link_batch;             /* [net] link_batch: steps one node_links_t may carry (core_node.h) */
+  char view_node[CFG_NAME_MAX];    /* [net] view_node ("": none) */
   idra_agent_desc agent;           /* the agent-wide keys ([net] hebbian) */
   const char *hebbian_from;        /* where the Hebbian source came from: NULL = the file, else a preset's name */
   const char *instincts_text;

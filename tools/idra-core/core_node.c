@@ -31,6 +31,17 @@ static idra_s scalar_of(int32_t b) {
 
 static int local_module(const core_app *a, uint32_t i) { return (int)(a->eng.ag.net.local >> i & 1u); }
 
+/* The camera views a node may send ([net] view_node): their names in link messages and channels. */
+static const char *const view_label[NODE_VIEWS] = {"view:gray", "view:saturation", "view:spectrum"};
+static const char *const view_channel[NODE_VIEWS] = {"VIEW_GRAY", "VIEW_SATURATION", "VIEW_SPECTRUM"};
+static int is_view(int s) { return s >= NODE_VIEW(0) && s < NODE_SOURCES; }
+
+/* What a link message of source s names as its module: the module's name, "" for the phylogenetic
+ * signal, view_label[] for a view. */
+static const char *source_label(const core_app *a, int s) {
+  return s == NODE_PHYLO ? "" : is_view(s) ? view_label[s - NODE_VIEW(0)] : a->cfg.net.modules[s].name;
+}
+
 /* The remote sources this node's part reads: its modules' vector, feedback
  * and signal links; where the behaviors run, the network's output module
  * and a behavior's state module; the phylogenetic signal (every module
@@ -55,6 +66,7 @@ static void find_reads(core_app *a) {
           ag->motor.params.behaviors[b].state_source == IDRA_STATE_MODULE)
         n->reads[ag->motor.params.behaviors[b].state_module] = 1;
   }
+  for (int v = 0; v < NODE_VIEWS; v++) n->reads[NODE_VIEW(v)] = (int)(ag->filters_in >> v & 1u);
   for (int s = 0; s < NODE_SOURCES; s++) n->reads[s] &= n->remote[s];
 }
 
@@ -88,6 +100,17 @@ int core_node_prepare(core_app *a) {
   }
   n->remote[NODE_PHYLO] = net->placement.phylogenetic_node != n->index;
   snprintf(n->chan[NODE_PHYLO], sizeof n->chan[NODE_PHYLO], "%sLINK_PHYLOGENETIC", a->cfg.robot.prefix);
+  /* the camera views: received if this node's part reads them from the view node, sent by the view node */
+  const idra_agent_placement mine = engine_placement(&a->eng, n->index);
+  n->views_out = mine.filters_out;
+  for (int v = 0; v < NODE_VIEWS; v++) {
+    const int s = NODE_VIEW(v);
+    snprintf(n->chan[s], sizeof n->chan[s], "%sLINK_%s", a->cfg.robot.prefix, view_channel[v]);
+    n->len[s] = idra_agent_view_len(&a->eng.ag, (uint32_t)v);
+    n->remote[s] = (int)(mine.filters_in >> v & 1u);
+    if (n->remote[s]) values += n->len[s];
+    if (n->views_out >> v & 1u) n->out_at[s] = (uint32_t)local, local += n->len[s];
+  }
   for (int k = 0; k < net->placement.n_nodes; k++) {
     snprintf(n->done_chan[k], sizeof n->done_chan[k], "%sNODE_%s", a->cfg.robot.prefix, net->placement.nodes[k]);
     snprintf(n->links_chan[k], sizeof n->links_chan[k], "%sLINKS_%s", a->cfg.robot.prefix, net->placement.nodes[k]);
@@ -99,9 +122,9 @@ int core_node_prepare(core_app *a) {
   n->pending = calloc(1, sizeof *n->pending);
   if (!n->store || !n->out_values || !n->pending) return fprintf(stderr, "idra-core: out of memory\n"), 1;
   idra_s *at = n->store;
-  for (int i = 0; i < net->n_modules; i++)
-    if (n->remote[i])
-      for (int w = 0; w < NODE_WINDOW; w++) n->slots[i][w].values = at, at += n->len[i];
+  for (int s = 0; s < NODE_SOURCES; s++)
+    if (n->remote[s] && s != NODE_PHYLO)
+      for (int w = 0; w < NODE_WINDOW; w++) n->slots[s][w].values = at, at += n->len[s];
   return 0;
 }
 
@@ -212,7 +235,7 @@ static void publish_link(core_app *a, int source, const idra_s *values, uint32_t
   for (uint32_t k = 0; k < len; k++) raw[k] = bits_of(values[k]);
   idra_module_link_t m = {.utime = n->utime, .seq = n->seq, .session = n->session,
                           .node = (char *)a->cfg.net.placement.nodes[n->index],
-                          .module = source == NODE_PHYLO ? "" : (char *)a->cfg.net.modules[source].name,
+                          .module = (char *)source_label(a, source),
                           .phase = (int8_t)phase, .scalar = LINK_SCALAR, .relevant = bits_of(relevant),
                           .ontogenetic = bits_of(ontogenetic),
                           .num_values = (int32_t)len, .values = raw};
@@ -305,6 +328,7 @@ int core_node_announce(core_app *a) {
 static void source_name(const core_app *a, int s, char *buf, size_t size) {
   const cfg_placement *p = &a->cfg.net.placement;
   if (s == NODE_PHYLO) snprintf(buf, size, "the phylogenetic signal of node %s", p->nodes[p->phylogenetic_node]);
+  else if (is_view(s)) snprintf(buf, size, "the %s of node %s", source_label(a, s), p->nodes[p->view_node]);
   else snprintf(buf, size, "[module %s] of node %s", a->cfg.net.modules[s].name, p->nodes[p->module_node[s]]);
 }
 
@@ -387,7 +411,7 @@ static void start(core_app *a, int64_t seq, int64_t session, int64_t utime) {
   n->net_trained = idra_net_trained(&a->eng.ag.net);
   if (a->keep_times) clock_gettime(CLOCK_MONOTONIC, &a->step_began);
   n->active = 1, n->seq = seq, n->session = session, n->utime = utime;
-  n->next = 0, n->phylo_in = 0, n->waiting_source = -1;
+  n->next = 0, n->phylo_in = 0, n->views_in = 0, n->waiting_source = -1;
   n->n_sent = 0, n->gap_seq = -1; /* out[] may hold the batch's finished steps */
 }
 
@@ -443,6 +467,23 @@ static int next_linked_step(core_node *n, int64_t *seq, int64_t *session, int64_
   return found;
 }
 
+/* The views of this step from the view node, before any module reads them: 1 when every one this node
+ * reads is in, 0 when the step waits for one, -1 when one has never come (async). */
+static int take_views(core_app *a) {
+  core_node *n = &a->node;
+  for (int v = 0; v < NODE_VIEWS; v++) {
+    const int s = NODE_VIEW(v);
+    node_slot *x;
+    if (!n->reads[s] || (n->views_in >> v & 1)) continue;
+    if (must_wait(a, s, &x)) return 0;
+    if (!x) return -1;
+    if (idra_agent_view_set(&a->eng.ag, (uint32_t)v, x->values, n->len[s]) != IDRA_OK)
+      n->links_foreign++; /* checked on arrival (its length): not reached */
+    n->views_in |= 1 << v;
+  }
+  return 1;
+}
+
 /* Walks the evaluation order as far as the links of this step allow. */
 static void advance(core_app *a) {
   core_node *n = &a->node;
@@ -465,6 +506,13 @@ static void advance(core_app *a) {
       if (must_wait(a, NODE_PHYLO, &x)) return;
       if (x) idra_agent_phylogenetic_set(&a->eng.ag, x->relevant);
       n->phylo_in = 1;
+    }
+    const int views = take_views(a);
+    if (views == 0) return;
+    if (views < 0) { /* async, before the view's first message: nothing to step the modules on */
+      a->incomplete++;
+      n->active = 0, n->stepped = 1, n->last_seq = n->seq, n->last_session = n->session;
+      continue;
     }
     while (n->next < net->n_modules) {
       const uint32_t i = net->order[n->next];
@@ -516,6 +564,11 @@ void core_node_begin(core_app *a, core_pending *p) {
     idra_agent_signals(&a->eng.ag, &ph, NULL);
     publish_link(a, NODE_PHYLO, NULL, 0, ph, 0, IDRA_IM_TRAINED);
   }
+  for (int v = 0; v < NODE_VIEWS; v++) /* the view node: the camera views the others read instead of frames */
+    if (n->views_out >> v & 1u) {
+      const idra_filter_view *fv = &a->eng.ag.views[v];
+      publish_link(a, NODE_VIEW(v), fv->data, (uint32_t)fv->len, 0, 0, IDRA_IM_TRAINED);
+    }
   advance(a);
 }
 
@@ -576,7 +629,7 @@ static void on_link(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
     n->links_malformed++;
     return;
   }
-  int ok = !strcmp(m.module, s == NODE_PHYLO ? "" : a->cfg.net.modules[s].name);
+  int ok = !strcmp(m.module, source_label(a, s));
   if (!ok) n->links_foreign++;
   else ok = take_link(n, s, &m, -1);
   idra_module_link_t_decode_cleanup(&m);
@@ -599,6 +652,8 @@ static void stepped_at(core_node *n, int k, int64_t seq, int64_t session) {
 static int source_of(const core_app *a, int k, const char *module) {
   const cfg_net *net = &a->cfg.net;
   if (!module[0]) return net->placement.phylogenetic_node == k ? NODE_PHYLO : -1;
+  for (int v = 0; v < NODE_VIEWS; v++)
+    if (!strcmp(module, view_label[v])) return net->placement.view_node == k ? NODE_VIEW(v) : -1;
   for (int i = 0; i < net->n_modules; i++)
     if (!strcmp(net->modules[i].name, module)) return net->placement.module_node[i] == k ? i : -1;
   return -1;

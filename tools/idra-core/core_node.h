@@ -67,9 +67,11 @@
 
 #define NODE_WINDOW 64                        /* steps ahead a node holds link messages for */
 #define NODE_REPLAY_LEAD 16                   /* --replay: steps a node may run ahead of the slowest other node */
-#define NODE_SOURCES (IDRA_NET_MAX_MODULES + 1) /* a link per module, then the phylogenetic signal */
+#define NODE_VIEWS 3                          /* camera views the view node sends: gray, saturation, spectrum */
+#define NODE_SOURCES (IDRA_NET_MAX_MODULES + 1 + NODE_VIEWS) /* a link per module, the phylogenetic signal, the views */
 #define NODE_PHYLO IDRA_NET_MAX_MODULES        /* the phylogenetic signal's source index */
-#define source_bit(s) (UINT64_C(1) << (s))    /* a source in a mask: up to 32 modules and the signal */
+#define NODE_VIEW(kind) (NODE_PHYLO + 1 + (int)(kind)) /* the source of filter kind `kind`'s view */
+#define source_bit(s) (UINT64_C(1) << (s))    /* a source in a mask: up to 32 modules, the signal, the views */
 #define ALL_SOURCES UINT64_MAX
 
 struct core_app;
@@ -98,7 +100,7 @@ typedef struct node_sent {
 /* What a subscription hands its handler. */
 typedef struct node_sub {
   struct core_app *app;
-  int source; /* module index, NODE_PHYLO, or -1 - k for node k's node_step_t */
+  int source; /* module index, NODE_PHYLO, NODE_VIEW(kind), or -1 - k for node k's node_step_t */
 } node_sub;
 
 typedef struct core_node {
@@ -111,7 +113,7 @@ typedef struct core_node {
   int reads[NODE_SOURCES];                    /* 1: a remote source this node's part reads (the others only tell phases) */
   int net_trained;                            /* every module trained, as this node knew at the step's start */
   uint32_t len[NODE_SOURCES];                 /* its values per message */
-  char chan[NODE_SOURCES][96];                /* <prefix>LINK_<module>, <prefix>LINK_PHYLOGENETIC */
+  char chan[NODE_SOURCES][96];                /* <prefix>LINK_<module>, <prefix>LINK_PHYLOGENETIC, <prefix>LINK_VIEW_<KIND> */
   char done_chan[CFG_MAX_NODES][96];          /* <prefix>NODE_<node> */
   char links_chan[CFG_MAX_NODES][96];         /* <prefix>LINKS_<node> (link_messages = node) */
   node_sub subs_ctx[NODE_SOURCES + CFG_MAX_NODES];
@@ -150,6 +152,8 @@ typedef struct core_node {
   int64_t seq, session, utime;
   uint32_t next;                              /* its position in the evaluation order */
   int phylo_in;                               /* the phylogenetic signal of it is in */
+  int views_in;                               /* bit k: filter kind k's view of it is in ([net] view_node) */
+  uint32_t views_out;                         /* filter kinds (bits) whose views this node sends: the view node's */
   int stepped;                                /* a step was finished */
   int64_t last_seq, last_session;             /* the last finished step */
   int64_t first_seq;                          /* the first finished step of that session */

@@ -369,18 +369,45 @@ int engine_step(engine *e, const idra_image *img, const double *joints, engine_o
   return engine_act(e, out, why, n);
 }
 
+/* What of the agent node runs, without the views: its modules, the phylogenetic module, its behaviors. */
+static idra_agent_placement part_of(const engine *e, int node) {
+  const cfg_placement *p = &e->cfg->net.placement;
+  idra_agent_placement pl = {0, p->phylogenetic_node == node, 0, 0, 0};
+  for (int i = 0; i < e->cfg->net.n_modules; i++)
+    if (p->module_node[i] == node) pl.modules |= 1u << i;
+  for (uint32_t b = 0; b < e->ag.motor.params.n_behaviors; b++)
+    if (p->behavior_node[e->net_behavior[b]] == node) pl.behaviors |= 1u << b;
+  return pl;
+}
+
+/* The camera's views: what [net] view_node sends ([net] view_node). */
+#define CAMERA_VIEWS ((1u << IDRA_FILTER_LOGPOLAR_GRAY) | (1u << IDRA_FILTER_LOGPOLAR_SATURATION) | \
+                      (1u << IDRA_FILTER_LOGPOLAR_SPECTRUM))
+
+/* The camera views node reads but does not compute: every one its part reads when another node is the
+ * view node, except its phylogenetic module's (that runs on its own filters, idra_agent_place). */
+static uint32_t views_in(const engine *e, int node) {
+  const int vn = e->cfg->net.placement.view_node;
+  if (vn < 0 || node == vn) return 0;
+  idra_agent_placement pl = part_of(e, node), phylo = {0, pl.phylogenetic, 0, 0, 0};
+  return idra_agent_filters_read(&e->ag, &pl) & CAMERA_VIEWS & ~idra_agent_filters_read(&e->ag, &phylo);
+}
+
+idra_agent_placement engine_placement(const engine *e, int node) {
+  idra_agent_placement pl = part_of(e, node);
+  pl.filters_in = views_in(e, node);
+  if (node == e->cfg->net.placement.view_node)
+    for (int k = 0; k < e->cfg->net.placement.n_nodes; k++) pl.filters_out |= views_in(e, k);
+  return pl;
+}
+
 int engine_place(engine *e, int node, char *why, size_t n) {
   const cfg_placement *p = &e->cfg->net.placement;
   if (node < 0 || node >= p->n_nodes) return fail(why, n, "no node %d in the placement", node);
-  idra_agent_placement pl = {0, p->phylogenetic_node == node, 0};
-  for (int i = 0; i < e->cfg->net.n_modules; i++)
-    if (p->module_node[i] == node) pl.modules |= 1u << i;
+  const idra_agent_placement pl = engine_placement(e, node);
   e->n_dynamic = 0; /* a node without dynamic behaviors has none to train (engine_mode_get) */
   for (uint32_t b = 0; b < e->ag.motor.params.n_behaviors; b++)
-    if (p->behavior_node[e->net_behavior[b]] == node) {
-      pl.behaviors |= 1u << b;
-      e->n_dynamic += e->ag.motor.params.behaviors[b].kind == IDRA_MOTOR_DYNAMIC;
-    }
+    e->n_dynamic += (pl.behaviors >> b & 1u) && e->ag.motor.params.behaviors[b].kind == IDRA_MOTOR_DYNAMIC;
   int rc = idra_agent_place(&e->ag, &pl);
   if (rc != IDRA_OK) return fail(why, n, "placement refused by the core: %s", idra_strerror(rc));
   return 0;

@@ -116,7 +116,8 @@ int engine_step(engine *e, const idra_image *img, const double *joints, engine_o
 /* The same step in stages, for a node of a placed net (engine_place):
  * engine_sense (the filters and, if placed here, the phylogenetic signal of
  * this node's part), then in evaluation order engine_step_module for each
- * local module, idra_agent_link_set for each remote one, then engine_act
+ * local module, idra_agent_link_set for each remote one (after
+ * idra_agent_view_set for each view another node sends), then engine_act
  * (the behaviors placed here, training). engine_step is exactly these with
  * every part local. Each returns 0, or -1 with a reason. */
 int engine_sense(engine *e, const idra_image *img, const double *joints, char *why, size_t why_size);
@@ -126,6 +127,11 @@ int engine_act(engine *e, engine_output *out, char *why, size_t why_size);
 /* Makes the engine run only node `node`'s part of the placement (cfg's
  * net.placement). 0, or -1 with a reason. */
 int engine_place(engine *e, int node, char *why, size_t why_size);
+
+/* Node `node`'s part as the library takes it: its modules, phylogenetic
+ * module and behaviors, and with [net] view_node the camera views it
+ * receives (filters_in) or, on the view node, sends (filters_out). */
+idra_agent_placement engine_placement(const engine *e, int node);
 
 /* 1 when every module of the net is trained (as the agent knew it when it
  * last stepped: a node learns its remote modules' phases from their links). */

@@ -53,11 +53,17 @@ static int place(cfg_net *net, ini_doc *doc, const char *kind, const char *name,
 void placement_resolve(cfg_net *net, ini_doc *doc, ini_errors *errs) {
   cfg_placement *p = &net->placement;
   memset(p, 0, sizeof *p);
-  p->phylogenetic_node = -1;
+  p->phylogenetic_node = p->view_node = -1;
   int any = net->phylogenetic_node[0] != 0;
   for (int i = 0; i < net->n_modules; i++) any |= net->modules[i].node[0] != 0;
   for (int b = 0; b < net->n_behaviors; b++) any |= net->behaviors[b].node[0] != 0;
-  if (!any) return;
+  const ini_entry *view = ini_doc_entry(doc, "net", "", "view_node");
+  if (!any) {
+    if (net->view_node[0])
+      ini_errorf(errs, view ? view->file : net->file, view ? view->line : 0, ini_doc_find(doc, "net", ""), "view_node",
+                 "'%s': the net is not placed on nodes (one process reads the sensors itself)", net->view_node);
+    return;
+  }
   if (net->link_batch > 1 && net->link_messages != CFG_LINK_MESSAGES_NODE) {
     const ini_entry *e = ini_doc_entry(doc, "net", "", "link_batch");
     ini_errorf(errs, e ? e->file : net->file, e ? e->line : 0, ini_doc_find(doc, "net", ""), "link_batch",
@@ -71,6 +77,12 @@ void placement_resolve(cfg_net *net, ini_doc *doc, ini_errors *errs) {
     p->behavior_node[b] = place(net, doc, "behavior", net->behaviors[b].name, net->behaviors[b].node, errs);
   /* No [phylogenetic] section: no instinct, a zero signal; its node is the first behavior's (or the first). */
   if (p->phylogenetic_node < 0) p->phylogenetic_node = net->n_behaviors > 0 && p->behavior_node[0] >= 0 ? p->behavior_node[0] : 0;
+  if (net->view_node[0] && (p->view_node = placement_node(net, net->view_node)) < 0) {
+    char names[CFG_MAX_NODES * (CFG_NAME_MAX + 2)];
+    placement_node_list(net, names, sizeof names);
+    ini_errorf(errs, view ? view->file : net->file, view ? view->line : 0, ini_doc_find(doc, "net", ""), "view_node",
+               "'%s' runs no part of the net (its nodes: %s)", net->view_node, names);
+  }
 }
 
 int placement_command_node(const cfg_all *cfg) {
@@ -87,6 +99,31 @@ int placement_command_node(const cfg_all *cfg) {
 /* Bytes a link message of module i carries per step beyond its header: its
  * category vector and relevant signal, 4 bytes a value. */
 static size_t link_payload(const cfg_net *net, int i) { return 4 * ((size_t)net->modules[i].p.kmeans.max_clusters + 1); }
+
+int placement_camera_view(int kind) {
+  return kind == IDRA_FILTER_LOGPOLAR_GRAY || kind == IDRA_FILTER_LOGPOLAR_SATURATION ||
+         kind == IDRA_FILTER_LOGPOLAR_SPECTRUM;
+}
+
+/* The robot filters (bit f) whose views node k receives from the view node: those its modules read,
+ * less its phylogenetic module's (that one filters its own frames), as engine_placement places them. */
+static uint64_t views_received(const cfg_all *cfg, int k) {
+  const cfg_net *net = &cfg->net;
+  const cfg_placement *p = &net->placement;
+  if (p->view_node < 0 || k == p->view_node) return 0;
+  uint64_t got = 0;
+  for (int i = 0; i < net->n_modules; i++)
+    for (int j = 0; p->module_node[i] == k && j < net->modules[i].n_inputs; j++) {
+      const cfg_input *in = &net->modules[i].inputs[j];
+      if (!in->is_module && placement_camera_view(cfg->robot.filters[in->index].kind)) got |= UINT64_C(1) << in->index;
+    }
+  for (int q = 0; p->phylogenetic_node == k && q < net->n_instincts; q++) {
+    const int kind = cfg->robot.filters[cfg->robot.instincts[net->instincts[q]].filter].kind;
+    for (int f = 0; f < cfg->robot.n_filters; f++)
+      if (cfg->robot.filters[f].kind == kind) got &= ~(UINT64_C(1) << f);
+  }
+  return got;
+}
 
 void placement_report(const cfg_all *cfg, FILE *out) {
   const cfg_net *net = &cfg->net;
@@ -114,7 +151,17 @@ void placement_report(const cfg_all *cfg, FILE *out) {
     for (int i = 0; i < net->n_modules; i++)
       if (p->module_node[i] != k) in += link_payload(net, i), links++;
     if (p->phylogenetic_node != k) in += 4, links++;
+    const uint64_t views = views_received(cfg, k);
+    for (int f = 0; f < cfg->robot.n_filters; f++)
+      if (views >> f & 1u) in += 4 * cfg->robot.filters[f].len, links++;
     fprintf(out, "; receives %d link(s), %zu payload bytes a step\n", links, in);
+  }
+  for (int k = 0; k < p->n_nodes; k++) {
+    const uint64_t views = views_received(cfg, k);
+    for (int f = 0; f < cfg->robot.n_filters; f++)
+      if (views >> f & 1u)
+        fprintf(out, "  view %s: node %s -> node %s, %zu values (instead of filtering the frames there)\n",
+                cfg->robot.filters[f].name, p->nodes[p->view_node], p->nodes[k], cfg->robot.filters[f].len);
   }
   for (int i = 0; i < net->n_modules; i++) {
     const cfg_module *m = &net->modules[i];

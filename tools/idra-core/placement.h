@@ -3,7 +3,11 @@
  * file places its parts with a `node = NAME` key in [module], [phylogenetic]
  * and [behavior] sections; a net with no node key is not placed and runs in
  * one process, as before. A module's node also computes the filters it
- * reads; the phylogenetic module's node those of its instincts.
+ * reads; the phylogenetic module's node those of its instincts. With
+ * [net] view_node = NAME the node NAME computes the camera's views
+ * (placement_camera_view) for every other node whose modules read them and
+ * sends them as link messages: those nodes read no frames for them (a
+ * phylogenetic module elsewhere still filters its own).
  *
  * Rules (placement_resolve, every break reported as file:line: [section]
  * node: what is wrong): once one part is placed every part is (each module,
@@ -35,6 +39,11 @@ int placement_node(const struct cfg_net *net, const char *name);
  * (core_app_answer) is the first dynamic behavior's movement, else the
  * gaze's target (the last gaze behavior's), so the node of that behavior. */
 int placement_command_node(const struct cfg_all *cfg);
+
+/* 1 for a filter kind whose view [net] view_node sends the nodes that read
+ * it (gray, saturation, spectrum: the camera's vectors), so that they need
+ * no frames; 0 for the others (the joint vector, the viewers' RGB). */
+int placement_camera_view(int kind);
 
 /* "a, b, c": the node names, for messages. */
 void placement_node_list(const struct cfg_net *net, char *buf, size_t n);

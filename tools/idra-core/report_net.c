@@ -219,6 +219,8 @@ int report_net_dot(const cfg_all *cfg, FILE *out) {
     if (placed) fprintf(out, "  subgraph \"cluster_node_%s\" {\n    label=\"node %s\";\n", pl->nodes[c], pl->nodes[c]);
     else fprintf(out, "  subgraph cluster_layer%d {\n    label=\"layer %d\";\n", c + 1, c + 1);
     if (placed && pl->phylogenetic_node == c) fprintf(out, "    phylo;\n");
+    for (int i = 0; placed && pl->view_node == c && i < r->n_filters; i++) /* [net] view_node: the camera's views */
+      if (used[i] && placement_camera_view(r->filters[i].kind)) fprintf(out, "    \"f_%s\";\n", r->filters[i].name);
     for (int b = 0; placed && b < net->n_behaviors; b++)
       if (pl->behavior_node[b] == c) fprintf(out, "    \"b_%s\";\n", net->behaviors[b].name);
     for (int m = 0; m < net->n_modules; m++)

@@ -46,6 +46,8 @@
  * placed on its node. A node's step is then
  *     idra_agent_sense      the filters its part reads, the phylogenetic
  *                           signal if placed here
+ *     idra_agent_view_set   the views another node computed for it (a camera
+ *                           on one node, the modules reading it on others)
  *     idra_agent_phylogenetic_set   (not placed here: its node's value)
  *     idra_agent_link_set / idra_agent_step_module   in evaluation order,
  *                           remote modules' outputs in before their readers
@@ -149,6 +151,7 @@ typedef struct idra_agent {
   void *probe_ctx;                       /* the probe's first argument */
   uint32_t sense_filters;                /* filter kinds idra_agent_sense computes (init: filters) */
   uint8_t phylogenetic_here;             /* 1: idra_agent_sense computes the phylogenetic signal (init: 1) */
+  uint32_t filters_in;                   /* filter kinds another node computes (idra_agent_view_set; init: 0) */
 } idra_agent;
 
 /* What of an agent runs on one node (idra_agent_place). */
@@ -156,6 +159,9 @@ typedef struct idra_agent_placement {
   uint32_t modules;     /* bit i: net module i steps here */
   uint8_t phylogenetic; /* 1: the phylogenetic signal is computed here */
   uint32_t behaviors;   /* bit b: motor behavior b runs here (each draws from its own generator) */
+  uint32_t filters_in;  /* bit k: filter kind k's view comes from another node (idra_agent_view_set), not
+                           the sensors; not the phylogenetic module's (it runs in idra_agent_sense) */
+  uint32_t filters_out; /* bit k: filter kind k is computed here for other nodes too */
 } idra_agent_placement;
 
 /* Arena bytes idra_agent_init takes for desc with the given net storage
@@ -237,9 +243,23 @@ int idra_agent_load(idra_agent *ag, const void *buf, size_t len) IDRA_MUST_CHECK
  * load). IDRA_EINVAL for a module bit past the net's modules. */
 int idra_agent_place(idra_agent *ag, const idra_agent_placement *p) IDRA_MUST_CHECK;
 
-/* The step's first stage: the filters of this node's part on in, and the
- * phylogenetic signal if it is placed here. Errors as idra_agent_step's. */
+/* The filter kinds (bits) the part p reads: its modules' inputs, its
+ * phylogenetic module's instincts, the joint vector where behaviors run. */
+uint32_t idra_agent_filters_read(const idra_agent *ag, const idra_agent_placement *p);
+
+/* The step's first stage: the filters of this node's part on in (those it
+ * computes: not its filters_in, and its filters_out), and the phylogenetic
+ * signal if it is placed here. Errors as idra_agent_step's. */
 int idra_agent_sense(idra_agent *ag, const idra_agent_input *in) IDRA_MUST_CHECK;
+
+/* This step's view of filter kind `kind`, computed on another node (a kind
+ * of the placement's filters_in), after idra_agent_sense: the values are
+ * copied. IDRA_EINVAL for another kind or a length other than
+ * idra_agent_view_len's. */
+int idra_agent_view_set(idra_agent *ag, uint32_t kind, const idra_s *values, uint32_t len) IDRA_MUST_CHECK;
+
+/* The length of filter kind `kind`'s view (0: not a vector filter of this agent). */
+uint32_t idra_agent_view_len(const idra_agent *ag, uint32_t kind);
 
 /* This step's phylogenetic signal, computed on another node. */
 void idra_agent_phylogenetic_set(idra_agent *ag, idra_s phylogenetic);
