@@ -11,6 +11,8 @@
 #   1 node   every part on one node (the node machinery, no peer)
 #   2 nodes  9 layer-1 modules + l2a + the phylogenetic module | 7 + l2b, l2c, l2d, l3, gaze
 #   4 nodes  4 layer-1 modules and the layer-2 module they feed each, l3 + gaze + phylogenetic on the last
+#   2 nodes, camera on n0   the 2 nodes with [net] view_node = n0 (n1 reads no frames: n0 sends it
+#            the gray view), node/B only
 # each node a separate process, links over udpm in this script's own network
 # namespace, once with a message per module and step ([net] link_messages =
 # module), once with one per node and step (= node) and once with one per node
@@ -24,7 +26,7 @@
 # run against the same repetition's single process, which ran seconds before it
 # (this VM's speed drifts by more than the differences measured), the median
 # of those ratios and their range. --quick runs only the single process, the
-# ceiling pair and 2 nodes node/B, so that many repetitions fit. Writes the
+# ceiling pair and the two 2-node node/B rows, so that many repetitions fit. Writes the
 # results as JSON (--out, default BUILD/dist_bench.json) and prints a Markdown table.
 # usage: bench/dist_bench.sh [--build DIR] [--out FILE] [--log LOG] [--repeat N (3)] [--batch B (8)] [--quick]
 set -euo pipefail
@@ -47,7 +49,9 @@ while [ $# -gt 0 ]; do
 done
 out=${out:-$build/dist_bench.json}
 core=$build/tools/idra-core/idra-core report=$build/tools/idra-report/idra-report
-tmp=$(mktemp -d); trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$tmp"' EXIT
+# the processes' out logs (status and commands, 11 KB a step each) and state copies go to memory when it
+# can: two nodes writing them to this VM's disk at once measured 5-10 % slower than to tmpfs
+tmp=$(mktemp -d -p "$([ -d /dev/shm ] && [ -w /dev/shm ] && echo /dev/shm || echo "${TMPDIR:-/tmp}")"); trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$tmp"' EXIT
 cd "$src"
 robot=config/robots/nao_sim.ini net=config/nets/bench_wide.ini
 url='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
@@ -84,6 +88,9 @@ two=("n0=$(join "${l1[@]:0:9}"),l2a,phylogenetic" "n1=$(join "${l1[@]:9:7}"),l2b
 four=("n0=$(join "${l1[@]:0:4}"),l2a" "n1=$(join "${l1[@]:4:4}"),l2b" "n2=$(join "${l1[@]:8:4}"),l2c"
       "n3=$(join "${l1[@]:12:4}"),l2d,l3,gaze,phylogenetic")
 one=("n0=$(join "${l1[@]}"),l2a,l2b,l2c,l2d,l3,gaze,phylogenetic")
+# the 2-node placement with the camera on n0 ([net] view_node = n0): n1 gets the gray view (4 KB a step)
+# instead of reading and filtering the 58 KB frames
+two_views=("${two[@]}")
 
 now() { date +%s.%N; }
 : > "$tmp/rows.json"
@@ -143,6 +150,7 @@ EOF
 run() {
   local name=$1 messages=$2 wire=(--set "net.link_messages=${2%%/*}")
   [ "${2#*/}" != "$2" ] && wire+=(--set "net.link_batch=${2#*/}")
+  [[ $name == *_views ]] && wire+=(--set net.view_node=n0)
   declare -n groups=$name
   local place nodes=() pids=() tag=$name.${messages//\//_}
   mapfile -t place < <(place_args "${groups[@]}")
@@ -188,11 +196,13 @@ for rep in $(seq 1 "$repeat"); do
   pair
   if [ "$quick" = 1 ]; then
     run two "node/$batch"
+    run two_views "node/$batch"
     continue
   fi
   for messages in module node node/$batch; do
     for name in one two four; do run "$name" "$messages"; done
   done
+  run two_views "node/$batch"
 done
 python3 - "$tmp/rows.json" "$out" "$net" "$steps" "$repeat" "$(nproc) cores, $(uname -m), load average $(cut -d' ' -f1-3 /proc/loadavg)" <<'EOF'
 import json, statistics, sys
@@ -227,7 +237,7 @@ for r in runs:
     del r["rows"]
 json.dump({"net": net, "steps": steps, "repeat": repeat, "runs": runs, "machine": machine}, open(out, "w"), indent=1)
 names = {"single": "single process", "pair": "2 single processes at once (ceiling)", "one": "1 node", "two": "2 nodes",
-         "four": "4 nodes"}
+         "four": "4 nodes", "two_views": "2 nodes, camera on n0 (view_node)"}
 print("| run | link messages | nodes | wall s | steps/s (wall) | speed-up (wall; range) | steps/s (stepping) | speed-up (stepping; range) "
       "| latency ms (median / p99) | CPU ms/step per node | link msgs/step per node (sent) "
       "| link bytes/step per node (sent / received) |")

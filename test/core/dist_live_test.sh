@@ -11,7 +11,8 @@
 # simulator sent twice counted once): the same metrics follow. The nodes
 # start on the simulator's repeats of step 0 once their handshake is over.
 # The two nodes run again with node messages of up to 8 steps (link_batch):
-# fed frame by frame, a node still sends each step as it ends.
+# fed frame by frame, a node still sends each step as it ends; and with the
+# camera's gray view sent from one node to the other ([net] view_node).
 # usage: dist_live_test.sh BUILD SRC
 set -u
 if [ "${IDRA_NETNS:-}" != 1 ]; then
@@ -40,7 +41,7 @@ cp -r "$tmp/trained" "$tmp/st.one"
 place=(--set module:im1.node=eye --set phylogenetic.node=eye --set behavior:gaze.node=body)
 # live WIRE...: the run steps on two nodes with the link settings WIRE (--set arguments)
 live() {
-  local wire=("$@") tag=two${1:+.batch}
+  local wire=("$@") tag=${TAG:-two${1:+.batch}}
   rm -rf "$tmp/st.eye" "$tmp/st.body"
   cp -r "$tmp/trained" "$tmp/st.eye"
   cp -r "$tmp/trained" "$tmp/st.body"
@@ -78,6 +79,18 @@ else
   echo "FAIL: live with link_batch = 8: eye sent ${sent:-no} messages for $steps steps"; fail=1
 fi
 
+# The camera on one node ([net] view_node = eye): eye runs the phylogenetic module on the frames and sends
+# body the gray view; body, with im1 and the gaze, subscribes to no camera (its first line says it reads
+# no sensors) and still answers every frame with the single process's command.
+all_place=("${place[@]}")
+place=(--set module:im1.node=body --set phylogenetic.node=eye --set behavior:gaze.node=body)
+TAG=views live --set net.view_node=eye
+place=("${all_place[@]}")
+if grep -q "node body of .*no sensors (steps on its links)" "$tmp/body.txt"; then
+  echo "ok: live with view_node = eye: body read no frames"
+else
+  echo "FAIL: live with view_node = eye: body should read no frames:"; head -2 "$tmp/body.txt"; fail=1
+fi
 # Training across nodes, live: with the simulator in lockstep on the training scene, eye collects im1's
 # 200 samples and trains it while body draws the training gazes; the training session's commands are
 # idra-run's byte for byte, and both nodes stop once the net is trained.

@@ -206,6 +206,25 @@ else
   tail -n 4 "$tmp"/async.*.txt; fail=1
 fi
 
+# ... and with the camera on the phylogenetic node ([net] view_node = instinct): eye steps on the newest
+# gray view it has (none before the first: that step is left out), never waits, and covers the log.
+asv=("${asy[@]}" --set net.view_node=instinct)
+timeout 60 "$core" "${asv[@]}" --node body --out "$tmp/asyncv.body.lcmlog" > "$tmp/asyncv.body.txt" 2>&1 & body=$!
+timeout 60 "$core" "${asv[@]}" --node eye --out "$tmp/asyncv.eye.lcmlog" > "$tmp/asyncv.eye.txt" 2>&1 & eye=$!
+"$core" "${asv[@]}" --node instinct --out "$tmp/asyncv.instinct.lcmlog" > "$tmp/asyncv.instinct.txt" 2>&1
+rc=$?
+wait $eye || rc=1
+wait $body || rc=1
+eye_steps=$(grep -o '^idra-core: [0-9]* steps' "$tmp/asyncv.eye.txt" | awk '{print $2}')
+body_steps=$(grep -o '^idra-core: [0-9]* steps' "$tmp/asyncv.body.txt" | awk '{print $2}')
+if [ $rc -eq 0 ] && grep -q "node eye of .*no sensors (steps on its links)" "$tmp/asyncv.eye.txt" &&
+   ! grep -q "has waited" "$tmp/asyncv.eye.txt" "$tmp/asyncv.body.txt" && [ "${eye_steps:-0}" -gt 300 ] &&
+   [ "${body_steps:-0}" -gt 300 ]; then
+  echo "ok: async with views: eye stepped $eye_steps steps on the gray views from instinct, body $body_steps"
+else
+  echo "FAIL: async with views (exit $rc; eye $eye_steps steps, body $body_steps):"; tail -n 4 "$tmp"/asyncv.*.txt; fail=1
+fi
+
 # experiment 2: a session of idra-run from scratch (training on fewer samples, then running), all channels logged
 e2=(--set module:im1.train_samples=1100 --set module:im2.train_samples=300 --set module:im3.train_samples=300
     --set behavior:right_arm.train_samples=300)

@@ -11,7 +11,11 @@
  * phylogenetic signal if it does not compute it): their phases tell it, as
  * in one process, when the whole net is trained. Once it is, a step waits
  * only for the sources the node's part reads (reads[]); the others' messages
- * are counted as unread and not kept.
+ * are counted as unread and not kept. With [net] view_node the view node
+ * publishes, after its filters, each camera view another node's modules
+ * read on <prefix>LINK_VIEW_<KIND> (module "view:<kind>"); such a node
+ * takes the views before its modules step and reads no frames for them (a
+ * node left with no sensor steps on its links).
  *
  * With [net] link_messages = node the links of a step travel in one
  * node_links_t per node on <prefix>LINKS_<node>: a node gathers what it
