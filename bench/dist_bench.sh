@@ -194,9 +194,9 @@ EOF
 for rep in $(seq 1 "$repeat"); do
   single
   pair
-  if [ "$quick" = 1 ]; then
-    run two "node/$batch"
-    run two_views "node/$batch"
+  if [ "$quick" = 1 ]; then # the two 2-node rows in turn first: neither is always the nearer to the single run
+    if [ $((rep % 2)) = 1 ]; then run two "node/$batch"; run two_views "node/$batch"
+    else run two_views "node/$batch"; run two "node/$batch"; fi
     continue
   fi
   for messages in module node node/$batch; do
@@ -233,7 +233,7 @@ for r in runs:
     r["steps_per_s_stepping"] = steps / r["stepping_s"]
     for key, field in (("speedup", "wall_s"), ("speedup_stepping", "stepping_s")):
         ratios = [s[field] / x[field] for s, x in zip(singles, r["rows"])]
-        r[key], r[key + "_range"] = med(ratios), [min(ratios), max(ratios)]
+        r[key], r[key + "_range"], r[key + "_each"] = med(ratios), [min(ratios), max(ratios)], ratios
     del r["rows"]
 json.dump({"net": net, "steps": steps, "repeat": repeat, "runs": runs, "machine": machine}, open(out, "w"), indent=1)
 names = {"single": "single process", "pair": "2 single processes at once (ceiling)", "one": "1 node", "two": "2 nodes",
