@@ -12,7 +12,8 @@
 # start on the simulator's repeats of step 0 once their handshake is over.
 # The two nodes run again with node messages of up to 8 steps (link_batch):
 # fed frame by frame, a node still sends each step as it ends; and with the
-# camera's gray view sent from one node to the other ([net] view_node).
+# camera's gray view sent from one node to the other ([net] view_node), the
+# links once on the robot's URL and once on a multicast group of their own.
 # usage: dist_live_test.sh BUILD SRC
 set -u
 if [ "${IDRA_NETNS:-}" != 1 ]; then
@@ -50,6 +51,7 @@ live() {
     > "$tmp/eye.txt" 2>&1 & eye=$!
   "$core" "${net[@]}" "${place[@]}" "${wire[@]}" --node body --state "$tmp/st.body" --mode run --steps $steps --lcm-url "$url" \
     --log "$tmp/$tag.lcmlog" --log-channels 'IDRA_JOINT_COMMAND' > "$tmp/body.txt" 2>&1 & body=$!
+  [ -z "${PROBE:-}" ] || "$PROBE"
   local rc=0
   wait $body || rc=1
   wait $eye || rc=1
@@ -90,6 +92,32 @@ if grep -q "node body of .*no sensors (steps on its links)" "$tmp/body.txt"; the
   echo "ok: live with view_node = eye: body read no frames"
 else
   echo "FAIL: live with view_node = eye: body should read no frames:"; head -2 "$tmp/body.txt"; fail=1
+fi
+# ... and with the links on a multicast group of their own (--link-url): eye takes the frames on the
+# robot's group and sends body the view on the links' group; body, which reads no sensor, joins only the
+# links' group (its process has no socket on the robot's port: no frame reaches it) and publishes the
+# gaze commands on the robot's URL; the commands are still the single process's.
+lurl='udpm://239.255.76.68:7668?ttl=0&recv_buf_size=4194304'
+# udp_sockets PID PORT: the sockets of process PID bound to UDP port PORT
+udp_sockets() {
+  local hex n=0 ino; hex=$(printf '%04X' "$2")
+  for ino in $(ls -l "/proc/$1/fd" 2>/dev/null | grep -o 'socket:\[[0-9]*\]' | grep -o '[0-9]*'); do
+    awk -v p=":$hex" -v i="$ino" '$2 ~ p"$" && $10 == i {f = 1} END {exit !f}' /proc/net/udp && n=$((n + 1))
+  done
+  echo $n
+}
+probe_groups() { # once body has joined the links' group
+  for _ in $(seq 1 200); do [ "$(udp_sockets $body 7668)" -ge 1 ] && break; sleep 0.01; done
+  groups="eye: $(udp_sockets $eye 7667) on the robot's port, $(udp_sockets $eye 7668) on the links'; body: $(udp_sockets $body 7667), $(udp_sockets $body 7668)"
+}
+place=(--set module:im1.node=body --set phylogenetic.node=eye --set behavior:gaze.node=body)
+groups=''
+PROBE=probe_groups TAG=groups live --set net.view_node=eye --link-url "$lurl"
+place=("${all_place[@]}")
+if [ "$groups" = "eye: 1 on the robot's port, 1 on the links'; body: 0, 1" ]; then
+  echo "ok: links on their own group: $groups"
+else
+  echo "FAIL: links on their own group: want eye on both ports and body on the links' only, got '$groups'"; fail=1
 fi
 # Training across nodes, live: with the simulator in lockstep on the training scene, eye collects im1's
 # 200 samples and trains it while body draws the training gazes; the training session's commands are

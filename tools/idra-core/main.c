@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/select.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -41,7 +42,8 @@ static const char usage[] =
     "  --seed S            the net's seed (same as --set net.seed=S)\n"
     "  --replay LOG        read sensor messages from an LCM log as fast as possible (no network; with --node\n"
     "                      the links still go over --link-url, and each step waits for every node)\n"
-    "  --link-url URL      with --node: the LCM URL of the link messages (default: the sensors' URL)\n"
+    "  --link-url URL      with --node: the LCM URL of the link messages (default: the sensors' URL); live, the\n"
+    "                      sensors and commands stay on --lcm-url (a node that reads no sensor joins no group there)\n"
     "  --stats FILE        write the steps, the time from the first answer to the last and (--node) the\n"
     "                      link counts as JSON at exit\n"
     "  --step-times FILE   write each answered step's seq and the CLOCK_MONOTONIC ns of its start and answer\n"
@@ -144,19 +146,45 @@ static void replay_done(log_reader *r, int quiet) {
   log_reader_close(r);
 }
 
+/* Waits up to ms for the links, and for the robot's sensors when they come on a URL of their own
+ * (robot, else NULL), and dispatches what came: lcm_handle_timeout's result (-1 with errno). */
+static int handle_links_and_robot(lcm_t *links, lcm_t *robot, int ms) {
+  if (!robot) return lcm_handle_timeout(links, ms);
+  const int fl = lcm_get_fileno(links), fr = lcm_get_fileno(robot);
+  fd_set ready;
+  FD_ZERO(&ready);
+  FD_SET(fl, &ready);
+  FD_SET(fr, &ready);
+  struct timeval tv = {ms / 1000, (ms % 1000) * 1000};
+  int n = select((fl > fr ? fl : fr) + 1, &ready, NULL, NULL, &tv);
+  if (n > 0 && FD_ISSET(fl, &ready) && lcm_handle_timeout(links, 0) < 0) return -1;
+  if (n > 0 && FD_ISSET(fr, &ready) && lcm_handle_timeout(robot, 0) < 0) return -1;
+  return n;
+}
+
 /* --node NAME: the node's part of a placed net. Sensors come from the
  * robot's URL, or with --replay from the log, read one step at a time once
  * every other node has finished the step before (core_node.h); the link
  * messages go over --link-url. */
 static int run_node(core_app *a, log_reader *sensors) {
   char why[512];
-  const char *url = link_url ? link_url : a->opt.lcm_url ? a->opt.lcm_url : a->cfg.robot.lcm_url;
-  if (idra_lcm_url_check(url, a->opt.allow_network || a->cfg.robot.allow_network, why, sizeof why))
+  const int network = a->opt.allow_network || a->cfg.robot.allow_network;
+  const char *robot_url = a->opt.lcm_url ? a->opt.lcm_url : a->cfg.robot.lcm_url;
+  const char *url = link_url ? link_url : robot_url;
+  if (idra_lcm_url_check(url, network, why, sizeof why))
     return fprintf(stderr, "idra-core: %s %s: %s\n", link_url ? "--link-url" : "--lcm-url", url, why), 2;
+  /* live with links of their own: the robot's sensors, commands and status stay on its URL */
+  const int own_robot = !sensors && link_url && strcmp(link_url, robot_url);
+  if (own_robot && idra_lcm_url_check(robot_url, network, why, sizeof why))
+    return fprintf(stderr, "idra-core: --lcm-url %s: %s\n", robot_url, why), 2;
   int rc = core_app_prepare(a);
   if (rc) return rc;
-  lcm_t *lcm = lcm_create(url);
+  lcm_t *lcm = lcm_create(url), *robot = lcm;
   if (!lcm) return fprintf(stderr, "idra-core: lcm_create(%s) failed\n", url), 1;
+  if (own_robot && !(robot = lcm_create(robot_url))) {
+    lcm_destroy(lcm);
+    return fprintf(stderr, "idra-core: lcm_create(%s) failed\n", robot_url), 1;
+  }
   lcm_eventlog_t *outlog = NULL;
   if (a->opt.out && !(outlog = open_out(a->opt.out))) {
     lcm_destroy(lcm);
@@ -164,17 +192,21 @@ static int run_node(core_app *a, log_reader *sensors) {
   }
   process_log *record = NULL;
   if (log_path && !(record = process_log_open(log_path, log_channels, why, sizeof why))) {
+    if (robot != lcm) lcm_destroy(robot);
     lcm_destroy(lcm);
     return fprintf(stderr, "idra-core: --log: %s\n", why), 2;
   }
   a->record = record;
-  core_app_attach(a, lcm, outlog);
+  core_app_attach(a, robot, outlog); /* subscribes the sensors its part reads: none, no group joined */
   core_node_attach(a, lcm);
   core_signals_install();
   const int reads_sensors = a->need_image || a->need_joints;
+  lcm_t *robot_in = robot != lcm && reads_sensors ? robot : NULL; /* a second transport to wait on */
   if (!a->opt.quiet)
-    fprintf(stderr, "idra-core: node %s of %s on %s, %s, links on %s\n", a->opt.node, a->cfg.net.name, a->cfg.robot.name,
-            !reads_sensors ? "no sensors (steps on its links)" : sensors ? "sensors from the log" : "sensors live", url);
+    fprintf(stderr, "idra-core: node %s of %s on %s, %s, links on %s%s%s\n", a->opt.node, a->cfg.net.name,
+            a->cfg.robot.name, !reads_sensors ? "no sensors (steps on its links)" : sensors ? "sensors from the log"
+                                                                                            : "sensors live",
+            url, robot != lcm ? ", robot on " : "", robot != lcm ? robot_url : "");
   int log_left = sensors && reads_sensors, started = 0;
   struct timespec said = {0, 0};
   while (!core_stop_signal && !a->stop && !a->fatal) {
@@ -205,7 +237,7 @@ static int run_node(core_app *a, log_reader *sensors) {
     if (sensors && reads_sensors && started && !log_left && !core_node_busy(a)) break; /* the log's last step is done */
     if (sensors && !reads_sensors && core_node_all_ended(a)) break;
     core_node_flush(a); /* about to wait: a batch's links go now */
-    rc = lcm_handle_timeout(lcm, 20);
+    rc = handle_links_and_robot(lcm, robot_in, 20);
     if (rc < 0) {
       if (errno == EINTR) continue;
       fprintf(stderr, "idra-core: lcm_handle failed\n");
@@ -227,6 +259,7 @@ static int run_node(core_app *a, log_reader *sensors) {
   long long recorded = 0;
   if (process_log_close(record, &recorded)) rc = 1, fprintf(stderr, "idra-core: writing %s failed\n", log_path);
   if (outlog) lcm_eventlog_destroy(outlog);
+  if (robot != lcm) lcm_destroy(robot);
   lcm_destroy(lcm);
   return rc;
 }
