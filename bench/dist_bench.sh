@@ -145,12 +145,12 @@ print(json.dumps({"run": "pair", "link_messages": "-", "nodes": 2, "wall_s": wal
                   "per_node": per}))
 EOF
 }
-# run NAME WIRE: the placement in array NAME; WIRE module or node ([net] link_messages), node/B: node
-# messages of up to B steps ([net] link_batch = B)
+# run NAME WIRE [SET...]: the placement in array NAME; WIRE module or node ([net] link_messages), node/B: node
+# messages of up to B steps ([net] link_batch = B); each SET a --set of the nodes (net.view_node=n0)
 run() {
   local name=$1 messages=$2 wire=(--set "net.link_messages=${2%%/*}")
   [ "${2#*/}" != "$2" ] && wire+=(--set "net.link_batch=${2#*/}")
-  [[ $name == *_views ]] && wire+=(--set net.view_node=n0)
+  local set; for set in "${@:3}"; do wire+=(--set "$set"); done
   declare -n groups=$name
   local place nodes=() pids=() tag=$name.${messages//\//_}
   mapfile -t place < <(place_args "${groups[@]}")
@@ -195,14 +195,14 @@ for rep in $(seq 1 "$repeat"); do
   single
   pair
   if [ "$quick" = 1 ]; then # the two 2-node rows in turn first: neither is always the nearer to the single run
-    if [ $((rep % 2)) = 1 ]; then run two "node/$batch"; run two_views "node/$batch"
-    else run two_views "node/$batch"; run two "node/$batch"; fi
+    if [ $((rep % 2)) = 1 ]; then run two "node/$batch"; run two_views "node/$batch" net.view_node=n0
+    else run two_views "node/$batch" net.view_node=n0; run two "node/$batch"; fi
     continue
   fi
   for messages in module node node/$batch; do
     for name in one two four; do run "$name" "$messages"; done
   done
-  run two_views "node/$batch"
+  run two_views "node/$batch" net.view_node=n0
 done
 python3 - "$tmp/rows.json" "$out" "$net" "$steps" "$repeat" "$(nproc) cores, $(uname -m), load average $(cut -d' ' -f1-3 /proc/loadavg)" <<'EOF'
 import json, statistics, sys

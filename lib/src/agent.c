@@ -368,23 +368,25 @@ int idra_agent_step(idra_agent *ag, const idra_agent_input *in, idra_motor_outpu
   return idra_agent_act(ag, in, out);
 }
 
+/* The filter kinds the phylogenetic module's instincts read. */
+static uint32_t phylogenetic_reads(const idra_agent *ag) {
+  uint32_t f = 0;
+  for (uint32_t k = 0; k < ag->phylogenetic.params.count; k++) f |= BIT(ag->phylogenetic.params.instincts[k].filter);
+  return f;
+}
+
 uint32_t idra_agent_filters_read(const idra_agent *ag, const idra_agent_placement *p) {
   if (!ag || !p) return 0;
-  uint32_t need = 0;
+  uint32_t need = p->phylogenetic ? phylogenetic_reads(ag) : 0;
   for (uint32_t i = 0; i < ag->net.n_modules; i++)
     if (p->modules >> i & 1u) need |= ag->net.filter_mask[i];
-  if (p->phylogenetic)
-    for (uint32_t k = 0; k < ag->phylogenetic.params.count; k++) need |= BIT(ag->phylogenetic.params.instincts[k].filter);
   if (p->behaviors) need |= BIT(IDRA_FILTER_JOINT_VECTOR); /* JOINTS states, still movements */
   return need & ag->filters;
 }
 
 int idra_agent_place(idra_agent *ag, const idra_agent_placement *p) {
   if (!ag || !p) return IDRA_EINVAL;
-  const uint32_t need = idra_agent_filters_read(ag, p);
-  uint32_t phylo_reads = 0;
-  if (p->phylogenetic)
-    for (uint32_t k = 0; k < ag->phylogenetic.params.count; k++) phylo_reads |= BIT(ag->phylogenetic.params.instincts[k].filter);
+  const uint32_t need = idra_agent_filters_read(ag, p), phylo_reads = p->phylogenetic ? phylogenetic_reads(ag) : 0;
   /* a received view is set after idra_agent_sense, where the phylogenetic signal is computed: its
    * instincts' views are computed here; the cartesian view is no vector */
   if ((p->filters_in & ~ag->filters) || (p->filters_in & phylo_reads) ||

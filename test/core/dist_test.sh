@@ -188,12 +188,20 @@ lost_link node IDRA_LINKS_eye 8
 asy=(--robot "$robot" --net config/nets/exp1.ini --set net.seed=0 --set module:im1.train_samples=500
      --set net.link_mode=async --set module:im1.node=eye --set phylogenetic.node=instinct
      --set behavior:gaze.node=body --link-url "$url" --replay "$tmp/e1/seed0/run.lcmlog")
-timeout 60 "$core" "${asy[@]}" --node body --out "$tmp/async.body.lcmlog" > "$tmp/async.body.txt" 2>&1 & body=$!
-timeout 60 "$core" "${asy[@]}" --node eye --out "$tmp/async.eye.lcmlog" > "$tmp/async.eye.txt" 2>&1 & eye=$!
-"$core" "${asy[@]}" --node instinct --steps 300 --out "$tmp/async.instinct.lcmlog" > "$tmp/async.instinct.txt" 2>&1
-rc=$?
-wait $eye || rc=1
-wait $body || rc=1
+# async_run TAG ARGS -- INSTINCT_ARGS: body and eye (60 s at most each) in the background, instinct with
+# its own arguments; rc 0 when all three exited 0; their files $tmp/TAG.NODE.*
+async_run() {
+  local tag=$1 args=() b e; shift
+  while [ "$1" != -- ]; do args+=("$1"); shift; done
+  shift
+  timeout 60 "$core" "${args[@]}" --node body --out "$tmp/$tag.body.lcmlog" > "$tmp/$tag.body.txt" 2>&1 & b=$!
+  timeout 60 "$core" "${args[@]}" --node eye --out "$tmp/$tag.eye.lcmlog" > "$tmp/$tag.eye.txt" 2>&1 & e=$!
+  "$core" "${args[@]}" --node instinct "$@" --out "$tmp/$tag.instinct.lcmlog" > "$tmp/$tag.instinct.txt" 2>&1
+  rc=$?
+  wait $e || rc=1
+  wait $b || rc=1
+}
+async_run async "${asy[@]}" -- --steps 300
 want=$(grep -o '^idra-core: [0-9]* steps' "$tmp/exp1.1nodes.all.txt" | head -1) # the one-node replay's
 phylo_in=$(grep -o "node eye: [0-9]* link messages sent ([0-9]* sent again), [0-9]* accepted" "$tmp/async.eye.txt" | grep -o '[0-9]* accepted' | awk '{print $1}')
 body_steps=$(grep -o '^idra-core: [0-9]* steps' "$tmp/async.body.txt" | awk '{print $2}')
@@ -208,13 +216,7 @@ fi
 
 # ... and with the camera on the phylogenetic node ([net] view_node = instinct): eye steps on the newest
 # gray view it has (none before the first: that step is left out), never waits, and covers the log.
-asv=("${asy[@]}" --set net.view_node=instinct)
-timeout 60 "$core" "${asv[@]}" --node body --out "$tmp/asyncv.body.lcmlog" > "$tmp/asyncv.body.txt" 2>&1 & body=$!
-timeout 60 "$core" "${asv[@]}" --node eye --out "$tmp/asyncv.eye.lcmlog" > "$tmp/asyncv.eye.txt" 2>&1 & eye=$!
-"$core" "${asv[@]}" --node instinct --out "$tmp/asyncv.instinct.lcmlog" > "$tmp/asyncv.instinct.txt" 2>&1
-rc=$?
-wait $eye || rc=1
-wait $body || rc=1
+async_run asyncv "${asy[@]}" --set net.view_node=instinct --
 eye_steps=$(grep -o '^idra-core: [0-9]* steps' "$tmp/asyncv.eye.txt" | awk '{print $2}')
 body_steps=$(grep -o '^idra-core: [0-9]* steps' "$tmp/asyncv.body.txt" | awk '{print $2}')
 if [ $rc -eq 0 ] && grep -q "node eye of .*no sensors (steps on its links)" "$tmp/asyncv.eye.txt" &&

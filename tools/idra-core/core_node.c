@@ -31,6 +31,8 @@ static idra_s scalar_of(int32_t b) {
 
 static int local_module(const core_app *a, uint32_t i) { return (int)(a->eng.ag.net.local >> i & 1u); }
 
+_Static_assert(PLACEMENT_CAMERA_VIEWS == (1u << NODE_VIEWS) - 1u, "the view sources are filter kinds 0..NODE_VIEWS-1");
+
 /* The camera views a node may send ([net] view_node): their names in link messages and channels. */
 static const char *const view_label[NODE_VIEWS] = {"view:gray", "view:saturation", "view:spectrum"};
 static const char *const view_channel[NODE_VIEWS] = {"VIEW_GRAY", "VIEW_SATURATION", "VIEW_SPECTRUM"};
@@ -66,7 +68,7 @@ static void find_reads(core_app *a) {
           ag->motor.params.behaviors[b].state_source == IDRA_STATE_MODULE)
         n->reads[ag->motor.params.behaviors[b].state_module] = 1;
   }
-  for (int v = 0; v < NODE_VIEWS; v++) n->reads[NODE_VIEW(v)] = (int)(ag->filters_in >> v & 1u);
+  for (int v = 0; v < NODE_VIEWS; v++) n->reads[NODE_VIEW(v)] = n->remote[NODE_VIEW(v)]; /* received for its part */
   for (int s = 0; s < NODE_SOURCES; s++) n->reads[s] &= n->remote[s];
 }
 
@@ -415,6 +417,11 @@ static void start(core_app *a, int64_t seq, int64_t session, int64_t utime) {
   n->n_sent = 0, n->gap_seq = -1; /* out[] may hold the batch's finished steps */
 }
 
+/* The step in progress ends unstepped (dropped, or nothing to step on): the next one comes after it. */
+static void leave_step(core_node *n) {
+  n->active = 0, n->stepped = 1, n->last_seq = n->seq, n->last_session = n->session;
+}
+
 /* A step ends: the behaviors placed here, then the answer (commands, status) and the node's "done". */
 static void finish(core_app *a) {
   core_node *n = &a->node;
@@ -497,7 +504,7 @@ static void advance(core_app *a) {
       memset(n->pending, 0, sizeof *n->pending);
       if (engine_sense(&a->eng, NULL, NULL, why, sizeof why)) {
         fprintf(stderr, "idra-core: step %lld dropped: %s\n", (long long)seq, why);
-        n->active = 0, n->stepped = 1, n->last_seq = seq, n->last_session = session;
+        leave_step(n);
         continue;
       }
     }
@@ -511,7 +518,7 @@ static void advance(core_app *a) {
     if (views == 0) return;
     if (views < 0) { /* async, before the view's first message: nothing to step the modules on */
       a->incomplete++;
-      n->active = 0, n->stepped = 1, n->last_seq = n->seq, n->last_session = n->session;
+      leave_step(n);
       continue;
     }
     while (n->next < net->n_modules) {
@@ -556,7 +563,7 @@ void core_node_begin(core_app *a, core_pending *p) {
     fprintf(stderr, "idra-core: step %lld dropped: %s\n", (long long)n->seq, why);
     a->counters.dropped++;
     core_pending_clear(n->pending);
-    n->active = 0, n->stepped = 1, n->last_seq = n->seq, n->last_session = n->session;
+    leave_step(n);
     return;
   }
   if (!n->remote[NODE_PHYLO]) {

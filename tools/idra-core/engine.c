@@ -1,4 +1,5 @@
 #include "engine.h"
+#include "placement.h"
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -380,17 +381,13 @@ static idra_agent_placement part_of(const engine *e, int node) {
   return pl;
 }
 
-/* The camera's views: what [net] view_node sends ([net] view_node). */
-#define CAMERA_VIEWS ((1u << IDRA_FILTER_LOGPOLAR_GRAY) | (1u << IDRA_FILTER_LOGPOLAR_SATURATION) | \
-                      (1u << IDRA_FILTER_LOGPOLAR_SPECTRUM))
-
 /* The camera views node reads but does not compute: every one its part reads when another node is the
  * view node, except its phylogenetic module's (that runs on its own filters, idra_agent_place). */
 static uint32_t views_in(const engine *e, int node) {
   const int vn = e->cfg->net.placement.view_node;
   if (vn < 0 || node == vn) return 0;
   idra_agent_placement pl = part_of(e, node), phylo = {0, pl.phylogenetic, 0, 0, 0};
-  return idra_agent_filters_read(&e->ag, &pl) & CAMERA_VIEWS & ~idra_agent_filters_read(&e->ag, &phylo);
+  return idra_agent_filters_read(&e->ag, &pl) & PLACEMENT_CAMERA_VIEWS & ~idra_agent_filters_read(&e->ag, &phylo);
 }
 
 idra_agent_placement engine_placement(const engine *e, int node) {

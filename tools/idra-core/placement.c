@@ -100,11 +100,6 @@ int placement_command_node(const cfg_all *cfg) {
  * category vector and relevant signal, 4 bytes a value. */
 static size_t link_payload(const cfg_net *net, int i) { return 4 * ((size_t)net->modules[i].p.kmeans.max_clusters + 1); }
 
-int placement_camera_view(int kind) {
-  return kind == IDRA_FILTER_LOGPOLAR_GRAY || kind == IDRA_FILTER_LOGPOLAR_SATURATION ||
-         kind == IDRA_FILTER_LOGPOLAR_SPECTRUM;
-}
-
 /* The robot filters (bit f) whose views node k receives from the view node: those its modules read,
  * less its phylogenetic module's (that one filters its own frames), as engine_placement places them. */
 static uint64_t views_received(const cfg_all *cfg, int k) {
@@ -137,6 +132,7 @@ void placement_report(const cfg_all *cfg, FILE *out) {
           net->link_messages != CFG_LINK_MESSAGES_NODE ? "one message per module and step"
           : net->link_batch > 1                         ? "one message per node and up to link_batch steps"
                                                         : "one message per node and step");
+  uint64_t views[CFG_MAX_NODES]; /* each node's views from the view node */
   for (int k = 0; k < p->n_nodes; k++) {
     fprintf(out, "  node %s:", p->nodes[k]);
     for (int i = 0; i < net->n_modules; i++)
@@ -151,18 +147,16 @@ void placement_report(const cfg_all *cfg, FILE *out) {
     for (int i = 0; i < net->n_modules; i++)
       if (p->module_node[i] != k) in += link_payload(net, i), links++;
     if (p->phylogenetic_node != k) in += 4, links++;
-    const uint64_t views = views_received(cfg, k);
+    views[k] = views_received(cfg, k);
     for (int f = 0; f < cfg->robot.n_filters; f++)
-      if (views >> f & 1u) in += 4 * cfg->robot.filters[f].len, links++;
+      if (views[k] >> f & 1u) in += 4 * cfg->robot.filters[f].len, links++;
     fprintf(out, "; receives %d link(s), %zu payload bytes a step\n", links, in);
   }
-  for (int k = 0; k < p->n_nodes; k++) {
-    const uint64_t views = views_received(cfg, k);
+  for (int k = 0; k < p->n_nodes; k++)
     for (int f = 0; f < cfg->robot.n_filters; f++)
-      if (views >> f & 1u)
+      if (views[k] >> f & 1u)
         fprintf(out, "  view %s: node %s -> node %s, %zu values (instead of filtering the frames there)\n",
                 cfg->robot.filters[f].name, p->nodes[p->view_node], p->nodes[k], cfg->robot.filters[f].len);
-  }
   for (int i = 0; i < net->n_modules; i++) {
     const cfg_module *m = &net->modules[i];
     for (int j = 0; j < m->n_inputs; j++) {

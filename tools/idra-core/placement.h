@@ -24,6 +24,8 @@
 
 #include <stdio.h>
 
+#include "idra/filters.h"
+
 #include "ini_doc.h"
 
 struct cfg_net;
@@ -40,10 +42,13 @@ int placement_node(const struct cfg_net *net, const char *name);
  * gaze's target (the last gaze behavior's), so the node of that behavior. */
 int placement_command_node(const struct cfg_all *cfg);
 
-/* 1 for a filter kind whose view [net] view_node sends the nodes that read
- * it (gray, saturation, spectrum: the camera's vectors), so that they need
- * no frames; 0 for the others (the joint vector, the viewers' RGB). */
-int placement_camera_view(int kind);
+/* The filter kinds (bits) whose views [net] view_node sends the nodes that
+ * read them (gray, saturation, spectrum: the camera's vectors), so that they
+ * need no frames; not the joint vector nor the viewers' RGB. core_node.h's
+ * NODE_VIEWS sources are these kinds' 0..2. */
+#define PLACEMENT_CAMERA_VIEWS                                                                                  \
+  ((1u << IDRA_FILTER_LOGPOLAR_GRAY) | (1u << IDRA_FILTER_LOGPOLAR_SATURATION) | (1u << IDRA_FILTER_LOGPOLAR_SPECTRUM))
+static inline int placement_camera_view(int kind) { return kind >= 0 && (PLACEMENT_CAMERA_VIEWS >> kind & 1u); }
 
 /* "a, b, c": the node names, for messages. */
 void placement_node_list(const struct cfg_net *net, char *buf, size_t n);
